@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(robogame VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ROBOGAME_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROBOGAME_BUILD_TESTS "Build the unit and rig tests" ON)
+option(ROBOGAME_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+option(ROBOGAME_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+# Every target of the project links this: the warning set is the same everywhere.
+add_library(robogame_warnings INTERFACE)
+target_compile_options(robogame_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror -Wshadow
+                                                   -Wconversion -Wno-sign-conversion)
+if(ROBOGAME_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Includes are spelt from the repository root: "firmware/core/vec2.hpp", "hal/urg/urg_driver.hpp".
+include_directories(${PROJECT_SOURCE_DIR})
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+if(ROBOGAME_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# robogame_add_test(NAME SOURCES... LIBS... [LABELS...]): one GoogleTest binary registered with CTest.
+function(robogame_add_test name)
+  if(NOT ROBOGAME_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main robogame_warnings)
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Adds every immediate subfolder of the current folder that has a CMakeLists.txt, so a new module is
+# added by creating its folder, not by editing a shared list.
+function(robogame_add_subfolders)
+  file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()
+
+add_subdirectory(firmware)
+add_subdirectory(hal)
+add_subdirectory(app)
+if(ROBOGAME_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

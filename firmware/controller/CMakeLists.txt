@@ -1,0 +1,2 @@
+add_library(robogame_controller STATIC controller.cpp)
+target_link_libraries(robogame_controller PUBLIC robogame_core PRIVATE robogame_warnings)

@@ -1,0 +1,36 @@
+#pragma once
+// What the core is told on every tick. Every input carries the time it was measured, so the core itself
+// decides what is stale (DESIGN rule: every input can be missing or stale).
+
+#include "firmware/core/laser_scan.hpp"
+#include "firmware/core/pose2.hpp"
+#include "firmware/core/time.hpp"
+
+namespace robogame::controller {
+
+struct DeviceStatus {
+  bool ok = false;             // the adapter is connected and reports no fault
+  core::TimePoint stamp{};     // when the latest sample was measured (host monotonic)
+};
+
+struct Inputs {
+  core::TimePoint now{};
+
+  // A scan that arrived since the previous tick, or nullptr. Owned by the caller for the tick's duration.
+  const core::LaserScan* new_scan = nullptr;
+  DeviceStatus laser;
+
+  // Wheel odometry: the base's pose in the odometry frame and its measured body velocity.
+  core::Pose2 odometry;
+  core::Twist2 measured_twist;
+  DeviceStatus drives;
+
+  // The cup switch after debouncing: true while the ball sits in the cup.
+  bool ball_in_cup = false;
+  DeviceStatus cup;
+
+  // Set by the loop when the previous tick overran its deadline.
+  bool loop_overrun = false;
+};
+
+}  // namespace robogame::controller
