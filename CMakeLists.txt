@@ -48,6 +48,19 @@ function(robogame_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# robogame_add_bench(NAME SOURCES... LIBS...): one Google Benchmark binary (not a CTest test: numbers are
+# printed, never asserted). Run it by hand or through scripts/bench.
+function(robogame_add_bench name)
+  if(NOT ROBOGAME_BUILD_BENCH)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark robogame_warnings)
+  set_property(GLOBAL APPEND PROPERTY ROBOGAME_BENCHMARKS ${name})
+endfunction()
+
 # Adds every immediate subfolder of the current folder that has a CMakeLists.txt, so a new module is
 # added by creating its folder, not by editing a shared list.
 function(robogame_add_subfolders)

@@ -9,8 +9,8 @@
 namespace robogame::controller {
 
 struct DeviceStatus {
-  bool ok = false;             // the adapter is connected and reports no fault
-  core::TimePoint stamp{};     // when the latest sample was measured (host monotonic)
+  bool ok = false;          // the adapter is connected and reports no fault
+  core::TimePoint stamp{};  // when the latest sample was measured (host monotonic)
 };
 
 struct Inputs {

@@ -18,7 +18,7 @@ enum StopReason : std::uint32_t {
 };
 
 struct Outputs {
-  core::Twist2 command;      // body velocity for the drives, already limited
+  core::Twist2 command;  // body velocity for the drives, already limited
   std::uint32_t stop_reasons = kStopNone;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// Time in the core is an input: a point on the host's monotonic clock in nanoseconds, handed in by the caller.
-// MonotonicClock has no now() on purpose, so nothing in firmware/ can read a clock.
+// Time in the core is an input: a point on the host's monotonic clock in nanoseconds, handed in by the
+// caller. MonotonicClock has no now() on purpose, so nothing in firmware/ can read a clock.
 
 #include <chrono>
 #include <cstdint>
@@ -18,9 +18,15 @@ struct MonotonicClock {
 using Duration = MonotonicClock::duration;
 using TimePoint = MonotonicClock::time_point;
 
-constexpr TimePoint time_from_ns(std::int64_t ns) { return TimePoint(Duration(ns)); }
-constexpr std::int64_t to_ns(TimePoint t) { return t.time_since_epoch().count(); }
-constexpr double to_seconds(Duration d) { return std::chrono::duration<double>(d).count(); }
+constexpr TimePoint time_from_ns(std::int64_t ns) {
+  return TimePoint(Duration(ns));
+}
+constexpr std::int64_t to_ns(TimePoint t) {
+  return t.time_since_epoch().count();
+}
+constexpr double to_seconds(Duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 constexpr Duration from_seconds(double s) {
   return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
 }

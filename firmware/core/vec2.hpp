@@ -45,7 +45,9 @@ struct Vec2 {
 };
 
 // Unit vector at angle a (radians, counter-clockwise from +x).
-inline Vec2 unit_vector(double a) { return {std::cos(a), std::sin(a)}; }
+inline Vec2 unit_vector(double a) {
+  return {std::cos(a), std::sin(a)};
+}
 
 // Rotates v counter-clockwise by a radians.
 inline Vec2 rotate(Vec2 v, double a) {
@@ -54,6 +56,8 @@ inline Vec2 rotate(Vec2 v, double a) {
   return {c * v.x - s * v.y, s * v.x + c * v.y};
 }
 
-inline double distance(Vec2 a, Vec2 b) { return (a - b).norm(); }
+inline double distance(Vec2 a, Vec2 b) {
+  return (a - b).norm();
+}
 
 }  // namespace robogame::core

@@ -1,0 +1,5 @@
+# Test helpers shared by several test binaries.
+add_library(robogame_alloc_counter STATIC alloc_counter.cpp)
+target_link_libraries(robogame_alloc_counter PRIVATE robogame_warnings)
+
+robogame_add_test(alloc_counter_test SOURCES alloc_counter_test.cpp LIBS robogame_alloc_counter)
