@@ -1,0 +1,2 @@
+add_library(robogame_cbr STATIC case_base.cpp)
+target_link_libraries(robogame_cbr PUBLIC robogame_core PRIVATE robogame_warnings)

@@ -1,0 +1,1 @@
+robogame_add_test(cbr_test SOURCES case_base_test.cpp LIBS robogame_cbr robogame_alloc_counter)
