@@ -1,0 +1,1 @@
+robogame_add_test(can_test SOURCES can_transport_test.cpp LIBS robogame_can robogame_alloc_counter)
