@@ -4,3 +4,4 @@ add_executable(robogame-tool main.cpp ${tool_commands})
 target_compile_definitions(robogame-tool PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")
 target_link_libraries(robogame-tool PRIVATE robogame_warnings)
 # Libraries that commands need are linked here, one line each.
+target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception)

@@ -1,0 +1,327 @@
+#include "app/recordings/recordings.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+#include "firmware/core/angles.hpp"
+
+namespace robogame::recordings {
+
+namespace {
+
+// Reads one line (without the newline) into `line`. Returns false at the end of the file.
+bool read_line(std::FILE* f, std::string& line) {
+  line.clear();
+  int c = 0;
+  bool any = false;
+  while ((c = std::fgetc(f)) != EOF) {
+    any = true;
+    if (c == '\n') {
+      break;
+    }
+    line.push_back(static_cast<char>(c));
+  }
+  if (!line.empty() && line.back() == '\r') {
+    line.pop_back();
+  }
+  return any;
+}
+
+// Splits at `sep` (or any whitespace when sep == ' '), keeping views into `line`.
+void split(const std::string& line, char sep, std::vector<std::string>& fields) {
+  fields.clear();
+  if (sep == ' ') {
+    std::size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])) != 0) {
+        ++i;
+      }
+      const std::size_t start = i;
+      while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])) == 0) {
+        ++i;
+      }
+      if (i > start) {
+        fields.emplace_back(line, start, i - start);
+      }
+    }
+    return;
+  }
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = line.find(sep, start);
+    fields.emplace_back(line, start, end == std::string::npos ? std::string::npos : end - start);
+    if (end == std::string::npos) {
+      break;
+    }
+    start = end + 1;
+  }
+}
+
+// Parses a whole field as a double (inf and nan accepted). Returns false on anything else.
+bool to_double(const std::string& s, double& out) {
+  if (s.empty()) {
+    return false;
+  }
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+bool is_comment_or_blank(const std::string& line) {
+  const auto first = line.find_first_not_of(" \t");
+  return first == std::string::npos || line[first] == '#';
+}
+
+std::string line_error(int line, const std::string& what) {
+  return "line " + std::to_string(line) + ": " + what;
+}
+
+}  // namespace
+
+RecordingReader::~RecordingReader() {
+  if (file_ != nullptr) {
+    std::fclose(file_);
+  }
+}
+
+bool RecordingReader::open(const std::string& path, std::string& error) {
+  if (file_ != nullptr) {
+    std::fclose(file_);
+  }
+  file_ = std::fopen(path.c_str(), "r");
+  if (file_ == nullptr) {
+    error = "cannot open '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  dat_ = path.size() >= 4 && path.compare(path.size() - 4, 4, ".dat") == 0;
+  line_number_ = 0;
+  have_ticks_ = false;
+  pose_ = {};
+  return true;
+}
+
+bool RecordingReader::next(RecordedScan& out, std::string& error) {
+  error.clear();
+  if (file_ == nullptr) {
+    error = "no recording open";
+    return false;
+  }
+  std::string line;
+  while (read_line(file_, line)) {
+    ++line_number_;
+    if (is_comment_or_blank(line)) {
+      continue;
+    }
+    return dat_ ? parse_dat(line, out, error) : parse_csv(line, out, error);
+  }
+  return false;
+}
+
+bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std::string& error) {
+  static thread_local std::vector<std::string> f;
+  split(line, ',', f);
+  if (f.size() < 8) {
+    error = line_error(line_number_, "expected at least 8 fields, got " + std::to_string(f.size()));
+    return false;
+  }
+  double t = 0.0;
+  double angle_min = 0.0;
+  double increment = 0.0;
+  double range_min = 0.0;
+  double range_max = 0.0;
+  double n = 0.0;
+  if (!to_double(f[0], t) || !std::isfinite(t)) {
+    error = line_error(line_number_, "bad t '" + f[0] + "'");
+    return false;
+  }
+  if (!to_double(f[3], angle_min) || !to_double(f[4], increment) || !to_double(f[5], range_min) ||
+      !to_double(f[6], range_max) || !to_double(f[7], n)) {
+    error = line_error(line_number_, "bad scan geometry fields 4-8");
+    return false;
+  }
+  if (n < 1 || n > static_cast<double>(core::kMaxBeams) || n != std::floor(n)) {
+    error = line_error(line_number_, "beam count " + f[7] + " outside 1.." + std::to_string(core::kMaxBeams));
+    return false;
+  }
+  const auto count = static_cast<std::size_t>(n);
+  if (f.size() != 8 + count) {
+    error = line_error(line_number_, "expected " + std::to_string(8 + count) + " fields for " + f[7] +
+                                         " beams, got " + std::to_string(f.size()));
+    return false;
+  }
+  out.t_text = f[0];
+  out.t = t;
+  out.has_odometry = false;
+  out.odometry = {};
+  core::LaserScan& s = out.scan;
+  s.stamp = core::time_from_ns(static_cast<std::int64_t>(std::llround(t * 1e9)));
+  s.angle_min = angle_min;
+  s.angle_increment = increment;
+  s.range_min = static_cast<float>(range_min);
+  s.range_max = static_cast<float>(range_max);
+  s.count = static_cast<std::uint16_t>(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    double r = 0.0;
+    if (!to_double(f[8 + i], r)) {
+      error = line_error(line_number_, "bad range '" + f[8 + i] + "' at beam " + std::to_string(i));
+      return false;
+    }
+    s.ranges[i] = std::isfinite(r) ? static_cast<float>(r) : 0.0F;
+  }
+  return true;
+}
+
+bool RecordingReader::parse_dat(const std::string& line, RecordedScan& out, std::string& error) {
+  constexpr std::size_t kBeams = 682;
+  constexpr std::size_t kHeader = 25;
+  static thread_local std::vector<std::string> f;
+  split(line, ' ', f);
+  if (f.size() != kHeader + kBeams) {
+    error = line_error(line_number_, "expected " + std::to_string(kHeader + kBeams) + " fields, got " +
+                                         std::to_string(f.size()));
+    return false;
+  }
+  double t_us = 0.0;
+  double left = 0.0;
+  double right = 0.0;
+  if (!to_double(f[0], t_us) || !to_double(f[2], left) || !to_double(f[3], right)) {
+    error = line_error(line_number_, "bad timestamp or wheel ticks");
+    return false;
+  }
+  if (have_ticks_) {
+    const double metres_per_tick = core::kTwoPi * kBreezyWheelRadius / kBreezyTicksPerTurn;
+    const double dl = (left - last_left_) * metres_per_tick;
+    const double dr = (right - last_right_) * metres_per_tick;
+    const double forward = 0.5 * (dl + dr);
+    const double turn = (dr - dl) / (2.0 * kBreezyHalfAxle);
+    const double mid = pose_.heading + 0.5 * turn;
+    pose_.position += core::Vec2{forward * std::cos(mid), forward * std::sin(mid)};
+    pose_.heading = core::wrap_angle(pose_.heading + turn);
+  }
+  have_ticks_ = true;
+  last_left_ = left;
+  last_right_ = right;
+
+  out.t = t_us * 1e-6;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", out.t);
+  out.t_text = buf;
+  out.has_odometry = true;
+  // The laser sits ahead of the axle: report the laser's pose so that the scan can be used as is.
+  out.odometry = pose_.compose({kBreezyLaserOffset, 0.0, 0.0});
+  core::LaserScan& s = out.scan;
+  s.stamp = core::time_from_ns(static_cast<std::int64_t>(std::llround(t_us * 1e3)));
+  s.angle_min = -2.08621;
+  s.angle_increment = 0.00613592;
+  s.range_min = 0.02F;
+  s.range_max = 5.6F;
+  s.count = kBeams;
+  for (std::size_t i = 0; i < kBeams; ++i) {
+    double mm = 0.0;
+    if (!to_double(f[kHeader + i], mm)) {
+      error = line_error(line_number_, "bad range '" + f[kHeader + i] + "' at beam " + std::to_string(i));
+      return false;
+    }
+    s.ranges[i] = mm > 0.0 ? static_cast<float>(mm * 1e-3) : 0.0F;
+  }
+  return true;
+}
+
+bool OdometryTable::load(const std::string& path, std::string& error) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) {
+    error = "cannot open '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  t_.clear();
+  pose_.clear();
+  std::string line;
+  std::vector<std::string> fields;
+  int n = 0;
+  bool ok = true;
+  while (ok && read_line(f, line)) {
+    ++n;
+    if (is_comment_or_blank(line)) {
+      continue;
+    }
+    split(line, ',', fields);
+    double t = 0.0;
+    double x = 0.0;
+    double y = 0.0;
+    double h = 0.0;
+    if (fields.size() != 4 || !to_double(fields[0], t) || !to_double(fields[1], x) ||
+        !to_double(fields[2], y) || !to_double(fields[3], h) || !std::isfinite(t + x + y + h)) {
+      error = path + ": " + line_error(n, "expected t,x,y,heading (four finite numbers)");
+      ok = false;
+    } else if (!t_.empty() && t < t_.back()) {
+      error = path + ": " + line_error(n, "time goes backwards");
+      ok = false;
+    } else {
+      t_.push_back(t);
+      pose_.emplace_back(x, y, h);
+    }
+  }
+  std::fclose(f);
+  return ok;
+}
+
+std::optional<core::Pose2> OdometryTable::at(double t) const {
+  if (t_.empty()) {
+    return std::nullopt;
+  }
+  if (t <= t_.front()) {
+    return pose_.front();
+  }
+  if (t >= t_.back()) {
+    return pose_.back();
+  }
+  const auto it = std::upper_bound(t_.begin(), t_.end(), t);
+  const auto i = static_cast<std::size_t>(it - t_.begin());
+  const double span = t_[i] - t_[i - 1];
+  const double w = span > 0.0 ? (t - t_[i - 1]) / span : 0.0;
+  const core::Pose2& a = pose_[i - 1];
+  const core::Pose2& b = pose_[i];
+  return core::Pose2{a.position + (b.position - a.position) * w,
+                     core::wrap_angle(a.heading + w * core::angle_difference(b.heading, a.heading))};
+}
+
+bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) {
+    error = "cannot open '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  rows.clear();
+  std::string line;
+  std::vector<std::string> fields;
+  int n = 0;
+  bool ok = true;
+  while (ok && read_line(f, line)) {
+    ++n;
+    if (is_comment_or_blank(line)) {
+      continue;
+    }
+    split(line, ',', fields);
+    PositionRow r;
+    double id = 0.0;
+    if (fields.size() < 4 || !to_double(fields[0], r.t) || !to_double(fields[1], id) ||
+        !to_double(fields[2], r.x) || !to_double(fields[3], r.y) || !std::isfinite(r.t + id + r.x + r.y)) {
+      if (n == 1 && fields.size() >= 4 && !to_double(fields[0], r.t)) {
+        continue;  // a header line without '#'
+      }
+      error = path + ": " + line_error(n, "expected t,id,x,y,... with numbers");
+      ok = false;
+    } else {
+      r.id = std::lround(id);
+      rows.push_back(r);
+    }
+  }
+  std::fclose(f);
+  return ok;
+}
+
+}  // namespace robogame::recordings

@@ -1,0 +1,90 @@
+#pragma once
+// Reading laser recordings and ground truth from disk for the offline tools and the tests (never used by
+// firmware/): the shared "laser CSV" layout, BreezySLAM's .dat layout, odometry and track/label CSVs.
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "firmware/core/laser_scan.hpp"
+#include "firmware/core/pose2.hpp"
+
+namespace robogame::recordings {
+
+struct RecordedScan {
+  std::string t_text;  // the scan's time exactly as written in the file
+  double t = 0.0;      // seconds
+  core::LaserScan scan;
+  bool has_odometry = false;  // the file itself carried the base pose (BreezySLAM)
+  core::Pose2 odometry;
+};
+
+// Reads one recording scan by scan. Two layouts, chosen by open():
+//  - laser CSV (../shared/data/laser/README.md): t,t_header,frame,angle_min,angle_increment,range_min,
+//    range_max,n,r_0..r_{n-1}; inf/nan/0 become "no return" (0);
+//  - BreezySLAM .dat (file name ending in .dat): timestamp_us, 24 odometry/header fields (3rd and 4th
+//    are left/right wheel ticks), 682 ranges in mm (0 = no return), beam 0 at -120 deg, counter-clockwise
+//    (checked against the rotation seen while the robot turns); odometry integrated from the wheel ticks.
+class RecordingReader {
+ public:
+  RecordingReader() = default;
+  RecordingReader(const RecordingReader&) = delete;
+  RecordingReader& operator=(const RecordingReader&) = delete;
+  ~RecordingReader();
+
+  // Opens `path`. Returns false with `error` set when the file cannot be opened.
+  bool open(const std::string& path, std::string& error);
+  // Reads the next scan into `out`. Returns true on success; false at the end (error empty) or on a bad
+  // line (error names the line and the field; the reader stays usable and the next call reads on).
+  bool next(RecordedScan& out, std::string& error);
+  int line_number() const { return line_number_; }
+
+ private:
+  bool parse_csv(const std::string& line, RecordedScan& out, std::string& error);
+  bool parse_dat(const std::string& line, RecordedScan& out, std::string& error);
+
+  std::FILE* file_ = nullptr;
+  bool dat_ = false;
+  int line_number_ = 0;
+  // BreezySLAM odometry integration state.
+  bool have_ticks_ = false;
+  double last_left_ = 0.0;
+  double last_right_ = 0.0;
+  core::Pose2 pose_;
+};
+
+// BreezySLAM's robot (Mines Rover): wheel radius 77 mm, half axle 165 mm, 4000 ticks per wheel turn
+// (BreezySLAM converts ticks to degrees as ticks * 180 / 2000), laser 145 mm ahead of the axle.
+inline constexpr double kBreezyWheelRadius = 0.077;
+inline constexpr double kBreezyHalfAxle = 0.165;
+inline constexpr double kBreezyTicksPerTurn = 4000.0;
+inline constexpr double kBreezyLaserOffset = 0.145;
+
+// Odometry file: lines `t,x,y,heading` (seconds, metres, radians; '#' comments), sorted by t.
+class OdometryTable {
+ public:
+  // Loads the file. Returns false with `error` (file, line) on a bad file.
+  bool load(const std::string& path, std::string& error);
+  // The pose at time t, interpolated linearly (heading along the short way) and held at the ends.
+  // Returns nullopt when the table is empty.
+  std::optional<core::Pose2> at(double t) const;
+
+ private:
+  std::vector<double> t_;
+  std::vector<core::Pose2> pose_;
+};
+
+// One row of a labels (t,id,x,y) or tracks (t,track_id,x,y,vx,vy,heading) CSV.
+struct PositionRow {
+  double t = 0.0;
+  long id = 0;
+  double x = 0.0;
+  double y = 0.0;
+};
+
+// Reads the first four columns of every non-comment line. Returns false with `error` on a bad line.
+bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error);
+
+}  // namespace robogame::recordings

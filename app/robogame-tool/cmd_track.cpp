@@ -1,0 +1,150 @@
+// robogame-tool track: runs the person tracker on a recording and writes the confirmed people per scan.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "app/recordings/recordings.hpp"
+#include "app/robogame-tool/command.hpp"
+#include "firmware/perception/tracker.hpp"
+
+namespace robogame::tool {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: robogame-tool track --scans FILE --out TRACKS.csv [--odometry ODOM.csv]\n"
+    "  Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
+    "  odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
+    "  per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
+    "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t).\n";
+
+int run_track(std::span<const std::string_view> args) {
+  std::string scans_path;
+  std::string out_path;
+  std::string odometry_path;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (i + 1 >= args.size()) {
+      std::fprintf(stderr, "track: option '%.*s' needs a value\n%s", static_cast<int>(a.size()), a.data(),
+                   kUsage);
+      return 2;
+    }
+    const std::string value(args[++i]);
+    if (a == "--scans") {
+      scans_path = value;
+    } else if (a == "--out") {
+      out_path = value;
+    } else if (a == "--odometry") {
+      odometry_path = value;
+    } else {
+      std::fprintf(stderr, "track: unknown option '%.*s'\n%s", static_cast<int>(a.size()), a.data(), kUsage);
+      return 2;
+    }
+  }
+  if (scans_path.empty() || out_path.empty()) {
+    std::fprintf(stderr, "track: --scans and --out are required\n%s", kUsage);
+    return 2;
+  }
+  std::string error;
+  recordings::RecordingReader reader;
+  if (!reader.open(scans_path, error)) {
+    std::fprintf(stderr, "track: %s\n", error.c_str());
+    return 1;
+  }
+  recordings::OdometryTable odometry;
+  const bool use_table = !odometry_path.empty();
+  if (use_table && !odometry.load(odometry_path, error)) {
+    std::fprintf(stderr, "track: %s\n", error.c_str());
+    return 1;
+  }
+  std::FILE* out = std::fopen(out_path.c_str(), "w");
+  if (out == nullptr) {
+    std::fprintf(stderr, "track: cannot write '%s'\n", out_path.c_str());
+    return 1;
+  }
+  std::fprintf(out, "# t,track_id,x,y,vx,vy,heading (laser frame)\n");
+
+  auto tracker = std::make_unique<perception::PersonTracker>();
+  auto recorded = std::make_unique<recordings::RecordedScan>();
+  std::vector<double> micros;
+  std::set<std::uint32_t> ids;
+  std::size_t scans = 0;
+  std::size_t bad_lines = 0;
+  std::size_t rejected = 0;
+  std::size_t rows = 0;
+  std::size_t scans_with_people = 0;
+  for (;;) {
+    if (!reader.next(*recorded, error)) {
+      if (error.empty()) {
+        break;
+      }
+      std::fprintf(stderr, "track: %s: %s (line skipped)\n", scans_path.c_str(), error.c_str());
+      ++bad_lines;
+      continue;
+    }
+    core::Pose2 pose;
+    if (use_table) {
+      pose = odometry.at(recorded->t).value_or(core::Pose2{});
+    } else if (recorded->has_odometry) {
+      pose = recorded->odometry;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const perception::ScanStatus status = tracker->process(recorded->scan, pose);
+    const auto stop = std::chrono::steady_clock::now();
+    if (status != perception::ScanStatus::kOk) {
+      ++rejected;
+      continue;
+    }
+    ++scans;
+    micros.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+    const core::Pose2& laser = tracker->laser_pose();
+    if (!tracker->people().empty()) {
+      ++scans_with_people;
+    }
+    for (const perception::PersonEstimate& p : tracker->people()) {
+      const core::Vec2 pos = laser.inverse_transform(p.position);
+      const core::Vec2 vel = core::rotate(p.velocity, -laser.heading);
+      const double heading = core::wrap_angle(p.heading - laser.heading);
+      std::fprintf(out, "%s,%u,%.4f,%.4f,%.4f,%.4f,%.4f\n", recorded->t_text.c_str(), p.track_id, pos.x,
+                   pos.y, vel.x, vel.y, heading);
+      ids.insert(p.track_id);
+      ++rows;
+    }
+  }
+  const bool write_ok = std::fclose(out) == 0;
+  std::sort(micros.begin(), micros.end());
+  const double median = micros.empty() ? 0.0 : micros[micros.size() / 2];
+  const double worst = micros.empty() ? 0.0 : micros.back();
+  const perception::TrackerCounters& c = tracker->counters();
+  std::fprintf(
+      stderr,
+      "track: %zu scans (%zu rejected, %zu bad lines), %zu people (distinct ids), %zu rows, "
+      "%zu scans with a person (%.2f %%)\n"
+      "track: time per scan median %.1f us, worst %.1f us; births %llu, confirmations %llu, "
+      "static legs %llu, dropped segments %llu legs %llu tracks %llu\n",
+      scans, rejected, bad_lines, ids.size(), rows, scans_with_people,
+      scans > 0 ? 100.0 * static_cast<double>(scans_with_people) / static_cast<double>(scans) : 0.0, median,
+      worst, static_cast<unsigned long long>(c.births), static_cast<unsigned long long>(c.confirmations),
+      static_cast<unsigned long long>(c.static_legs), static_cast<unsigned long long>(c.segments_dropped),
+      static_cast<unsigned long long>(c.legs_dropped), static_cast<unsigned long long>(c.births_dropped));
+  if (!write_ok) {
+    std::fprintf(stderr, "track: writing '%s' failed\n", out_path.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+const CommandRegistration kRegistration{
+    {"track", "run the person tracker on a laser recording, write tracks CSV", run_track}};
+
+}  // namespace
+}  // namespace robogame::tool

@@ -1,0 +1,91 @@
+#pragma once
+// Leg detection in one laser scan after Xavier et al. 2005: returns -> segments (range-dependent jump
+// threshold) -> leg candidates (width, inscribed angle variance arc test, occlusion) with two legs merged in
+// one segment split in two. Everything works in the laser frame on caller-owned fixed-capacity buffers.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "firmware/core/fixed_vector.hpp"
+#include "firmware/core/laser_scan.hpp"
+#include "firmware/core/vec2.hpp"
+#include "firmware/perception/params.hpp"
+
+namespace robogame::perception {
+
+// One valid return, in the laser frame.
+struct ScanPoint {
+  core::Vec2 position;
+  float range = 0.0F;
+  std::uint16_t beam = 0;
+};
+
+// A run of returns [first, last] (indices into the point list) with no jump between neighbours.
+struct Segment {
+  std::uint16_t first = 0;
+  std::uint16_t last = 0;
+  bool occluded_before = false;  // the neighbour before it is closer: part of it may be hidden
+  bool occluded_after = false;
+  std::size_t size() const { return static_cast<std::size_t>(last - first) + 1; }
+};
+
+struct LegCandidate {
+  core::Vec2 position;      // estimated leg centre, laser frame
+  double width = 0.0;       // end point to end point of the returns used
+  std::uint16_t first = 0;  // returns used, indices into the point list
+  std::uint16_t last = 0;
+  bool occluded = false;    // hidden on one side: width and centre are less certain
+  bool from_split = false;  // one half of a merged two-leg segment
+};
+
+struct InscribedAngleStats {
+  double mean = 0.0;  // radians
+  double stddev = 0.0;
+  bool valid = false;  // fewer than three returns give no angle
+};
+
+// Cosine and sine of every beam angle, recomputed only when the scan geometry changes (the trigonometry is
+// the most expensive part of a scan otherwise).
+class BeamTrigTable {
+ public:
+  // Makes the table match the scan's geometry. Returns false (table unchanged) when the geometry is bad:
+  // no beams, more than core::kMaxBeams, or a non-finite or non-positive increment.
+  bool prepare(const core::LaserScan& scan);
+  double cos_of(std::size_t beam) const { return cos_[beam]; }
+  double sin_of(std::size_t beam) const { return sin_[beam]; }
+
+ private:
+  double angle_min_ = 0.0;
+  double angle_increment_ = 0.0;
+  std::size_t count_ = 0;
+  std::array<double, core::kMaxBeams> cos_{};
+  std::array<double, core::kMaxBeams> sin_{};
+};
+
+// Converts the scan's valid returns (range_min <= r <= min(range_max, params.max_range), finite) into
+// points. `trig` must have been prepared for this scan. Returns the number of valid returns stored.
+std::size_t extract_points(const core::LaserScan& scan, const BeamTrigTable& trig,
+                           const SegmentationParams& params, core::IFixedVector<ScanPoint>& points);
+
+// The jump threshold at a range: returns jump_base + jump_per_metre * range.
+double jump_threshold(const SegmentationParams& params, double range);
+
+// Splits the points into segments where consecutive returns are farther apart than the jump threshold or
+// separated by more than max_gap_beams beams without a return. Returns the number of segments that did not
+// fit into `segments` (dropped; the rest is valid).
+std::size_t segment_points(std::span<const ScanPoint> points, const SegmentationParams& params,
+                           core::IFixedVector<Segment>& segments);
+
+// Inscribed angles L-P-R over the interior points of [first, last], the ends L and R being the first and
+// last point (or the second and second-to-last when the run has more than drop_ends_above points).
+// Returns mean and sample standard deviation; valid = false for fewer than three points.
+InscribedAngleStats inscribed_angle_stats(std::span<const ScanPoint> points, std::size_t first,
+                                          std::size_t last, int drop_ends_above);
+
+// Appends the leg candidates found in the segments. Returns the number of candidates that did not fit.
+std::size_t detect_legs(std::span<const ScanPoint> points, std::span<const Segment> segments,
+                        const LegParams& params, core::IFixedVector<LegCandidate>& legs);
+
+}  // namespace robogame::perception

@@ -1,0 +1,108 @@
+#pragma once
+// Every tunable of the leg detector and the person tracker, with its default and why. Distances in metres,
+// angles in radians, times in seconds, counts in scans unless said otherwise. The defaults were tuned on the
+// real recordings in the shared data set (see docs/perception.md for the numbers and the commands).
+
+#include <cstddef>
+
+#include "firmware/core/pose2.hpp"
+
+namespace robogame::perception {
+
+// Compile-time capacities. Overflow policy: a segment, leg or track that does not fit is dropped and counted
+// in TrackerCounters; the scan is still processed with what fits.
+inline constexpr std::size_t kMaxSegments = 256;  // a cluttered 682-beam scan has 60-120 segments
+inline constexpr std::size_t kMaxLegs = 48;       // leg candidates per scan, after splitting merged blobs
+inline constexpr std::size_t kMaxTracks = 16;     // people (tentative and confirmed) tracked at once
+
+struct SegmentationParams {
+  // Two consecutive returns belong to one segment when they are closer than
+  // jump_base + jump_per_metre * range. Xavier et al. use a fixed 0.12 m; beams fan out with range (the
+  // URG-04LX's step is 6 mm per metre) so the threshold grows with it.
+  double jump_base = 0.10;
+  double jump_per_metre = 0.04;
+  // Up to this many beams without a return inside a segment are bridged (dark trousers drop single beams).
+  int max_gap_beams = 1;
+  // Returns farther than this are ignored (the URG-04LX's own limit is 5.6 m; legs beyond 8 m have 2 points).
+  double max_range = 8.0;
+};
+
+struct LegParams {
+  int min_points = 3;                // fewer returns cannot be told from noise
+  double min_width = 0.03;           // end point to end point; a leg seen at 5 m spans about 0.05 m
+  double max_width = 0.22;           // a leg in trousers is at most about 0.20 m wide
+  double max_occluded_width = 0.22;  // a leg partly hidden on one side is only upper-bounded
+  // Two legs together in one segment (Xavier: 0.2 m < width < 0.4 m and an arc): split at the middle.
+  double merged_min_width = 0.22;
+  double merged_max_width = 0.45;
+  // Inscribed angle variance test, used when a segment has at least iav_min_points returns (fewer give
+  // no stable angle). Xavier: arc when 90 deg < mean < 135 deg and std < 0.15-0.25. Real URG-04LX noise
+  // (about 10 mm on a 60 mm radius) spreads the angles, so the bounds are wider than the paper's.
+  int iav_min_points = 6;
+  int iav_drop_ends_above = 20;  // drop the two end points of long segments (they are the least reliable)
+  double iav_mean_min = 1.45;    // rad (83 deg)
+  double iav_mean_max = 2.80;    // rad (160 deg): a leg at range shows a shallow arc
+  double iav_std_max = 0.60;     // rad
+  // A straight line (wall piece, door frame, table edge): |mean - pi| < line_mean_tol and std < line_std_max.
+  double line_mean_tol = 0.10;
+  double line_std_max = 0.20;
+  // The returns lie on the front of the leg; its centre is this much farther along the beam.
+  double leg_radius = 0.05;
+};
+
+struct KalmanParams {
+  double sigma_acceleration = 1.5;       // m/s^2, white-noise acceleration of a walking person (facts: 0.5-1)
+  double sigma_measurement_pair = 0.08;  // m, centre between two legs (legs swing about 0.15 m around it)
+  double sigma_measurement_single = 0.18;   // m, one leg seen: the centre is somewhere around it
+  double initial_speed_sigma = 0.8;         // m/s, velocity uncertainty of a new track
+  double velocity_damping_per_miss = 0.85;  // coast with a slowing velocity so occluded tracks do not run off
+};
+
+struct TrackerParams {
+  // Gating: a leg is a candidate for a track when it lies within this Euclidean distance of the predicted
+  // centre (plus three position sigmas, capped at gate_max).
+  double gate_base = 0.35;
+  double gate_max = 0.90;
+  double gate_missing_cost = 0.45;  // cost (m) of leaving a track's leg slot empty in the assignment
+  double pair_max_distance = 0.70;  // two legs of one person are at most this far apart (facts: 0.6-1.0)
+  double birth_pair_max_distance = 0.60;
+  bool birth_from_single_leg = false;  // a lone leg starts a track only when set (more clutter)
+  double min_track_separation = 0.45;  // no birth this close to an existing track
+  double merge_distance = 0.25;        // two tracks closer than this: the younger one is deleted
+  int confirm_hits = 4;                // scans with a measurement before a track may be confirmed
+  double confirm_min_travel = 0.40;    // m it must have moved since its birth (clutter does not walk)
+  int confirm_max_age = 60;            // a tentative track not confirmed within this many scans is dropped
+  int tentative_miss_limit = 2;        // consecutive misses that drop a tentative track
+  int confirmed_miss_limit = 10;       // consecutive misses that drop a confirmed track (1 s at 10 Hz)
+  double max_position_sigma = 0.8;     // m, a track that has become this uncertain is dropped
+  double heading_min_speed = 0.15;     // m/s: below it the heading is held
+  double max_scan_interval = 1.0;      // s: a longer gap between scans resets all tracks
+  KalmanParams kalman;
+};
+
+struct StaticMapParams {
+  bool enabled = true;
+  double cell_size = 0.10;
+  int static_score = 15;             // a cell hit in this many more scans than it was missed is "static"
+  int max_score = 60;                // cap, so a removed chair is forgotten after about max_score scans
+  double max_static_fraction = 0.5;  // legs with more static returns than this do not birth or confirm
+};
+
+struct PlayerParams {
+  double acquire_range = 2.5;     // m from the robot: the nearest confirmed person inside is the player
+  double reacquire_radius = 0.8;  // m: a new track born this close to where the player was lost takes over
+  double reacquire_time = 3.0;    // s during which a lost player can be taken over by a new track
+  int player_miss_limit = 20;     // the player's track coasts longer through occlusions than others (2 s)
+};
+
+struct Params {
+  SegmentationParams segmentation;
+  LegParams legs;
+  TrackerParams tracker;
+  StaticMapParams static_map;
+  PlayerParams player;
+  // Pose of the laser in the robot base frame (the odometry pose is the base's).
+  core::Pose2 laser_mount{};
+};
+
+}  // namespace robogame::perception

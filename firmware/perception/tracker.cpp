@@ -1,0 +1,453 @@
+#include "firmware/perception/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace robogame::perception {
+
+namespace {
+
+constexpr double kForbidden = 1e6;  // cost of an assignment outside the gate
+
+}  // namespace
+
+PersonTracker::PersonTracker(const Params& params) {
+  reset(params);
+}
+
+void PersonTracker::reset(const Params& params) {
+  params_ = params;
+  static_map_.set_params(params.static_map);
+  static_map_.clear();
+  for (Track& t : tracks_) {
+    t = Track{};
+  }
+  people_.clear();
+  legs_.clear();
+  have_scan_ = false;
+  player_id_ = 0;
+  player_lost_ = false;
+}
+
+std::size_t PersonTracker::track_count() const {
+  return static_cast<std::size_t>(
+      std::count_if(tracks_.begin(), tracks_.end(), [](const Track& t) { return t.active; }));
+}
+
+const PersonEstimate* PersonTracker::player() const {
+  for (const PersonEstimate& p : people_) {
+    if (p.is_player) {
+      return &p;
+    }
+  }
+  return nullptr;
+}
+
+bool PersonTracker::select_player(std::uint32_t track_id) {
+  for (const Track& t : tracks_) {
+    if (t.active && t.confirmed && t.id == track_id) {
+      player_id_ = track_id;
+      player_lost_ = false;
+      for (PersonEstimate& p : people_) {
+        p.is_player = p.track_id == track_id;
+      }
+      return true;
+    }
+  }
+  return false;
+}
+
+int PersonTracker::miss_limit(const Track& t) const {
+  if (!t.confirmed) {
+    return params_.tracker.tentative_miss_limit;
+  }
+  return t.id == player_id_ ? params_.player.player_miss_limit : params_.tracker.confirmed_miss_limit;
+}
+
+bool PersonTracker::leg_is_static(std::size_t leg) const {
+  if (!params_.static_map.enabled) {
+    return false;
+  }
+  const LegCandidate& l = legs_[leg];
+  int on_static = 0;
+  for (std::size_t i = l.first; i <= l.last; ++i) {
+    if (static_map_.is_static(points_odom_[i])) {
+      ++on_static;
+    }
+  }
+  const int n = static_cast<int>(l.last - l.first) + 1;
+  return static_cast<double>(on_static) > params_.static_map.max_static_fraction * n;
+}
+
+ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2& odometry) {
+  if (!trig_.prepare(scan)) {
+    ++counters_.rejected_scans;
+    return ScanStatus::kBadGeometry;
+  }
+  if (have_scan_ && scan.stamp <= last_stamp_) {
+    ++counters_.rejected_scans;
+    return ScanStatus::kTimeNotIncreasing;
+  }
+  double dt = 0.0;
+  if (have_scan_) {
+    dt = core::to_seconds(scan.stamp - last_stamp_);
+    if (dt > params_.tracker.max_scan_interval) {
+      // Too long without scans for the motion model to mean anything: start over (the static map is in
+      // the odometry frame and stays valid).
+      for (Track& t : tracks_) {
+        t = Track{};
+      }
+      ++counters_.resets;
+      dt = 0.0;
+    }
+  }
+  have_scan_ = true;
+  last_stamp_ = scan.stamp;
+  ++counters_.scans;
+
+  laser_pose_ = odometry.compose(params_.laser_mount);
+  extract_points(scan, trig_, params_.segmentation, points_);
+  const double c = std::cos(laser_pose_.heading);
+  const double s = std::sin(laser_pose_.heading);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const core::Vec2 p = points_[i].position;
+    points_odom_[i] = {laser_pose_.position.x + c * p.x - s * p.y,
+                       laser_pose_.position.y + s * p.x + c * p.y};
+  }
+  counters_.segments_dropped += segment_points(points_.span(), params_.segmentation, segments_);
+  counters_.legs_dropped += detect_legs(points_.span(), segments_.span(), params_.legs, legs_);
+
+  static_map_.begin_scan();
+  for (std::size_t i = 0; i < legs_.size(); ++i) {
+    const core::Vec2 p = legs_[i].position;
+    legs_odom_[i] = {laser_pose_.position.x + c * p.x - s * p.y, laser_pose_.position.y + s * p.x + c * p.y};
+    leg_static_[i] = leg_is_static(i);
+    leg_owner_[i] = -1;
+    if (leg_static_[i]) {
+      ++counters_.static_legs;
+    }
+  }
+
+  predict_tracks(dt);
+  associate_and_update(scan.stamp);
+  delete_and_confirm();
+  merge_close_tracks();
+  birth_tracks(scan.stamp);
+  update_static_map();
+  update_player(scan.stamp);
+  publish();
+  return ScanStatus::kOk;
+}
+
+void PersonTracker::predict_tracks(double dt) {
+  for (Track& t : tracks_) {
+    if (t.active) {
+      t.filter.predict(dt, params_.tracker.kalman.sigma_acceleration);
+      ++t.age;
+    }
+  }
+}
+
+void PersonTracker::associate_and_update(core::TimePoint stamp) {
+  const TrackerParams& tp = params_.tracker;
+  // Rows: two leg slots per active track. Columns: the legs, then one "no leg" column per row.
+  std::array<std::size_t, kMaxTracks> active{};
+  std::size_t n_active = 0;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (tracks_[i].active) {
+      active[n_active++] = i;
+    }
+  }
+  const std::size_t n_legs = legs_.size();
+  const std::size_t rows = 2 * n_active;
+  if (rows == 0) {
+    return;
+  }
+  solver_.reset(rows, n_legs + rows, kForbidden);
+  for (std::size_t a = 0; a < n_active; ++a) {
+    const Track& t = tracks_[active[a]];
+    const core::Vec2 predicted = t.filter.position();
+    const double gate = std::min(tp.gate_max, tp.gate_base + 3.0 * t.filter.position_sigma_max());
+    for (std::size_t l = 0; l < n_legs; ++l) {
+      // A tentative track may not feed on static returns (that is how chairs would get confirmed).
+      const double d = core::distance(predicted, legs_odom_[l]);
+      if (d < gate) {
+        solver_.set(2 * a, l, d);
+        solver_.set(2 * a + 1, l, d);
+      }
+    }
+    solver_.set(2 * a, n_legs + 2 * a, tp.gate_missing_cost);
+    solver_.set(2 * a + 1, n_legs + 2 * a + 1, tp.gate_missing_cost);
+  }
+  solver_.solve();
+
+  const KalmanParams& kp = tp.kalman;
+  for (std::size_t a = 0; a < n_active; ++a) {
+    Track& t = tracks_[active[a]];
+    std::array<int, 2> got{-1, -1};
+    int n_got = 0;
+    for (std::size_t slot = 0; slot < 2; ++slot) {
+      const std::size_t col = solver_.column_of(2 * a + slot);
+      if (col < n_legs && solver_.get(2 * a + slot, col) < kForbidden) {
+        got[static_cast<std::size_t>(n_got++)] = static_cast<int>(col);
+      }
+    }
+    const core::Vec2 predicted = t.filter.position();
+    if (n_got == 2 && core::distance(legs_odom_[static_cast<std::size_t>(got[0])],
+                                     legs_odom_[static_cast<std::size_t>(got[1])]) > tp.pair_max_distance) {
+      // Two legs too far apart to be one person's: keep the one nearer the prediction.
+      const bool first_nearer = core::distance(legs_odom_[static_cast<std::size_t>(got[0])], predicted) <=
+                                core::distance(legs_odom_[static_cast<std::size_t>(got[1])], predicted);
+      if (!first_nearer) {
+        got[0] = got[1];
+      }
+      got[1] = -1;
+      n_got = 1;
+    }
+    if (n_got == 0) {
+      ++t.misses;
+      t.legs_seen = 0;
+      t.filter.damp_velocity(kp.velocity_damping_per_miss);
+      continue;
+    }
+    bool any_static = false;
+    for (int k = 0; k < n_got; ++k) {
+      const auto l = static_cast<std::size_t>(got[static_cast<std::size_t>(k)]);
+      leg_owner_[l] = static_cast<int>(active[a]);
+      any_static = any_static || leg_static_[l];
+    }
+    if (n_got == 2) {
+      const core::Vec2 centre =
+          (legs_odom_[static_cast<std::size_t>(got[0])] + legs_odom_[static_cast<std::size_t>(got[1])]) * 0.5;
+      t.filter.update(centre, kp.sigma_measurement_pair);
+    } else {
+      t.filter.update(legs_odom_[static_cast<std::size_t>(got[0])], kp.sigma_measurement_single);
+    }
+    t.misses = 0;
+    t.legs_seen = n_got;
+    ++t.hits;
+    if (any_static) {
+      ++t.static_hits;
+    }
+    t.stamp = stamp;
+    t.travel = std::max(t.travel, core::distance(t.filter.position(), t.birth_position));
+  }
+}
+
+void PersonTracker::delete_and_confirm() {
+  const TrackerParams& tp = params_.tracker;
+  for (Track& t : tracks_) {
+    if (!t.active) {
+      continue;
+    }
+    const bool lost = t.misses > miss_limit(t) || t.filter.position_sigma_max() > tp.max_position_sigma ||
+                      (!t.confirmed && t.age > tp.confirm_max_age);
+    if (lost) {
+      t.active = false;
+      ++counters_.deletions;
+      continue;
+    }
+    if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits && t.travel >= tp.confirm_min_travel &&
+        static_cast<double>(t.static_hits) <= params_.static_map.max_static_fraction * t.hits) {
+      t.confirmed = true;
+      t.id = next_id_++;
+      ++counters_.confirmations;
+    }
+    const core::Vec2 v = t.filter.velocity();
+    if (v.norm() > tp.heading_min_speed) {
+      t.heading = v.angle();
+      t.heading_from_motion = true;
+    } else {
+      t.heading_from_motion = false;  // held
+    }
+  }
+}
+
+void PersonTracker::merge_close_tracks() {
+  // Rank: the player, then confirmed, then more hits.
+  auto rank = [this](const Track& t) {
+    return (t.confirmed && t.id == player_id_ ? 1000000 : 0) + (t.confirmed ? 100000 : 0) + t.hits;
+  };
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
+      Track& a = tracks_[i];
+      Track& b = tracks_[j];
+      if (!a.active || !b.active ||
+          core::distance(a.filter.position(), b.filter.position()) >= params_.tracker.merge_distance) {
+        continue;
+      }
+      Track& loser = rank(a) >= rank(b) ? b : a;
+      loser.active = false;
+      ++counters_.deletions;
+    }
+  }
+}
+
+void PersonTracker::birth_tracks(core::TimePoint stamp) {
+  const TrackerParams& tp = params_.tracker;
+  const std::size_t n_legs = legs_.size();
+  auto free_leg = [this](std::size_t l) { return leg_owner_[l] < 0 && !leg_static_[l]; };
+  auto nearest_free = [&](std::size_t l) {
+    int best = -1;
+    double best_d = tp.birth_pair_max_distance;
+    for (std::size_t m = 0; m < n_legs; ++m) {
+      if (m == l || !free_leg(m)) {
+        continue;
+      }
+      const double d = core::distance(legs_odom_[l], legs_odom_[m]);
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(m);
+      }
+    }
+    return best;
+  };
+  auto near_track = [&](core::Vec2 p) {
+    return std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
+      return t.active && core::distance(t.filter.position(), p) < tp.min_track_separation;
+    });
+  };
+  auto start_track = [&](core::Vec2 p) {
+    auto slot = std::find_if(tracks_.begin(), tracks_.end(), [](const Track& t) { return !t.active; });
+    if (slot == tracks_.end()) {
+      ++counters_.births_dropped;
+      return;
+    }
+    *slot = Track{};
+    slot->active = true;
+    slot->filter.reset(p, tp.kalman.sigma_measurement_pair, tp.kalman.initial_speed_sigma);
+    slot->birth_position = p;
+    slot->hits = 1;
+    slot->stamp = stamp;
+    slot->born = stamp;
+    ++counters_.births;
+  };
+  for (std::size_t l = 0; l < n_legs; ++l) {
+    if (!free_leg(l)) {
+      continue;
+    }
+    const int m = nearest_free(l);
+    if (m >= 0 && nearest_free(static_cast<std::size_t>(m)) == static_cast<int>(l)) {
+      const core::Vec2 centre = (legs_odom_[l] + legs_odom_[static_cast<std::size_t>(m)]) * 0.5;
+      leg_owner_[l] = leg_owner_[static_cast<std::size_t>(m)] = static_cast<int>(kMaxTracks);  // consumed
+      if (!near_track(centre)) {
+        start_track(centre);
+      }
+    }
+  }
+  if (tp.birth_from_single_leg) {
+    for (std::size_t l = 0; l < n_legs; ++l) {
+      if (free_leg(l) && !near_track(legs_odom_[l])) {
+        leg_owner_[l] = static_cast<int>(kMaxTracks);
+        start_track(legs_odom_[l]);
+      }
+    }
+  }
+}
+
+void PersonTracker::update_static_map() {
+  if (!params_.static_map.enabled) {
+    return;
+  }
+  // Returns of confirmed people stay out of the model, so that a player who stands still is not learnt
+  // as furniture. Points are marked through the legs that confirmed tracks own.
+  std::size_t next_leg = 0;
+  std::array<std::pair<std::uint16_t, std::uint16_t>, kMaxLegs> excluded{};
+  for (std::size_t l = 0; l < legs_.size(); ++l) {
+    const int owner = leg_owner_[l];
+    if (owner >= 0 && owner < static_cast<int>(kMaxTracks) &&
+        tracks_[static_cast<std::size_t>(owner)].confirmed) {
+      excluded[next_leg++] = {legs_[l].first, legs_[l].last};
+    }
+  }
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    bool skip = false;
+    for (std::size_t e = 0; e < next_leg; ++e) {
+      if (i >= excluded[e].first && i <= excluded[e].second) {
+        skip = true;
+        break;
+      }
+    }
+    if (!skip) {
+      static_map_.add(points_odom_[i]);
+    }
+  }
+}
+
+void PersonTracker::update_player(core::TimePoint stamp) {
+  const PlayerParams& pp = params_.player;
+  const Track* current = nullptr;
+  for (const Track& t : tracks_) {
+    if (t.active && t.confirmed && player_id_ != 0 && t.id == player_id_) {
+      current = &t;
+    }
+  }
+  if (current != nullptr) {
+    player_last_position_ = current->filter.position();
+    player_lost_ = false;
+    return;
+  }
+  if (player_id_ != 0 && !player_lost_) {
+    player_lost_ = true;
+    player_lost_at_ = stamp;
+  }
+  if (player_lost_ && core::to_seconds(stamp - player_lost_at_) > pp.reacquire_time) {
+    player_lost_ = false;
+    player_id_ = 0;
+  }
+  const Track* best = nullptr;
+  double best_d = 0.0;
+  for (const Track& t : tracks_) {
+    if (!t.active || !t.confirmed) {
+      continue;
+    }
+    if (player_lost_) {
+      // Take over only by a track that appeared after the loss, where the player was.
+      const double d = core::distance(t.filter.position(), player_last_position_);
+      if (t.born >= player_lost_at_ && d < pp.reacquire_radius && (best == nullptr || d < best_d)) {
+        best = &t;
+        best_d = d;
+      }
+    } else {
+      const double d = core::distance(t.filter.position(), laser_pose_.position);
+      if (d < pp.acquire_range && (best == nullptr || d < best_d)) {
+        best = &t;
+        best_d = d;
+      }
+    }
+  }
+  if (best != nullptr) {
+    player_id_ = best->id;
+    player_last_position_ = best->filter.position();
+    player_lost_ = false;
+  }
+}
+
+void PersonTracker::publish() {
+  people_.clear();
+  for (const Track& t : tracks_) {
+    if (!t.active || !t.confirmed) {
+      continue;
+    }
+    PersonEstimate p;
+    p.track_id = t.id;
+    p.position = t.filter.position();
+    p.velocity = t.filter.velocity();
+    p.heading = t.heading;
+    p.heading_from_motion = t.heading_from_motion;
+    const auto& P = t.filter.covariance();
+    p.position_variance_xx = P(0, 0);
+    p.position_variance_xy = P(0, 1);
+    p.position_variance_yy = P(1, 1);
+    p.velocity_variance_xx = P(2, 2);
+    p.velocity_variance_xy = P(2, 3);
+    p.velocity_variance_yy = P(3, 3);
+    p.stamp = t.stamp;
+    p.legs_seen = static_cast<std::uint8_t>(t.legs_seen);
+    p.missed_scans = static_cast<std::uint16_t>(std::min(t.misses, 65535));
+    p.is_player = player_id_ != 0 && t.id == player_id_;
+    (void)people_.push_back(p);  // cannot fail: people_ has one slot per track
+  }
+}
+
+}  // namespace robogame::perception

@@ -1,0 +1,129 @@
+#pragma once
+// Multi-person tracker on leg detections: one constant-velocity Kalman filter per person in the odometry
+// frame, legs assigned to tracks by a one-to-one minimum-cost assignment (each track has two leg slots),
+// tracks confirmed only after several scans and real motion, clutter suppressed by a short-term model of
+// static returns, and a player-selection policy. All storage is inside the object (about 300 kB): create it
+// once at start-up (static or member storage); process() never allocates.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "firmware/core/fixed_vector.hpp"
+#include "firmware/core/laser_scan.hpp"
+#include "firmware/core/pose2.hpp"
+#include "firmware/core/time.hpp"
+#include "firmware/perception/assignment.hpp"
+#include "firmware/perception/kalman.hpp"
+#include "firmware/perception/leg_detector.hpp"
+#include "firmware/perception/params.hpp"
+#include "firmware/perception/person.hpp"
+#include "firmware/perception/static_map.hpp"
+
+namespace robogame::perception {
+
+enum class ScanStatus : std::uint8_t {
+  kOk,
+  kBadGeometry,       // no beams, too many beams, or a bad angle increment: scan ignored
+  kTimeNotIncreasing  // stamp not after the previous scan's: scan ignored
+};
+
+// Counted instead of logged (hot path). Monotonic over the tracker's life.
+struct TrackerCounters {
+  std::uint64_t scans = 0;             // processed
+  std::uint64_t rejected_scans = 0;    // bad geometry or time
+  std::uint64_t segments_dropped = 0;  // did not fit kMaxSegments
+  std::uint64_t legs_dropped = 0;      // did not fit kMaxLegs
+  std::uint64_t births = 0;
+  std::uint64_t births_dropped = 0;  // no free track slot
+  std::uint64_t confirmations = 0;
+  std::uint64_t deletions = 0;
+  std::uint64_t resets = 0;       // all tracks dropped after a gap between scans
+  std::uint64_t static_legs = 0;  // leg candidates on static returns
+};
+
+class PersonTracker {
+ public:
+  explicit PersonTracker(const Params& params = {});
+
+  // Replaces the parameters and forgets every track and the static map.
+  void reset(const Params& params);
+  void reset() { reset(params_); }
+
+  // Processes one scan taken while the robot base was at `odometry` (odometry frame). Returns kOk, or why
+  // the scan was ignored (the tracker is then unchanged apart from counters).
+  ScanStatus process(const core::LaserScan& scan, const core::Pose2& odometry);
+
+  // Confirmed people after the latest scan, odometry frame.
+  std::span<const PersonEstimate> people() const { return people_.span(); }
+  // The player among people(), or nullptr when there is none.
+  const PersonEstimate* player() const;
+  // Makes the confirmed track `track_id` the player. Returns false when no such confirmed track exists.
+  bool select_player(std::uint32_t track_id);
+  void clear_player() { player_id_ = 0; }
+
+  // Leg candidates of the latest scan in the laser frame (for tools and tests).
+  std::span<const LegCandidate> legs() const { return legs_.span(); }
+  // The laser's pose in the odometry frame at the latest scan.
+  const core::Pose2& laser_pose() const { return laser_pose_; }
+  // Active tracks, tentative and confirmed.
+  std::size_t track_count() const;
+  const TrackerCounters& counters() const { return counters_; }
+  const Params& params() const { return params_; }
+
+ private:
+  struct Track {
+    bool active = false;
+    bool confirmed = false;
+    std::uint32_t id = 0;  // given at confirmation; 0 while tentative
+    ConstantVelocityKalman filter;
+    core::Vec2 birth_position;
+    double travel = 0.0;  // largest distance from the birth position so far
+    int hits = 0;
+    int static_hits = 0;
+    int age = 0;
+    int misses = 0;
+    int legs_seen = 0;
+    double heading = 0.0;
+    bool heading_from_motion = false;
+    core::TimePoint stamp{};
+    core::TimePoint born{};
+  };
+
+  void predict_tracks(double dt);
+  void associate_and_update(core::TimePoint stamp);
+  void delete_and_confirm();
+  void merge_close_tracks();
+  void birth_tracks(core::TimePoint stamp);
+  void update_static_map();
+  void update_player(core::TimePoint stamp);
+  void publish();
+  int miss_limit(const Track& t) const;
+  bool leg_is_static(std::size_t leg) const;
+
+  Params params_;
+  BeamTrigTable trig_;
+  core::FixedVector<ScanPoint, core::kMaxBeams> points_;
+  std::array<core::Vec2, core::kMaxBeams> points_odom_{};
+  core::FixedVector<Segment, kMaxSegments> segments_;
+  core::FixedVector<LegCandidate, kMaxLegs> legs_;
+  std::array<core::Vec2, kMaxLegs> legs_odom_{};
+  std::array<bool, kMaxLegs> leg_static_{};
+  std::array<int, kMaxLegs> leg_owner_{};  // track index, or -1
+  std::array<Track, kMaxTracks> tracks_{};
+  AssignmentSolver<2 * kMaxTracks, kMaxLegs + 2 * kMaxTracks> solver_;
+  StaticReturnMap static_map_;
+  core::FixedVector<PersonEstimate, kMaxTracks> people_;
+  TrackerCounters counters_;
+  core::Pose2 laser_pose_;
+  core::TimePoint last_stamp_{};
+  bool have_scan_ = false;
+  std::uint32_t next_id_ = 1;
+  std::uint32_t player_id_ = 0;
+  core::Vec2 player_last_position_;
+  core::TimePoint player_lost_at_{};
+  bool player_lost_ = false;
+};
+
+}  // namespace robogame::perception
