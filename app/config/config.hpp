@@ -1,0 +1,59 @@
+#pragma once
+// The service's whole configuration, typed. Each section has its own loader (section_*.cpp) that reads its
+// table with ConfigReader and documents its keys in config/robogame.toml.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "app/config/config_reader.hpp"
+#include "firmware/controller/controller.hpp"
+
+namespace robogame::config {
+
+struct LoopConfig {
+  double rate_hz = 50.0;            // control loop rate
+  double health_interval_s = 10.0;  // seconds between health lines in the log
+};
+
+struct LogConfig {
+  std::string level = "info";  // trace, debug, info, warn, error, critical, off
+};
+
+// Geometry of the omni base (facts.md section 5). Presets fill it; single keys may override a preset.
+struct RobotConfig {
+  std::string model = "robotino3";
+  double base_radius_m = 0.175;  // centre to wheel
+  double wheel_radius_m = 0.060;
+  double gear_ratio = 32.0;                    // motor revolutions per wheel revolution
+  std::int64_t encoder_counts_per_rev = 2000;  // per motor revolution
+  double max_motor_rpm = 3000.0;               // ours: the drives' rated speed, a hard ceiling for setpoints
+};
+
+struct Config {
+  LoopConfig loop;
+  LogConfig log;
+  RobotConfig robot;
+  controller::ControllerParams controller;
+};
+
+struct LoadResult {
+  Config config;
+  std::vector<ConfigError> errors;  // empty when the file is valid
+  bool ok() const { return errors.empty(); }
+};
+
+// Parses TOML text and checks every value. Returns the configuration (defaults where a value was bad) and
+// every error found: syntax errors, wrong types, out-of-range values and unknown keys. Never throws.
+LoadResult load_config_text(std::string_view toml_text, std::string_view source_name);
+
+// Reads and checks a file. An unreadable file is reported as one error with key "<file>".
+LoadResult load_config_file(const std::string& path);
+
+// Section loaders, one per table. Each reads only its own table.
+void load_loop_section(ConfigReader& reader, LoopConfig& out);
+void load_log_section(ConfigReader& reader, LogConfig& out);
+void load_robot_section(ConfigReader& reader, RobotConfig& out);
+void load_safety_section(ConfigReader& reader, controller::ControllerParams& out);
+
+}  // namespace robogame::config

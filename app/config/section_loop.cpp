@@ -1,0 +1,16 @@
+#include "app/config/config.hpp"
+
+namespace robogame::config {
+
+void load_loop_section(ConfigReader& reader, LoopConfig& out) {
+  ConfigSection s = reader.section("loop");
+  out.rate_hz = s.number("rate_hz", out.rate_hz, 1.0, 1000.0);
+  out.health_interval_s = s.number("health_interval_s", out.health_interval_s, 0.5, 3600.0);
+}
+
+void load_log_section(ConfigReader& reader, LogConfig& out) {
+  ConfigSection s = reader.section("log");
+  out.level = s.choice("level", out.level, {"trace", "debug", "info", "warn", "error", "critical", "off"});
+}
+
+}  // namespace robogame::config

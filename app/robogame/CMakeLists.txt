@@ -1,0 +1,8 @@
+# The service: wiring, configuration and the fixed-rate loop.
+add_library(robogame_service STATIC service_loop.cpp tick_stats.cpp builtin_world.cpp)
+target_link_libraries(robogame_service PUBLIC robogame_controller robogame_hal_clock spdlog::spdlog
+                      PRIVATE robogame_warnings)
+
+add_executable(robogame main.cpp)
+target_compile_definitions(robogame PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")
+target_link_libraries(robogame PRIVATE robogame_service robogame_config robogame_logging robogame_warnings)

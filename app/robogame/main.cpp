@@ -1,0 +1,175 @@
+// robogame: the controller service of the ball-game robot.
+//
+// Exit codes: 0 clean stop (SIGINT/SIGTERM, or --duration elapsed) or valid configuration with
+// --check-config; 1 a runtime failure (timer, device); 2 a usage error or an invalid configuration.
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <spdlog/spdlog.h>
+
+#include "app/config/config.hpp"
+#include "app/logging/logging.hpp"
+#include "app/robogame/builtin_world.hpp"
+#include "app/robogame/service_loop.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int /*signal*/) {
+  g_stop.store(true);
+}
+
+void print_usage(std::FILE* out) {
+  std::fprintf(
+      out,
+      "usage: robogame --config FILE [options]\n"
+      "\n"
+      "  --config FILE      the configuration (TOML); see config/robogame.toml\n"
+      "  --check-config     validate the configuration, print every error, exit 0 (valid) or 2\n"
+      "  --log-level LEVEL  override log.level: trace, debug, info, warn, error, critical, off\n"
+      "  --builtin-world    run against a built-in minimal world instead of the robot's devices\n"
+      "                     (no laser returns, no person: the loop, timing and shutdown run, the\n"
+      "                     robot stays still)\n"
+      "  --duration SEC     stop after SEC seconds (default: run until SIGINT/SIGTERM)\n"
+      "  --version          print the version\n"
+      "\n"
+      "exit codes: 0 clean stop or valid config, 1 runtime failure, 2 usage or configuration error\n");
+}
+
+struct Options {
+  std::string config_path;
+  bool check_config = false;
+  bool builtin_world = false;
+  std::optional<std::string> log_level;
+  std::optional<double> duration_s;
+};
+
+// Returns the options, or an exit code when parsing ended the run (help, version, usage error).
+std::optional<int> parse_options(int argc, char** argv, Options& opt) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    auto value = [&](std::string_view name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "robogame: %.*s needs a value\n", static_cast<int>(name.size()), name.data());
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    if (arg == "--config") {
+      const char* v = value(arg);
+      if (v == nullptr) {
+        return kExitUsage;
+      }
+      opt.config_path = v;
+    } else if (arg == "--check-config") {
+      opt.check_config = true;
+    } else if (arg == "--builtin-world") {
+      opt.builtin_world = true;
+    } else if (arg == "--log-level") {
+      const char* v = value(arg);
+      if (v == nullptr) {
+        return kExitUsage;
+      }
+      opt.log_level = v;
+    } else if (arg == "--duration") {
+      const char* v = value(arg);
+      if (v == nullptr) {
+        return kExitUsage;
+      }
+      char* end = nullptr;
+      const double d = std::strtod(v, &end);
+      if (end == v || *end != '\0' || !(d > 0.0)) {
+        std::fprintf(stderr, "robogame: --duration needs a positive number of seconds, got '%s'\n", v);
+        return kExitUsage;
+      }
+      opt.duration_s = d;
+    } else if (arg == "--help" || arg == "-h") {
+      print_usage(stdout);
+      return kExitOk;
+    } else if (arg == "--version") {
+      std::printf("robogame %s\n", ROBOGAME_VERSION);
+      return kExitOk;
+    } else {
+      std::fprintf(stderr, "robogame: unknown option '%s'\n", argv[i]);
+      print_usage(stderr);
+      return kExitUsage;
+    }
+  }
+  if (opt.config_path.empty()) {
+    std::fprintf(stderr, "robogame: --config FILE is required\n");
+    print_usage(stderr);
+    return kExitUsage;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace robogame;
+  Options opt;
+  if (auto code = parse_options(argc, argv, opt)) {
+    return *code;
+  }
+
+  const config::LoadResult loaded = config::load_config_file(opt.config_path);
+  for (const auto& e : loaded.errors) {
+    std::fprintf(stderr, "%s\n", config::format_error(opt.config_path, e).c_str());
+  }
+  if (opt.check_config) {
+    if (loaded.ok()) {
+      std::printf("%s: configuration is valid\n", opt.config_path.c_str());
+    }
+    return loaded.ok() ? kExitOk : kExitUsage;
+  }
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "robogame: %zu configuration error(s); not starting\n", loaded.errors.size());
+    return kExitUsage;
+  }
+  const config::Config& cfg = loaded.config;
+
+  std::string error;
+  if (!logging::setup_logging(opt.log_level.value_or(cfg.log.level), logging::detect_destination(), error)) {
+    std::fprintf(stderr, "robogame: %s\n", error.c_str());
+    return kExitUsage;
+  }
+
+  if (!opt.builtin_world) {
+    spdlog::error("the robot's device adapters are not wired into the service yet; use --builtin-world");
+    logging::shutdown_logging();
+    return kExitRuntime;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: the timer's read() returns EINTR so the loop sees the stop flag
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  app::BuiltinWorld world;
+  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, world);
+  spdlog::info("robogame {}: model {}, built-in world", ROBOGAME_VERSION, cfg.robot.model);
+  std::optional<core::Duration> duration;
+  if (opt.duration_s) {
+    duration = core::from_seconds(*opt.duration_s);
+  }
+  const int code = loop.run(g_stop, duration, error);
+  if (code != 0) {
+    spdlog::error("loop: {}", error);
+  } else {
+    spdlog::info("stopped cleanly after {} ticks", loop.stats().ticks());
+  }
+  logging::shutdown_logging();
+  return code == 0 ? kExitOk : kExitRuntime;
+}

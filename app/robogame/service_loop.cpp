@@ -1,0 +1,77 @@
+#include "app/robogame/service_loop.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "hal/clock/monotonic_clock.hpp"
+#include "hal/clock/periodic_timer.hpp"
+
+namespace robogame::app {
+
+ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
+                         const controller::ControllerParams& controller_params, Devices& devices)
+    : params_(params),
+      period_(core::from_seconds(1.0 / params.rate_hz)),
+      health_interval_(core::from_seconds(params.health_interval_s)),
+      controller_(controller_params),
+      devices_(devices) {
+  stats_.period = period_;
+}
+
+void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint64_t missed) {
+  inputs_.now = now;
+  inputs_.loop_overrun = previous_overran_;
+  devices_.read(now, inputs_);
+  controller_.step(inputs_, outputs_);
+  devices_.write(now, outputs_);
+  const core::TimePoint done = hal::monotonic_now();
+  const core::Duration work = done - now;
+  stats_.record(work, core::age(now, deadline), missed);
+  // A tick that overran makes the next one stop the robot: its inputs were read against a late deadline.
+  previous_overran_ = missed > 0 || work > period_;
+  if (now >= next_health_) {
+    if (next_health_ != core::TimePoint{}) {
+      log_health();
+    }
+    next_health_ = now + health_interval_;
+  }
+}
+
+void ServiceLoop::log_health() const {
+  spdlog::info(
+      "health: ticks={} overruns={} missed={} work_us p50<={} p99<={} max={} late_us max={} stop=0x{:x}",
+      stats_.ticks(), stats_.overruns(), stats_.missed_deadlines(),
+      std::chrono::duration_cast<std::chrono::microseconds>(stats_.work_quantile(0.5)).count(),
+      std::chrono::duration_cast<std::chrono::microseconds>(stats_.work_quantile(0.99)).count(),
+      std::chrono::duration_cast<std::chrono::microseconds>(stats_.max_work()).count(),
+      std::chrono::duration_cast<std::chrono::microseconds>(stats_.max_lateness()).count(),
+      outputs_.stop_reasons);
+}
+
+int ServiceLoop::run(const std::atomic<bool>& stop, std::optional<core::Duration> duration,
+                     std::string& error) {
+  hal::PeriodicTimer timer;
+  const core::TimePoint start = hal::monotonic_now();
+  if (!timer.start(period_, start, error)) {
+    return 1;
+  }
+  spdlog::info("loop: running at {} Hz", params_.rate_hz);
+  while (!stop.load(std::memory_order_relaxed)) {
+    const std::uint64_t expirations = timer.wait();
+    if (expirations == 0) {
+      continue;  // interrupted by a signal: check the stop flag
+    }
+    const core::TimePoint now = hal::monotonic_now();
+    tick(timer.last_deadline(), now, expirations - 1);
+    if (duration && now - start >= *duration) {
+      break;
+    }
+  }
+  // Leave the drives with a zero setpoint whatever the last tick commanded.
+  outputs_ = controller::Outputs{};
+  outputs_.stop_reasons = controller::kStopNotStarted;
+  devices_.write(hal::monotonic_now(), outputs_);
+  log_health();
+  return 0;
+}
+
+}  // namespace robogame::app

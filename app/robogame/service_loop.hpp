@@ -1,0 +1,54 @@
+#pragma once
+// The fixed-rate control loop: wait for the deadline -> read devices -> Controller::step -> write devices,
+// then record the tick's timing. Start-up (allocation, device set-up) happens before run(); a tick itself
+// allocates nothing, blocks on nothing but the timer, and logs only the periodic health line (async).
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "app/robogame/devices.hpp"
+#include "app/robogame/tick_stats.hpp"
+#include "firmware/controller/controller.hpp"
+
+namespace robogame::app {
+
+struct ServiceLoopParams {
+  double rate_hz = 50.0;
+  double health_interval_s = 10.0;
+};
+
+class ServiceLoop {
+ public:
+  ServiceLoop(const ServiceLoopParams& params, const controller::ControllerParams& controller_params,
+              Devices& devices);
+
+  // Runs ticks until `stop` becomes true or `duration` has passed (when given). Returns 0 on a clean stop,
+  // 1 when the timer cannot be created (with `error` set).
+  int run(const std::atomic<bool>& stop, std::optional<core::Duration> duration, std::string& error);
+
+  // One tick for the deadline `deadline`, started at `now`, after `missed` missed deadlines. Public so that
+  // tests can drive the loop without a timer.
+  void tick(core::TimePoint deadline, core::TimePoint now, std::uint64_t missed);
+
+  // Logs the health line: tick counts, work-time quantiles, overruns, the last stop reasons.
+  void log_health() const;
+
+  const TickStats& stats() const { return stats_; }
+  const controller::Outputs& last_outputs() const { return outputs_; }
+  core::Duration period() const { return period_; }
+
+ private:
+  ServiceLoopParams params_;
+  core::Duration period_;
+  core::Duration health_interval_;
+  controller::Controller controller_;
+  Devices& devices_;
+  controller::Inputs inputs_;
+  controller::Outputs outputs_;
+  TickStats stats_;
+  core::TimePoint next_health_{};
+  bool previous_overran_ = false;
+};
+
+}  // namespace robogame::app

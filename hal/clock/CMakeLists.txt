@@ -1,0 +1,2 @@
+add_library(robogame_hal_clock STATIC periodic_timer.cpp)
+target_link_libraries(robogame_hal_clock PUBLIC robogame_core PRIVATE robogame_warnings)

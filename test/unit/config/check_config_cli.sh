@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Usage: check_config_cli.sh ROBOGAME_BINARY SHIPPED_CONFIG
+set -u
+bin=$1
+shipped=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$bin" --config "$shipped" --check-config >"$tmp/out" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] || { cat "$tmp/out"; fail "shipped config: exit $rc, expected 0"; }
+
+cat >"$tmp/bad.toml" <<'TOML'
+[loop]
+rate_hz = "fast"
+health_interval_s = 99999
+[robot]
+modle = "robotino3"
+TOML
+"$bin" --config "$tmp/bad.toml" --check-config >"$tmp/out" 2>&1
+rc=$?
+[ "$rc" -eq 2 ] || { cat "$tmp/out"; fail "bad config: exit $rc, expected 2"; }
+grep -q 'bad.toml:2: loop.rate_hz: expected a number, got a string' "$tmp/out" || { cat "$tmp/out"; fail "type error not named"; }
+grep -q 'bad.toml:3: loop.health_interval_s: 99999 is out of range' "$tmp/out" || { cat "$tmp/out"; fail "range error not named"; }
+grep -q 'bad.toml:5: robot.modle: unknown key' "$tmp/out" || { cat "$tmp/out"; fail "unknown key not named"; }
+[ "$(wc -l <"$tmp/out")" -eq 3 ] || { cat "$tmp/out"; fail "expected exactly one line per error"; }
+
+"$bin" --config "$tmp/missing.toml" --check-config >"$tmp/out" 2>&1
+rc=$?
+[ "$rc" -eq 2 ] || fail "missing file: exit $rc, expected 2"
+grep -q 'missing.toml: <file>: cannot read' "$tmp/out" || { cat "$tmp/out"; fail "missing file not reported"; }
+echo "check_config_cli: all cases pass"
