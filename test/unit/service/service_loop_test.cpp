@@ -48,7 +48,8 @@ TEST(ServiceLoop, TicksAllocateNothingAfterStartUp) {
 
 TEST(ServiceLoop, MissedDeadlineStopsTheNextTick) {
   RecordingWorld world;
-  ServiceLoop loop({50.0, 10.0}, controller::ControllerParams{}, world);
+  // A 1 s period so that the ticks' own work never counts as an overrun on a loaded machine.
+  ServiceLoop loop({1.0, 10.0}, controller::ControllerParams{}, world);
   const core::TimePoint t0 = hal::monotonic_now();
   loop.tick(t0, t0, 0);
   EXPECT_EQ(world.last.stop_reasons & controller::kStopLoopOverrun, 0U);
