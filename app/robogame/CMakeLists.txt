@@ -1,6 +1,6 @@
 # The service: wiring, configuration and the fixed-rate loop.
 add_library(robogame_service STATIC service_loop.cpp tick_stats.cpp builtin_world.cpp)
-target_link_libraries(robogame_service PUBLIC robogame_controller robogame_hal_clock spdlog::spdlog
+target_link_libraries(robogame_service PUBLIC robogame_controller robogame_hal_clock robogame_hal_systemd spdlog::spdlog
                       PRIVATE robogame_warnings)
 
 add_executable(robogame main.cpp)

@@ -16,6 +16,7 @@
 #include "app/logging/logging.hpp"
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/service_loop.hpp"
+#include "hal/systemd/service_notifier.hpp"
 
 namespace {
 
@@ -157,14 +158,24 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
+  hal::ServiceNotifier notifier;
+  if (!notifier.open_from_environment(error)) {
+    spdlog::error("systemd: {}", error);
+    logging::shutdown_logging();
+    return kExitRuntime;
+  }
+
   app::BuiltinWorld world;
-  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, world);
+  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, world, &notifier);
   spdlog::info("robogame {}: model {}, built-in world", ROBOGAME_VERSION, cfg.robot.model);
+  // The devices are up: from here systemd counts the service as started (Type=notify).
+  notifier.notify_ready();
   std::optional<core::Duration> duration;
   if (opt.duration_s) {
     duration = core::from_seconds(*opt.duration_s);
   }
   const int code = loop.run(g_stop, duration, error);
+  notifier.notify_stopping();
   if (code != 0) {
     spdlog::error("loop: {}", error);
   } else {

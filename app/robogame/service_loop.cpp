@@ -8,12 +8,14 @@
 namespace robogame::app {
 
 ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
-                         const controller::ControllerParams& controller_params, Devices& devices)
+                         const controller::ControllerParams& controller_params, Devices& devices,
+                         hal::ServiceNotifier* notifier)
     : params_(params),
       period_(core::from_seconds(1.0 / params.rate_hz)),
       health_interval_(core::from_seconds(params.health_interval_s)),
       controller_(controller_params),
-      devices_(devices) {
+      devices_(devices),
+      notifier_(notifier) {
   stats_.period = period_;
 }
 
@@ -28,6 +30,13 @@ void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint6
   stats_.record(work, core::age(now, deadline), missed);
   // A tick that overran makes the next one stop the robot: its inputs were read against a late deadline.
   previous_overran_ = missed > 0 || work > period_;
+  if (notifier_ != nullptr && notifier_->watchdog_ping_interval() > core::Duration::zero() &&
+      now >= next_watchdog_) {
+    if (notifier_->ping_watchdog()) {
+      ++watchdog_pings_;
+    }
+    next_watchdog_ = now + notifier_->watchdog_ping_interval();
+  }
   if (now >= next_health_) {
     if (next_health_ != core::TimePoint{}) {
       log_health();

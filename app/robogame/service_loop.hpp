@@ -10,6 +10,7 @@
 #include "app/robogame/devices.hpp"
 #include "app/robogame/tick_stats.hpp"
 #include "firmware/controller/controller.hpp"
+#include "hal/systemd/service_notifier.hpp"
 
 namespace robogame::app {
 
@@ -20,8 +21,10 @@ struct ServiceLoopParams {
 
 class ServiceLoop {
  public:
+  // `notifier` (may be null) receives the systemd watchdog pings: one every half watchdog period, sent
+  // from the tick itself so that a stalled loop stops the pings and systemd restarts the service.
   ServiceLoop(const ServiceLoopParams& params, const controller::ControllerParams& controller_params,
-              Devices& devices);
+              Devices& devices, hal::ServiceNotifier* notifier = nullptr);
 
   // Runs ticks until `stop` becomes true or `duration` has passed (when given). Returns 0 on a clean stop,
   // 1 when the timer cannot be created (with `error` set).
@@ -36,6 +39,7 @@ class ServiceLoop {
 
   const TickStats& stats() const { return stats_; }
   const controller::Outputs& last_outputs() const { return outputs_; }
+  std::uint64_t watchdog_pings() const { return watchdog_pings_; }
   core::Duration period() const { return period_; }
 
  private:
@@ -49,6 +53,9 @@ class ServiceLoop {
   TickStats stats_;
   core::TimePoint next_health_{};
   bool previous_overran_ = false;
+  hal::ServiceNotifier* notifier_;
+  core::TimePoint next_watchdog_{};
+  std::uint64_t watchdog_pings_ = 0;
 };
 
 }  // namespace robogame::app

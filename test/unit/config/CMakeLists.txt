@@ -5,4 +5,4 @@ target_compile_definitions(config_test PRIVATE ROBOGAME_SHIPPED_CONFIG="${PROJEC
 add_test(NAME check_config_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config_cli.sh $<TARGET_FILE:robogame>
                  ${PROJECT_SOURCE_DIR}/config/robogame.toml)
-set_tests_properties(check_config_cli PROPERTIES LABELS unit)
+set_tests_properties(check_config_cli PROPERTIES LABELS "unit;host")

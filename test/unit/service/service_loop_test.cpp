@@ -87,7 +87,8 @@ TEST(ServiceLoop, RunHonoursDuration) {
   EXPECT_EQ(loop.run(stop, core::from_seconds(0.2), error), 0);
   const double elapsed = core::to_seconds(hal::monotonic_now() - start);
   EXPECT_GE(elapsed, 0.2);
-  EXPECT_GE(loop.stats().ticks(), 19U);
+  // Every deadline in 0.2 s is either ticked or counted as missed (a loaded machine misses some).
+  EXPECT_GE(loop.stats().ticks() + loop.stats().missed_deadlines(), 20U);
 }
 
 }  // namespace

@@ -1,0 +1,2 @@
+add_library(robogame_hal_systemd STATIC service_notifier.cpp)
+target_link_libraries(robogame_hal_systemd PUBLIC robogame_core PRIVATE robogame_warnings)
