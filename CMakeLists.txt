@@ -83,3 +83,33 @@ add_subdirectory(app)
 if(ROBOGAME_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+
+# Installation and the Debian package (cpack -G DEB in a build tree; scripts/package does it per preset).
+install(TARGETS robogame robogame-tool RUNTIME DESTINATION bin COMPONENT robogame)
+install(FILES README.md DESTINATION share/doc/robogame COMPONENT robogame)
+add_subdirectory(config)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME robogame)
+set(CPACK_PACKAGE_VENDOR "robogame")
+set(CPACK_PACKAGE_CONTACT "robogame maintainers <robogame@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Adaptive ball-game controller for the FESTO Robotino")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE armhf)
+else()
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
+endif()
+# Written out rather than computed by dpkg-shlibdeps, which does not work for every cross set-up.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libserialport0, libspdlog1.10, libfmt9, libgpiod2, libtomlplusplus3, libsqlite3-0, libsystemd0, systemd")
+set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
+    "${PROJECT_SOURCE_DIR}/scripts/debian/postinst;${PROJECT_SOURCE_DIR}/scripts/debian/prerm;${PROJECT_SOURCE_DIR}/scripts/debian/conffiles")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+set(CPACK_PACKAGE_FILE_NAME_SUFFIX "")
+include(CPack)

@@ -1,0 +1,7 @@
+# Files the Debian package installs besides the binaries: configuration, systemd unit, user, udev, network.
+include(GNUInstallDirs)
+install(FILES robogame.toml DESTINATION /etc/robogame COMPONENT robogame)
+install(FILES robogame.service DESTINATION /lib/systemd/system COMPONENT robogame)
+install(FILES robogame.sysusers DESTINATION /usr/lib/sysusers.d RENAME robogame.conf COMPONENT robogame)
+install(FILES 99-robogame.rules DESTINATION /lib/udev/rules.d COMPONENT robogame)
+install(FILES 80-robogame-can0.network DESTINATION /lib/systemd/network COMPONENT robogame)
