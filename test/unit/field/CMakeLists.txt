@@ -1,0 +1,1 @@
+robogame_add_test(field_test SOURCES potential_field_test.cpp LIBS robogame_field)
