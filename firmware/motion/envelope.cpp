@@ -1,0 +1,115 @@
+#include "firmware/motion/envelope.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace robogame::motion {
+
+double free_distance(std::span<const core::Vec2> obstacles, core::Vec2 dir, double swept_radius) {
+  double best = std::numeric_limits<double>::infinity();
+  const double r2 = swept_radius * swept_radius;
+  for (const core::Vec2 p : obstacles) {
+    const double along = p.dot(dir);
+    const double across = dir.cross(p);
+    const double a2 = across * across;
+    if (a2 > r2) {
+      continue;  // outside the swept corridor
+    }
+    // Contact when |p - t dir| = r: t = along - sqrt(r^2 - across^2).
+    const double t = along - std::sqrt(r2 - a2);
+    if (along + std::sqrt(r2 - a2) <= 0.0) {
+      continue;  // entirely behind: moving away from it
+    }
+    best = std::min(best, std::max(0.0, t));
+  }
+  return best;
+}
+
+double person_speed_cap(const EnvelopeParams& p, double max_speed, double d) {
+  const double span = p.slow_radius_m - p.min_person_distance_m;
+  const double t = span > 0.0 ? std::clamp((d - p.min_person_distance_m) / span, 0.0, 1.0) : 1.0;
+  const double near = std::min(p.near_person_speed, max_speed);
+  return near + (max_speed - near) * t;
+}
+
+EnvelopeResult apply_envelope(const EnvelopeParams& params, const EnvelopeContext& ctx,
+                              const core::Twist2& twist) {
+  EnvelopeResult r;
+  if (!std::isfinite(twist.vx) || !std::isfinite(twist.vy) || !std::isfinite(twist.omega)) {
+    return r;
+  }
+  r.twist = twist;
+  core::Vec2 v = twist.linear();
+  if (ctx.person && std::isfinite(ctx.person->x) && std::isfinite(ctx.person->y)) {
+    const double d = ctx.person->norm();
+    if (d > 1e-6) {
+      const core::Vec2 u = *ctx.person / d;
+      const double toward_cap = std::max(0.0, params.approach_rate * (d - params.min_person_distance_m));
+      const double toward = v.dot(u);
+      if (toward > toward_cap) {
+        v -= u * (toward - toward_cap);
+        r.flags |= kEnvPersonApproach;
+      }
+    }
+    const double cap = person_speed_cap(params, ctx.max_linear_speed, d);
+    const double speed = v.norm();
+    if (speed > cap) {
+      v *= cap / speed;
+      r.flags |= kEnvPersonSpeed;
+    }
+  }
+  double speed = v.norm();
+  if (speed > 1e-9) {
+    const core::Vec2 dir = v / speed;
+    const double free = free_distance(ctx.obstacles, dir, params.robot_radius_m + params.corridor_margin_m);
+    const double room = free - params.obstacle_stop_distance_m;
+    if (room <= 0.0) {
+      v = {};
+      r.flags |= kEnvObstacleStop;
+    } else if (std::isfinite(room)) {
+      const double cap = std::sqrt(2.0 * params.obstacle_brake_decel * room);
+      if (speed > cap) {
+        v *= cap / speed;
+        r.flags |= kEnvObstacleSlow;
+      }
+    }
+    speed = v.norm();
+    if (speed > params.unseen_speed && std::abs(dir.angle()) > params.laser_half_fov_rad) {
+      v *= params.unseen_speed / speed;
+      r.flags |= kEnvUnseen;
+    }
+  }
+  r.twist.vx = v.x;
+  r.twist.vy = v.y;
+  return r;
+}
+
+bool collect_obstacles(const EnvelopeParams& params, const core::LaserScan& scan,
+                       const core::Pose2& laser_mount, const std::optional<core::Vec2>& person,
+                       core::IFixedVector<core::Vec2>& out) {
+  out.clear();
+  const double excl2 = params.person_exclusion_radius_m * params.person_exclusion_radius_m;
+  const std::size_t n = std::min<std::size_t>(scan.count, scan.ranges.size());
+  bool fitted = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!scan.valid(i)) {
+      continue;
+    }
+    const double r = static_cast<double>(scan.ranges[i]);
+    const core::Vec2 p = laser_mount.transform(core::unit_vector(scan.angle_of(i)) * r);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      continue;
+    }
+    if (person && (p - *person).squared_norm() < excl2) {
+      continue;
+    }
+    if (!out.push_back(p)) {
+      fitted = false;
+      break;
+    }
+  }
+  return fitted;
+}
+
+}  // namespace robogame::motion

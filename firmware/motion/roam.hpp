@@ -1,0 +1,53 @@
+#pragma once
+// Roaming: a random walk that avoids what the laser sees. The robot drives forward (where the laser
+// looks) along a target heading that changes at random intervals, and turns towards the freest direction
+// when something is ahead. The generator is held in the state and seeded, so a run can be replayed.
+
+#include <cstdint>
+#include <span>
+
+#include "firmware/core/pose2.hpp"
+#include "firmware/core/random.hpp"
+#include "firmware/core/time.hpp"
+
+namespace robogame::motion {
+
+struct RoamParams {
+  double speed = 0.25;               // m/s forward while roaming
+  double turn_gain = 1.5;            // rad/s per rad of heading error
+  double max_turn_rate = 1.0;        // rad/s
+  double turn_in_place_error = 0.6;  // rad: larger heading errors turn on the spot
+  double clearance_m = 0.8;          // free distance ahead below which a new direction is chosen
+  double min_leg_s = 3.0;            // a random heading is kept for a time in [min_leg, max_leg]
+  double max_leg_s = 10.0;
+  double search_half_angle_rad = 1.9;  // candidate directions lie within this angle of ahead (laser view)
+  std::uint32_t candidates = 15;       // directions examined when something is ahead
+  std::uint64_t seed = 1;
+};
+
+class Roamer {
+ public:
+  explicit Roamer(const RoamParams& params) : params_(params), rng_(params.seed) {}
+
+  // Starts roaming from the current pose: a new leg begins now. Never fails.
+  void restart(const core::Pose2& odometry, core::TimePoint now);
+
+  // Desired body velocity for this tick from the odometry pose and the obstacle points (robot frame).
+  // swept_radius is the robot's radius plus margin. Returns the twist; never fails.
+  core::Twist2 step(const core::Pose2& odometry, std::span<const core::Vec2> obstacles, double swept_radius,
+                    core::TimePoint now);
+
+  double target_heading() const { return target_heading_; }
+  std::uint64_t rng_state() const { return rng_.state(); }
+
+ private:
+  void new_leg(core::TimePoint now, double heading);
+
+  RoamParams params_;
+  core::SplitMix64 rng_;
+  double target_heading_ = 0.0;
+  core::TimePoint leg_end_{};
+  bool started_ = false;
+};
+
+}  // namespace robogame::motion
