@@ -1,6 +1,34 @@
 #include "firmware/controller/controller.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "firmware/core/angles.hpp"
+#include "firmware/perception/tracker.hpp"
+
 namespace robogame::controller {
+
+namespace {
+bool finite(const core::Pose2& p) {
+  return std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.heading);
+}
+}  // namespace
+
+Controller::Controller(const ControllerParams& params)
+    : params_(params),
+      owned_cases_(std::make_unique<cbr::DefaultCaseBase>(params.cbr)),
+      cases_(owned_cases_.get()),
+      tracker_(std::make_unique<perception::PersonTracker>(params.perception)),
+      game_(params.game, params.field, params.roam, *cases_) {}
+
+Controller::Controller(const ControllerParams& params, cbr::CaseBase& cases)
+    : params_(params),
+      cases_(&cases),
+      tracker_(std::make_unique<perception::PersonTracker>(params.perception)),
+      game_(params.game, params.field, params.roam, *cases_) {}
+
+Controller::~Controller() = default;
 
 std::uint32_t Controller::stale_reasons(const Inputs& in) const {
   std::uint32_t reasons = kStopNone;
@@ -19,11 +47,131 @@ std::uint32_t Controller::stale_reasons(const Inputs& in) const {
   return reasons;
 }
 
+const perception::PersonEstimate* Controller::current_person(const Inputs& in) {
+  const perception::PersonEstimate* p = in.person;
+  if (p == nullptr) {
+    if (in.new_scan != nullptr && in.laser.ok) {
+      (void)tracker_->process(*in.new_scan, in.odometry);  // a refused scan is counted by the tracker
+    }
+    p = tracker_->player();
+  }
+  if (p == nullptr || p->track_id == 0 || core::age(in.now, p->stamp) > params_.person_timeout ||
+      !std::isfinite(p->position.x) || !std::isfinite(p->position.y) || !std::isfinite(p->heading)) {
+    return nullptr;
+  }
+  return p;
+}
+
+void Controller::update_obstacles(const Inputs& in, const perception::PersonEstimate* person) {
+  std::optional<core::Vec2> person_robot;
+  if (person != nullptr) {
+    person_robot = in.odometry.inverse_transform(person->position);
+  }
+  // Collect in the robot frame, then keep them in the odometry frame so that they stay put while the
+  // robot moves until the next scan.
+  (void)motion::collect_obstacles(params_.envelope, *in.new_scan, params_.perception.laser_mount, person_robot,
+                                  obstacles_robot_);
+  obstacles_odom_.clear();
+  for (const core::Vec2 p : obstacles_robot_) {
+    (void)obstacles_odom_.push_back(in.odometry.transform(p));  // same capacity: always fits
+  }
+}
+
 void Controller::step(const Inputs& in, Outputs& out) {
-  out = Outputs{};
+  out.events.clear();
+  out.telemetry = Telemetry{};
   out.stop_reasons = stale_reasons(in);
-  // The game (roam, approach, avoid, evaluate) is not wired in yet: the skeleton always commands zero.
-  out.command = core::Twist2{};
+
+  double dt = 0.0;
+  if (started_) {
+    if (in.now >= last_now_) {
+      dt = std::min(core::to_seconds(in.now - last_now_), params_.max_tick_s);
+      last_now_ = in.now;
+    } else {
+      out.stop_reasons |= kStopBadInput;  // time went backwards: keep the old time, stop this tick
+    }
+  } else {
+    last_now_ = in.now;
+    started_ = true;
+  }
+  const bool odometry_ok = finite(in.odometry);
+  if (!odometry_ok) {
+    out.stop_reasons |= kStopBadInput;
+  }
+
+  const perception::PersonEstimate* person = odometry_ok ? current_person(in) : nullptr;
+  game::GameInputs gi;
+  gi.now = last_now_;
+  gi.player_id = in.player_id;
+  gi.cup_valid = (out.stop_reasons & kStopCupStale) == 0U;
+  gi.ball_in_cup = in.ball_in_cup;
+  gi.odometry = in.odometry;
+  gi.swept_radius = params_.envelope.robot_radius_m + params_.envelope.corridor_margin_m;
+  if (person != nullptr) {
+    // Predict the person to now from the last scan (at most person_timeout ahead).
+    const double ahead = core::to_seconds(core::age(in.now, person->stamp));
+    const core::Vec2 v = std::isfinite(person->velocity.x) && std::isfinite(person->velocity.y)
+                             ? person->velocity
+                             : core::Vec2{};
+    const core::Vec2 position = person->position + v * ahead;
+    gi.person_present = true;
+    gi.person = core::Pose2{in.odometry.inverse_transform(position),
+                            core::angle_difference(person->heading, in.odometry.heading)};
+  }
+  if (odometry_ok && in.new_scan != nullptr && (out.stop_reasons & kStopLaserStale) == 0U) {
+    update_obstacles(in, person);
+  }
+  obstacles_robot_.clear();
+  if (odometry_ok) {
+    for (const core::Vec2 p : obstacles_odom_) {
+      (void)obstacles_robot_.push_back(in.odometry.inverse_transform(p));
+    }
+  }
+  gi.obstacles = obstacles_robot_.span();
+
+  const core::Twist2 desired = game_.step(gi, out.events);
+
+  std::uint32_t flags = 0;
+  if (out.stop_reasons != kStopNone) {
+    out.command = core::Twist2{};
+  } else {
+    motion::EnvelopeContext ctx;
+    if (gi.person_present) {
+      ctx.person = gi.person.position;
+    }
+    ctx.obstacles = obstacles_robot_.span();
+    const motion::ShapedCommand shaped =
+        motion::shape_command(params_.limits, params_.model, params_.envelope, ctx, previous_command_, desired, dt);
+    out.command = shaped.twist;
+    flags = shaped.flags;
+    if ((flags & motion::kShapeEnvelopeOverride) != 0U) {
+      ++envelope_overrides_;
+    }
+  }
+  previous_command_ = out.command;
+  out.wheel_rpm = motion::wheels_from_twist(params_.model, out.command);
+
+  Telemetry& t = out.telemetry;
+  t.state = game_.state();
+  t.avoid_ends_game = game_.avoid_ends_game();
+  t.psi = game_.psi();
+  t.mean_psi = static_cast<float>(cases_->mean_psi());
+  t.game_id = game_.game_id();
+  t.period = game_.period();
+  t.period_elapsed_s = game_.period_elapsed_s(last_now_);
+  t.case_id = game_.state() == game::State::kEvaluate ? game_.current_case() : 0;
+  t.case_count = static_cast<std::uint32_t>(cases_->size());
+  t.pending_case_changes = static_cast<std::uint32_t>(cases_->pending_changes());
+  t.person_present = gi.person_present;
+  t.person_distance_m = gi.person_present ? gi.person.position.norm() : 0.0;
+  t.person_track_id = person != nullptr ? person->track_id : 0;
+  t.ball_in_cup = game_.ball_in_cup();
+  t.obstacle_points = static_cast<std::uint32_t>(obstacles_robot_.size());
+  t.shape_flags = flags;
+  t.desired = desired;
+  t.transitions = game_.counters().transitions;
+  t.envelope_overrides = envelope_overrides_;
+  t.events_dropped = game_.counters().events_dropped;
 }
 
 }  // namespace robogame::controller

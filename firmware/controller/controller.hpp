@@ -1,8 +1,23 @@
 #pragma once
 
+#include <memory>
+
+#include "firmware/cbr/case_base.hpp"
 #include "firmware/controller/inputs.hpp"
 #include "firmware/controller/outputs.hpp"
+#include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
+#include "firmware/field/potential_field.hpp"
+#include "firmware/game/game.hpp"
+#include "firmware/motion/envelope.hpp"
+#include "firmware/motion/kinematics.hpp"
+#include "firmware/motion/limits.hpp"
+#include "firmware/motion/roam.hpp"
+#include "firmware/perception/params.hpp"
+
+namespace robogame::perception {
+class PersonTracker;
+}
 
 namespace robogame::controller {
 
@@ -10,21 +25,66 @@ struct ControllerParams {
   core::Duration laser_timeout = core::from_seconds(0.3);
   core::Duration drives_timeout = core::from_seconds(0.1);
   core::Duration cup_timeout = core::from_seconds(1.0);
+  // A person estimate not updated by a scan for this long counts as no person (the game's own lost
+  // timeout then decides when the game ends).
+  core::Duration person_timeout = core::from_seconds(1.0);
+  // Ticks longer than this (a pause) are treated as this long for the acceleration limit.
+  double max_tick_s = 0.1;
+
+  motion::OmniModel model;  // Robotino 3 by default; motion::robotino2() for the older base
+  motion::MotionLimits limits;
+  motion::EnvelopeParams envelope;
+  motion::RoamParams roam;
+  field::FieldParams field;
+  game::GameParams game;
+  cbr::CbrParams cbr;  // used when the controller owns its case base
+  perception::Params perception;  // includes the laser's mount pose, also used for obstacles
 };
 
-// One tick of the whole pipeline. Pure: no I/O, no allocation, no clock of its own.
+// One tick of the whole pipeline. Pure: no I/O, no allocation after construction, no clock of its own.
 class Controller {
  public:
-  explicit Controller(const ControllerParams& params) : params_(params) {}
+  // Owns a case base of the default capacity (cbr::kDefaultCaseCapacity), allocated here, at start-up.
+  explicit Controller(const ControllerParams& params);
+  // Uses the caller's case base (any capacity; it must outlive the controller).
+  Controller(const ControllerParams& params, cbr::CaseBase& cases);
+  ~Controller();
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
 
   // Computes this tick's outputs from the inputs. Never fails: any stale input or fault yields zero
-  // velocity with the reasons set in out.stop_reasons.
+  // velocity with the reasons set in out.stop_reasons; the game keeps its timers running meanwhile.
   void step(const Inputs& in, Outputs& out);
+
+  // The case base: load persisted cases before the first step; drain export_changes() after steps that
+  // report EventKind::kCasesChanged (or at any time).
+  cbr::CaseBase& case_base() { return *cases_; }
+  const cbr::CaseBase& case_base() const { return *cases_; }
+  const game::Game& game() const { return game_; }
+  game::Game& game() { return game_; }
+  const perception::PersonTracker& tracker() const { return *tracker_; }
+  perception::PersonTracker& tracker() { return *tracker_; }
+  const ControllerParams& params() const { return params_; }
 
  private:
   std::uint32_t stale_reasons(const Inputs& in) const;
+  const perception::PersonEstimate* current_person(const Inputs& in);
+  void update_obstacles(const Inputs& in, const perception::PersonEstimate* person);
 
   ControllerParams params_;
+  std::unique_ptr<cbr::DefaultCaseBase> owned_cases_;
+  cbr::CaseBase* cases_;
+  std::unique_ptr<perception::PersonTracker> tracker_;
+  game::Game game_;
+
+  // Obstacle points of the latest scan in the odometry frame, and the same moved into the robot frame of
+  // the current tick.
+  core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_odom_;
+  core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_robot_;
+  core::Twist2 previous_command_;
+  core::TimePoint last_now_{};
+  bool started_ = false;
+  std::uint64_t envelope_overrides_ = 0;
 };
 
 }  // namespace robogame::controller

@@ -2,7 +2,10 @@
 
 #include <cstdint>
 
+#include "firmware/cbr/case.hpp"
 #include "firmware/core/pose2.hpp"
+#include "firmware/game/game.hpp"
+#include "firmware/motion/kinematics.hpp"
 
 namespace robogame::controller {
 
@@ -15,11 +18,41 @@ enum StopReason : std::uint32_t {
   kStopDeviceFault = 1U << 3,
   kStopLoopOverrun = 1U << 4,
   kStopNotStarted = 1U << 5,
+  kStopBadInput = 1U << 6,  // odometry or time not usable (non-finite pose, time going backwards)
+};
+
+// One sample of what the core is doing, every tick.
+struct Telemetry {
+  game::State state = game::State::kRoam;
+  bool avoid_ends_game = false;  // Avoid after the ball came back (then Roam), else before Evaluate
+  float psi = 0.5F;
+  float mean_psi = 0.5F;  // over the whole case base
+  std::uint32_t game_id = 0;
+  std::uint32_t period = 0;
+  double period_elapsed_s = 0.0;
+  cbr::CaseId case_id = 0;  // the case PSI came from on this tick (Evaluate), 0 otherwise
+  std::uint32_t case_count = 0;
+  std::uint32_t pending_case_changes = 0;
+  bool person_present = false;
+  double person_distance_m = 0.0;
+  std::uint32_t person_track_id = 0;
+  bool ball_in_cup = false;  // the level the game accepted (after its own settle time)
+  std::uint32_t obstacle_points = 0;
+  std::uint32_t shape_flags = 0;  // motion::ShapeFlag | motion::EnvelopeFlag of this tick's command
+  core::Twist2 desired;           // what the game asked for, before limits and envelope
+  std::uint64_t transitions = 0;
+  std::uint64_t envelope_overrides = 0;
+  std::uint64_t events_dropped = 0;
 };
 
 struct Outputs {
-  core::Twist2 command;  // body velocity for the drives, already limited
+  core::Twist2 command;           // body velocity for the drives, already limited
+  motion::WheelSpeeds wheel_rpm{};  // the same command as motor speeds (motors 1..3) of the configured model
   std::uint32_t stop_reasons = kStopNone;
+  Telemetry telemetry;
+  // This tick's game events, in order (state changes, game and period results, case-base notices), for
+  // the log and the storage queue. The case data itself is drained from Controller::case_base().
+  game::EventList events;
 };
 
 }  // namespace robogame::controller

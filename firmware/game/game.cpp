@@ -1,0 +1,382 @@
+#include "firmware/game/game.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "firmware/core/angles.hpp"
+
+namespace robogame::game {
+
+const char* to_string(State s) {
+  switch (s) {
+    case State::kRoam:
+      return "roam";
+    case State::kApproach:
+      return "approach";
+    case State::kAvoid:
+      return "avoid";
+    case State::kEvaluate:
+      return "evaluate";
+  }
+  return "?";
+}
+
+const char* to_string(Result r) {
+  switch (r) {
+    case Result::kNone:
+      return "none";
+    case Result::kPositive:
+      return "positive";
+    case Result::kNegative:
+      return "negative";
+    case Result::kAbandoned:
+      return "abandoned";
+  }
+  return "?";
+}
+
+const char* to_string(EventKind k) {
+  switch (k) {
+    case EventKind::kStateChanged:
+      return "state_changed";
+    case EventKind::kGameStarted:
+      return "game_started";
+    case EventKind::kPeriodEnded:
+      return "period_ended";
+    case EventKind::kGameEnded:
+      return "game_ended";
+    case EventKind::kCasesChanged:
+      return "cases_changed";
+    case EventKind::kUnexpectedSwitch:
+      return "unexpected_switch";
+    case EventKind::kCaseRefused:
+      return "case_refused";
+  }
+  return "?";
+}
+
+Game::Game(const GameParams& params, const field::FieldParams& field, const motion::RoamParams& roam,
+           cbr::CaseBase& cases)
+    : params_(params), field_(field), roamer_(roam), cases_(cases), psi_(params.initial_psi) {}
+
+double Game::period_elapsed_s(core::TimePoint now) const {
+  return state_ == State::kEvaluate ? core::to_seconds(core::age(now, period_start_)) : 0.0;
+}
+
+GameEvent Game::make(EventKind kind, core::TimePoint now) const {
+  GameEvent e;
+  e.kind = kind;
+  e.time = now;
+  e.from = state_;
+  e.to = state_;
+  e.game_id = game_id_;
+  e.period = period_;
+  e.player = player_;
+  e.psi = psi_;
+  e.mean_psi = static_cast<float>(cases_.mean_psi());
+  return e;
+}
+
+void Game::push(core::IFixedVector<GameEvent>& events, GameEvent e) {
+  if (!events.push_back(e)) {
+    ++counters_.events_dropped;
+  }
+}
+
+void Game::enter(State to, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
+  GameEvent e = make(EventKind::kStateChanged, now);
+  e.to = to;
+  push(events, e);
+  ++counters_.transitions;
+  state_ = to;
+  state_since_ = now;
+  if (to == State::kApproach) {
+    lost_reference_ = now;
+  }
+  if (to == State::kRoam) {
+    roam_restart_ = true;
+  }
+}
+
+Game::Edge Game::update_cup(const GameInputs& in) {
+  if (!in.cup_valid) {
+    return Edge::kNone;  // a stale or faulty switch says nothing; the accepted level is kept
+  }
+  if (!cup_known_) {
+    cup_known_ = true;
+    cup_level_ = in.ball_in_cup;
+    cup_candidate_ = in.ball_in_cup;
+    candidate_since_ = in.now;
+    return Edge::kNone;
+  }
+  if (in.ball_in_cup != cup_candidate_) {
+    if (cup_candidate_ != cup_level_) {
+      ++counters_.bounces_filtered;  // the previous candidate did not last long enough
+    }
+    cup_candidate_ = in.ball_in_cup;
+    candidate_since_ = in.now;
+  }
+  if (cup_candidate_ != cup_level_ &&
+      core::age(in.now, candidate_since_) >= core::from_seconds(params_.cup_settle_s)) {
+    cup_level_ = cup_candidate_;
+    return cup_level_ ? Edge::kReturned : Edge::kPickedUp;
+  }
+  return Edge::kNone;
+}
+
+void Game::update_person(const GameInputs& in) {
+  if (in.person_present) {
+    if (!person_seen_) {
+      person_since_ = in.now;
+    }
+    person_seen_ = true;
+    person_ever_ = true;
+    person_last_ = in.now;
+  } else {
+    person_seen_ = false;
+  }
+}
+
+bool Game::person_lost(core::TimePoint now) const {
+  // Measured from the last sighting, but never from before the approach or the game began, so that
+  // a person seen long ago does not end a game at once; Avoid -> Evaluate does not restart the clock.
+  const core::TimePoint since = person_ever_ ? std::max(person_last_, lost_reference_) : lost_reference_;
+  return !person_seen_ && core::age(now, since) > core::from_seconds(params_.player_lost_timeout_s);
+}
+
+void Game::start_game(const GameInputs& in, core::IFixedVector<GameEvent>& events) {
+  game_id_ = next_game_id_++;
+  lost_reference_ = in.now;
+  player_ = in.player_id;
+  period_ = 0;
+  ++counters_.games_started;
+  push(events, make(EventKind::kGameStarted, in.now));
+  avoid_ends_game_ = false;
+  enter(State::kAvoid, in.now, events);
+}
+
+void Game::start_period(core::TimePoint now) {
+  ++period_;
+  period_start_ = now;
+  psi_ = params_.initial_psi;  // Algorithm I line 17
+  current_case_ = 0;
+  cases_.begin_period();
+}
+
+void Game::finish_period(cbr::Outcome outcome, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
+  const std::size_t updated = cases_.end_period(outcome, params_.learning_rate, now);
+  GameEvent e = make(EventKind::kPeriodEnded, now);
+  e.result = outcome == cbr::Outcome::kPositive ? Result::kPositive : Result::kNegative;
+  e.count = static_cast<std::uint32_t>(updated);
+  push(events, e);
+  if (outcome == cbr::Outcome::kPositive) {
+    ++counters_.periods_positive;
+  } else {
+    ++counters_.periods_negative;
+  }
+  GameEvent c = make(EventKind::kCasesChanged, now);
+  c.count = static_cast<std::uint32_t>(cases_.pending_changes());
+  push(events, c);
+}
+
+void Game::end_game(Result result, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
+  GameEvent e = make(EventKind::kGameEnded, now);
+  e.result = result;
+  e.count = period_;
+  push(events, e);
+  switch (result) {
+    case Result::kPositive:
+      ++counters_.games_positive;
+      break;
+    case Result::kNegative:
+      ++counters_.games_negative;
+      break;
+    default:
+      ++counters_.games_abandoned;
+      break;
+  }
+  rest_until_ = now + core::from_seconds(params_.rest_after_game_s);
+}
+
+void Game::unexpected(bool level, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
+  ++counters_.unexpected_switch;
+  GameEvent e = make(EventKind::kUnexpectedSwitch, now);
+  e.ball_in_cup = level;
+  push(events, e);
+}
+
+double Game::face(const GameInputs& in) const {
+  if (!in.person_present) {
+    return 0.0;
+  }
+  const double bearing = std::atan2(in.person.position.y, in.person.position.x);
+  return std::clamp(params_.face_gain * bearing, -params_.max_face_rate, params_.max_face_rate);
+}
+
+core::Twist2 Game::roam(const GameInputs& in) {
+  if (roam_restart_) {
+    roamer_.restart(in.odometry, in.now);
+    roam_restart_ = false;
+  }
+  return roamer_.step(in.odometry, in.obstacles, in.swept_radius, in.now);
+}
+
+core::Twist2 Game::approach(const GameInputs& in) const {
+  if (!in.person_present) {
+    return {};
+  }
+  const core::Pose2& p = in.person;
+  // The robot seen from the person: in front of them, go straight to the waiting point; beside or behind,
+  // first to a point at their side so as not to cut through them.
+  const core::Vec2 robot_in_person = p.inverse_transform({0.0, 0.0});
+  core::Vec2 target_in_person{params_.approach_distance_m, 0.0};
+  if (robot_in_person.x < 0.2) {
+    const double side = robot_in_person.y >= 0.0 ? 1.0 : -1.0;
+    target_in_person = {0.3, side * params_.detour_radius_m};
+  }
+  const core::Vec2 target = p.transform(target_in_person);
+  core::Vec2 v = target * params_.approach_gain;
+  const double speed = v.norm();
+  if (speed > params_.approach_speed) {
+    v *= params_.approach_speed / speed;
+  }
+  return {v.x, v.y, face(in)};
+}
+
+core::Twist2 Game::avoid(const GameInputs& in) const {
+  if (!in.person_present || in.person.position.norm() < 1e-6) {
+    return {-params_.avoid_speed, 0.0, 0.0};  // straight back, away from where the person was
+  }
+  const core::Vec2 away = -in.person.position / in.person.position.norm();
+  return {away.x * params_.avoid_speed, away.y * params_.avoid_speed, face(in)};
+}
+
+core::Twist2 Game::evaluate(const GameInputs& in, core::IFixedVector<GameEvent>& events) {
+  if (!in.person_present) {
+    return {};
+  }
+  cbr::Observation obs;
+  obs.player = player_;
+  obs.x = static_cast<float>(in.person.position.x);
+  obs.y = static_cast<float>(in.person.position.y);
+  obs.heading = static_cast<float>(in.person.heading);
+  const float psi_for_new = params_.new_case_takes_current_psi ? psi_ : params_.initial_psi;
+  const cbr::Match m = cases_.observe(obs, psi_for_new, in.now);
+  if (m.ok) {
+    psi_ = m.psi;
+    current_case_ = m.id;
+  } else {
+    ++counters_.cases_refused;
+    push(events, make(EventKind::kCaseRefused, in.now));
+  }
+  // The field is evaluated at the robot (the origin of the robot frame) around the person's pose.
+  const field::GaussianSet set = field::interpolate(field_, static_cast<double>(psi_));
+  const core::Vec2 v = field::velocity(field_, set, in.person, {0.0, 0.0});
+  return {v.x, v.y, face(in)};
+}
+
+core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& events) {
+  const Edge edge = update_cup(in);
+  update_person(in);
+  const core::Duration in_state = core::age(in.now, state_since_);
+
+  switch (state_) {
+    case State::kRoam: {
+      if (edge == Edge::kPickedUp) {
+        // Someone took the ball while the robot roamed: a game if a person is there, else a surprise.
+        if (in.person_present) {
+          start_game(in, events);
+        } else {
+          unexpected(false, in.now, events);
+        }
+        break;
+      }
+      const bool confirmed =
+          person_seen_ && core::age(in.now, person_since_) >= core::from_seconds(params_.person_confirm_s) &&
+          in.person.position.norm() <= params_.max_start_range_m;
+      if (cup_known_ && cup_level_ && confirmed && in.now >= rest_until_) {
+        enter(State::kApproach, in.now, events);
+      }
+      break;
+    }
+    case State::kApproach:
+      if (edge == Edge::kPickedUp) {
+        start_game(in, events);
+      } else if (edge == Edge::kReturned) {
+        unexpected(true, in.now, events);
+      } else if (person_lost(in.now)) {
+        enter(State::kRoam, in.now, events);
+      }
+      break;
+    case State::kAvoid:
+      if (!avoid_ends_game_) {
+        if (edge == Edge::kReturned) {
+          // Handed back before Evaluate began: a Positive game with no visited case.
+          finish_period(cbr::Outcome::kPositive, in.now, events);
+          end_game(Result::kPositive, in.now, events);
+          avoid_ends_game_ = true;
+          enter(State::kAvoid, in.now, events);
+        } else if (edge == Edge::kPickedUp) {
+          unexpected(false, in.now, events);
+        } else if (person_lost(in.now)) {
+          cases_.discard_period();
+          end_game(Result::kAbandoned, in.now, events);
+          enter(State::kRoam, in.now, events);
+        } else if (in_state >= core::from_seconds(params_.avoid_duration_s)) {
+          start_period(in.now);
+          enter(State::kEvaluate, in.now, events);
+        }
+      } else {
+        if (edge == Edge::kPickedUp) {
+          // Taken again right after handing it back: the player wants another game.
+          if (in.person_present) {
+            start_game(in, events);
+          } else {
+            unexpected(false, in.now, events);
+          }
+        } else if (edge == Edge::kReturned) {
+          unexpected(true, in.now, events);
+        } else if (in_state >= core::from_seconds(params_.avoid_duration_s)) {
+          avoid_ends_game_ = false;
+          enter(State::kRoam, in.now, events);
+        }
+      }
+      break;
+    case State::kEvaluate:
+      if (edge == Edge::kReturned) {
+        finish_period(cbr::Outcome::kPositive, in.now, events);
+        end_game(Result::kPositive, in.now, events);
+        avoid_ends_game_ = true;
+        enter(State::kAvoid, in.now, events);
+      } else if (edge == Edge::kPickedUp) {
+        unexpected(false, in.now, events);
+      } else if (person_lost(in.now)) {
+        cases_.discard_period();
+        end_game(Result::kAbandoned, in.now, events);
+        enter(State::kRoam, in.now, events);
+      } else if (core::age(in.now, period_start_) >= core::from_seconds(params_.evaluation_period_s)) {
+        finish_period(cbr::Outcome::kNegative, in.now, events);
+        if (params_.max_periods_per_game != 0 && period_ >= params_.max_periods_per_game) {
+          end_game(Result::kNegative, in.now, events);
+          enter(State::kRoam, in.now, events);
+        } else {
+          start_period(in.now);  // Algorithm I: Negative, update, and the next Evaluate begins
+        }
+      }
+      break;
+  }
+
+  switch (state_) {
+    case State::kRoam:
+      return roam(in);
+    case State::kApproach:
+      return approach(in);
+    case State::kAvoid:
+      return avoid(in);
+    case State::kEvaluate:
+      return evaluate(in, events);
+  }
+  return {};
+}
+
+}  // namespace robogame::game

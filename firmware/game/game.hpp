@@ -1,0 +1,184 @@
+#pragma once
+// The adaptive game of the paper's Algorithm I as a state machine stepped once per tick:
+//   Roam -> Approach -> (ball picked up) Avoid -> Evaluate -> ... -> (ball returned) Avoid -> Roam.
+// Evaluate runs evaluation periods: PSI starts at initial_psi, every tick the robot moves by the field
+// for the current PSI and PSI is taken from the case base; ball returned: Positive, period expired:
+// Negative and a new period starts; each period's result updates the visited cases. The player lost for
+// longer than a timeout ends the game (Abandoned, nothing learnt) and the robot roams again.
+// Pure and deterministic: time, person, cup and obstacles are inputs; randomness is the seeded roamer.
+
+#include <cstdint>
+#include <span>
+
+#include "firmware/cbr/case_base.hpp"
+#include "firmware/core/fixed_vector.hpp"
+#include "firmware/core/pose2.hpp"
+#include "firmware/core/time.hpp"
+#include "firmware/field/potential_field.hpp"
+#include "firmware/motion/roam.hpp"
+
+namespace robogame::game {
+
+enum class State : std::uint8_t { kRoam, kApproach, kAvoid, kEvaluate };
+enum class Result : std::uint8_t { kNone, kPositive, kNegative, kAbandoned };
+
+const char* to_string(State s);
+const char* to_string(Result r);
+
+enum class EventKind : std::uint8_t {
+  kStateChanged,      // from -> to
+  kGameStarted,       // ball picked up: game_id, player
+  kPeriodEnded,       // result Positive/Negative, period, count = cases updated
+  kGameEnded,         // result, count = periods played
+  kCasesChanged,      // count = changes pending in the case base (the store drains them)
+  kUnexpectedSwitch,  // a cup edge that makes no sense in this state: ball_in_cup = the new level
+  kCaseRefused,       // the case base was full and nothing could be evicted (PSI kept)
+};
+const char* to_string(EventKind k);
+
+struct GameEvent {
+  EventKind kind = EventKind::kStateChanged;
+  core::TimePoint time{};
+  State from = State::kRoam;
+  State to = State::kRoam;
+  Result result = Result::kNone;
+  std::uint32_t game_id = 0;
+  std::uint32_t period = 0;  // 1-based within the game
+  cbr::PlayerId player = 0;
+  float psi = 0.5F;       // the current PSI
+  float mean_psi = 0.5F;  // over the whole case base
+  std::uint32_t count = 0;
+  bool ball_in_cup = false;
+};
+
+// Enough for the worst tick (period end + game end + two state changes + case notice + unexpected).
+inline constexpr std::size_t kMaxEventsPerTick = 12;
+using EventList = core::FixedVector<GameEvent, kMaxEventsPerTick>;
+
+struct GameParams {
+  double avoid_duration_s = 3.0;       // paper: backs away fast for 3 s
+  double avoid_speed = 0.6;            // m/s desired (the envelope slows it near the person)
+  double evaluation_period_s = 20.0;   // ours: long enough for a slow player to reach the robot
+  float initial_psi = 0.5F;            // paper: PSI = 0.5 at the start of Evaluate
+  int learning_rate = 40;              // L in 0..100; paper uses 40
+  bool new_case_takes_current_psi = true;  // else new cases start at initial_psi
+  double player_lost_timeout_s = 5.0;  // no player for this long ends the game
+  double person_confirm_s = 0.5;       // a person must be seen this long before Roam approaches
+  double max_start_range_m = 4.0;      // persons farther than this are not approached
+  double cup_settle_s = 0.1;           // a new cup level counts after being stable this long (bounce)
+  double approach_distance_m = 0.7;    // where the robot waits in front of the person, within reach
+  double approach_speed = 0.4;         // m/s
+  double approach_gain = 1.0;          // (m/s) per m of distance to the approach point
+  double detour_radius_m = 1.0;        // side waypoint when the robot is behind the person
+  double rest_after_game_s = 10.0;     // Roam ignores people this long after a game
+  double face_gain = 2.0;              // rad/s per rad: the robot turns to face the person
+  double max_face_rate = 1.2;          // rad/s
+  std::uint32_t max_periods_per_game = 0;  // 0 = unlimited (the paper's loop); else Negative ends the game
+};
+
+struct GameInputs {
+  core::TimePoint now{};
+  // The player, if a fresh confirmed one exists: position and heading relative to the robot (robot frame).
+  bool person_present = false;
+  core::Pose2 person;
+  cbr::PlayerId player_id = 0;
+  // The cup: level is only used while valid (fresh, no fault).
+  bool cup_valid = false;
+  bool ball_in_cup = false;
+  // For roaming: odometry pose and obstacle points (robot frame), and the robot's swept radius.
+  core::Pose2 odometry;
+  std::span<const core::Vec2> obstacles;
+  double swept_radius = 0.28;
+};
+
+struct GameCounters {
+  std::uint64_t games_started = 0;
+  std::uint64_t games_positive = 0;
+  std::uint64_t games_negative = 0;  // ended after max_periods_per_game Negative periods
+  std::uint64_t games_abandoned = 0;
+  std::uint64_t periods_positive = 0;
+  std::uint64_t periods_negative = 0;
+  std::uint64_t transitions = 0;
+  std::uint64_t unexpected_switch = 0;
+  std::uint64_t bounces_filtered = 0;
+  std::uint64_t cases_refused = 0;
+  std::uint64_t events_dropped = 0;
+};
+
+class Game {
+ public:
+  Game(const GameParams& params, const field::FieldParams& field, const motion::RoamParams& roam,
+       cbr::CaseBase& cases);
+
+  // One tick: advances the state machine, appends this tick's events to `events` (a full list drops the
+  // rest, counted) and returns the desired body velocity (robot frame) before limits and envelope.
+  // Never fails.
+  core::Twist2 step(const GameInputs& in, core::IFixedVector<GameEvent>& events);
+
+  State state() const { return state_; }
+  bool avoid_ends_game() const { return avoid_ends_game_; }  // Avoid after the ball came back
+  float psi() const { return psi_; }
+  std::uint32_t game_id() const { return game_id_; }
+  std::uint32_t period() const { return period_; }
+  double period_elapsed_s(core::TimePoint now) const;
+  bool ball_in_cup() const { return cup_level_; }
+  cbr::CaseId current_case() const { return current_case_; }
+  const GameCounters& counters() const { return counters_; }
+  const GameParams& params() const { return params_; }
+  // Game ids continue from here (the store sets it from its history at start-up).
+  void set_next_game_id(std::uint32_t id) { next_game_id_ = id; }
+
+ private:
+  enum class Edge : std::uint8_t { kNone, kPickedUp, kReturned };
+
+  Edge update_cup(const GameInputs& in);
+  void update_person(const GameInputs& in);
+  bool person_lost(core::TimePoint now) const;
+  void enter(State to, core::TimePoint now, core::IFixedVector<GameEvent>& events);
+  void push(core::IFixedVector<GameEvent>& events, GameEvent e);
+  GameEvent make(EventKind kind, core::TimePoint now) const;
+  void start_game(const GameInputs& in, core::IFixedVector<GameEvent>& events);
+  void start_period(core::TimePoint now);
+  void finish_period(cbr::Outcome outcome, core::TimePoint now, core::IFixedVector<GameEvent>& events);
+  void end_game(Result result, core::TimePoint now, core::IFixedVector<GameEvent>& events);
+  void unexpected(bool level, core::TimePoint now, core::IFixedVector<GameEvent>& events);
+
+  core::Twist2 roam(const GameInputs& in);
+  core::Twist2 approach(const GameInputs& in) const;
+  core::Twist2 avoid(const GameInputs& in) const;
+  core::Twist2 evaluate(const GameInputs& in, core::IFixedVector<GameEvent>& events);
+  double face(const GameInputs& in) const;
+
+  GameParams params_;
+  field::FieldParams field_;
+  motion::Roamer roamer_;
+  cbr::CaseBase& cases_;
+
+  State state_ = State::kRoam;
+  bool avoid_ends_game_ = false;
+  bool roam_restart_ = true;
+  core::TimePoint state_since_{};
+  core::TimePoint period_start_{};
+  core::TimePoint rest_until_{};
+  float psi_;
+  std::uint32_t game_id_ = 0;
+  std::uint32_t next_game_id_ = 1;
+  std::uint32_t period_ = 0;
+  cbr::PlayerId player_ = 0;
+  cbr::CaseId current_case_ = 0;
+
+  bool cup_known_ = false;
+  bool cup_level_ = false;
+  bool cup_candidate_ = false;
+  core::TimePoint candidate_since_{};
+
+  bool person_seen_ = false;
+  core::TimePoint person_since_{};
+  core::TimePoint person_last_{};
+  core::TimePoint lost_reference_{};
+  bool person_ever_ = false;
+
+  GameCounters counters_;
+};
+
+}  // namespace robogame::game

@@ -1,0 +1,420 @@
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "firmware/core/angles.hpp"
+#include "firmware/game/game.hpp"
+
+namespace robogame::game {
+namespace {
+
+constexpr double kTick = 0.02;
+
+class GameTest : public ::testing::Test {
+ protected:
+  void make(const GameParams& p = GameParams{}) {
+    params = p;
+    cases = std::make_unique<cbr::CaseBaseStorage<1024>>();
+    game = std::make_unique<Game>(params, field::FieldParams{}, motion::RoamParams{}, *cases);
+  }
+  void SetUp() override { make(); }
+
+  // Steps n ticks with the given world; records every event.
+  core::Twist2 run(int n) {
+    core::Twist2 last;
+    for (int i = 0; i < n; ++i) {
+      GameInputs in;
+      in.now = core::time_from_ns(ticks * 20'000'000) + core::from_seconds(100.0);
+      in.person_present = person_present;
+      in.person = person;
+      in.player_id = 3;
+      in.cup_valid = cup_valid;
+      in.ball_in_cup = ball;
+      EventList list;
+      last = game->step(in, list);
+      for (const GameEvent& e : list) {
+        events.push_back(e);
+      }
+      ++ticks;
+    }
+    return last;
+  }
+  double seconds(double s) { return s / kTick; }
+  void run_s(double s) { run(static_cast<int>(seconds(s) + 0.5)); }
+
+  std::vector<GameEvent> take(EventKind kind) const {
+    std::vector<GameEvent> out;
+    for (const GameEvent& e : events) {
+      if (e.kind == kind) {
+        out.push_back(e);
+      }
+    }
+    return out;
+  }
+  std::vector<std::pair<State, State>> transitions() const {
+    std::vector<std::pair<State, State>> out;
+    for (const GameEvent& e : take(EventKind::kStateChanged)) {
+      out.emplace_back(e.from, e.to);
+    }
+    return out;
+  }
+
+  // Roam -> Approach with a person 1.5 m ahead facing the robot and the ball in the cup.
+  void reach_approach() {
+    person_present = true;
+    ball = true;
+    run_s(1.0);
+    ASSERT_EQ(game->state(), State::kApproach);
+  }
+  // ... -> the ball is picked up -> Avoid -> Evaluate.
+  void reach_evaluate() {
+    reach_approach();
+    ball = false;
+    run_s(0.2);
+    ASSERT_EQ(game->state(), State::kAvoid);
+    run_s(3.0);
+    ASSERT_EQ(game->state(), State::kEvaluate);
+  }
+
+  GameParams params;
+  std::unique_ptr<cbr::CaseBaseStorage<1024>> cases;
+  std::unique_ptr<Game> game;
+  std::vector<GameEvent> events;
+  std::int64_t ticks = 0;
+  bool person_present = false;
+  core::Pose2 person{1.5, 0.0, core::kPi};
+  bool cup_valid = true;
+  bool ball = true;
+};
+
+TEST_F(GameTest, RoamsUntilAPersonIsConfirmedAndTheBallIsInTheCup) {
+  ball = false;  // starts without the ball: nothing to offer
+  run_s(2.0);
+  EXPECT_EQ(game->state(), State::kRoam);
+  person_present = true;
+  run_s(1.0);  // confirmed, but no ball
+  EXPECT_EQ(game->state(), State::kRoam);
+  ball = true;
+  run_s(0.2);
+  EXPECT_EQ(game->state(), State::kApproach);
+  EXPECT_EQ(transitions(), (std::vector<std::pair<State, State>>{{State::kRoam, State::kApproach}}));
+}
+
+TEST_F(GameTest, APersonMustBeSeenForTheConfirmTime) {
+  run_s(1.0);
+  person_present = true;
+  run_s(0.3);  // shorter than person_confirm_s
+  EXPECT_EQ(game->state(), State::kRoam);
+  person_present = false;
+  run(1);
+  person_present = true;
+  run_s(0.3);  // the gap restarted the confirmation
+  EXPECT_EQ(game->state(), State::kRoam);
+  run_s(0.3);
+  EXPECT_EQ(game->state(), State::kApproach);
+}
+
+TEST_F(GameTest, PersonTooFarIsNotApproached) {
+  person = {5.0, 0.0, core::kPi};
+  person_present = true;
+  run_s(2.0);
+  EXPECT_EQ(game->state(), State::kRoam);
+}
+
+TEST_F(GameTest, ApproachHeadsForThePointInFrontOfThePersonFacingThem) {
+  reach_approach();
+  const core::Twist2 v = run(1);
+  // The person is 1.5 m ahead facing the robot: the waiting point is 0.7 m in front of them, 0.8 m ahead.
+  EXPECT_GT(v.vx, 0.0);
+  EXPECT_NEAR(v.vy, 0.0, 1e-9);
+  person = {0.0, 1.5, 0.0};  // beside the robot, looking the same way: go to their side, turn to them
+  const core::Twist2 w = run(1);
+  EXPECT_GT(w.omega, 0.0);
+}
+
+TEST_F(GameTest, AWholePositiveGame) {
+  reach_evaluate();
+  EXPECT_EQ(game->period(), 1U);
+  EXPECT_EQ(take(EventKind::kGameStarted).size(), 1U);
+  run_s(5.0);
+  const std::size_t visited = cases->visited_count();
+  ASSERT_GE(visited, 1U);
+  ball = true;
+  run_s(0.2);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  EXPECT_TRUE(game->avoid_ends_game());
+  const auto periods = take(EventKind::kPeriodEnded);
+  ASSERT_EQ(periods.size(), 1U);
+  EXPECT_EQ(periods[0].result, Result::kPositive);
+  EXPECT_EQ(periods[0].count, visited);
+  const auto ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kPositive);
+  EXPECT_EQ(ended[0].count, 1U);
+  EXPECT_EQ(take(EventKind::kCasesChanged).size(), 1U);
+  // Every visited case went from 0.5 to 0.5 + 0.4 * 0.5.
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, 0.7F);
+    EXPECT_EQ(c.player, 3U);
+  }
+  run_s(3.0);
+  EXPECT_EQ(game->state(), State::kRoam);
+  EXPECT_EQ(transitions(), (std::vector<std::pair<State, State>>{{State::kRoam, State::kApproach},
+                                                                  {State::kApproach, State::kAvoid},
+                                                                  {State::kAvoid, State::kEvaluate},
+                                                                  {State::kEvaluate, State::kAvoid},
+                                                                  {State::kAvoid, State::kRoam}}));
+  EXPECT_EQ(game->counters().games_positive, 1U);
+  EXPECT_EQ(game->counters().events_dropped, 0U);
+}
+
+TEST_F(GameTest, ExpiredPeriodIsNegativeAndTheNextPeriodStartsAtInitialPsi) {
+  reach_evaluate();
+  run_s(20.0);
+  const auto periods = take(EventKind::kPeriodEnded);
+  ASSERT_EQ(periods.size(), 1U);
+  EXPECT_EQ(periods[0].result, Result::kNegative);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->period(), 2U);
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, 0.3F);
+  }
+  // The person has not moved: the same case is retrieved, so PSI is now the learnt 0.3.
+  run(1);
+  EXPECT_FLOAT_EQ(game->psi(), 0.3F);
+  ball = true;
+  run_s(0.2);
+  const auto after = take(EventKind::kPeriodEnded);
+  ASSERT_EQ(after.size(), 2U);
+  EXPECT_EQ(after[1].result, Result::kPositive);
+  EXPECT_EQ(after[1].period, 2U);
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, static_cast<float>(0.3F + 0.4 * (1.0 - 0.3F)));
+  }
+  EXPECT_EQ(take(EventKind::kGameEnded)[0].count, 2U);
+}
+
+TEST_F(GameTest, LearningRateZeroNeverChangesPsi) {
+  GameParams p;
+  p.learning_rate = 0;
+  make(p);
+  for (int g = 0; g < 3; ++g) {
+    reach_evaluate();
+    run_s(25.0);  // one Negative period
+    person = {1.0 + 0.3 * g, 0.2 * g, core::kPi - 0.1 * g};
+    run_s(3.0);
+    ball = true;
+    run_s(0.2);  // Positive
+    EXPECT_FLOAT_EQ(game->psi(), 0.5F);
+    run_s(15.0);  // Avoid, then rest in Roam
+    person = {1.5, 0.0, core::kPi};
+  }
+  EXPECT_EQ(game->counters().games_positive, 3U);
+  ASSERT_GT(cases->size(), 0U);
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_EQ(c.psi, 0.5F);
+  }
+}
+
+TEST_F(GameTest, MaxPeriodsEndsTheGameNegative) {
+  GameParams p;
+  p.max_periods_per_game = 2;
+  make(p);
+  reach_evaluate();
+  run_s(40.1);
+  EXPECT_EQ(game->state(), State::kRoam);
+  const auto ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kNegative);
+  EXPECT_EQ(ended[0].count, 2U);
+}
+
+TEST_F(GameTest, SwitchBounceIsFiltered) {
+  reach_approach();
+  // 60 ms pulses (shorter than the 100 ms settle time) never count as a pick-up.
+  for (int i = 0; i < 10; ++i) {
+    ball = false;
+    run(3);
+    ball = true;
+    run(3);
+  }
+  EXPECT_EQ(game->state(), State::kApproach);
+  EXPECT_GT(game->counters().bounces_filtered, 5U);
+  // A bouncing pick-up that then stays down counts once.
+  ball = false;
+  run(2);
+  ball = true;
+  run(1);
+  ball = false;
+  run_s(0.2);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  EXPECT_EQ(take(EventKind::kGameStarted).size(), 1U);
+  // Bounce while returning: one Positive result only.
+  run_s(3.0);
+  ASSERT_EQ(game->state(), State::kEvaluate);
+  for (int i = 0; i < 3; ++i) {
+    ball = true;
+    run(2);
+    ball = false;
+    run(2);
+  }
+  ball = true;
+  run_s(0.3);
+  EXPECT_EQ(take(EventKind::kPeriodEnded).size(), 1U);
+  EXPECT_EQ(game->state(), State::kAvoid);
+}
+
+TEST_F(GameTest, BallTakenWhileRoamingWithoutAPersonIsUnexpected) {
+  run_s(1.0);
+  ball = false;
+  run_s(0.3);
+  EXPECT_EQ(game->state(), State::kRoam);
+  const auto u = take(EventKind::kUnexpectedSwitch);
+  ASSERT_EQ(u.size(), 1U);
+  EXPECT_FALSE(u[0].ball_in_cup);
+  EXPECT_EQ(u[0].from, State::kRoam);
+  // Put back: normal, no event; then taken with a person right there: a game starts at once.
+  ball = true;
+  run_s(0.3);
+  EXPECT_EQ(take(EventKind::kUnexpectedSwitch).size(), 1U);
+  person_present = true;
+  run(1);
+  ball = false;
+  run_s(0.3);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  EXPECT_EQ(take(EventKind::kGameStarted).size(), 1U);
+}
+
+TEST_F(GameTest, BallReturnedDuringTheFirstAvoidIsAPositiveGame) {
+  reach_approach();
+  ball = false;
+  run_s(0.5);
+  ASSERT_EQ(game->state(), State::kAvoid);
+  ball = true;
+  run_s(0.3);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  EXPECT_TRUE(game->avoid_ends_game());
+  ASSERT_EQ(take(EventKind::kGameEnded).size(), 1U);
+  EXPECT_EQ(take(EventKind::kGameEnded)[0].result, Result::kPositive);
+  EXPECT_EQ(take(EventKind::kPeriodEnded)[0].count, 0U);  // no case visited yet
+}
+
+TEST_F(GameTest, BallTakenAgainRightAfterReturningStartsANewGame) {
+  reach_evaluate();
+  ball = true;
+  run_s(0.3);
+  ASSERT_TRUE(game->avoid_ends_game());
+  ball = false;
+  run_s(0.3);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  EXPECT_FALSE(game->avoid_ends_game());
+  const auto started = take(EventKind::kGameStarted);
+  ASSERT_EQ(started.size(), 2U);
+  EXPECT_EQ(started[1].game_id, started[0].game_id + 1);
+}
+
+TEST_F(GameTest, StaleCupMakesNoEdges) {
+  reach_approach();
+  cup_valid = false;
+  ball = false;
+  run_s(1.0);
+  EXPECT_EQ(game->state(), State::kApproach);
+  cup_valid = true;
+  run_s(0.3);  // the new level counts once the switch is trusted again
+  EXPECT_EQ(game->state(), State::kAvoid);
+}
+
+TEST_F(GameTest, PlayerLostInApproachReturnsToRoam) {
+  reach_approach();
+  person_present = false;
+  run_s(4.9);
+  EXPECT_EQ(game->state(), State::kApproach);
+  run_s(0.2);
+  EXPECT_EQ(game->state(), State::kRoam);
+  EXPECT_TRUE(take(EventKind::kGameEnded).empty());  // no game had started
+}
+
+TEST_F(GameTest, PlayerLostInEvaluateAbandonsTheGameAndLearnsNothing) {
+  reach_evaluate();
+  run_s(2.0);
+  ASSERT_GT(cases->visited_count(), 0U);
+  person_present = false;
+  run_s(5.2);
+  EXPECT_EQ(game->state(), State::kRoam);
+  const auto ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kAbandoned);
+  EXPECT_TRUE(take(EventKind::kPeriodEnded).empty());
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_EQ(c.psi, 0.5F);
+  }
+  // A short occlusion does not end a game.
+  person_present = true;
+  run_s(12.0);  // rest after the game, then approach
+  reach_evaluate();
+  person_present = false;
+  run_s(2.0);
+  person_present = true;
+  run_s(4.0);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+}
+
+TEST_F(GameTest, PlayerLostInTheFirstAvoidAbandons) {
+  reach_approach();
+  ball = false;
+  run_s(0.2);
+  person_present = false;
+  // The loss is timed across Avoid -> Evaluate: 5 s after the last sighting the game is over.
+  run_s(4.5);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  run_s(0.6);
+  EXPECT_EQ(game->state(), State::kRoam);
+  const auto ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kAbandoned);
+}
+
+TEST_F(GameTest, RestsAfterAGameBeforeApproachingAgain) {
+  reach_evaluate();
+  ball = true;
+  run_s(3.3);
+  ASSERT_EQ(game->state(), State::kRoam);
+  run_s(6.0);  // 9.3 s after the game ended: still resting
+  EXPECT_EQ(game->state(), State::kRoam);
+  run_s(1.5);
+  EXPECT_EQ(game->state(), State::kApproach);
+}
+
+TEST_F(GameTest, AvoidBacksAwayFromThePerson) {
+  reach_approach();
+  ball = false;
+  const core::Twist2 v = run(8);
+  ASSERT_EQ(game->state(), State::kAvoid);
+  EXPECT_NEAR(v.vx, -params.avoid_speed, 1e-9);
+}
+
+TEST_F(GameTest, EvaluateFollowsTheFieldForTheRetrievedPsi) {
+  // The person 1.2 m ahead, facing the robot. A learnt PSI of 0 puts the field's minimum 0.76 m in front of
+  // them: the robot moves in (vx > 0). PSI 1 puts it 2 m out: the robot backs away (vx < 0).
+  for (const float learnt : {0.0F, 1.0F}) {
+    make();
+    events.clear();
+    person = {1.2, 0.0, core::kPi};
+    ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.0F, .heading = 3.14F, .psi = learnt}),
+              cbr::LoadStatus::kOk);
+    reach_evaluate();
+    const core::Twist2 v = run(1);
+    EXPECT_EQ(game->psi(), learnt);
+    EXPECT_EQ(game->current_case(), 1U);
+    if (learnt < 0.5F) {
+      EXPECT_GT(v.vx, 0.05);
+    } else {
+      EXPECT_LT(v.vx, -0.05);
+    }
+    EXPECT_NEAR(v.vy, 0.0, 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace robogame::game
