@@ -69,8 +69,8 @@ void Controller::update_obstacles(const Inputs& in, const perception::PersonEsti
   }
   // Collect in the robot frame, then keep them in the odometry frame so that they stay put while the
   // robot moves until the next scan.
-  (void)motion::collect_obstacles(params_.envelope, *in.new_scan, params_.perception.laser_mount, person_robot,
-                                  obstacles_robot_);
+  (void)motion::collect_obstacles(params_.envelope, *in.new_scan, params_.perception.laser_mount,
+                                  person_robot, obstacles_robot_);
   obstacles_odom_.clear();
   for (const core::Vec2 p : obstacles_robot_) {
     (void)obstacles_odom_.push_back(in.odometry.transform(p));  // same capacity: always fits
@@ -140,8 +140,8 @@ void Controller::step(const Inputs& in, Outputs& out) {
       ctx.person = gi.person.position;
     }
     ctx.obstacles = obstacles_robot_.span();
-    const motion::ShapedCommand shaped =
-        motion::shape_command(params_.limits, params_.model, params_.envelope, ctx, previous_command_, desired, dt);
+    const motion::ShapedCommand shaped = motion::shape_command(
+        params_.limits, params_.model, params_.envelope, ctx, previous_command_, desired, dt);
     out.command = shaped.twist;
     flags = shaped.flags;
     if ((flags & motion::kShapeEnvelopeOverride) != 0U) {

@@ -37,7 +37,7 @@ struct ControllerParams {
   motion::RoamParams roam;
   field::FieldParams field;
   game::GameParams game;
-  cbr::CbrParams cbr;  // used when the controller owns its case base
+  cbr::CbrParams cbr;             // used when the controller owns its case base
   perception::Params perception;  // includes the laser's mount pose, also used for obstacles
 };
 

@@ -46,7 +46,7 @@ struct Telemetry {
 };
 
 struct Outputs {
-  core::Twist2 command;           // body velocity for the drives, already limited
+  core::Twist2 command;             // body velocity for the drives, already limited
   motion::WheelSpeeds wheel_rpm{};  // the same command as motor speeds (motors 1..3) of the configured model
   std::uint32_t stop_reasons = kStopNone;
   Telemetry telemetry;

@@ -56,23 +56,23 @@ inline constexpr std::size_t kMaxEventsPerTick = 12;
 using EventList = core::FixedVector<GameEvent, kMaxEventsPerTick>;
 
 struct GameParams {
-  double avoid_duration_s = 3.0;       // paper: backs away fast for 3 s
-  double avoid_speed = 0.6;            // m/s desired (the envelope slows it near the person)
-  double evaluation_period_s = 20.0;   // ours: long enough for a slow player to reach the robot
-  float initial_psi = 0.5F;            // paper: PSI = 0.5 at the start of Evaluate
-  int learning_rate = 40;              // L in 0..100; paper uses 40
+  double avoid_duration_s = 3.0;           // paper: backs away fast for 3 s
+  double avoid_speed = 0.6;                // m/s desired (the envelope slows it near the person)
+  double evaluation_period_s = 20.0;       // ours: long enough for a slow player to reach the robot
+  float initial_psi = 0.5F;                // paper: PSI = 0.5 at the start of Evaluate
+  int learning_rate = 40;                  // L in 0..100; paper uses 40
   bool new_case_takes_current_psi = true;  // else new cases start at initial_psi
-  double player_lost_timeout_s = 5.0;  // no player for this long ends the game
-  double person_confirm_s = 0.5;       // a person must be seen this long before Roam approaches
-  double max_start_range_m = 4.0;      // persons farther than this are not approached
-  double cup_settle_s = 0.1;           // a new cup level counts after being stable this long (bounce)
-  double approach_distance_m = 0.7;    // where the robot waits in front of the person, within reach
-  double approach_speed = 0.4;         // m/s
-  double approach_gain = 1.0;          // (m/s) per m of distance to the approach point
-  double detour_radius_m = 1.0;        // side waypoint when the robot is behind the person
-  double rest_after_game_s = 10.0;     // Roam ignores people this long after a game
-  double face_gain = 2.0;              // rad/s per rad: the robot turns to face the person
-  double max_face_rate = 1.2;          // rad/s
+  double player_lost_timeout_s = 5.0;      // no player for this long ends the game
+  double person_confirm_s = 0.5;           // a person must be seen this long before Roam approaches
+  double max_start_range_m = 4.0;          // persons farther than this are not approached
+  double cup_settle_s = 0.1;               // a new cup level counts after being stable this long (bounce)
+  double approach_distance_m = 0.7;        // where the robot waits in front of the person, within reach
+  double approach_speed = 0.4;             // m/s
+  double approach_gain = 1.0;              // (m/s) per m of distance to the approach point
+  double detour_radius_m = 1.0;            // side waypoint when the robot is behind the person
+  double rest_after_game_s = 10.0;         // Roam ignores people this long after a game
+  double face_gain = 2.0;                  // rad/s per rad: the robot turns to face the person
+  double max_face_rate = 1.2;              // rad/s
   std::uint32_t max_periods_per_game = 0;  // 0 = unlimited (the paper's loop); else Negative ends the game
 };
 

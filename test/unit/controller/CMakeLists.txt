@@ -1,1 +1,1 @@
-robogame_add_test(controller_test SOURCES controller_test.cpp LIBS robogame_controller)
+robogame_add_test(controller_test SOURCES controller_test.cpp LIBS robogame_controller robogame_alloc_counter)

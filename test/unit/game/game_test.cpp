@@ -161,10 +161,10 @@ TEST_F(GameTest, AWholePositiveGame) {
   run_s(3.0);
   EXPECT_EQ(game->state(), State::kRoam);
   EXPECT_EQ(transitions(), (std::vector<std::pair<State, State>>{{State::kRoam, State::kApproach},
-                                                                  {State::kApproach, State::kAvoid},
-                                                                  {State::kAvoid, State::kEvaluate},
-                                                                  {State::kEvaluate, State::kAvoid},
-                                                                  {State::kAvoid, State::kRoam}}));
+                                                                 {State::kApproach, State::kAvoid},
+                                                                 {State::kAvoid, State::kEvaluate},
+                                                                 {State::kEvaluate, State::kAvoid},
+                                                                 {State::kAvoid, State::kRoam}}));
   EXPECT_EQ(game->counters().games_positive, 1U);
   EXPECT_EQ(game->counters().events_dropped, 0U);
 }
