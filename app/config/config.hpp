@@ -8,6 +8,9 @@
 
 #include "app/config/config_reader.hpp"
 #include "firmware/controller/controller.hpp"
+#include "hal/can/can_transport.hpp"
+#include "hal/drive/drive_bus.hpp"
+#include "hal/gpio/cup_switch.hpp"
 
 namespace robogame::config {
 
@@ -35,6 +38,9 @@ struct Config {
   LogConfig log;
   RobotConfig robot;
   controller::ControllerParams controller;
+  hal::can::CanParams can;
+  hal::drive::DriveParams drives;  // max_motor_rpm comes from [robot]
+  hal::gpio::CupSwitchParams cup;
 };
 
 struct LoadResult {
@@ -55,5 +61,8 @@ void load_loop_section(ConfigReader& reader, LoopConfig& out);
 void load_log_section(ConfigReader& reader, LogConfig& out);
 void load_robot_section(ConfigReader& reader, RobotConfig& out);
 void load_safety_section(ConfigReader& reader, controller::ControllerParams& out);
+void load_can_section(ConfigReader& reader, hal::can::CanParams& out);
+void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out);
+void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out);
 
 }  // namespace robogame::config

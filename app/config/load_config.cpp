@@ -21,6 +21,10 @@ LoadResult load_config_text(std::string_view toml_text, std::string_view source_
   load_log_section(reader, result.config.log);
   load_robot_section(reader, result.config.robot);
   load_safety_section(reader, result.config.controller);
+  load_can_section(reader, result.config.can);
+  load_drives_section(reader, result.config.drives);
+  result.config.drives.max_motor_rpm = result.config.robot.max_motor_rpm;
+  load_cup_section(reader, result.config.cup);
   reader.finish();
   result.errors = reader.errors();
   return result;

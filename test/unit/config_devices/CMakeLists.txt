@@ -1,0 +1,1 @@
+robogame_add_test(config_devices_test SOURCES config_devices_test.cpp LIBS robogame_config)

@@ -1,0 +1,92 @@
+// The [can], [drives] and [cup] sections of the configuration.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "app/config/config.hpp"
+
+namespace robogame::config {
+namespace {
+
+bool has_error(const LoadResult& r, std::string_view key, std::string_view fragment) {
+  return std::any_of(r.errors.begin(), r.errors.end(), [&](const ConfigError& e) {
+    return e.key == key && e.message.find(fragment) != std::string::npos;
+  });
+}
+
+TEST(ConfigDevices, DefaultsAreTheModulesOwn) {
+  const LoadResult r = load_config_text("", "empty");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.config.can.interface, "can0");
+  EXPECT_EQ(r.config.drives.node_ids, (std::array<std::uint8_t, 3>{1, 2, 3}));
+  EXPECT_EQ(r.config.drives.drive_consumer_ms, hal::drive::DriveParams{}.drive_consumer_ms);
+  EXPECT_DOUBLE_EQ(r.config.drives.max_motor_rpm, r.config.robot.max_motor_rpm);
+  EXPECT_EQ(r.config.cup.debounce.debounce, std::chrono::milliseconds(20));
+  EXPECT_EQ(r.config.cup.bias, hal::gpio::Bias::kPullUp);
+}
+
+TEST(ConfigDevices, ReadsEveryKindOfKey) {
+  const LoadResult r = load_config_text(R"(
+[can]
+interface = "unix:/run/robogame-rig/can0"
+log = "/tmp/can.log"
+[drives]
+node_id_1 = 4
+node_id_2 = 5
+node_id_3 = 6
+mapping = "check"
+map_position = false
+sdo_timeout_s = 0.25
+[cup]
+source = "fifo:/run/robogame-rig/cup"
+line = "cup-switch"
+bias = "pull-down"
+debounce_ms = 35
+)",
+                                        "devices");
+  for (const auto& e : r.errors) {
+    ADD_FAILURE() << format_error("devices", e);
+  }
+  EXPECT_EQ(r.config.can.interface, "unix:/run/robogame-rig/can0");
+  EXPECT_EQ(r.config.can.log_path, "/tmp/can.log");
+  EXPECT_EQ(r.config.drives.node_ids, (std::array<std::uint8_t, 3>{4, 5, 6}));
+  EXPECT_EQ(r.config.drives.mapping, hal::drive::MappingMode::kCheck);
+  EXPECT_FALSE(r.config.drives.map_position);
+  EXPECT_EQ(r.config.drives.sdo_timeout, std::chrono::milliseconds(250));
+  EXPECT_EQ(r.config.cup.source, "fifo:/run/robogame-rig/cup");
+  EXPECT_EQ(r.config.cup.line, "cup-switch");
+  EXPECT_EQ(r.config.cup.bias, hal::gpio::Bias::kPullDown);
+  EXPECT_EQ(r.config.cup.debounce.debounce, std::chrono::milliseconds(35));
+}
+
+TEST(ConfigDevices, NamesEachBadKey) {
+  const LoadResult r = load_config_text(R"(
+[can]
+interface = ""
+[drives]
+node_id_1 = 2
+node_id_2 = 2
+node_id_3 = 200
+master_node_id = 2
+drive_heartbeat_ms = 200
+heartbeat_timeout_s = 0.1
+mapping = "guess"
+[cup]
+source = "serial"
+bias = "up"
+debounce_ms = 0
+)",
+                                        "bad");
+  EXPECT_TRUE(has_error(r, "can.interface", "SocketCAN")) << r.errors.size();
+  EXPECT_TRUE(has_error(r, "drives.node_id_2", "node_id_1"));
+  EXPECT_TRUE(has_error(r, "drives.node_id_3", ""));
+  EXPECT_TRUE(has_error(r, "drives.master_node_id", "node_id_1"));
+  EXPECT_TRUE(has_error(r, "drives.heartbeat_timeout_s", "drive_heartbeat_ms"));
+  EXPECT_TRUE(has_error(r, "drives.mapping", ""));
+  EXPECT_TRUE(has_error(r, "cup.source", "fifo:"));
+  EXPECT_TRUE(has_error(r, "cup.bias", ""));
+  EXPECT_TRUE(has_error(r, "cup.debounce_ms", ""));
+}
+
+}  // namespace
+}  // namespace robogame::config
