@@ -33,6 +33,13 @@ struct RobotConfig {
   double max_motor_rpm = 3000.0;               // ours: the drives' rated speed, a hard ceiling for setpoints
 };
 
+// The operator's local control socket (robogame-tool ctl).
+struct ControlConfig {
+  std::string socket = "/run/robogame/control.sock";  // empty = no control socket
+  std::string group;                                  // group allowed to connect; empty = service's group
+  std::int64_t mode = 0660;                           // permission bits of the socket file
+};
+
 struct Config {
   LoopConfig loop;
   LogConfig log;
@@ -41,6 +48,7 @@ struct Config {
   hal::can::CanParams can;
   hal::drive::DriveParams drives;  // max_motor_rpm comes from [robot]
   hal::gpio::CupSwitchParams cup;
+  ControlConfig control;
 };
 
 struct LoadResult {
@@ -64,5 +72,6 @@ void load_safety_section(ConfigReader& reader, controller::ControllerParams& out
 void load_can_section(ConfigReader& reader, hal::can::CanParams& out);
 void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out);
 void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out);
+void load_control_section(ConfigReader& reader, ControlConfig& out);
 
 }  // namespace robogame::config

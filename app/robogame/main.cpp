@@ -15,6 +15,7 @@
 #include "app/config/config.hpp"
 #include "app/logging/logging.hpp"
 #include "app/robogame/builtin_world.hpp"
+#include "app/robogame/control_server.hpp"
 #include "app/robogame/service_loop.hpp"
 #include "hal/systemd/service_notifier.hpp"
 
@@ -165,8 +166,22 @@ int main(int argc, char** argv) {
     return kExitRuntime;
   }
 
+  app::OperatorState operator_state;
+  app::ControlServer control(operator_state);
+  if (!cfg.control.socket.empty()) {
+    const app::ControlServerParams control_params{cfg.control.socket, cfg.control.group,
+                                                  static_cast<unsigned>(cfg.control.mode)};
+    if (control.start(control_params, error)) {
+      spdlog::info("control: listening on {}", cfg.control.socket);
+    } else {
+      // The robot is as safe without the socket; only operator control is missing, and the log says so.
+      spdlog::warn("control: {}; operator control is unavailable", error);
+    }
+  }
+
   app::BuiltinWorld world;
-  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, world, &notifier);
+  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, world,
+                        {&notifier, &operator_state});
   spdlog::info("robogame {}: model {}, built-in world", ROBOGAME_VERSION, cfg.robot.model);
   // The devices are up: from here systemd counts the service as started (Type=notify).
   notifier.notify_ready();
@@ -176,6 +191,7 @@ int main(int argc, char** argv) {
   }
   const int code = loop.run(g_stop, duration, error);
   notifier.notify_stopping();
+  control.stop();
   if (code != 0) {
     spdlog::error("loop: {}", error);
   } else {

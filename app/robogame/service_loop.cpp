@@ -9,13 +9,14 @@ namespace robogame::app {
 
 ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
                          const controller::ControllerParams& controller_params, Devices& devices,
-                         hal::ServiceNotifier* notifier)
+                         ServiceLoopLinks links)
     : params_(params),
       period_(core::from_seconds(1.0 / params.rate_hz)),
       health_interval_(core::from_seconds(params.health_interval_s)),
       controller_(controller_params),
       devices_(devices),
-      notifier_(notifier) {
+      notifier_(links.notifier),
+      operator_state_(links.operator_state) {
   stats_.period = period_;
 }
 
@@ -24,12 +25,24 @@ void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint6
   inputs_.loop_overrun = previous_overran_;
   devices_.read(now, inputs_);
   controller_.step(inputs_, outputs_);
+  if (operator_state_ != nullptr && (operator_state_->paused.load(std::memory_order_relaxed) ||
+                                     operator_state_->stopped.load(std::memory_order_relaxed))) {
+    outputs_.command = core::Twist2{};
+    outputs_.stop_reasons |= kStopOperator;
+  }
   devices_.write(now, outputs_);
   const core::TimePoint done = hal::monotonic_now();
   const core::Duration work = done - now;
   stats_.record(work, core::age(now, deadline), missed);
   // A tick that overran makes the next one stop the robot: its inputs were read against a late deadline.
   previous_overran_ = missed > 0 || work > period_;
+  if (operator_state_ != nullptr) {
+    operator_state_->publish({stats_.ticks(), stats_.overruns(), outputs_.stop_reasons,
+                              operator_state_->player_id.load(std::memory_order_relaxed),
+                              operator_state_->paused.load(std::memory_order_relaxed),
+                              operator_state_->stopped.load(std::memory_order_relaxed), outputs_.command.vx,
+                              outputs_.command.vy, outputs_.command.omega});
+  }
   if (notifier_ != nullptr && notifier_->watchdog_ping_interval() > core::Duration::zero() &&
       now >= next_watchdog_) {
     if (notifier_->ping_watchdog()) {

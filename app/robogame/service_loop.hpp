@@ -8,11 +8,21 @@
 #include <string>
 
 #include "app/robogame/devices.hpp"
+#include "app/robogame/operator_state.hpp"
 #include "app/robogame/tick_stats.hpp"
 #include "firmware/controller/controller.hpp"
 #include "hal/systemd/service_notifier.hpp"
 
 namespace robogame::app {
+
+// Stop reason of the service itself (beside the core's): the operator paused or stopped the robot.
+inline constexpr std::uint32_t kStopOperator = 1U << 31;
+
+// Optional parts the loop talks to besides the devices; each may be null.
+struct ServiceLoopLinks {
+  hal::ServiceNotifier* notifier = nullptr;  // systemd watchdog pings
+  OperatorState* operator_state = nullptr;   // requests from the control socket, status snapshots back
+};
 
 struct ServiceLoopParams {
   double rate_hz = 50.0;
@@ -21,10 +31,10 @@ struct ServiceLoopParams {
 
 class ServiceLoop {
  public:
-  // `notifier` (may be null) receives the systemd watchdog pings: one every half watchdog period, sent
-  // from the tick itself so that a stalled loop stops the pings and systemd restarts the service.
+  // links.notifier receives the systemd watchdog pings: one every half watchdog period, sent from the tick
+  // itself so that a stalled loop stops the pings and systemd restarts the service.
   ServiceLoop(const ServiceLoopParams& params, const controller::ControllerParams& controller_params,
-              Devices& devices, hal::ServiceNotifier* notifier = nullptr);
+              Devices& devices, ServiceLoopLinks links = {});
 
   // Runs ticks until `stop` becomes true or `duration` has passed (when given). Returns 0 on a clean stop,
   // 1 when the timer cannot be created (with `error` set).
@@ -54,6 +64,7 @@ class ServiceLoop {
   core::TimePoint next_health_{};
   bool previous_overran_ = false;
   hal::ServiceNotifier* notifier_;
+  OperatorState* operator_state_;
   core::TimePoint next_watchdog_{};
   std::uint64_t watchdog_pings_ = 0;
 };

@@ -106,7 +106,7 @@ TEST(ServiceNotifier, LoopPingsAtHalfTheWatchdogPeriod) {
   std::string error;
   ASSERT_TRUE(n.open(systemd.path(), std::chrono::milliseconds(200), error)) << error;
   app::BuiltinWorld world;
-  app::ServiceLoop loop({50.0, 60.0}, controller::ControllerParams{}, world, &n);
+  app::ServiceLoop loop({50.0, 60.0}, controller::ControllerParams{}, world, {&n, nullptr});
   const core::TimePoint t0 = core::time_from_ns(1'000'000'000);
   for (int i = 0; i < 50; ++i) {  // one second of ticks at 50 Hz, ping every 100 ms
     const core::TimePoint t = t0 + loop.period() * i;

@@ -1,0 +1,108 @@
+// robogame-tool ctl: talks to the running service over its local control socket.
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "app/robogame-tool/command.hpp"
+
+namespace robogame::tool {
+namespace {
+
+constexpr const char* kDefaultSocket = "/run/robogame/control.sock";
+constexpr int kReplyTimeoutMs = 3000;
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: robogame-tool ctl [--socket PATH] REQUEST\n"
+               "  status         print the service's status (JSON)\n"
+               "  player ID      set the current player (0 = unknown)\n"
+               "  pause          pause the game (the robot stands still)\n"
+               "  resume         resume after pause or stop\n"
+               "  stop           stop the robot until resume\n"
+               "default socket: %s\n"
+               "exit codes: 0 done, 1 the service refused or could not be reached, 2 usage error\n",
+               kDefaultSocket);
+}
+
+int run_ctl(std::span<const std::string_view> args) {
+  std::string socket_path = kDefaultSocket;
+  std::string request;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--help" || args[i] == "-h") {
+      usage(stdout);
+      return 0;
+    }
+    if (args[i] == "--socket") {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "ctl: --socket needs a path\n");
+        return 2;
+      }
+      socket_path = std::string(args[++i]);
+      continue;
+    }
+    request += (request.empty() ? "" : " ") + std::string(args[i]);
+  }
+  if (request.empty()) {
+    usage(stderr);
+    return 2;
+  }
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  if (socket_path.size() >= sizeof addr.sun_path) {
+    std::fprintf(stderr, "ctl: socket path too long: %s\n", socket_path.c_str());
+    return 2;
+  }
+  std::memcpy(addr.sun_path, socket_path.c_str(), socket_path.size());
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0 || connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    std::fprintf(stderr, "ctl: cannot reach the service at %s: %s\n", socket_path.c_str(),
+                 std::strerror(errno));
+    if (fd >= 0) {
+      close(fd);
+    }
+    return 1;
+  }
+  request += '\n';
+  if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(request.size())) {
+    std::fprintf(stderr, "ctl: sending the request failed: %s\n", std::strerror(errno));
+    close(fd);
+    return 1;
+  }
+  std::string reply;
+  char buf[512];
+  for (;;) {
+    pollfd pfd{fd, POLLIN, 0};
+    if (poll(&pfd, 1, kReplyTimeoutMs) <= 0) {
+      std::fprintf(stderr, "ctl: no reply from the service within %d ms\n", kReplyTimeoutMs);
+      close(fd);
+      return 1;
+    }
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n <= 0) {
+      break;
+    }
+    reply.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fd);
+  while (!reply.empty() && reply.back() == '\n') {
+    reply.pop_back();
+  }
+  if (reply.rfind("error:", 0) == 0) {
+    std::fprintf(stderr, "ctl: the service refused: %s\n", reply.c_str() + 7);
+    return 1;
+  }
+  std::printf("%s\n", reply.c_str());
+  return 0;
+}
+
+const CommandRegistration kRegistration{{"ctl", "operator control of the running service", run_ctl}};
+
+}  // namespace
+}  // namespace robogame::tool

@@ -1,0 +1,72 @@
+#include "app/robogame/control_protocol.hpp"
+
+#include <charconv>
+#include <cstdio>
+
+namespace robogame::app {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) {
+    s.remove_prefix(1);
+  }
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
+    s.remove_suffix(1);
+  }
+  return s;
+}
+
+std::string status_json(const StatusSnapshot& s) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "{\"ticks\":%llu,\"overruns\":%llu,\"stop_reasons\":%u,\"player\":%u,\"paused\":%s,"
+                "\"stopped\":%s,\"command\":{\"vx\":%.3f,\"vy\":%.3f,\"omega\":%.3f}}",
+                static_cast<unsigned long long>(s.ticks), static_cast<unsigned long long>(s.overruns),
+                s.stop_reasons, s.player_id, s.paused ? "true" : "false", s.stopped ? "true" : "false",
+                s.command_vx, s.command_vy, s.command_omega);
+  return buf;
+}
+
+}  // namespace
+
+std::string handle_control_request(std::string_view request, OperatorState& state) {
+  request = trim(request);
+  const std::size_t space = request.find(' ');
+  const std::string_view verb = request.substr(0, space);
+  const std::string_view arg =
+      space == std::string_view::npos ? std::string_view{} : trim(request.substr(space));
+  const bool has_arg = !arg.empty();
+
+  if (verb == "status" && !has_arg) {
+    return status_json(state.read());
+  }
+  if (verb == "player") {
+    std::uint32_t id = 0;
+    const auto [end, ec] = std::from_chars(arg.data(), arg.data() + arg.size(), id);
+    if (!has_arg || ec != std::errc{} || end != arg.data() + arg.size()) {
+      return "error: player needs an id from 0 to 4294967295, got '" + std::string(arg) + "'";
+    }
+    state.player_id.store(id);
+    return "ok";
+  }
+  if ((verb == "pause" || verb == "resume" || verb == "stop") && !has_arg) {
+    if (verb == "pause") {
+      state.paused.store(true);
+    } else if (verb == "stop") {
+      state.stopped.store(true);
+    } else {
+      state.paused.store(false);
+      state.stopped.store(false);
+    }
+    return "ok";
+  }
+  if (verb.empty()) {
+    return "error: empty request; one of status, player ID, pause, resume, stop";
+  }
+  if (verb == "status" || verb == "pause" || verb == "resume" || verb == "stop") {
+    return "error: " + std::string(verb) + " takes no argument";
+  }
+  return "error: unknown request '" + std::string(verb) + "'; one of status, player ID, pause, resume, stop";
+}
+
+}  // namespace robogame::app

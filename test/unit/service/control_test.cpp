@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <string>
+
+#include "app/robogame/builtin_world.hpp"
+#include "app/robogame/control_protocol.hpp"
+#include "app/robogame/control_server.hpp"
+#include "app/robogame/service_loop.hpp"
+
+namespace robogame::app {
+namespace {
+
+TEST(ControlProtocol, RequestsChangeOperatorState) {
+  OperatorState state;
+  EXPECT_EQ(handle_control_request("player 42", state), "ok");
+  EXPECT_EQ(state.player_id.load(), 42U);
+  EXPECT_EQ(handle_control_request("pause", state), "ok");
+  EXPECT_TRUE(state.paused.load());
+  EXPECT_EQ(handle_control_request("stop", state), "ok");
+  EXPECT_TRUE(state.stopped.load());
+  EXPECT_EQ(handle_control_request("resume\r", state), "ok");
+  EXPECT_FALSE(state.paused.load());
+  EXPECT_FALSE(state.stopped.load());
+}
+
+TEST(ControlProtocol, MalformedRequestsAreRefusedWithAReason) {
+  OperatorState state;
+  state.player_id = 7;
+  EXPECT_EQ(handle_control_request("player", state).rfind("error: player needs an id", 0), 0U);
+  EXPECT_EQ(handle_control_request("player -1", state).rfind("error: player needs an id", 0), 0U);
+  EXPECT_EQ(handle_control_request("player 99999999999", state).rfind("error: player needs an id", 0), 0U);
+  EXPECT_EQ(handle_control_request("player 3x", state).rfind("error: player needs an id", 0), 0U);
+  EXPECT_EQ(state.player_id.load(), 7U);  // nothing changed by a refused request
+  EXPECT_EQ(handle_control_request("pause now", state), "error: pause takes no argument");
+  EXPECT_FALSE(state.paused.load());
+  EXPECT_EQ(handle_control_request("dance", state).rfind("error: unknown request 'dance'", 0), 0U);
+  EXPECT_EQ(handle_control_request("", state).rfind("error: empty request", 0), 0U);
+}
+
+TEST(ControlProtocol, StatusReportsThePublishedSnapshot) {
+  OperatorState state;
+  StatusSnapshot s;
+  s.ticks = 12;
+  s.player_id = 3;
+  s.paused = true;
+  state.publish(s);
+  const std::string json = handle_control_request("status", state);
+  EXPECT_NE(json.find("\"ticks\":12"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"player\":3"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"paused\":true"), std::string::npos) << json;
+}
+
+std::string ask(const std::string& path, const std::string& request) {
+  const int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    close(fd);
+    return "<connect failed>";
+  }
+  EXPECT_EQ(send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
+  std::string reply;
+  char buf[512];
+  ssize_t n = 0;
+  while ((n = read(fd, buf, sizeof buf)) > 0) {
+    reply.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fd);
+  return reply;
+}
+
+class ControlServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/robogame-ctl-XXXXXX";
+    dir_ = mkdtemp(tmpl);
+    path_ = dir_ + "/control.sock";
+  }
+  void TearDown() override { rmdir(dir_.c_str()); }
+  std::string dir_;
+  std::string path_;
+};
+
+TEST_F(ControlServerTest, ServesRequestsWithTheConfiguredMode) {
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  ASSERT_TRUE(server.start({path_, "", 0660}, error)) << error;
+  struct stat st {};
+  ASSERT_EQ(stat(path_.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISSOCK(st.st_mode));
+  EXPECT_EQ(st.st_mode & 0777, 0660U);
+  EXPECT_EQ(ask(path_, "player 5\n"), "ok\n");
+  EXPECT_EQ(state.player_id.load(), 5U);
+  EXPECT_EQ(ask(path_, std::string(300, 'x') + "\n"), "error: request longer than 128 bytes\n");
+  EXPECT_EQ(ask(path_, "stop\n"), "ok\n");
+  EXPECT_TRUE(state.stopped.load());
+  server.stop();
+  EXPECT_NE(access(path_.c_str(), F_OK), 0);  // socket file removed
+}
+
+TEST_F(ControlServerTest, UnknownGroupIsAClearError) {
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  EXPECT_FALSE(server.start({path_, "no-such-group-robogame", 0660}, error));
+  EXPECT_NE(error.find("no group named 'no-such-group-robogame'"), std::string::npos) << error;
+}
+
+TEST(ServiceLoopOperator, PauseAndStopGiveZeroVelocityOnTheSameTick) {
+  BuiltinWorld world;
+  OperatorState state;
+  ServiceLoop loop({50.0, 60.0}, controller::ControllerParams{}, world, {nullptr, &state});
+  const core::TimePoint t0 = core::time_from_ns(5'000'000'000);
+  loop.tick(t0, t0, 0);
+  EXPECT_EQ(loop.last_outputs().stop_reasons & kStopOperator, 0U);
+  state.paused = true;
+  loop.tick(t0 + loop.period(), t0 + loop.period(), 0);
+  EXPECT_NE(loop.last_outputs().stop_reasons & kStopOperator, 0U);
+  EXPECT_EQ(loop.last_outputs().command, core::Twist2{});
+  EXPECT_TRUE(state.read().paused);
+  EXPECT_EQ(state.read().ticks, 2U);
+}
+
+}  // namespace
+}  // namespace robogame::app
