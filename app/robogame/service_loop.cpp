@@ -23,6 +23,9 @@ ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
 void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint64_t missed) {
   inputs_.now = now;
   inputs_.loop_overrun = previous_overran_;
+  if (operator_state_ != nullptr) {
+    inputs_.player_id = operator_state_->player_id.load(std::memory_order_relaxed);
+  }
   devices_.read(now, inputs_);
   controller_.step(inputs_, outputs_);
   if (operator_state_ != nullptr && (operator_state_->paused.load(std::memory_order_relaxed) ||

@@ -127,5 +127,30 @@ TEST(ServiceLoopOperator, PauseAndStopGiveZeroVelocityOnTheSameTick) {
   EXPECT_EQ(state.read().ticks, 2U);
 }
 
+// Sees the player id that the loop hands to the core.
+class PlayerProbe final : public Devices {
+ public:
+  void read(core::TimePoint now, controller::Inputs& in) override {
+    world.read(now, in);
+    last_player = in.player_id;
+  }
+  void write(core::TimePoint now, const controller::Outputs& out) override { world.write(now, out); }
+  BuiltinWorld world;
+  cbr::PlayerId last_player = 99;
+};
+
+TEST(ServiceLoopOperator, PlayerIdReachesTheCoreInputs) {
+  PlayerProbe devices;
+  OperatorState state;
+  ServiceLoop loop({50.0, 60.0}, controller::ControllerParams{}, devices, {nullptr, &state});
+  const core::TimePoint t0 = core::time_from_ns(5'000'000'000);
+  loop.tick(t0, t0, 0);
+  state.player_id = 12;
+  loop.tick(t0 + loop.period(), t0 + loop.period(), 0);
+  loop.tick(t0 + loop.period() * 2, t0 + loop.period() * 2, 0);
+  EXPECT_EQ(devices.last_player, 12U);
+  EXPECT_EQ(state.read().player_id, 12U);
+}
+
 }  // namespace
 }  // namespace robogame::app
