@@ -1,0 +1,1 @@
+robogame_add_test(scip_test SOURCES scip_test.cpp decoder_test.cpp LIBS robogame_scip robogame_alloc_counter)
