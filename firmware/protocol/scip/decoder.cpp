@@ -252,6 +252,11 @@ bool Decoder::on_idle_line(const char* line, std::size_t len) {
   }
   const std::size_t skip = echo_start(std::string_view(line + start, len - start));
   start += skip;
+  if (!is_upper(line[start])) {
+    // Every SCIP command starts with a capital letter: this is not an echo.
+    counters_.garbage_bytes += len;
+    return false;
+  }
   counters_.garbage_bytes += start;
   begin_reply(line + start, len - start);
   return false;
@@ -308,10 +313,14 @@ void Decoder::fail(ReplyError e) {
 void Decoder::on_status_line(const char* line, std::size_t len) {
   // A status always starts with a digit; a line starting with two capitals is an echo, so the line taken
   // for an echo was garbage: start over on this one.
-  if (len >= 2 && is_upper(line[0]) && is_upper(line[1])) {
-    counters_.garbage_bytes += reply_.echo_len + 1U;
+  std::size_t start = len;
+  while (start > 0 && is_printable(line[start - 1])) {
+    --start;
+  }
+  if (len - start >= 2 && is_upper(line[start]) && is_upper(line[start + 1])) {
+    counters_.garbage_bytes += reply_.echo_len + 1U + start;
     ++counters_.reanchored;
-    begin_reply(line, len);
+    begin_reply(line + start, len - start);
     return;
   }
   Reply& r = reply_;

@@ -1,0 +1,167 @@
+#pragma once
+// Hokuyo URG-04LX driver over SCIP 2.0. Non-blocking: the loop calls poll(now) whenever the port's fd is
+// readable or next_deadline() has passed; each call makes at most one poll(2) (none when the caller passes
+// the events it got) and one read(2) per 4 KiB waiting. Connect sequence, streaming and fault recovery are
+// one state machine (docs/laser.md):
+//   closed --open ok--> draining (LF, QT, wait for silence) --> SCIP2.0 --> VV --> PP --> II --> MD ack
+//          --> streaming
+// Any timeout, hang-up, sensor fault status, repeated timestamp or run of bad replies closes the port and
+// goes back to closed; reopening waits a back-off that doubles up to backoff_max, so an unplugged sensor
+// costs one open attempt per backoff_max.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "firmware/core/laser_scan.hpp"
+#include "firmware/core/time.hpp"
+#include "firmware/protocol/scip/decoder.hpp"
+#include "hal/serial/serial_port.hpp"
+#include "hal/urg/clock_mapper.hpp"
+
+namespace robogame::hal::urg {
+
+using namespace std::chrono_literals;
+
+struct UrgParams {
+  std::string device = "/dev/ttyACM0";  // a stable udev path (/dev/serial/by-id/...) survives renumbering
+  int baud = 115200;                     // ignored by USB CDC-ACM, used on a real UART
+  std::uint8_t cluster = 1;              // steps merged per value (1 = full resolution)
+  std::uint8_t scan_interval = 0;        // scans skipped between two sent
+  core::Duration reply_timeout = 500ms;  // for each reply of the connect sequence
+  core::Duration drain_quiet = 100ms;    // silence that ends the drain after QT
+  core::Duration drain_max = 1500ms;     // a sensor that will not go quiet is a fault
+  core::Duration scan_timeout = 300ms;   // no scan for this long while streaming: close and reopen
+  core::Duration stale_after = 250ms;    // the laser is stale for the core when its newest scan is older
+  core::Duration backoff_initial = 100ms;
+  core::Duration backoff_max = 1000ms;
+  int max_consecutive_errors = 4;  // bad replies in a row before a reconnect (urg_node uses 4 too)
+  int max_repeated_timestamps = 1; // identical timestamps in a row before a reconnect (stuck sensor)
+};
+
+enum class UrgState : std::uint8_t { kClosed, kDraining, kSwitching, kVersion, kParams, kInfo, kStarting, kStreaming };
+std::string_view to_string(UrgState s);
+
+// Why the driver last closed the port.
+enum class UrgFault : std::uint8_t {
+  kNone,
+  kOpenFailed,
+  kHangup,
+  kIoError,
+  kTimeout,
+  kNoisyDrain,        // the sensor did not go quiet after QT
+  kRefused,           // a connect step's reply had an error status or bad parameters
+  kSensorFault,       // status 21-97 while streaming
+  kRepeatedTimestamp,
+  kTooManyErrors,
+};
+std::string_view to_string(UrgFault f);
+
+struct UrgCounters {
+  std::uint64_t scans = 0;            // scans handed out
+  std::uint64_t checksum_errors = 0;  // replies rejected by a checksum (scan skipped)
+  std::uint64_t malformed = 0;        // replies rejected for another reason
+  std::uint64_t sensor_faults = 0;    // status 21-97
+  std::uint64_t resumed = 0;          // status 98
+  std::uint64_t timeouts = 0;
+  std::uint64_t hangups = 0;
+  std::uint64_t io_errors = 0;
+  std::uint64_t repeated_timestamps = 0;
+  std::uint64_t open_attempts = 0;
+  std::uint64_t open_failures = 0;
+  std::uint64_t connects = 0;         // streaming starts
+  std::uint64_t closes = 0;
+  std::uint64_t polls = 0;            // poll() calls
+  std::uint64_t reads = 0;            // read(2) calls
+  std::uint64_t bytes = 0;
+  std::uint64_t info_warnings = 0;    // bad checksums on VV/PP/II lines
+};
+
+// What the connect sequence learnt (fixed buffers: reconnecting does not allocate).
+struct SensorInfo {
+  std::array<char, 64> product{};
+  std::array<char, 48> firmware{};
+  std::array<char, 32> serial{};
+  std::uint32_t dmin_mm = 0, dmax_mm = 0, ares = 0, amin = 0, amax = 0, afrt = 0, scan_rpm = 0;
+  bool valid = false;
+};
+
+enum class PollStatus : std::uint8_t {
+  kIdle,   // nothing new
+  kScan,   // `scan` points at a new scan
+  kFault,  // the port was closed in this call (see last_fault())
+};
+
+struct PollResult {
+  PollStatus status = PollStatus::kIdle;
+  const core::LaserScan* scan = nullptr;  // valid until the next poll()
+};
+
+class UrgDriver {
+ public:
+  static constexpr short kNoEvents = -1;
+
+  explicit UrgDriver(UrgParams params);
+  UrgDriver(const UrgDriver&) = delete;
+  UrgDriver& operator=(const UrgDriver&) = delete;
+
+  // Advances the state machine at host time `now`. `revents` are the poll events of fd() if the caller
+  // polled it, kNoEvents to let the driver look (one poll(2) with zero timeout). Returns kScan with the new
+  // scan, kFault when the port was just closed, else kIdle; never blocks, never throws.
+  PollResult poll(core::TimePoint now, short revents = kNoEvents);
+  // The latest time at which poll() must be called again even without input.
+  core::TimePoint next_deadline() const { return deadline_; }
+  // The port's fd to wait on (POLLIN), -1 while closed.
+  int fd() const { return port_.fd(); }
+  // True when the core must not use the laser: not streaming, or the newest scan is older than stale_after.
+  bool stale(core::TimePoint now) const;
+  // Closes the port (stops streaming with QT first if possible). Returns nothing; cannot fail.
+  void close();
+
+  UrgState state() const { return state_; }
+  UrgFault last_fault() const { return last_fault_; }
+  const UrgCounters& counters() const { return counters_; }
+  const protocol::scip::DecoderCounters& decoder_counters() const { return decoder_.counters(); }
+  const SensorInfo& sensor_info() const { return info_; }
+  const core::LaserScan& last_scan() const { return scan_; }
+  const ClockMapper& clock() const { return clock_; }
+  std::uint64_t syscalls() const { return port_.syscalls(); }
+  const std::string& last_error() const { return port_.last_error(); }
+
+ private:
+  void try_open(core::TimePoint now);
+  void fault(UrgFault f, core::TimePoint now);
+  bool send(std::string_view command);
+  void enter(UrgState s, core::TimePoint deadline);
+  bool read_input(core::TimePoint now, PollResult& result);
+  void on_reply(const protocol::scip::Reply& r, core::TimePoint now, PollResult& result);
+  void on_scan(const protocol::scip::Reply& r, core::TimePoint now, PollResult& result);
+  void on_timer(core::TimePoint now);
+  bool take_params(const protocol::scip::Reply& r);
+  void start_streaming(core::TimePoint now);
+
+  UrgParams params_;
+  serial::SerialPort port_;
+  protocol::scip::Decoder decoder_;
+  protocol::scip::TimestampUnwrapper unwrap_;
+  ClockMapper clock_;
+  UrgState state_ = UrgState::kClosed;
+  UrgFault last_fault_ = UrgFault::kNone;
+  core::TimePoint deadline_{};       // state timeout (or reopen time while closed)
+  core::TimePoint drain_started_{};
+  core::TimePoint last_scan_rx_{};   // host time the newest scan arrived
+  core::Duration backoff_{};
+  bool have_scan_ = false;
+  bool have_last_ts_ = false;
+  std::uint32_t last_ts_ = 0;
+  int consecutive_errors_ = 0;
+  int repeated_ts_ = 0;
+  SensorInfo info_{};
+  UrgCounters counters_{};
+  core::LaserScan scan_{};
+  std::array<std::uint8_t, 4096> rx_{};
+};
+
+}  // namespace robogame::hal::urg
