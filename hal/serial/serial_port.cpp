@@ -42,7 +42,8 @@ SerialStatus SerialPort::open(const std::string& device, int baud) {
     return SerialStatus::kOpenFailed;
   }
   const bool configured = sp_set_baudrate(port_, baud) == SP_OK && sp_set_bits(port_, 8) == SP_OK &&
-                          sp_set_parity(port_, SP_PARITY_NONE) == SP_OK && sp_set_stopbits(port_, 1) == SP_OK &&
+                          sp_set_parity(port_, SP_PARITY_NONE) == SP_OK &&
+                          sp_set_stopbits(port_, 1) == SP_OK &&
                           sp_set_flowcontrol(port_, SP_FLOWCONTROL_NONE) == SP_OK;
   if (!configured) {
     last_error_ = sp_error_text("port settings");

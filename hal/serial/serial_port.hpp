@@ -19,8 +19,8 @@ enum class SerialStatus : std::uint8_t {
   kOpenFailed,    // the device exists but could not be opened
   kConfigFailed,  // baud rate or framing refused
   kNotOpen,
-  kIoError,       // read or write failed (the device is gone or broken)
-  kWouldBlock,    // the kernel took only part of a write
+  kIoError,     // read or write failed (the device is gone or broken)
+  kWouldBlock,  // the kernel took only part of a write
 };
 
 enum class WaitResult : std::uint8_t {

@@ -67,7 +67,8 @@ void ClockMapper::refit() {
   const double ref = blocks_[newest].sensor_ms;
   double lowest = 0.0;
   for (std::size_t i = 0; i < block_count_; ++i) {
-    const double d = static_cast<double>(blocks_[i].min_delta_ns) - drift_ * 1e6 * (blocks_[i].sensor_ms - ref);
+    const double d =
+        static_cast<double>(blocks_[i].min_delta_ns) - drift_ * 1e6 * (blocks_[i].sensor_ms - ref);
     lowest = i == 0 ? d : std::min(lowest, d);
   }
   ref_ms_ = static_cast<std::int64_t>(ref);

@@ -49,9 +49,9 @@ class ClockMapper {
   Block current_{};
   std::size_t current_n_ = 0;
   std::size_t samples_ = 0;
-  std::int64_t ref_ms_ = 0;      // sensor time the line is anchored at
-  std::int64_t offset_ns_ = 0;   // host - sensor at ref_ms_
-  double drift_ = 0.0;           // d(host - sensor)/d(sensor)
+  std::int64_t ref_ms_ = 0;     // sensor time the line is anchored at
+  std::int64_t offset_ns_ = 0;  // host - sensor at ref_ms_
+  double drift_ = 0.0;          // d(host - sensor)/d(sensor)
 };
 
 }  // namespace robogame::hal::urg

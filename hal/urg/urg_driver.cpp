@@ -113,8 +113,7 @@ PollResult UrgDriver::poll(core::TimePoint now, short revents) {
     }
     return result;
   }
-  const serial::WaitResult w =
-      revents == kNoEvents ? port_.wait(0) : serial::SerialPort::classify(revents);
+  const serial::WaitResult w = revents == kNoEvents ? port_.wait(0) : serial::SerialPort::classify(revents);
   if (w == serial::WaitResult::kHangup) {
     ++counters_.hangups;
     fault(UrgFault::kHangup, now);
@@ -251,7 +250,8 @@ bool UrgDriver::take_params(const scip::Reply& r) {
                   info_number(r, "ARES", i.ares) && info_number(r, "AMIN", i.amin) &&
                   info_number(r, "AMAX", i.amax) && info_number(r, "AFRT", i.afrt) &&
                   info_number(r, "SCAN", i.scan_rpm);
-  i.valid = ok && i.ares > 0 && i.amin <= i.amax && i.amax <= 9999 && i.dmin_mm < i.dmax_mm && i.scan_rpm > 0 &&
+  i.valid = ok && i.ares > 0 && i.amin <= i.amax && i.amax <= 9999 && i.dmin_mm < i.dmax_mm &&
+            i.scan_rpm > 0 &&
             (i.amax - i.amin) / std::max<std::uint32_t>(params_.cluster, 1) < core::kMaxBeams;
   return i.valid;
 }

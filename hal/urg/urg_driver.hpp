@@ -26,7 +26,7 @@ namespace robogame::hal::urg {
 using namespace std::chrono_literals;
 
 struct UrgParams {
-  std::string device = "/dev/ttyACM0";  // a stable udev path (/dev/serial/by-id/...) survives renumbering
+  std::string device = "/dev/ttyACM0";   // a stable udev path (/dev/serial/by-id/...) survives renumbering
   int baud = 115200;                     // ignored by USB CDC-ACM, used on a real UART
   std::uint8_t cluster = 1;              // steps merged per value (1 = full resolution)
   std::uint8_t scan_interval = 0;        // scans skipped between two sent
@@ -37,11 +37,20 @@ struct UrgParams {
   core::Duration stale_after = 250ms;    // the laser is stale for the core when its newest scan is older
   core::Duration backoff_initial = 100ms;
   core::Duration backoff_max = 1000ms;
-  int max_consecutive_errors = 4;  // bad replies in a row before a reconnect (urg_node uses 4 too)
-  int max_repeated_timestamps = 1; // identical timestamps in a row before a reconnect (stuck sensor)
+  int max_consecutive_errors = 4;   // bad replies in a row before a reconnect (urg_node uses 4 too)
+  int max_repeated_timestamps = 1;  // identical timestamps in a row before a reconnect (stuck sensor)
 };
 
-enum class UrgState : std::uint8_t { kClosed, kDraining, kSwitching, kVersion, kParams, kInfo, kStarting, kStreaming };
+enum class UrgState : std::uint8_t {
+  kClosed,
+  kDraining,
+  kSwitching,
+  kVersion,
+  kParams,
+  kInfo,
+  kStarting,
+  kStreaming
+};
 std::string_view to_string(UrgState s);
 
 // Why the driver last closed the port.
@@ -51,9 +60,9 @@ enum class UrgFault : std::uint8_t {
   kHangup,
   kIoError,
   kTimeout,
-  kNoisyDrain,        // the sensor did not go quiet after QT
-  kRefused,           // a connect step's reply had an error status or bad parameters
-  kSensorFault,       // status 21-97 while streaming
+  kNoisyDrain,   // the sensor did not go quiet after QT
+  kRefused,      // a connect step's reply had an error status or bad parameters
+  kSensorFault,  // status 21-97 while streaming
   kRepeatedTimestamp,
   kTooManyErrors,
 };
@@ -71,12 +80,12 @@ struct UrgCounters {
   std::uint64_t repeated_timestamps = 0;
   std::uint64_t open_attempts = 0;
   std::uint64_t open_failures = 0;
-  std::uint64_t connects = 0;         // streaming starts
+  std::uint64_t connects = 0;  // streaming starts
   std::uint64_t closes = 0;
-  std::uint64_t polls = 0;            // poll() calls
-  std::uint64_t reads = 0;            // read(2) calls
+  std::uint64_t polls = 0;  // poll() calls
+  std::uint64_t reads = 0;  // read(2) calls
   std::uint64_t bytes = 0;
-  std::uint64_t info_warnings = 0;    // bad checksums on VV/PP/II lines
+  std::uint64_t info_warnings = 0;  // bad checksums on VV/PP/II lines
 };
 
 // What the connect sequence learnt (fixed buffers: reconnecting does not allocate).
@@ -149,9 +158,9 @@ class UrgDriver {
   ClockMapper clock_;
   UrgState state_ = UrgState::kClosed;
   UrgFault last_fault_ = UrgFault::kNone;
-  core::TimePoint deadline_{};       // state timeout (or reopen time while closed)
+  core::TimePoint deadline_{};  // state timeout (or reopen time while closed)
   core::TimePoint drain_started_{};
-  core::TimePoint last_scan_rx_{};   // host time the newest scan arrived
+  core::TimePoint last_scan_rx_{};  // host time the newest scan arrived
   core::Duration backoff_{};
   bool have_scan_ = false;
   bool have_last_ts_ = false;

@@ -304,7 +304,7 @@ TEST(ScipDecoder, ResynchronisesAfterGarbageAndTruncation) {
   std::string stream;
   stream += "\x01\xff\x80garbage";  // binary garbage glued to the next echo
   stream += good;
-  stream += "noise line\n";  // a printable garbage line before an echo
+  stream += "noise line\nJUNK\n";  // printable garbage lines before an echo
   stream += good;
   stream += good.substr(0, 700);  // cut in the middle of a data line ...
   stream += "\n\n";               // ... and the link recovers

@@ -12,16 +12,18 @@ TEST(ClockMapper, FindsOffsetAndDriftUnderRandomLatency) {
   ClockMapper m;
   std::mt19937 rng(11);
   std::exponential_distribution<double> latency_ms(1.0 / 3.0);  // mean 3 ms, always >= 0
-  const double drift = 80e-6;                                    // host clock runs 80 ppm fast
+  const double drift = 80e-6;                                   // host clock runs 80 ppm fast
   const std::int64_t offset_ns = 123'456'789'000;
   double worst_ms = 0.0;
   for (int i = 0; i < 600; ++i) {  // 60 s at 10 Hz
     const std::int64_t sensor_ms = 5000 + 100 * i;
-    const double true_host_ns = static_cast<double>(offset_ns) + static_cast<double>(sensor_ms) * 1e6 * (1.0 + drift);
+    const double true_host_ns =
+        static_cast<double>(offset_ns) + static_cast<double>(sensor_ms) * 1e6 * (1.0 + drift);
     const double arrival = true_host_ns + latency_ms(rng) * 1e6;
     m.add(sensor_ms, core::time_from_ns(static_cast<std::int64_t>(arrival)));
     if (i > 300) {
-      const double err_ms = std::abs(static_cast<double>(core::to_ns(m.to_host(sensor_ms))) - true_host_ns) / 1e6;
+      const double err_ms =
+          std::abs(static_cast<double>(core::to_ns(m.to_host(sensor_ms))) - true_host_ns) / 1e6;
       worst_ms = std::max(worst_ms, err_ms);
     }
   }

@@ -23,9 +23,9 @@ namespace {
 using namespace std::chrono_literals;
 
 core::TimePoint host_now() {
-  return core::time_from_ns(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-          .count());
+  return core::time_from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::steady_clock::now().time_since_epoch())
+                                .count());
 }
 
 // Value the scene gives to step s of the scan at sensor time ts (error code 3 every 100th step).
@@ -177,8 +177,8 @@ TEST_F(UrgDriverTest, ConnectsFromScip11AndStreams100Scans) {
   }
   EXPECT_FALSE(driver_->stale(host_now()));
   // At most 4 system calls per scan on the receive path (poll + read per wake-up, counted by the port).
-  std::printf("wake-ups per scan %.2f, reads per scan %.2f\n",
-              static_cast<double>(loop.wakeups) / 100.0, static_cast<double>(c.reads) / 100.0);
+  std::printf("wake-ups per scan %.2f, reads per scan %.2f\n", static_cast<double>(loop.wakeups) / 100.0,
+              static_cast<double>(c.reads) / 100.0);
 }
 
 TEST_F(UrgDriverTest, BadChecksumLosesOneScanWithoutReconnecting) {
@@ -268,10 +268,11 @@ TEST_F(UrgDriverTest, UnplugIsStaleAtOnceIdlesAndReplugResumes) {
   ASSERT_TRUE(stream(loop, 3));
   const double resume_ms = core::to_seconds(loop.scans[loop.scans.size() - 3].at - replugged_at) * 1e3;
   EXPECT_EQ(driver_->counters().connects, 2U);
-  std::printf("first pty %s, second %s; stale %.1f ms after unplug; %llu wake-ups in 3 s unplugged; first scan "
-              "%.0f ms after replug\n",
-              first_pty.c_str(), emulator_->slave_path().c_str(), stale_ms,
-              static_cast<unsigned long long>(idle_wakeups), resume_ms);
+  std::printf(
+      "first pty %s, second %s; stale %.1f ms after unplug; %llu wake-ups in 3 s unplugged; first scan "
+      "%.0f ms after replug\n",
+      first_pty.c_str(), emulator_->slave_path().c_str(), stale_ms,
+      static_cast<unsigned long long>(idle_wakeups), resume_ms);
 }
 
 TEST_F(UrgDriverTest, CopesWithASensorStillStreaming) {

@@ -34,7 +34,8 @@ int __lxstat(int ver, const char* path, struct stat* st) {
     fake_link_stat(st);
     return 0;
   }
-  int (*real)(int, const char*, struct stat*) = (int (*)(int, const char*, struct stat*))dlsym(RTLD_NEXT, "__lxstat");
+  int (*real)(int, const char*, struct stat*) =
+      (int (*)(int, const char*, struct stat*))dlsym(RTLD_NEXT, "__lxstat");
   if (real == NULL) {
     errno = ENOSYS;
     return -1;
@@ -64,7 +65,8 @@ ssize_t readlink(const char* path, char* buf, size_t size) {
     memcpy(buf, kFakeLink, n);
     return (ssize_t)n;
   }
-  ssize_t (*real)(const char*, char*, size_t) = (ssize_t (*)(const char*, char*, size_t))dlsym(RTLD_NEXT, "readlink");
+  ssize_t (*real)(const char*, char*, size_t) =
+      (ssize_t(*)(const char*, char*, size_t))dlsym(RTLD_NEXT, "readlink");
   if (real == NULL) {
     errno = ENOSYS;
     return -1;

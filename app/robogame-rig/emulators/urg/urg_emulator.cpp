@@ -120,7 +120,8 @@ bool UrgEmulator::open_pty() {
   const char* name = ::ttyname(slave);
   const std::string tmp = params_.link_path + ".new";
   ::unlink(tmp.c_str());
-  if (name == nullptr || ::symlink(name, tmp.c_str()) != 0 || ::rename(tmp.c_str(), params_.link_path.c_str()) != 0) {
+  if (name == nullptr || ::symlink(name, tmp.c_str()) != 0 ||
+      ::rename(tmp.c_str(), params_.link_path.c_str()) != 0) {
     error_ = std::string("symlink ") + params_.link_path + ": " + std::strerror(errno);
     ::close(master);
     ::close(slave);
@@ -472,7 +473,8 @@ void UrgEmulator::send_scan(Clock::time_point now, bool single) {
   std::string echo;
   if (single) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "G%c%04d%04d%02d", md_three_char_ ? 'D' : 'S', md_first_, md_last_, md_cluster_);
+    std::snprintf(buf, sizeof buf, "G%c%04d%04d%02d", md_three_char_ ? 'D' : 'S', md_first_, md_last_,
+                  md_cluster_);
     echo = buf;
   } else {
     const int remaining = md_forever_ ? 0 : std::max(md_remaining_ - 1, 0);

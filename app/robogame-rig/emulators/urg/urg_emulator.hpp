@@ -24,10 +24,10 @@ namespace robogame::rig {
 using UrgScene = std::function<void(std::uint32_t timestamp_ms, std::span<std::uint32_t> ranges_mm)>;
 
 struct UrgEmulatorParams {
-  std::string link_path;                          // stable symlink to the current pty slave (required)
+  std::string link_path;  // stable symlink to the current pty slave (required)
   std::chrono::nanoseconds scan_period = std::chrono::milliseconds(100);  // 600 rpm
-  std::uint32_t start_timestamp_ms = 0;           // sensor clock at power-up (set near 2^24 to test the wrap)
-  bool start_in_scip2 = false;                    // real URG-04LX: false
+  std::uint32_t start_timestamp_ms = 0;  // sensor clock at power-up (set near 2^24 to test the wrap)
+  bool start_in_scip2 = false;           // real URG-04LX: false
 };
 
 struct UrgEmulatorCounters {
@@ -53,8 +53,8 @@ class UrgEmulator {
   void stop();
 
   // Fault knobs. unplug(): the pty disappears (the host sees a hang-up) and the symlink is removed;
-  // replug(): a new pty (usually under a new /dev/pts number), the symlink points at it, the sensor is freshly
-  // powered (SCIP 1.1, laser off). Both return when done.
+  // replug(): a new pty (usually under a new /dev/pts number), the symlink points at it, the sensor is
+  // freshly powered (SCIP 1.1, laser off). Both return when done.
   void unplug();
   void replug();
   // The next `n` scans carry a wrong checksum on one data line.
