@@ -5,3 +5,4 @@ target_compile_definitions(robogame-tool PRIVATE ROBOGAME_VERSION="${PROJECT_VER
 target_link_libraries(robogame-tool PRIVATE robogame_warnings)
 # Libraries that commands need are linked here, one line each.
 target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception)
+target_link_libraries(robogame-tool PRIVATE robogame_scip)

@@ -104,7 +104,8 @@ struct Reply {
 
   std::string_view echo() const { return {echo_chars.data(), echo_len}; }
   std::string_view status() const { return {status_chars.data(), status_len}; }
-  std::string_view command() const { return echo().substr(0, 2); }
+  // The command's name: "SCIP2.0" or the echo's first two letters.
+  std::string_view command() const { return echo().substr(0, echo().substr(0, 7) == "SCIP2.0" ? 7 : 2); }
   bool ok() const { return error == ReplyError::kNone; }
   // A complete, checksum-clean scan with a timestamp.
   bool is_scan() const { return ok() && kind == CommandKind::kScan && has_timestamp; }

@@ -1,0 +1,1 @@
+robogame_add_subfolders()
