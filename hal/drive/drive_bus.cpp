@@ -601,9 +601,11 @@ WheelFeedback DriveBus::feedback() const {
   const controller::DeviceStatus s = status();
   f.valid = s.ok;
   f.stamp = s.stamp;
+  f.positions_valid = params_.map_position;
   for (std::size_t i = 0; i < kDrives; ++i) {
     f.motor_rpm[i] = drives_[i].report.velocity_rpm;
     f.position_counts[i] = drives_[i].report.position_counts;
+    f.positions_valid = f.positions_valid && drives_[i].report.position_seen;
   }
   return f;
 }

@@ -120,8 +120,9 @@ struct DriveCounters {
 struct WheelFeedback {
   std::array<double, kDrives> motor_rpm{};
   std::array<std::int32_t, kDrives> position_counts{};
-  core::TimePoint stamp{};  // the oldest of the three latest TPDO1s
-  bool valid = false;       // all three running and fresh
+  core::TimePoint stamp{};       // the oldest of the three latest TPDO1s
+  bool valid = false;            // all three running and fresh
+  bool positions_valid = false;  // position_counts came from TPDO2 of all three
 };
 
 enum class BusPhase : std::uint8_t {
