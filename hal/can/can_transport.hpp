@@ -51,7 +51,7 @@ struct CanCounters {
   std::uint64_t rx_filtered = 0;      // data frames no filter accepted
   std::uint64_t rx_unsupported = 0;   // extended, remote or malformed records
   std::uint64_t rx_error_frames = 0;  // error frames (bus state reports)
-  std::uint64_t rx_overflow = 0;      // reads that stopped at the caller's capacity
+  std::uint64_t rx_overflow = 0;      // reads that stopped at the capacity or max_frames_per_read
   std::uint64_t tx_frames = 0;
   std::uint64_t tx_dropped = 0;  // EAGAIN / ENOBUFS: the kernel's queue was full
   std::uint64_t tx_errors = 0;
