@@ -1,10 +1,14 @@
 #include "hal/serial/serial_port.hpp"
 
+#include <fcntl.h>
 #include <libserialport.h>
 #include <poll.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <climits>
 #include <cstdlib>
+#include <cstring>
 
 namespace robogame::hal::serial {
 namespace {
@@ -56,6 +60,13 @@ SerialStatus SerialPort::open(const std::string& device, int baud) {
     close();
     return SerialStatus::kOpenFailed;
   }
+  // Reads go straight to the handle and must never wait (libserialport opens it non-blocking; make sure).
+  const int flags = ::fcntl(handle, F_GETFL);
+  if (flags < 0 || ::fcntl(handle, F_SETFL, flags | O_NONBLOCK) != 0) {
+    last_error_ = std::string("fcntl O_NONBLOCK: ") + std::strerror(errno);
+    close();
+    return SerialStatus::kOpenFailed;
+  }
   fd_ = handle;
   last_error_.clear();
   return SerialStatus::kOk;
@@ -74,10 +85,15 @@ SerialPort::ReadResult SerialPort::read_available(std::span<std::uint8_t> buf) {
   if (port_ == nullptr) {
     return {SerialStatus::kNotOpen, 0};
   }
+  // read(2) on the port's handle rather than sp_nonblocking_read: libserialport 0.1.1 looks up its debug
+  // environment variable on every call, which costs more than the whole decode of a scan.
   ++syscalls_;
-  const sp_return r = sp_nonblocking_read(port_, buf.data(), buf.size());
+  const ssize_t r = ::read(fd_, buf.data(), buf.size());
   if (r < 0) {
-    last_error_ = sp_error_text("read");
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
+      return {SerialStatus::kOk, 0};
+    }
+    last_error_ = std::string("read: ") + std::strerror(errno);
     return {SerialStatus::kIoError, 0};
   }
   return {SerialStatus::kOk, static_cast<std::size_t>(r)};

@@ -417,9 +417,13 @@ void UrgDriver::on_scan(const scip::Reply& r, core::TimePoint now, PollResult& r
   const std::size_t n = std::min<std::size_t>(r.range_count, core::kMaxBeams);
   const std::uint32_t lo = i.dmin_mm;
   const std::uint32_t hi = i.dmax_mm;
+  // Branch-free so that it vectorises: out-of-limit values (error codes included) become 0.
+  const std::uint32_t* in = r.ranges_mm.data();
+  float* out = scan_.ranges.data();
   for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t mm = r.ranges_mm[k];
-    scan_.ranges[k] = (mm >= lo && mm <= hi) ? static_cast<float>(mm) * 0.001F : 0.0F;
+    const std::uint32_t mm = in[k];
+    const float keep = (mm - lo <= hi - lo) ? 0.001F : 0.0F;
+    out[k] = static_cast<float>(mm) * keep;
   }
   scan_.count = static_cast<std::uint16_t>(n);
 

@@ -55,6 +55,37 @@ ScanEcho parse_scan_echo(std::string_view echo, bool continuous) {
   return e;
 }
 
+// Sums n bytes into `sum` and checks that every one is in 0x30..0x6F. Eight bytes at a time (SWAR): a
+// byte b is valid when its top bit is clear and b + 0x10 has bits 7..6 equal to 01; with the top bit
+// cleared first, adding 0x10 cannot carry into the next byte. Returns false when a byte is outside.
+bool sum_encoded_chars(const char* p, std::size_t n, unsigned& sum) {
+  constexpr std::uint64_t kLow = 0x00FF00FF00FF00FFULL;
+  constexpr std::uint64_t kTop = 0x8080808080808080ULL;
+  constexpr std::uint64_t kSeven = 0x7F7F7F7F7F7F7F7FULL;
+  constexpr std::uint64_t kTen = 0x1010101010101010ULL;
+  constexpr std::uint64_t kHigh2 = 0xC0C0C0C0C0C0C0C0ULL;
+  constexpr std::uint64_t kForty = 0x4040404040404040ULL;
+  std::uint64_t lanes = 0;  // four 16-bit partial sums; a line of 128 bytes adds at most 16 * 510
+  std::uint64_t bad = 0;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t x;
+    std::memcpy(&x, p + i, 8);
+    lanes += (x & kLow) + ((x >> 8U) & kLow);
+    bad |= (x & kTop) | ((((x & kSeven) + kTen) & kHigh2) ^ kForty);
+  }
+  unsigned total = static_cast<unsigned>((lanes & 0xFFFFU) + ((lanes >> 16U) & 0xFFFFU) +
+                                         ((lanes >> 32U) & 0xFFFFU) + (lanes >> 48U));
+  unsigned tail_bad = 0;
+  for (; i < n; ++i) {
+    const auto u = static_cast<unsigned char>(p[i]);
+    total += u;
+    tail_bad |= static_cast<unsigned>(static_cast<unsigned char>(u - 0x30U) > 0x3FU);
+  }
+  sum = total;
+  return bad == 0 && tail_bad == 0;
+}
+
 // True when `echo` starts with a command this decoder knows, in its echoed form.
 bool known_echo(std::string_view echo) {
   if (echo.size() < 2) {
@@ -396,18 +427,14 @@ void Decoder::on_data_line(const char* line, std::size_t len) {
   }
   const std::size_t n = len - 1;
   unsigned sum = 0;
-  unsigned out_of_range = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto u = static_cast<unsigned char>(line[i]);
-    sum += u;
-    out_of_range |= static_cast<unsigned>(static_cast<unsigned char>(u - 0x30U) > 0x3FU);
+  if (!sum_encoded_chars(line, n, sum)) {
+    // Checksum first: a corrupted line is reported as such even when the damage left a bad character.
+    fail(static_cast<char>((sum & 0x3FU) + 0x30U) != line[n] ? ReplyError::kBadDataChecksum
+                                                             : ReplyError::kMalformedData);
+    return;
   }
   if (static_cast<char>((sum & 0x3FU) + 0x30U) != line[n]) {
     fail(ReplyError::kBadDataChecksum);
-    return;
-  }
-  if (out_of_range != 0) {
-    fail(ReplyError::kMalformedData);
     return;
   }
   const std::size_t enc = r.encoding;
@@ -439,13 +466,17 @@ void Decoder::on_data_line(const char* line, std::size_t len) {
   }
   const auto* s = reinterpret_cast<const unsigned char*>(line + i);
   std::uint32_t* out = r.ranges_mm.data() + count;
+  // Every character is in 0x30..0x6F (checked above), so the three offsets can be taken off at once.
   if (enc == 3) {
+    constexpr std::uint32_t kBias = (0x30U << 12U) + (0x30U << 6U) + 0x30U;
     for (std::size_t k = 0; k < whole; ++k, s += 3) {
-      out[k] = ((s[0] - 0x30U) << 12U) | ((s[1] - 0x30U) << 6U) | (s[2] - 0x30U);
+      out[k] =
+          (static_cast<std::uint32_t>(s[0]) << 12U) + (static_cast<std::uint32_t>(s[1]) << 6U) + s[2] - kBias;
     }
   } else {
+    constexpr std::uint32_t kBias = (0x30U << 6U) + 0x30U;
     for (std::size_t k = 0; k < whole; ++k, s += 2) {
-      out[k] = ((s[0] - 0x30U) << 6U) | (s[1] - 0x30U);
+      out[k] = (static_cast<std::uint32_t>(s[0]) << 6U) + s[1] - kBias;
     }
   }
   count += whole;
