@@ -86,6 +86,18 @@ bool sum_encoded_chars(const char* p, std::size_t n, unsigned& sum) {
   return bad == 0 && tail_bad == 0;
 }
 
+// True when `cmd` (two letters) names a command this decoder knows.
+bool known_command(std::string_view cmd) {
+  static constexpr std::string_view kCommands[] = {"MD", "MS", "GD", "GS", "VV", "PP", "II", "QT", "RS",
+                                                   "BM", "TM", "SS", "CR", "HS", "RT", "DB", "SC"};
+  for (std::string_view c : kCommands) {
+    if (cmd == c) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // True when `echo` starts with a command this decoder knows, in its echoed form.
 bool known_echo(std::string_view echo) {
   if (echo.size() < 2) {
@@ -112,8 +124,8 @@ bool known_echo(std::string_view echo) {
 // Where the echo starts in a line that may have printable garbage in front of it: the first position from
 // which the rest is a known echo, or 0 when there is none (the line is then taken whole).
 std::size_t echo_start(std::string_view line) {
-  if (line.size() < 2 || known_echo(line)) {
-    return 0;
+  if (line.size() < 2 || known_command(line.substr(0, 2))) {
+    return 0;  // a known command with odd parameters is still that command's echo
   }
   for (std::size_t i = 1; i + 2 <= line.size(); ++i) {
     if (is_upper(line[i]) && is_upper(line[i + 1]) && known_echo(line.substr(i))) {
@@ -121,6 +133,20 @@ std::size_t echo_start(std::string_view line) {
     }
   }
   return 0;
+}
+
+// Where the echo starts in `line`: after the last unprintable byte and any printable junk before a known
+// echo. Returns npos when the line is no echo (empty, or not starting with a capital letter).
+std::size_t echo_offset(const char* line, std::size_t len) {
+  std::size_t start = len;
+  while (start > 0 && is_printable(line[start - 1])) {
+    --start;
+  }
+  if (start == len) {
+    return std::string_view::npos;
+  }
+  start += echo_start(std::string_view(line + start, len - start));
+  return is_upper(line[start]) ? start : std::string_view::npos;
 }
 
 }  // namespace
@@ -272,19 +298,9 @@ bool Decoder::on_idle_line(const char* line, std::size_t len) {
     ++counters_.stray_empty_lines;
     return false;
   }
-  // Binary garbage glued in front of an echo: keep what follows the last unprintable byte.
-  std::size_t start = len;
-  while (start > 0 && is_printable(line[start - 1])) {
-    --start;
-  }
-  if (start == len) {
-    counters_.garbage_bytes += len;
-    return false;
-  }
-  const std::size_t skip = echo_start(std::string_view(line + start, len - start));
-  start += skip;
-  if (!is_upper(line[start])) {
-    // Every SCIP command starts with a capital letter: this is not an echo.
+  // Garbage glued in front of an echo is counted and dropped; a line that is no echo is all garbage.
+  const std::size_t start = echo_offset(line, len);
+  if (start == std::string_view::npos) {
     counters_.garbage_bytes += len;
     return false;
   }
@@ -344,11 +360,8 @@ void Decoder::fail(ReplyError e) {
 void Decoder::on_status_line(const char* line, std::size_t len) {
   // A status always starts with a digit; a line starting with two capitals is an echo, so the line taken
   // for an echo was garbage: start over on this one.
-  std::size_t start = len;
-  while (start > 0 && is_printable(line[start - 1])) {
-    --start;
-  }
-  if (len - start >= 2 && is_upper(line[start]) && is_upper(line[start + 1])) {
+  const std::size_t start = echo_offset(line, len);
+  if (start != std::string_view::npos && len - start >= 2 && is_upper(line[start + 1])) {
     counters_.garbage_bytes += reply_.echo_len + 1U + start;
     ++counters_.reanchored;
     begin_reply(line + start, len - start);

@@ -171,7 +171,6 @@ class Decoder {
   std::uint16_t reply_line_ = 0;  // lines of the current reply so far
   std::array<char, 4> carry_{};   // characters of a value cut by a line break
   std::uint8_t carry_len_ = 0;
-  bool pending_ready_ = false;
   Reply reply_{};
   DecoderCounters counters_{};
 };
