@@ -11,6 +11,7 @@
 #include "hal/can/can_transport.hpp"
 #include "hal/drive/drive_bus.hpp"
 #include "hal/gpio/cup_switch.hpp"
+#include "hal/urg/urg_driver.hpp"
 
 namespace robogame::config {
 
@@ -48,6 +49,7 @@ struct Config {
   hal::can::CanParams can;
   hal::drive::DriveParams drives;  // max_motor_rpm comes from [robot]
   hal::gpio::CupSwitchParams cup;
+  hal::urg::UrgParams laser;
   ControlConfig control;
 };
 
@@ -72,6 +74,7 @@ void load_safety_section(ConfigReader& reader, controller::ControllerParams& out
 void load_can_section(ConfigReader& reader, hal::can::CanParams& out);
 void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out);
 void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out);
+void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out);
 void load_control_section(ConfigReader& reader, ControlConfig& out);
 
 }  // namespace robogame::config

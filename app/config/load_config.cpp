@@ -25,6 +25,7 @@ LoadResult load_config_text(std::string_view toml_text, std::string_view source_
   load_drives_section(reader, result.config.drives);
   result.config.drives.max_motor_rpm = result.config.robot.max_motor_rpm;
   load_cup_section(reader, result.config.cup);
+  load_laser_section(reader, result.config.laser);
   load_control_section(reader, result.config.control);
   reader.finish();
   result.errors = reader.errors();

@@ -87,3 +87,22 @@ TEST(Config, IntegerWhereNumberExpectedIsAccepted) {
 
 }  // namespace
 }  // namespace robogame::config
+
+namespace robogame::config {
+namespace {
+
+TEST(Config, LaserSectionIsRead) {
+  const LoadResult r = load_config_text(
+      "[laser]\ndevice = \"/dev/serial/by-id/urg\"\ncluster = 3\nscan_timeout_s = 0.5\nbackoff_max_s = 2.0\n",
+      "t");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.config.laser.device, "/dev/serial/by-id/urg");
+  EXPECT_EQ(r.config.laser.cluster, 3);
+  EXPECT_EQ(r.config.laser.scan_timeout, core::from_seconds(0.5));
+  EXPECT_EQ(r.config.laser.backoff_max, core::from_seconds(2.0));
+  EXPECT_FALSE(load_config_text("[laser]\ncluster = 0\n", "t").ok());
+  EXPECT_FALSE(load_config_text("[laser]\nbackoff_initial_s = 2.0\nbackoff_max_s = 1.0\n", "t").ok());
+}
+
+}  // namespace
+}  // namespace robogame::config
