@@ -1,0 +1,49 @@
+#include "app/robogame-sim/sim/person_body.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace robogame::sim {
+
+void PersonBody::place(const core::Pose2& pose) {
+  pose_ = pose;
+  velocity_ = {};
+}
+
+void PersonBody::step(core::Vec2 desired_velocity, double facing, double dt, const Scene& scene) {
+  if (dt <= 0.0) {
+    return;
+  }
+  if (!std::isfinite(desired_velocity.x) || !std::isfinite(desired_velocity.y)) {
+    desired_velocity = {};
+  }
+  const core::Vec2 dv = desired_velocity - velocity_;
+  const double max_dv = params_.accel * dt;
+  const double n = dv.norm();
+  velocity_ += n > max_dv ? dv * (max_dv / n) : dv;
+  const core::Vec2 next = pose_.position + velocity_ * dt;
+  if (scene.collides(next, params_.body_radius_m)) {
+    velocity_ = {};
+  } else {
+    walked_ += core::distance(next, pose_.position);
+    pose_.position = next;
+  }
+  if (std::isfinite(facing)) {
+    const double turn = core::angle_difference(facing, pose_.heading);
+    const double max_turn = params_.turn_rate * dt;
+    pose_.heading = core::wrap_angle(pose_.heading + std::clamp(turn, -max_turn, max_turn));
+  }
+  const double speed = velocity_.norm();
+  phase_ = std::fmod(phase_ + speed * dt / params_.stride_m * 3.14159265358979323846,
+                     2.0 * 3.14159265358979323846);
+}
+
+std::array<Circle, 2> PersonBody::legs() const {
+  const double speed = velocity_.norm();
+  const double swing = std::min(params_.max_swing_m, params_.swing_per_speed * speed) * std::sin(phase_);
+  const core::Vec2 left = pose_.transform({swing, params_.hip_half_width_m});
+  const core::Vec2 right = pose_.transform({-swing, -params_.hip_half_width_m});
+  return {Circle{left, params_.leg_radius_m}, Circle{right, params_.leg_radius_m}};
+}
+
+}  // namespace robogame::sim

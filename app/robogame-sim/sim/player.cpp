@@ -1,0 +1,278 @@
+#include "app/robogame-sim/sim/player.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace robogame::sim {
+namespace {
+
+double lerp(double a, double b, double s) {
+  return a + (b - a) * s;
+}
+
+}  // namespace
+
+SkillParts unskilled_parts() {
+  SkillParts p;
+  p.walking_speed = 0.45;
+  p.reaction_time = 0.8;
+  p.reach_m = 0.40;
+  p.persistence = 0.6;
+  p.periods_needed = 3.5;  // hands the ball back in the fourth period
+  return p;
+}
+
+SkillParts skilled_parts() {
+  SkillParts p;
+  p.walking_speed = 1.0;
+  p.reaction_time = 0.25;
+  p.reach_m = 0.55;
+  p.persistence = 0.95;
+  p.periods_needed = 0.3;  // within the first period
+  return p;
+}
+
+SkillParts parts_at(double skill) {
+  const double s = std::clamp(skill, 0.0, 1.0);
+  const SkillParts a = unskilled_parts();
+  const SkillParts b = skilled_parts();
+  SkillParts p;
+  p.walking_speed = lerp(a.walking_speed, b.walking_speed, s);
+  p.reaction_time = lerp(a.reaction_time, b.reaction_time, s);
+  p.reach_m = lerp(a.reach_m, b.reach_m, s);
+  p.persistence = lerp(a.persistence, b.persistence, s);
+  p.periods_needed = lerp(a.periods_needed, b.periods_needed, s);
+  return p;
+}
+
+std::optional<PlayerPreset> parse_preset(std::string_view name) {
+  if (name == "unskilled")
+    return PlayerPreset::kUnskilled;
+  if (name == "skilled")
+    return PlayerPreset::kSkilled;
+  if (name == "improving")
+    return PlayerPreset::kImproving;
+  if (name == "declining")
+    return PlayerPreset::kDeclining;
+  if (name == "sideways")
+    return PlayerPreset::kSideways;
+  if (name == "schedule")
+    return PlayerPreset::kSchedule;
+  return std::nullopt;
+}
+
+std::string_view preset_name(PlayerPreset p) {
+  switch (p) {
+    case PlayerPreset::kUnskilled:
+      return "unskilled";
+    case PlayerPreset::kSkilled:
+      return "skilled";
+    case PlayerPreset::kImproving:
+      return "improving";
+    case PlayerPreset::kDeclining:
+      return "declining";
+    case PlayerPreset::kSideways:
+      return "sideways";
+    case PlayerPreset::kSchedule:
+      return "schedule";
+  }
+  return "?";
+}
+
+SkillParts parts_for_game(PlayerPreset preset, int game, int games) {
+  const double progress = games > 1 ? static_cast<double>(game) / static_cast<double>(games - 1) : 1.0;
+  switch (preset) {
+    case PlayerPreset::kUnskilled:
+      return unskilled_parts();
+    case PlayerPreset::kSkilled:
+      return skilled_parts();
+    case PlayerPreset::kImproving:
+      return parts_at(progress);
+    case PlayerPreset::kDeclining:
+      return parts_at(1.0 - progress);
+    case PlayerPreset::kSideways: {
+      SkillParts p = skilled_parts();
+      p.sideways = true;
+      return p;
+    }
+    case PlayerPreset::kSchedule: {
+      // Section 4.4: the first 10 games need 4 evaluation periods, the rest 1. Only the scripted part
+      // changes, so the change of behaviour is the one the paper describes.
+      SkillParts p = skilled_parts();
+      p.periods_needed = game < 10 ? 3.5 : 0.3;
+      return p;
+    }
+  }
+  return skilled_parts();
+}
+
+std::string_view phase_name(PlayerPhase p) {
+  switch (p) {
+    case PlayerPhase::kWandering:
+      return "wandering";
+    case PlayerPhase::kTaking:
+      return "taking";
+    case PlayerPhase::kRetreating:
+      return "retreating";
+    case PlayerPhase::kChasing:
+      return "chasing";
+    case PlayerPhase::kLeaving:
+      return "leaving";
+  }
+  return "?";
+}
+
+PlayerModel::PlayerModel(const SkillParts& parts, std::uint64_t seed) : parts_(parts), rng_(seed) {}
+
+void PlayerModel::on_ball_taken(double t) {
+  phase_ = PlayerPhase::kRetreating;
+  phase_since_ = t;
+  taken_at_ = t;
+  sideways_done_ = false;
+  pause_until_ = 0.0;
+}
+
+void PlayerModel::on_ball_returned(double t) {
+  phase_ = PlayerPhase::kLeaving;
+  phase_since_ = t;
+  have_waypoint_ = false;
+}
+
+core::Vec2 PlayerModel::delayed_robot(const PlayerView& view) {
+  robot_history_.emplace_back(view.t, view.robot.position);
+  const double horizon = view.t - parts_.reaction_time;
+  while (robot_history_.size() > 1 && robot_history_[1].first <= horizon) {
+    robot_history_.pop_front();
+  }
+  return robot_history_.front().second;
+}
+
+core::Vec2 PlayerModel::random_point(const Scene& scene) {
+  for (int i = 0; i < 50; ++i) {
+    const core::Vec2 p{rng_.uniform(0.6, scene.width_m - 0.6), rng_.uniform(0.6, scene.depth_m - 0.6)};
+    if (!scene.collides(p, 0.5)) {
+      return p;
+    }
+  }
+  return {scene.width_m / 2, scene.depth_m / 2};
+}
+
+PlayerAction PlayerModel::walk_to(const PlayerView& view, core::Vec2 target, double speed,
+                                  double stop_distance) const {
+  PlayerAction a;
+  const core::Vec2 d = target - view.self.position;
+  const double dist = d.norm();
+  a.facing = dist > 1e-6 ? d.angle() : view.self.heading;
+  if (dist > stop_distance) {
+    // Slow down over the last 0.3 m so that the person does not overshoot.
+    const double v = std::min(speed, 2.0 * (dist - stop_distance) + 0.05);
+    a.velocity = d * (v / dist);
+  }
+  return a;
+}
+
+PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, double dt) {
+  (void)dt;
+  const core::Vec2 robot_seen = delayed_robot(view);
+  const double robot_distance = core::distance(view.self.position, view.robot.position);
+  const double hand_distance = view.robot_radius + parts_.reach_m;
+  PlayerAction a;
+  a.facing = view.self.heading;
+
+  if (view.holding_ball && phase_ != PlayerPhase::kRetreating && phase_ != PlayerPhase::kChasing) {
+    on_ball_taken(view.t);
+  }
+  switch (phase_) {
+    case PlayerPhase::kLeaving:
+    case PlayerPhase::kWandering: {
+      if (!have_waypoint_ || core::distance(view.self.position, waypoint_) < 0.3) {
+        // Leaving: a point away from the robot; wandering: anywhere.
+        waypoint_ = random_point(scene);
+        for (int i = 0; i < 10 && phase_ == PlayerPhase::kLeaving &&
+                        core::distance(waypoint_, view.robot.position) < 2.5;
+             ++i) {
+          waypoint_ = random_point(scene);
+        }
+        have_waypoint_ = true;
+        if (phase_ == PlayerPhase::kLeaving && view.t - phase_since_ > 1.0) {
+          phase_ = PlayerPhase::kWandering;
+          phase_since_ = view.t;
+        }
+      }
+      a = walk_to(view, waypoint_, phase_ == PlayerPhase::kLeaving ? 0.7 : 0.4, 0.2);
+      // A player who is not busy with the robot accepts the invitation when it comes close.
+      if (phase_ == PlayerPhase::kWandering && robot_distance < 1.6 && view.t - phase_since_ > 2.0) {
+        phase_ = PlayerPhase::kTaking;
+        phase_since_ = view.t;
+      }
+      break;
+    }
+    case PlayerPhase::kTaking: {
+      a = walk_to(view, view.robot.position, 0.5, hand_distance * 0.8);
+      a.offer_hand = robot_distance <= hand_distance;
+      if (robot_distance > 3.5) {
+        phase_ = PlayerPhase::kWandering;
+        phase_since_ = view.t;
+        have_waypoint_ = false;
+      }
+      break;
+    }
+    case PlayerPhase::kRetreating: {
+      // A step back with the ball while the robot escapes, then the chase.
+      const core::Vec2 away = view.self.position - view.robot.position;
+      const double n = away.norm();
+      if (n > 1e-6) {
+        a.velocity = away * (0.4 / n);
+      }
+      a.facing = (view.robot.position - view.self.position).angle();
+      if (view.t - phase_since_ > 1.5) {
+        phase_ = PlayerPhase::kChasing;
+        phase_since_ = view.t;
+        next_pause_check_ = view.t + 1.0;
+      }
+      break;
+    }
+    case PlayerPhase::kChasing: {
+      const double able_at = taken_at_ + view.avoid_s + parts_.periods_needed * view.evaluation_period_s;
+      const bool able = view.t >= able_at;
+      if (view.t >= next_pause_check_) {
+        next_pause_check_ = view.t + 1.0;
+        if (rng_.chance(1.0 - parts_.persistence)) {
+          pause_until_ = view.t + 1.0;
+        }
+      }
+      if (view.t < pause_until_) {
+        a.facing = (robot_seen - view.self.position).angle();
+        break;
+      }
+      if (!able) {
+        // Not yet up to it: follows at a distance it cannot hand the ball over from.
+        a = walk_to(view, robot_seen, parts_.walking_speed, hand_distance + 0.5);
+        break;
+      }
+      if (parts_.sideways && !sideways_done_ && robot_distance < 1.6) {
+        if (sideways_until_ <= view.t - 10.0 || sideways_until_ < phase_since_) {
+          sideways_until_ = view.t + 3.0;
+          sideways_sign_ = rng_.chance(0.5) ? 1.0 : -1.0;
+        }
+        if (view.t < sideways_until_) {
+          const core::Vec2 to_robot = robot_seen - view.self.position;
+          const double n = to_robot.norm();
+          if (n > 1e-6) {
+            const core::Vec2 side{-to_robot.y / n * sideways_sign_, to_robot.x / n * sideways_sign_};
+            a.velocity = side * (0.8 * parts_.walking_speed);
+            a.facing = to_robot.angle();
+          }
+          break;
+        }
+        sideways_done_ = true;
+      }
+      a = walk_to(view, robot_seen, parts_.walking_speed, hand_distance * 0.7);
+      a.offer_hand = robot_distance <= hand_distance;
+      break;
+    }
+  }
+  return a;
+}
+
+}  // namespace robogame::sim

@@ -1,0 +1,102 @@
+#pragma once
+// Simulated players. A player's skill is made of parts: how fast they walk, how late they react to the
+// robot's moves, how far they reach, how persistently they chase, and (the scripted part the paper's own
+// simulation used, section 4.4) after how many evaluation periods of a game they manage to hand the ball
+// back at the earliest. Presets: unskilled (about 4 periods), skilled (within one), improving and declining
+// (skill moving between the two over the session), sideways (a skilled player who circles the robot before
+// closing in, section 5.3) and the learning-rate schedule of section 4.4 (10 games needing 4 periods, then
+// 40 needing 1).
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "app/robogame-sim/sim/random.hpp"
+#include "app/robogame-sim/sim/scene.hpp"
+#include "firmware/core/pose2.hpp"
+
+namespace robogame::sim {
+
+struct SkillParts {
+  double walking_speed = 0.7;   // m/s while chasing
+  double reaction_time = 0.5;   // s: the player steers towards where the robot was this long ago
+  double reach_m = 0.45;        // from the body's centre to the cup beyond the robot's rim
+  double persistence = 0.8;     // 0..1: share of time spent chasing (the rest in short pauses)
+  double periods_needed = 2.0;  // evaluation periods into a game before the ball can be handed back
+  bool sideways = false;        // circles the robot sideways before closing in
+};
+
+// The two ends of the skill scale and a point between them (skill in [0, 1], each part linear).
+SkillParts unskilled_parts();
+SkillParts skilled_parts();
+SkillParts parts_at(double skill);
+
+enum class PlayerPreset : std::uint8_t { kUnskilled, kSkilled, kImproving, kDeclining, kSideways, kSchedule };
+
+// Parses "unskilled", "skilled", "improving", "declining", "sideways", "schedule". Returns nullopt otherwise.
+std::optional<PlayerPreset> parse_preset(std::string_view name);
+std::string_view preset_name(PlayerPreset p);
+// The skill parts of game `game` (0-based) of a session of `games` games. Returns them; never fails.
+SkillParts parts_for_game(PlayerPreset preset, int game, int games);
+
+// What the player can see of the world on one tick.
+struct PlayerView {
+  double t = 0.0;     // s since the start of the run
+  core::Pose2 self;   // the person's pose, world frame
+  core::Pose2 robot;  // the robot's true pose
+  double robot_radius = 0.23;
+  bool holding_ball = false;
+  double evaluation_period_s = 20.0;  // the game's evaluation period (the scripted skill part counts these)
+  double avoid_s = 3.0;               // the robot's first escape after the ball is taken
+};
+
+// What the player does on one tick.
+struct PlayerAction {
+  core::Vec2 velocity;      // desired, world frame
+  double facing = 0.0;      // desired body heading, world frame
+  bool offer_hand = false;  // reaching for the cup: takes the ball when it is there, returns it when held
+};
+
+enum class PlayerPhase : std::uint8_t { kWandering, kTaking, kRetreating, kChasing, kLeaving };
+std::string_view phase_name(PlayerPhase p);
+
+class PlayerModel {
+ public:
+  PlayerModel(const SkillParts& parts, std::uint64_t seed);
+
+  // Sets the parts for the next game (the session changes them between games). Never fails.
+  void set_parts(const SkillParts& parts) { parts_ = parts; }
+  const SkillParts& parts() const { return parts_; }
+
+  // Decides this tick's action. `ball_taken` / `ball_returned` tell it that the hand-over just happened.
+  // Returns the action; never fails.
+  PlayerAction decide(const PlayerView& view, const Scene& scene, double dt);
+  void on_ball_taken(double t);
+  void on_ball_returned(double t);
+
+  PlayerPhase phase() const { return phase_; }
+  double reach() const { return parts_.reach_m; }
+
+ private:
+  core::Vec2 delayed_robot(const PlayerView& view);
+  core::Vec2 random_point(const Scene& scene);
+  PlayerAction walk_to(const PlayerView& view, core::Vec2 target, double speed, double stop_distance) const;
+
+  SkillParts parts_;
+  Rng rng_;
+  PlayerPhase phase_ = PlayerPhase::kWandering;
+  core::Vec2 waypoint_;
+  bool have_waypoint_ = false;
+  double taken_at_ = 0.0;
+  double phase_since_ = 0.0;
+  double pause_until_ = 0.0;
+  double next_pause_check_ = 0.0;
+  double sideways_until_ = 0.0;
+  double sideways_sign_ = 1.0;
+  bool sideways_done_ = false;
+  std::deque<std::pair<double, core::Vec2>> robot_history_;
+};
+
+}  // namespace robogame::sim

@@ -1,0 +1,90 @@
+#pragma once
+// The simulated world of one run: the room, the robot base, its laser, one person with a player model, and
+// the cup with the ball. step() advances it by one control tick with the robot's commanded velocity; the
+// world then offers what the robot's devices would deliver (a scan every laser period, odometry, the cup
+// switch) as controller Inputs.
+//
+// The ball: while it sits in the cup and the person reaches for it within reach of the robot for
+// hand_over_dwell_s, the person takes it (the cup switch opens); while the person holds it and reaches for
+// the cup within reach for the same time, it is back in the cup (the switch closes).
+
+#include <cstdint>
+#include <vector>
+
+#include "app/robogame-sim/sim/laser_model.hpp"
+#include "app/robogame-sim/sim/person_body.hpp"
+#include "app/robogame-sim/sim/player.hpp"
+#include "app/robogame-sim/sim/robot_plant.hpp"
+#include "app/robogame-sim/sim/scene.hpp"
+#include "firmware/controller/inputs.hpp"
+#include "firmware/core/laser_scan.hpp"
+
+namespace robogame::sim {
+
+struct WorldParams {
+  double tick_s = 0.02;  // the controller's loop period (50 Hz)
+  double hand_over_dwell_s = 0.4;
+  double evaluation_period_s = 20.0;  // told to the player model (its scripted skill part counts periods)
+  double avoid_s = 3.0;
+  RobotPlantParams robot;
+  LaserParams laser;
+  PersonBodyParams person;
+};
+
+struct WorldEvents {
+  bool ball_taken = false;     // on this tick
+  bool ball_returned = false;  // on this tick
+  bool new_scan = false;
+};
+
+class World {
+ public:
+  World(const Scene& scene, const WorldParams& params, const SkillParts& parts, std::uint64_t seed);
+
+  // Advances the world by one tick with the robot's command. Returns what happened on this tick; never fails.
+  WorldEvents step(const core::Twist2& command);
+
+  // The devices' view of this tick, as the robot's loop would hand it to Controller::step. The scan pointer
+  // refers to this world's buffer and is set only on ticks with a new scan. Returns it; never fails.
+  controller::Inputs inputs() const;
+
+  double time_s() const { return static_cast<double>(ticks_) * params_.tick_s; }
+  core::TimePoint now() const;
+  std::uint64_t ticks() const { return ticks_; }
+  bool ball_in_cup() const { return ball_in_cup_; }
+  const Scene& scene() const { return scene_; }
+  const RobotPlant& robot() const { return robot_; }
+  const PersonBody& person() const { return person_; }
+  PlayerModel& player() { return player_; }
+  const PlayerModel& player() const { return player_; }
+  const LaserModel& laser() const { return laser_; }
+  const core::LaserScan& last_scan() const { return scan_; }
+  const WorldParams& params() const { return params_; }
+  // The person's pose relative to the robot (robot frame, heading relative to the robot's): the truth that
+  // the case base's features estimate.
+  core::Pose2 person_in_robot_frame() const;
+  double person_distance() const;
+  // Segments and circles as the laser sees them now (the scene plus the person's legs).
+  void obstacles(std::vector<Circle>& circles) const;
+  // Puts the ball in the cup or in the person's hands (experiments starting mid-game). Never fails.
+  void set_ball_in_cup(bool in_cup) { ball_in_cup_ = in_cup; }
+  void place(const core::Pose2& robot, const core::Pose2& person);
+
+ private:
+  Scene scene_;
+  WorldParams params_;
+  RobotPlant robot_;
+  LaserModel laser_;
+  PersonBody person_;
+  PlayerModel player_;
+  core::LaserScan scan_;
+  std::vector<Circle> circles_;
+  std::uint64_t ticks_ = 0;
+  std::uint64_t ticks_per_scan_ = 5;
+  bool scan_this_tick_ = false;
+  core::TimePoint scan_stamp_{};
+  bool ball_in_cup_ = true;
+  double reach_time_ = 0.0;
+};
+
+}  // namespace robogame::sim
