@@ -1,3 +1,6 @@
-# robogame-sim: the simulated world, the player models and the paper's experiments (docs/simulator.md).
-# Its libraries are subfolders (added here like every module folder); the executable is below.
+# robogame-sim: the simulated world, the player models and the paper's experiments (docs/simulator.md,
+# docs/experiments.md). Its libraries are subfolders (added here like every module folder).
 robogame_add_subfolders()
+
+add_executable(robogame-sim main.cpp)
+target_link_libraries(robogame-sim PRIVATE robogame_sim_experiments robogame_warnings)

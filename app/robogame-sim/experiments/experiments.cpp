@@ -1,0 +1,528 @@
+#include "app/robogame-sim/experiments/experiments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/robogame-sim/experiments/game_probe.hpp"
+#include "app/robogame-sim/experiments/output.hpp"
+#include "app/robogame-sim/experiments/session.hpp"
+#include "app/robogame-sim/sim/scene.hpp"
+#include "firmware/cbr/case_base.hpp"
+#ifdef ROBOGAME_SIM_HAVE_FIELD
+#include "firmware/field/potential_field.hpp"
+#endif
+
+namespace robogame::sim {
+namespace {
+
+using CaseStore = cbr::DefaultCaseBase;
+
+// Experiment sizes at --scale 1; a reduced run multiplies them (at least 1 game).
+constexpr int kTrainGames = 40;
+constexpr int kAdaptGames = 40;
+constexpr int kScheduleGames = 50;  // section 4.4: 10 + 40
+constexpr double kMaxSessionS = 4.0 * 3600.0;
+
+int scaled(const Options& o, int games) {
+  return std::max(1, static_cast<int>(std::lround(games * o.scale)));
+}
+
+bool load_scene(const Options& o, Scene& scene) {
+  if (o.scene.empty()) {
+    scene = default_scene();
+    return true;
+  }
+  const SceneLoadResult r = load_scene_file(o.scene);
+  for (const std::string& e : r.errors) {
+    std::fprintf(stderr, "robogame-sim: %s\n", e.c_str());
+  }
+  if (!r.ok()) {
+    return false;
+  }
+  scene = r.scene;
+  return true;
+}
+
+WorldParams world_params(const SimGameSettings& g) {
+  WorldParams w;
+  w.evaluation_period_s = evaluation_period_s(g);
+  w.avoid_s = avoid_s(g);
+  return w;
+}
+
+bool prepare_out(const Options& o) {
+  std::string error;
+  if (!make_folder(o.out, error)) {
+    std::fprintf(stderr, "robogame-sim: %s\n", error.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool write(const std::string& path, const std::string& text) {
+  std::string error;
+  if (!write_file(path, text, error)) {
+    std::fprintf(stderr, "robogame-sim: %s\n", error.c_str());
+    return false;
+  }
+  return true;
+}
+
+void figures(const Options& o, const std::string& script) {
+  if (o.no_figures) {
+    return;
+  }
+  std::string error;
+  if (!draw_figures(script, o.out, error)) {
+    std::fprintf(stderr, "robogame-sim: %s (the data files are written)\n", error.c_str());
+  }
+}
+
+double stddev_psi(const cbr::CaseBase& cases) {
+  const std::size_t n = cases.size();
+  if (n < 2) {
+    return 0.0;
+  }
+  double mean = 0.0;
+  for (const cbr::Case& c : cases.cases())
+    mean += c.psi;
+  mean /= static_cast<double>(n);
+  double ss = 0.0;
+  for (const cbr::Case& c : cases.cases())
+    ss += (c.psi - mean) * (c.psi - mean);
+  return std::sqrt(ss / static_cast<double>(n - 1));
+}
+
+// Cases in id order (the order they were first observed), as CSV.
+std::string cases_csv(const cbr::CaseBase& cases) {
+  std::vector<cbr::Case> sorted(cases.cases().begin(), cases.cases().end());
+  std::sort(sorted.begin(), sorted.end(), [](const cbr::Case& a, const cbr::Case& b) { return a.id < b.id; });
+  std::ostringstream s;
+  s << "id,x,y,heading,psi,visits\n";
+  for (const cbr::Case& c : sorted) {
+    s << c.id << ',' << fmt_num(c.x) << ',' << fmt_num(c.y) << ',' << fmt_num(c.heading) << ','
+      << fmt_num(c.psi) << ',' << c.visits << '\n';
+  }
+  return s.str();
+}
+
+// Mean PSI of the base after every lookup (figure 8), kept at most every `stride`-th.
+struct MeanPsiTrace {
+  std::uint64_t last_lookups = 0;
+  std::uint64_t index = 0;
+  std::vector<std::pair<std::uint64_t, double>> samples;
+  void tick(const GameSnapshot& g) {
+    if (g.cases == nullptr || g.lookups == last_lookups) {
+      return;
+    }
+    index += g.lookups - last_lookups;
+    last_lookups = g.lookups;
+    samples.emplace_back(index, g.cases->mean_psi());
+  }
+};
+
+// Progress on long runs: one line every `every_s` simulated seconds (when not quiet), to stderr.
+struct Progress {
+  const Options& o;
+  std::string label;
+  int games = 0;
+  double every_s = 600.0;
+  double next = 600.0;
+  void tick(const TickView& v) {
+    if (o.quiet || v.world.time_s() < next) {
+      return;
+    }
+    next += every_s;
+    std::fprintf(stderr, "  %s: %d/%d games, %.0f simulated min\n", label.c_str(), v.games_done, games,
+                 v.world.time_s() / 60.0);
+  }
+};
+
+struct TrainResult {
+  SessionResult session;
+  double mean_psi = 0.5;
+  std::size_t cases = 0;
+};
+
+// Plays a session of `games` games of `preset` on `cases`. Returns the result.
+TrainResult play_on(const Options& o, const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
+                    cbr::CaseBase& cases, int learning_rate, MeanPsiTrace* trace, const std::string& label) {
+  SimGameSettings g;
+  g.learning_rate = learning_rate;
+  g.seed = seed;
+  auto ctrl = make_controller(g, cases);
+  SessionPlan plan;
+  plan.preset = preset;
+  plan.games = games;
+  plan.seed = seed;
+  plan.max_sim_s = kMaxSessionS;
+  Session session(scene, world_params(g), plan, *ctrl);
+  Progress progress{o, label, games};
+  TrainResult r;
+  r.session = session.run([&](const TickView& v) {
+    progress.tick(v);
+    if (trace != nullptr)
+      trace->tick(v.game);
+  });
+  r.mean_psi = cases.mean_psi();
+  r.cases = cases.size();
+  if (r.session.cut_short) {
+    std::fprintf(stderr, "robogame-sim: %s: only %d of %d games were completed in %.0f simulated minutes\n",
+                 label.c_str(), r.session.games_done, games, kMaxSessionS / 60.0);
+  }
+  return r;
+}
+
+void print_speed(const SessionResult& r) {
+  std::printf("speed: %.0f simulated s in %.2f s of wall time: %.0fx real time (%llu ticks, %llu scans)\n",
+              r.sim_s, r.wall_s, r.speed_factor, static_cast<unsigned long long>(r.ticks),
+              static_cast<unsigned long long>(r.scans));
+}
+
+bool game_is_wired() {
+  cbr::CaseBaseStorage<16> probe_cases;
+  auto ctrl = make_controller(SimGameSettings{}, probe_cases);
+  return probe_game(*ctrl).wired;
+}
+
+bool require_game(const char* what) {
+  if (game_is_wired()) {
+    return true;
+  }
+  std::fprintf(stderr,
+               "robogame-sim: %s needs the game inside Controller::step, which this build does not have yet "
+               "(firmware/controller runs only its staleness checks)\n",
+               what);
+  return false;
+}
+
+}  // namespace
+
+int run_train(const Options& o) {
+  const PlayerPreset preset = o.player.value_or(PlayerPreset::kUnskilled);
+  if (preset != PlayerPreset::kUnskilled && preset != PlayerPreset::kSkilled) {
+    std::fprintf(stderr, "robogame-sim: train: --player must be unskilled or skilled\n");
+    return 2;
+  }
+  Scene scene;
+  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("train")) {
+    return 1;
+  }
+  const int games = o.games.value_or(scaled(o, kTrainGames));
+  const std::string name(preset_name(preset));
+  std::printf("robogame-sim train: seed %llu, player %s, %d games, L = %d, scene %s\n",
+              static_cast<unsigned long long>(o.seed), name.c_str(), games, o.learning_rate,
+              scene.name.c_str());
+  auto cases = std::make_unique<CaseStore>();
+  MeanPsiTrace trace;
+  const TrainResult r =
+      play_on(o, scene, preset, games, o.seed, *cases, o.learning_rate, &trace, "train " + name);
+  JsonObject j;
+  j.string("player", name)
+      .integer("seed", static_cast<long long>(o.seed))
+      .integer("games", r.session.games_done)
+      .integer("learning_rate", o.learning_rate)
+      .number("mean_psi", r.mean_psi)
+      .integer("cases", static_cast<long long>(r.cases))
+      .number("sigma", stddev_psi(*cases))
+      .number("paper_mean_psi", preset == PlayerPreset::kUnskilled ? 0.25 : 0.74)
+      .number("simulated_s", r.session.sim_s)
+      .number("speed_factor", r.session.speed_factor);
+  if (!write(o.out + "/train_" + name + ".json", j.str()) ||
+      !write(o.out + "/train_" + name + "_cases.csv", cases_csv(*cases))) {
+    return 1;
+  }
+  std::printf("train %s: mean PSI %.3f over %zu cases (paper: %.2f)\n", name.c_str(), r.mean_psi, r.cases,
+              preset == PlayerPreset::kUnskilled ? 0.25 : 0.74);
+  print_speed(r.session);
+  figures(o, "plot_cases.py");
+  std::printf("data and figures in %s\n", o.out.c_str());
+  return 0;
+}
+
+int run_adapt(const Options& o) {
+  Scene scene;
+  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("adapt")) {
+    return 1;
+  }
+  const int games = o.games.value_or(scaled(o, kAdaptGames));
+  std::printf("robogame-sim adapt: seed %llu, %d games per phase, L = %d\n",
+              static_cast<unsigned long long>(o.seed), games, o.learning_rate);
+  std::ostringstream trace_csv;
+  trace_csv << "run,lookup,phase,mean_psi\n";
+  JsonObject j;
+  j.integer("seed", static_cast<long long>(o.seed)).integer("games_per_phase", games);
+  struct Run {
+    const char* name;
+    PlayerPreset first;
+    PlayerPreset second;
+  };
+  for (const Run run : {Run{"unskilled_then_skilled", PlayerPreset::kUnskilled, PlayerPreset::kSkilled},
+                        Run{"skilled_then_unskilled", PlayerPreset::kSkilled, PlayerPreset::kUnskilled}}) {
+    auto cases = std::make_unique<CaseStore>();
+    MeanPsiTrace trace;
+    const TrainResult a = play_on(o, scene, run.first, games, o.seed, *cases, o.learning_rate, &trace,
+                                  std::string(run.name) + " (training)");
+    const std::size_t phase1 = trace.samples.size();
+    if (!write(o.out + "/adapt_" + run.name + "_before_cases.csv", cases_csv(*cases)))
+      return 1;
+    const TrainResult b = play_on(o, scene, run.second, games, o.seed + 1000, *cases, o.learning_rate, &trace,
+                                  std::string(run.name) + " (new player)");
+    for (std::size_t i = 0; i < trace.samples.size(); ++i) {
+      trace_csv << run.name << ',' << trace.samples[i].first << ',' << (i < phase1 ? 1 : 2) << ','
+                << fmt_num(trace.samples[i].second) << '\n';
+    }
+    if (!write(o.out + "/adapt_" + run.name + "_after_cases.csv", cases_csv(*cases)))
+      return 1;
+    j.number(std::string(run.name) + "_mean_psi_before", a.mean_psi)
+        .number(std::string(run.name) + "_mean_psi_after", b.mean_psi)
+        .integer(std::string(run.name) + "_cases_after", static_cast<long long>(b.cases));
+    std::printf("%s: mean PSI %.3f after training, %.3f after the other player (%zu cases)\n", run.name,
+                a.mean_psi, b.mean_psi, b.cases);
+    print_speed(b.session);
+  }
+  if (!write(o.out + "/adapt_mean_psi.csv", trace_csv.str()) || !write(o.out + "/adapt.json", j.str()))
+    return 1;
+  figures(o, "plot_adapt.py");
+  std::printf("data and figures in %s\n", o.out.c_str());
+  return 0;
+}
+
+int run_trajectories(const Options& o) {
+  Scene scene;
+  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("trajectories")) {
+    return 1;
+  }
+  const int games = o.games.value_or(scaled(o, kTrainGames));
+  std::printf("robogame-sim trajectories: seed %llu, bases trained with %d games\n",
+              static_cast<unsigned long long>(o.seed), games);
+  struct Run {
+    const char* name;
+    PlayerPreset trainer;
+    PlayerPreset player;
+  };
+  // Figure 9: a base trained by a skilled player, played by one who tries sideways moves; figure 10: a base
+  // trained by an unskilled player, played by an unskilled one.
+  for (const Run run : {Run{"skilled_db", PlayerPreset::kSkilled, PlayerPreset::kSideways},
+                        Run{"unskilled_db", PlayerPreset::kUnskilled, PlayerPreset::kUnskilled}}) {
+    auto cases = std::make_unique<CaseStore>();
+    play_on(o, scene, run.trainer, games, o.seed, *cases, o.learning_rate, nullptr,
+            std::string("train ") + run.name);
+    SimGameSettings g;
+    g.learning_rate = o.learning_rate;
+    g.seed = o.seed + 7;
+    auto ctrl = make_controller(g, *cases);
+    SessionPlan plan;
+    plan.preset = run.player;
+    plan.games = 1;
+    plan.seed = o.seed + 7;
+    plan.max_sim_s = 900.0;
+    Session session(scene, world_params(g), plan, *ctrl);
+    std::ostringstream csv;
+    csv << "t,robot_x,robot_y,robot_heading,person_x,person_y,person_heading,ball_in_cup,psi,state\n";
+    double next = 0.0;
+    bool started = false;
+    const SessionResult r = session.run([&](const TickView& v) {
+      started = started || !v.world.ball_in_cup() || v.world.person_distance() < 2.0;
+      if (!started || v.world.time_s() < next)
+        return;
+      next = v.world.time_s() + 0.1;
+      const core::Pose2& rp = v.world.robot().pose();
+      const core::Pose2& pp = v.world.person().pose();
+      csv << fmt_num(v.world.time_s()) << ',' << fmt_num(rp.position.x) << ',' << fmt_num(rp.position.y)
+          << ',' << fmt_num(rp.heading) << ',' << fmt_num(pp.position.x) << ',' << fmt_num(pp.position.y)
+          << ',' << fmt_num(pp.heading) << ',' << (v.world.ball_in_cup() ? 1 : 0) << ','
+          << fmt_num(v.game.psi) << ',' << v.game.state << '\n';
+    });
+    if (!write(o.out + "/trajectory_" + run.name + ".csv", csv.str()))
+      return 1;
+    std::printf("%s: one game of a %s player, %.0f s%s\n", run.name,
+                std::string(preset_name(run.player)).c_str(), r.sim_s, r.cut_short ? " (not finished)" : "");
+  }
+  figures(o, "plot_trajectories.py");
+  std::printf("data and figures in %s\n", o.out.c_str());
+  return 0;
+}
+
+int run_learning_rate(const Options& o) {
+  Scene scene;
+  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("learning-rate")) {
+    return 1;
+  }
+  const int games = o.games.value_or(scaled(o, kScheduleGames));
+  std::printf(
+      "robogame-sim learning-rate: seed %llu, %d scripted games per L (10 needing 4 periods, then 1)\n",
+      static_cast<unsigned long long>(o.seed), games);
+  std::ostringstream table;
+  table << "L,n,sigma\n";
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+  for (const int L : {0, 20, 40, 60, 80, 100}) {
+    auto cases = std::make_unique<CaseStore>();
+    const TrainResult r = play_on(o, scene, PlayerPreset::kSchedule, games, o.seed, *cases, L, nullptr,
+                                  "L = " + std::to_string(L));
+    const double sigma = stddev_psi(*cases);
+    table << L << ',' << r.cases << ',' << fmt_num(sigma) << '\n';
+    if (!write(o.out + "/learning_rate_L" + std::to_string(L) + "_cases.csv", cases_csv(*cases)))
+      return 1;
+    std::printf("L = %3d: n = %4zu, sigma = %.3f, mean PSI %.3f (%d games)\n", L, r.cases, sigma, r.mean_psi,
+                r.session.games_done);
+    sim_s += r.session.sim_s;
+    wall_s += r.session.wall_s;
+  }
+  if (!write(o.out + "/learning_rate.csv", table.str()))
+    return 1;
+  std::printf("speed: %.0f simulated s in %.2f s: %.0fx real time\n", sim_s, wall_s,
+              wall_s > 0 ? sim_s / wall_s : 0.0);
+  figures(o, "plot_learning_rate.py");
+  std::printf("data and figures in %s\n", o.out.c_str());
+  return 0;
+}
+
+int run_field(const Options& o) {
+#ifdef ROBOGAME_SIM_HAVE_FIELD
+  if (!prepare_out(o)) {
+    return 1;
+  }
+  const field::FieldParams params;
+  const field::GaussianSet set = field::interpolate(params, o.psi);
+  // The person at the origin looking along +x, as in figures 3 and 4.
+  constexpr std::size_t nx = 121;
+  constexpr std::size_t ny = 101;
+  constexpr double step = 0.05;
+  const core::Vec2 origin{-2.5, -2.5};
+  std::vector<double> grid(nx * ny);
+  if (!field::sample_grid(set, core::Pose2{0.0, 0.0, 0.0}, origin, step, nx, ny, grid)) {
+    std::fprintf(stderr, "robogame-sim: field: sampling failed\n");
+    return 1;
+  }
+  std::ostringstream csv;
+  csv << "# psi=" << fmt_num(o.psi) << " x0=" << fmt_num(origin.x) << " y0=" << fmt_num(origin.y)
+      << " step=" << fmt_num(step) << " nx=" << nx << " ny=" << ny << "\n";
+  std::size_t best = 0;
+  for (std::size_t iy = 0; iy < ny; ++iy) {
+    for (std::size_t ix = 0; ix < nx; ++ix) {
+      csv << (ix ? "," : "") << fmt_num(grid[iy * nx + ix]);
+      if (grid[iy * nx + ix] < grid[best])
+        best = iy * nx + ix;
+    }
+    csv << '\n';
+  }
+  char name[64];
+  std::snprintf(name, sizeof name, "/field_psi%.2f.csv", o.psi);
+  if (!write(o.out + name, csv.str()))
+    return 1;
+  const double mx = origin.x + static_cast<double>(best % nx) * step;
+  const double my = origin.y + static_cast<double>(best / nx) * step;
+  std::printf("field at PSI %.2f: minimum %.3f at (%.2f, %.2f) m from the person, %.2f m away\n", o.psi,
+              grid[best], mx, my, std::hypot(mx, my));
+  figures(o, "plot_field.py");
+  std::printf("data and figures in %s\n", o.out.c_str());
+  return 0;
+#else
+  (void)o;
+  std::fprintf(stderr, "robogame-sim: field needs firmware/field, which this build does not have yet\n");
+  return 1;
+#endif
+}
+
+int run_play(const Options& o) {
+  Scene scene;
+  if (!load_scene(o, scene) || !prepare_out(o)) {
+    return 1;
+  }
+  if (!o.db.empty()) {
+    std::fprintf(stderr, "robogame-sim: play --db needs hal/store, which this build does not have yet\n");
+    return 1;
+  }
+  const PlayerPreset preset = o.player.value_or(PlayerPreset::kImproving);
+  const int games = o.games.value_or(10);
+  std::printf("robogame-sim play: seed %llu, %s player, %d games, L = %d, scene %s\n",
+              static_cast<unsigned long long>(o.seed), std::string(preset_name(preset)).c_str(), games,
+              o.learning_rate, scene.name.c_str());
+  auto cases = std::make_unique<CaseStore>();
+  SimGameSettings g;
+  g.learning_rate = o.learning_rate;
+  g.seed = o.seed;
+  auto ctrl = make_controller(g, *cases);
+  const bool wired = probe_game(*ctrl).wired;
+  if (!wired) {
+    std::printf(
+        "note: the game is not inside Controller::step in this build: the robot stands still and the "
+        "player gives up after %d simulated minutes\n",
+        5);
+  }
+  SessionPlan plan;
+  plan.preset = preset;
+  plan.games = games;
+  plan.seed = o.seed;
+  plan.max_sim_s = wired ? kMaxSessionS : 300.0;
+  Session session(scene, world_params(g), plan, *ctrl);
+  std::ostringstream csv;
+  csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game\n";
+  std::ostringstream games_csv;
+  games_csv << "game,taken_s,returned_s,duration_s,mean_psi_after,cases_after\n";
+  double next_status = 1.0;
+  double next_sample = 0.0;
+  double taken_at = 0.0;
+  int returned = 0;
+  const SessionResult r = session.run([&](const TickView& v) {
+    const double t = v.world.time_s();
+    if (v.events.ball_taken)
+      taken_at = t;
+    if (v.events.ball_returned) {
+      ++returned;
+      games_csv << returned << ',' << fmt_num(taken_at) << ',' << fmt_num(t) << ',' << fmt_num(t - taken_at)
+                << ',' << fmt_num(cases->mean_psi()) << ',' << cases->size() << '\n';
+      if (!o.quiet) {
+        std::printf("game %d of %d: ball back after %.0f s; database: %zu cases, mean PSI %.2f\n", returned,
+                    games, t - taken_at, cases->size(), cases->mean_psi());
+      }
+    }
+    if (t >= next_sample) {
+      next_sample = t + 0.1;
+      csv << fmt_num(t) << ',' << fmt_num(v.world.robot().pose().position.x) << ','
+          << fmt_num(v.world.robot().pose().position.y) << ',' << fmt_num(v.world.person().pose().position.x)
+          << ',' << fmt_num(v.world.person().pose().position.y) << ',' << (v.world.ball_in_cup() ? 1 : 0)
+          << ',' << fmt_num(v.game.psi) << ',' << v.game.state << ',' << v.games_done + 1 << '\n';
+    }
+    if (!o.quiet && t >= next_status) {
+      next_status += 1.0;
+      std::printf(
+          "t %5.0fs  game %2d/%d  %-10s psi %.2f  dist %4.2f m  ball %-6s  player %-10s periods won %u lost "
+          "%u\n",
+          t, std::min(v.games_done + 1, games), games, std::string(v.game.state).c_str(), v.game.psi,
+          v.world.person_distance(), v.world.ball_in_cup() ? "cup" : "player",
+          std::string(phase_name(v.world.player().phase())).c_str(), v.game.periods_won, v.game.periods_lost);
+    }
+  });
+  JsonObject j;
+  j.string("player", std::string(preset_name(preset)))
+      .integer("seed", static_cast<long long>(o.seed))
+      .integer("games_planned", games)
+      .integer("games_done", r.games_done)
+      .integer("learning_rate", o.learning_rate)
+      .number("mean_psi", cases->mean_psi())
+      .integer("cases", static_cast<long long>(cases->size()))
+      .number("simulated_s", r.sim_s)
+      .number("speed_factor", r.speed_factor)
+      .string("game_in_controller", wired ? "yes" : "no");
+  if (!write(o.out + "/play_trajectory.csv", csv.str()) ||
+      !write(o.out + "/play_games.csv", games_csv.str()) || !write(o.out + "/play.json", j.str()) ||
+      !write(o.out + "/play_cases.csv", cases_csv(*cases))) {
+    return 1;
+  }
+  std::printf("summary: %d of %d games completed in %.0f simulated s; database: %zu cases, mean PSI %.2f\n",
+              r.games_done, games, r.sim_s, cases->size(), cases->mean_psi());
+  print_speed(r);
+  figures(o, "plot_play.py");
+  std::printf("figures and data in %s\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace robogame::sim

@@ -1,0 +1,136 @@
+#include "app/robogame-sim/experiments/options.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace robogame::sim {
+namespace {
+
+bool to_double(const std::string& s, double& v) {
+  try {
+    std::size_t used = 0;
+    v = std::stod(s, &used);
+    return used == s.size() && std::isfinite(v);
+  } catch (...) {
+    return false;
+  }
+}
+
+template <typename T>
+bool to_int(const std::string& s, T& v) {
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && p == s.data() + s.size();
+}
+
+}  // namespace
+
+std::string usage() {
+  return "usage: robogame-sim COMMAND [options]\n"
+         "commands:\n"
+         "  play           one player plays a session (default: improving player, 10 games), live status\n"
+         "  train          4.1: trains an empty case base (--player unskilled|skilled)\n"
+         "  adapt          4.2: skilled player on the unskilled base and the reverse\n"
+         "  trajectories   4.3: one game against each trained base\n"
+         "  learning-rate  4.4: 50 scripted games for L = 0, 20, ..., 100\n"
+         "  field          figures 3 and 4: the potential field at --psi X\n"
+         "  all            every experiment above into one folder\n"
+         "options:\n"
+         "  --out DIR          where data files and figures go (default sim-out)\n"
+         "  --seed N           random seed (default 1); every run is the same for a seed\n"
+         "  --scene FILE       scene file (default: the built-in lab, as config/scenes/lab.toml)\n"
+         "  --player NAME      unskilled, skilled, improving, declining, sideways, schedule\n"
+         "  --games N          games to play (each command has its default)\n"
+         "  --db PATH          play: keep the case base and game history in this SQLite file\n"
+         "  --psi X            field: PSI in [0, 1]\n"
+         "  --learning-rate L  0..100 (default 40)\n"
+         "  --scale F          experiment sizes times F, 0 < F <= 1 (reduced runs)\n"
+         "  --quiet            no live status lines\n"
+         "  --no-figures       data files only\n";
+}
+
+std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error) {
+  Options o;
+  if (args.empty()) {
+    error = "no command given";
+    return std::nullopt;
+  }
+  o.command = args[0];
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](std::string& v) {
+      if (i + 1 >= args.size()) {
+        error = a + " needs a value";
+        return false;
+      }
+      v = args[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--quiet") {
+      o.quiet = true;
+    } else if (a == "--no-figures") {
+      o.no_figures = true;
+    } else if (a == "--out") {
+      if (!value(o.out))
+        return std::nullopt;
+    } else if (a == "--scene") {
+      if (!value(o.scene))
+        return std::nullopt;
+    } else if (a == "--db") {
+      if (!value(o.db))
+        return std::nullopt;
+    } else if (a == "--seed") {
+      if (!value(v))
+        return std::nullopt;
+      if (!to_int(v, o.seed)) {
+        error = "--seed: '" + v + "' is not a non-negative integer";
+        return std::nullopt;
+      }
+    } else if (a == "--games") {
+      if (!value(v))
+        return std::nullopt;
+      int g = 0;
+      if (!to_int(v, g) || g < 1 || g > 100000) {
+        error = "--games: '" + v + "' is not an integer from 1 to 100000";
+        return std::nullopt;
+      }
+      o.games = g;
+    } else if (a == "--learning-rate") {
+      if (!value(v))
+        return std::nullopt;
+      if (!to_int(v, o.learning_rate) || o.learning_rate < 0 || o.learning_rate > 100) {
+        error = "--learning-rate: '" + v + "' is not an integer from 0 to 100";
+        return std::nullopt;
+      }
+    } else if (a == "--psi") {
+      if (!value(v))
+        return std::nullopt;
+      if (!to_double(v, o.psi) || o.psi < 0.0 || o.psi > 1.0) {
+        error = "--psi: '" + v + "' is not a number from 0 to 1";
+        return std::nullopt;
+      }
+    } else if (a == "--scale") {
+      if (!value(v))
+        return std::nullopt;
+      if (!to_double(v, o.scale) || o.scale <= 0.0 || o.scale > 1.0) {
+        error = "--scale: '" + v + "' is not a number in (0, 1]";
+        return std::nullopt;
+      }
+    } else if (a == "--player") {
+      if (!value(v))
+        return std::nullopt;
+      o.player = parse_preset(v);
+      if (!o.player) {
+        error = "--player: '" + v +
+                "' is not one of unskilled, skilled, improving, declining, sideways, schedule";
+        return std::nullopt;
+      }
+    } else {
+      error = "unknown option '" + a + "'";
+      return std::nullopt;
+    }
+  }
+  return o;
+}
+
+}  // namespace robogame::sim

@@ -1,0 +1,34 @@
+#pragma once
+// The command line of robogame-sim, shared by every subcommand.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/robogame-sim/sim/player.hpp"
+
+namespace robogame::sim {
+
+struct Options {
+  std::string command;
+  std::string out = "sim-out";         // --out DIR
+  std::uint64_t seed = 1;              // --seed N
+  std::string scene;                   // --scene FILE (empty: config/scenes/lab.toml's built-in twin)
+  std::optional<int> games;            // --games N (each experiment has its own default)
+  std::optional<PlayerPreset> player;  // --player NAME
+  std::string db;                      // --db PATH (play)
+  double psi = 0.0;                    // --psi X (field)
+  int learning_rate = 40;              // --learning-rate L
+  bool quiet = false;                  // --quiet: no live status lines
+  bool no_figures = false;             // --no-figures: data files only
+  double scale = 1.0;                  // --scale F: experiment sizes times F (tests run reduced experiments)
+};
+
+// Parses argv. Returns the options, or nullopt with a message in error (unknown option, bad value).
+std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error);
+
+// The usage text. Returns it.
+std::string usage();
+
+}  // namespace robogame::sim

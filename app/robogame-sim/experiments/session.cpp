@@ -1,0 +1,45 @@
+#include "app/robogame-sim/experiments/session.hpp"
+
+namespace robogame::sim {
+
+Session::Session(const Scene& scene, const WorldParams& params, const SessionPlan& plan,
+                 controller::Controller& controller)
+    : plan_(plan),
+      world_(scene, params, parts_for_game(plan.preset, 0, plan.games), plan.seed),
+      controller_(controller) {}
+
+SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) {
+  SessionResult r;
+  controller::Outputs out;
+  const auto wall_start = std::chrono::steady_clock::now();
+  while (r.games_done < plan_.games) {
+    if (world_.time_s() >= plan_.max_sim_s) {
+      r.cut_short = true;
+      break;
+    }
+    const WorldEvents ev = world_.step(out.command);
+    const controller::Inputs in = world_.inputs();
+    if (in.new_scan != nullptr) {
+      ++r.scans;
+    }
+    controller_.step(in, out);
+    if (out.stop_reasons != controller::kStopNone) {
+      ++r.stopped_ticks;
+    }
+    if (ev.ball_returned) {
+      ++r.games_done;
+      world_.player().set_parts(parts_for_game(plan_.preset, r.games_done, plan_.games));
+    }
+    if (on_tick) {
+      const GameSnapshot game = probe_game(controller_);
+      on_tick(TickView{world_, game, out, ev, r.games_done});
+    }
+  }
+  r.ticks = world_.ticks();
+  r.sim_s = world_.time_s();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  r.speed_factor = r.wall_s > 0.0 ? r.sim_s / r.wall_s : 0.0;
+  return r;
+}
+
+}  // namespace robogame::sim

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""Section 5.4: table 1 (ours beside the paper's), figure 11 (PSI per case at L = 40 with a moving average)
+and figure 12 (L = 0 and L = 100)."""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
+import simplot  # noqa: E402
+
+PAPER = {0: (273, 0.00), 20: (248, 0.18), 40: (249, 0.23), 60: (259, 0.27), 80: (230, 0.29), 100: (251, 0.38)}
+
+folder = simplot.folder_from_argv()
+table = simplot.read_csv(os.path.join(folder, "learning_rate.csv"))
+ls = [int(r["L"]) for r in table]
+fig, (a1, a2) = simplot.plt.subplots(1, 2, figsize=(11, 4))
+a1.plot(ls, [float(r["sigma"]) for r in table], "o-", label="ours")
+a1.plot(sorted(PAPER), [PAPER[k][1] for k in sorted(PAPER)], "s--", label="paper")
+a1.set_xlabel("learning rate L")
+a1.set_ylabel("sigma of the cases' PSI")
+a1.grid(alpha=0.3)
+a1.legend()
+a2.plot(ls, [int(r["n"]) for r in table], "o-", label="ours")
+a2.plot(sorted(PAPER), [PAPER[k][0] for k in sorted(PAPER)], "s--", label="paper")
+a2.set_xlabel("learning rate L")
+a2.set_ylabel("cases in the base (n)")
+a2.set_ylim(bottom=0)
+a2.grid(alpha=0.3)
+a2.legend()
+cells = "\n".join("L=%3d  n=%4s (paper %d)  sigma=%.2f (paper %.2f)" % (
+    int(r["L"]), r["n"], PAPER[int(r["L"])][0], float(r["sigma"]), PAPER[int(r["L"])][1]) for r in table)
+fig.suptitle("Table 1: 50 scripted games (10 needing 4 periods, then 40 needing 1)")
+fig.text(0.5, -0.22, cells, ha="center", family="monospace", fontsize=9)
+simplot.save(fig, folder, "table1_learning_rate")
+
+
+def per_case(L):
+    path = os.path.join(folder, "learning_rate_L%d_cases.csv" % L)
+    if not os.path.exists(path):
+        return None
+    return [float(r["psi"]) for r in simplot.read_csv(path)]
+
+
+def moving_average(v, w=15):
+    out = []
+    for i in range(len(v)):
+        lo = max(0, i - w // 2)
+        hi = min(len(v), i + w // 2 + 1)
+        out.append(sum(v[lo:hi]) / (hi - lo))
+    return out
+
+
+psi40 = per_case(40)
+if psi40:
+    fig, ax = simplot.plt.subplots(figsize=(8, 3.5))
+    ax.plot(range(1, len(psi40) + 1), psi40, ".-", lw=0.6, ms=3, color="tab:blue", label="PSI of case")
+    ax.plot(range(1, len(psi40) + 1), moving_average(psi40), lw=2, color="tab:red", label="moving average (15)")
+    ax.set_ylim(0, 1)
+    ax.set_xlabel("case (in the order first observed)")
+    ax.set_ylabel("PSI")
+    ax.set_title("Figure 11: PSI per case, L = 40, %d cases (paper: 249)" % len(psi40))
+    ax.grid(alpha=0.3)
+    ax.legend()
+    simplot.save(fig, folder, "fig11_psi_per_case_L40")
+
+fig, ax = simplot.plt.subplots(figsize=(8, 3.5))
+for L, colour in ((0, "tab:green"), (100, "tab:purple")):
+    v = per_case(L)
+    if v:
+        ax.plot(range(1, len(v) + 1), v, ".-", lw=0.6, ms=3, color=colour, label="L = %d (%d cases)" % (L, len(v)))
+ax.set_ylim(-0.02, 1.02)
+ax.set_xlabel("case (in the order first observed)")
+ax.set_ylabel("PSI")
+ax.set_title("Figure 12: PSI per case, L = 0 and L = 100")
+ax.grid(alpha=0.3)
+ax.legend()
+simplot.save(fig, folder, "fig12_psi_per_case_L0_L100")
