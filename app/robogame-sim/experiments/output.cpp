@@ -98,6 +98,7 @@ bool draw_figures(const std::string& script, const std::string& folder, std::str
     error = "no /usr/bin/python3: figures not drawn (scripts/setup installs python3-matplotlib)";
     return false;
   }
+  std::fflush(stdout);  // our lines first, then the script's
   const std::string cmd = "/usr/bin/python3 '" + path + "' '" + folder + "'";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {

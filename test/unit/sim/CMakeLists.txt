@@ -2,3 +2,4 @@ robogame_add_test(sim_world_test SOURCES world_test.cpp LIBS robogame_sim roboga
 if(TARGET sim_world_test)
   target_compile_definitions(sim_world_test PRIVATE ROBOGAME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+robogame_add_test(sim_options_test SOURCES options_test.cpp LIBS robogame_sim_experiments)
