@@ -83,7 +83,7 @@ void figures(const Options& o, const std::string& script) {
   }
 }
 
-double stddev_psi(const cbr::CaseBase& cases) {
+double psi_sigma(const cbr::CaseBase& cases) {
   const std::size_t n = cases.size();
   if (n < 2) {
     return 0.0;
@@ -126,51 +126,25 @@ struct MeanPsiTrace {
   }
 };
 
-// Progress on long runs: one line every `every_s` simulated seconds (when not quiet), to stderr.
-struct Progress {
-  const Options& o;
-  std::string label;
-  int games = 0;
-  double every_s = 600.0;
-  double next = 600.0;
-  void tick(const TickView& v) {
-    if (o.quiet || v.world.time_s() < next) {
-      return;
-    }
-    next += every_s;
-    std::fprintf(stderr, "  %s: %d/%d games, %.0f simulated min\n", label.c_str(), v.games_done, games,
-                 v.world.time_s() / 60.0);
+void print_progress(const Options& o, const std::string& label, int games, double& next, const TickView& v) {
+  if (o.quiet || v.world.time_s() < next) {
+    return;
   }
-};
+  next += 600.0;
+  std::fprintf(stderr, "  %s: %d/%d games, %.0f simulated min\n", label.c_str(), v.games_done, games,
+               v.world.time_s() / 60.0);
+}
 
-struct TrainResult {
-  SessionResult session;
-  double mean_psi = 0.5;
-  std::size_t cases = 0;
-};
-
-// Plays a session of `games` games of `preset` on `cases`. Returns the result.
+// train_case_base with progress lines and a warning when the session was cut short.
 TrainResult play_on(const Options& o, const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                     cbr::CaseBase& cases, int learning_rate, MeanPsiTrace* trace, const std::string& label) {
-  SimGameSettings g;
-  g.learning_rate = learning_rate;
-  g.seed = seed;
-  auto ctrl = make_controller(g, cases);
-  SessionPlan plan;
-  plan.preset = preset;
-  plan.games = games;
-  plan.seed = seed;
-  plan.max_sim_s = kMaxSessionS;
-  Session session(scene, world_params(g), plan, *ctrl);
-  Progress progress{o, label, games};
-  TrainResult r;
-  r.session = session.run([&](const TickView& v) {
-    progress.tick(v);
-    if (trace != nullptr)
-      trace->tick(v.game);
-  });
-  r.mean_psi = cases.mean_psi();
-  r.cases = cases.size();
+  double next = 600.0;
+  const TrainResult r =
+      train_case_base(scene, preset, games, seed, learning_rate, cases, [&](const TickView& v) {
+        print_progress(o, label, games, next, v);
+        if (trace != nullptr)
+          trace->tick(v.game);
+      });
   if (r.session.cut_short) {
     std::fprintf(stderr, "robogame-sim: %s: only %d of %d games were completed in %.0f simulated minutes\n",
                  label.c_str(), r.session.games_done, games, kMaxSessionS / 60.0);
@@ -184,24 +158,32 @@ void print_speed(const SessionResult& r) {
               static_cast<unsigned long long>(r.scans));
 }
 
-bool game_is_wired() {
-  cbr::CaseBaseStorage<16> probe_cases;
-  auto ctrl = make_controller(SimGameSettings{}, probe_cases);
-  return probe_game(*ctrl).wired;
-}
-
-bool require_game(const char* what) {
-  if (game_is_wired()) {
-    return true;
-  }
-  std::fprintf(stderr,
-               "robogame-sim: %s needs the game inside Controller::step, which this build does not have yet "
-               "(firmware/controller runs only its staleness checks)\n",
-               what);
-  return false;
-}
-
 }  // namespace
+
+double stddev_psi(const cbr::CaseBase& cases) {
+  return psi_sigma(cases);
+}
+
+TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
+                            int learning_rate, cbr::CaseBase& cases,
+                            const std::function<void(const TickView&)>& on_tick) {
+  SimGameSettings g;
+  g.learning_rate = learning_rate;
+  g.seed = seed;
+  auto ctrl = make_controller(g, cases);
+  SessionPlan plan;
+  plan.preset = preset;
+  plan.games = games;
+  plan.seed = seed;
+  plan.max_sim_s = kMaxSessionS;
+  Session session(scene, world_params(g), plan, *ctrl);
+  TrainResult r;
+  r.session = session.run(on_tick);
+  r.mean_psi = cases.mean_psi();
+  r.cases = cases.size();
+  r.sigma = psi_sigma(cases);
+  return r;
+}
 
 int run_train(const Options& o) {
   const PlayerPreset preset = o.player.value_or(PlayerPreset::kUnskilled);
@@ -210,7 +192,7 @@ int run_train(const Options& o) {
     return 2;
   }
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("train")) {
+  if (!load_scene(o, scene) || !prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kTrainGames));
@@ -229,7 +211,7 @@ int run_train(const Options& o) {
       .integer("learning_rate", o.learning_rate)
       .number("mean_psi", r.mean_psi)
       .integer("cases", static_cast<long long>(r.cases))
-      .number("sigma", stddev_psi(*cases))
+      .number("sigma", psi_sigma(*cases))
       .number("paper_mean_psi", preset == PlayerPreset::kUnskilled ? 0.25 : 0.74)
       .number("simulated_s", r.session.sim_s)
       .number("speed_factor", r.session.speed_factor);
@@ -247,7 +229,7 @@ int run_train(const Options& o) {
 
 int run_adapt(const Options& o) {
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("adapt")) {
+  if (!load_scene(o, scene) || !prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kAdaptGames));
@@ -295,7 +277,7 @@ int run_adapt(const Options& o) {
 
 int run_trajectories(const Options& o) {
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("trajectories")) {
+  if (!load_scene(o, scene) || !prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kTrainGames));
@@ -351,7 +333,7 @@ int run_trajectories(const Options& o) {
 
 int run_learning_rate(const Options& o) {
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o) || !require_game("learning-rate")) {
+  if (!load_scene(o, scene) || !prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kScheduleGames));
@@ -366,7 +348,7 @@ int run_learning_rate(const Options& o) {
     auto cases = std::make_unique<CaseStore>();
     const TrainResult r = play_on(o, scene, PlayerPreset::kSchedule, games, o.seed, *cases, L, nullptr,
                                   "L = " + std::to_string(L));
-    const double sigma = stddev_psi(*cases);
+    const double sigma = psi_sigma(*cases);
     table << L << ',' << r.cases << ',' << fmt_num(sigma) << '\n';
     if (!write(o.out + "/learning_rate_L" + std::to_string(L) + "_cases.csv", cases_csv(*cases)))
       return 1;
@@ -450,18 +432,11 @@ int run_play(const Options& o) {
   g.learning_rate = o.learning_rate;
   g.seed = o.seed;
   auto ctrl = make_controller(g, *cases);
-  const bool wired = probe_game(*ctrl).wired;
-  if (!wired) {
-    std::printf(
-        "note: the game is not inside Controller::step in this build: the robot stands still and the "
-        "player gives up after %d simulated minutes\n",
-        5);
-  }
   SessionPlan plan;
   plan.preset = preset;
   plan.games = games;
   plan.seed = o.seed;
-  plan.max_sim_s = wired ? kMaxSessionS : 300.0;
+  plan.max_sim_s = kMaxSessionS;
   Session session(scene, world_params(g), plan, *ctrl);
   std::ostringstream csv;
   csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game\n";
@@ -510,8 +485,7 @@ int run_play(const Options& o) {
       .number("mean_psi", cases->mean_psi())
       .integer("cases", static_cast<long long>(cases->size()))
       .number("simulated_s", r.sim_s)
-      .number("speed_factor", r.speed_factor)
-      .string("game_in_controller", wired ? "yes" : "no");
+      .number("speed_factor", r.speed_factor);
   if (!write(o.out + "/play_trajectory.csv", csv.str()) ||
       !write(o.out + "/play_games.csv", games_csv.str()) || !write(o.out + "/play.json", j.str()) ||
       !write(o.out + "/play_cases.csv", cases_csv(*cases))) {

@@ -3,9 +3,32 @@
 // figures (PNG and SVG) with a script under scripts/, and prints the seed, progress and the speed factor.
 // Each returns the process exit code: 0 done, 1 failed (message on stderr), 2 usage.
 
+#include <cstdint>
+#include <string>
+
 #include "app/robogame-sim/experiments/options.hpp"
+#include "app/robogame-sim/experiments/session.hpp"
+#include "app/robogame-sim/sim/scene.hpp"
+#include "firmware/cbr/case_base.hpp"
 
 namespace robogame::sim {
+
+struct TrainResult {
+  SessionResult session;
+  double mean_psi = 0.5;
+  std::size_t cases = 0;
+  double sigma = 0.0;  // sample standard deviation of the cases' PSI (the paper's table 1)
+};
+
+// Plays `games` games of `preset` against a controller with learning rate L on `cases` (trained in place),
+// seeded by `seed`; `on_tick` (may be empty) sees every tick. Returns the result; never fails (a session that
+// cannot finish is cut short after four simulated hours and says so in session.cut_short).
+TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
+                            int learning_rate, cbr::CaseBase& cases,
+                            const std::function<void(const TickView&)>& on_tick = {});
+
+// Sample standard deviation of the cases' PSI. Returns 0 for fewer than two cases.
+double stddev_psi(const cbr::CaseBase& cases);
 
 int run_play(const Options& opts);
 int run_train(const Options& opts);

@@ -1,28 +1,41 @@
 #include "app/robogame-sim/experiments/game_probe.hpp"
 
+#include "app/robogame-sim/sim/laser_model.hpp"
+
 namespace robogame::sim {
 
-GameSnapshot probe_game(const controller::Controller& controller) {
-  (void)controller;
-  // The controller does not run the game yet (firmware/controller/controller.cpp): nothing to read.
-  return GameSnapshot{};
+GameSnapshot probe_game(const controller::Controller& controller, const controller::Outputs& out) {
+  GameSnapshot g;
+  g.wired = true;
+  g.state = game::to_string(out.telemetry.state);
+  g.psi = out.telemetry.psi;
+  g.cases = &controller.case_base();
+  g.lookups = controller.case_base().counters().lookups;
+  g.periods_won = static_cast<std::uint32_t>(controller.game().counters().periods_positive);
+  g.periods_lost = static_cast<std::uint32_t>(controller.game().counters().periods_negative);
+  g.has_person = out.telemetry.person_present;
+  return g;
+}
+
+controller::ControllerParams controller_params(const SimGameSettings& settings) {
+  controller::ControllerParams p;
+  p.game.learning_rate = settings.learning_rate;
+  p.roam.seed = settings.seed;
+  p.perception.laser_mount = LaserParams{}.mount;  // where the simulated laser sits on the robot
+  return p;
 }
 
 std::unique_ptr<controller::Controller> make_controller(const SimGameSettings& settings,
                                                         cbr::CaseBase& cases) {
-  (void)settings;
-  (void)cases;
-  return std::make_unique<controller::Controller>(controller::ControllerParams{});
+  return std::make_unique<controller::Controller>(controller_params(settings), cases);
 }
 
 double evaluation_period_s(const SimGameSettings& settings) {
-  (void)settings;
-  return 20.0;
+  return controller_params(settings).game.evaluation_period_s;
 }
 
 double avoid_s(const SimGameSettings& settings) {
-  (void)settings;
-  return 3.0;
+  return controller_params(settings).game.avoid_duration_s;
 }
 
 std::size_t copy_cases(const cbr::CaseBase& from, cbr::CaseBase& to) {

@@ -11,7 +11,7 @@
 namespace robogame::sim {
 
 struct GameSnapshot {
-  bool wired = false;               // false while the controller does not run the game
+  bool wired = false;               // false when the controller does not run the game
   std::string_view state = "none";  // the game state's name
   double psi = 0.5;                 // the current PSI
   const cbr::CaseBase* cases = nullptr;
@@ -21,8 +21,8 @@ struct GameSnapshot {
   bool has_person = false;
 };
 
-// Reads the snapshot. Returns it; never fails.
-GameSnapshot probe_game(const controller::Controller& controller);
+// Reads the snapshot after a step that produced `out`. Returns it; never fails.
+GameSnapshot probe_game(const controller::Controller& controller, const controller::Outputs& out);
 
 }  // namespace robogame::sim
 
@@ -39,6 +39,7 @@ struct SimGameSettings {
 
 // A controller running the game on `cases` (the caller keeps it alive longer than the controller).
 // Returns it; never fails.
+controller::ControllerParams controller_params(const SimGameSettings& settings);
 std::unique_ptr<controller::Controller> make_controller(const SimGameSettings& settings,
                                                         cbr::CaseBase& cases);
 

@@ -18,7 +18,8 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
       break;
     }
     const WorldEvents ev = world_.step(out.command);
-    const controller::Inputs in = world_.inputs();
+    controller::Inputs in = world_.inputs();
+    in.player_id = plan_.player_id;
     if (in.new_scan != nullptr) {
       ++r.scans;
     }
@@ -31,7 +32,7 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
       world_.player().set_parts(parts_for_game(plan_.preset, r.games_done, plan_.games));
     }
     if (on_tick) {
-      const GameSnapshot game = probe_game(controller_);
+      const GameSnapshot game = probe_game(controller_, out);
       on_tick(TickView{world_, game, out, ev, r.games_done});
     }
   }

@@ -21,6 +21,7 @@ struct SessionPlan {
   int games = 10;
   double max_sim_s = 3600.0;  // simulated seconds before the session is cut short
   std::uint64_t seed = 1;
+  cbr::PlayerId player_id = 1;  // the id the controller files the person's cases under
 };
 
 // What one tick looked like, for recorders and the live status line.

@@ -7,6 +7,9 @@ namespace robogame::sim {
 
 LaserModel::LaserModel(const LaserParams& params, std::uint64_t seed) : params_(params), rng_(seed) {
   params_.steps = static_cast<std::uint16_t>(std::min<std::size_t>(params_.steps, core::kMaxBeams));
+  for (std::size_t i = 0; i < params_.steps; ++i) {
+    beam_dirs_[i] = core::unit_vector(params_.angle_min + static_cast<double>(i) * params_.angle_increment);
+  }
 }
 
 void LaserModel::scan(const core::Pose2& robot, std::span<const Segment> segments,
@@ -19,9 +22,11 @@ void LaserModel::scan(const core::Pose2& robot, std::span<const Segment> segment
   out.range_max = static_cast<float>(params_.range_max);
   out.count = params_.steps;
   ++counters_.scans;
+  const double c = std::cos(laser.heading);
+  const double s = std::sin(laser.heading);
   for (std::size_t i = 0; i < params_.steps; ++i) {
-    const double a = laser.heading + params_.angle_min + static_cast<double>(i) * params_.angle_increment;
-    const core::Vec2 dir{std::cos(a), std::sin(a)};
+    const core::Vec2 u = beam_dirs_[i];
+    const core::Vec2 dir{c * u.x - s * u.y, s * u.x + c * u.y};
     const double hit = ray_cast(laser.position, dir, segments, circles);
     ++counters_.beams;
     float value = 0.0F;

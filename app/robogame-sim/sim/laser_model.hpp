@@ -4,6 +4,7 @@
 // get Gaussian noise (10 mm up to 1 m, 1 % beyond, as the data sheet states) and random dropouts; beyond the
 // maximum range a beam reads 0 (no return), as the real driver reports it.
 
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -50,6 +51,7 @@ class LaserModel {
 
  private:
   LaserParams params_;
+  std::array<core::Vec2, core::kMaxBeams> beam_dirs_{};  // unit vectors in the laser frame (trig once)
   Rng rng_;
   LaserCounters counters_;
 };

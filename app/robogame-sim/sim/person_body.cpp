@@ -21,13 +21,26 @@ void PersonBody::step(core::Vec2 desired_velocity, double facing, double dt, con
   const double max_dv = params_.accel * dt;
   const double n = dv.norm();
   velocity_ += n > max_dv ? dv * (max_dv / n) : dv;
-  const core::Vec2 next = pose_.position + velocity_ * dt;
+  core::Vec2 next = pose_.position + velocity_ * dt;
   if (scene.collides(next, params_.body_radius_m)) {
-    velocity_ = {};
-  } else {
-    walked_ += core::distance(next, pose_.position);
-    pose_.position = next;
+    // Blocked: step around the obstacle in the nearest free direction (people slide along furniture).
+    bool found = false;
+    for (const double turn : {0.4, -0.4, 0.8, -0.8, 1.2, -1.2, 1.6, -1.6}) {
+      const core::Vec2 v = core::rotate(velocity_, turn);
+      if (!scene.collides(pose_.position + v * dt, params_.body_radius_m)) {
+        velocity_ = v;
+        next = pose_.position + v * dt;
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      velocity_ = {};
+      next = pose_.position;
+    }
   }
+  walked_ += core::distance(next, pose_.position);
+  pose_.position = next;
   if (std::isfinite(facing)) {
     const double turn = core::angle_difference(facing, pose_.heading);
     const double max_turn = params_.turn_rate * dt;

@@ -96,10 +96,10 @@ SkillParts parts_for_game(PlayerPreset preset, int game, int games) {
       return p;
     }
     case PlayerPreset::kSchedule: {
-      // Section 4.4: the first 10 games need 4 evaluation periods, the rest 1. Only the scripted part
-      // changes, so the change of behaviour is the one the paper describes.
+      // Section 4.4: the first 10 of 50 games (a fifth, for other session lengths) need 4 evaluation
+      // periods, the rest 1. Only the scripted part changes, so the change of behaviour is the paper's.
       SkillParts p = skilled_parts();
-      p.periods_needed = game < 10 ? 3.5 : 0.3;
+      p.periods_needed = game < std::max(1, games / 5) ? 3.5 : 0.3;
       return p;
     }
   }
@@ -246,8 +246,18 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
         break;
       }
       if (!able) {
-        // Not yet up to it: follows at a distance it cannot hand the ball over from.
-        a = walk_to(view, robot_seen, parts_.walking_speed, hand_distance + 0.5);
+        // Not yet up to it: moves about the robot at distances it cannot hand the ball over from, coming
+        // nearer and falling back, from changing sides.
+        if (view.t >= next_standoff_change_) {
+          next_standoff_change_ = view.t + rng_.uniform(2.0, 5.0);
+          standoff_ = hand_distance + rng_.uniform(0.3, 1.4);
+          bearing_offset_ = rng_.uniform(-1.2, 1.2);
+        }
+        const core::Vec2 from_robot = view.self.position - robot_seen;
+        const double bearing = from_robot.angle() + bearing_offset_;
+        const core::Vec2 target = robot_seen + core::unit_vector(bearing) * standoff_;
+        a = walk_to(view, target, parts_.walking_speed, 0.1);
+        a.facing = (robot_seen - view.self.position).angle();
         break;
       }
       if (parts_.sideways && !sideways_done_ && robot_distance < 1.6) {

@@ -96,6 +96,9 @@ class PlayerModel {
   double sideways_until_ = 0.0;
   double sideways_sign_ = 1.0;
   bool sideways_done_ = false;
+  double next_standoff_change_ = 0.0;
+  double standoff_ = 1.0;
+  double bearing_offset_ = 0.0;
   std::deque<std::pair<double, core::Vec2>> robot_history_;
 };
 
