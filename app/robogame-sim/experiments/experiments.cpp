@@ -153,9 +153,11 @@ TrainResult play_on(const Options& o, const Scene& scene, PlayerPreset preset, i
 }
 
 void print_speed(const SessionResult& r) {
-  std::printf("speed: %.0f simulated s in %.2f s of wall time: %.0fx real time (%llu ticks, %llu scans)\n",
-              r.sim_s, r.wall_s, r.speed_factor, static_cast<unsigned long long>(r.ticks),
-              static_cast<unsigned long long>(r.scans));
+  std::printf(
+      "speed: %.0f simulated s in %.2f s of CPU time (%.2f s wall): %.0fx real time on one core "
+      "(%llu ticks, %llu scans)\n",
+      r.sim_s, r.cpu_s, r.wall_s, r.speed_factor, static_cast<unsigned long long>(r.ticks),
+      static_cast<unsigned long long>(r.scans));
 }
 
 }  // namespace
@@ -343,7 +345,7 @@ int run_learning_rate(const Options& o) {
   std::ostringstream table;
   table << "L,n,sigma\n";
   double sim_s = 0.0;
-  double wall_s = 0.0;
+  double cpu_s = 0.0;
   for (const int L : {0, 20, 40, 60, 80, 100}) {
     auto cases = std::make_unique<CaseStore>();
     const TrainResult r = play_on(o, scene, PlayerPreset::kSchedule, games, o.seed, *cases, L, nullptr,
@@ -355,12 +357,12 @@ int run_learning_rate(const Options& o) {
     std::printf("L = %3d: n = %4zu, sigma = %.3f, mean PSI %.3f (%d games)\n", L, r.cases, sigma, r.mean_psi,
                 r.session.games_done);
     sim_s += r.session.sim_s;
-    wall_s += r.session.wall_s;
+    cpu_s += r.session.cpu_s;
   }
   if (!write(o.out + "/learning_rate.csv", table.str()))
     return 1;
-  std::printf("speed: %.0f simulated s in %.2f s: %.0fx real time\n", sim_s, wall_s,
-              wall_s > 0 ? sim_s / wall_s : 0.0);
+  std::printf("speed: %.0f simulated s in %.2f s of CPU time: %.0fx real time on one core\n", sim_s, cpu_s,
+              cpu_s > 0 ? sim_s / cpu_s : 0.0);
   figures(o, "plot_learning_rate.py");
   std::printf("data and figures in %s\n", o.out.c_str());
   return 0;
@@ -497,6 +499,26 @@ int run_play(const Options& o) {
   figures(o, "plot_play.py");
   std::printf("figures and data in %s\n", o.out.c_str());
   return 0;
+}
+
+int run_all(const Options& opts) {
+  Options o = opts;
+  for (const double psi : {0.0, 1.0}) {
+    o.psi = psi;
+    if (const int rc = run_field(o); rc != 0)
+      return rc;
+  }
+  for (const PlayerPreset p : {PlayerPreset::kUnskilled, PlayerPreset::kSkilled}) {
+    o.player = p;
+    if (const int rc = run_train(o); rc != 0)
+      return rc;
+  }
+  o.player.reset();
+  if (const int rc = run_adapt(o); rc != 0)
+    return rc;
+  if (const int rc = run_trajectories(o); rc != 0)
+    return rc;
+  return run_learning_rate(o);
 }
 
 }  // namespace robogame::sim

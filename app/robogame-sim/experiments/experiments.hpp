@@ -36,5 +36,7 @@ int run_adapt(const Options& opts);
 int run_trajectories(const Options& opts);
 int run_learning_rate(const Options& opts);
 int run_field(const Options& opts);
+// Every experiment above into one folder (field at PSI 0 and 1, both trainings). Returns the first failure.
+int run_all(const Options& opts);
 
 }  // namespace robogame::sim

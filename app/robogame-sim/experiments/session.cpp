@@ -1,5 +1,7 @@
 #include "app/robogame-sim/experiments/session.hpp"
 
+#include <ctime>
+
 namespace robogame::sim {
 
 Session::Session(const Scene& scene, const WorldParams& params, const SessionPlan& plan,
@@ -12,6 +14,7 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
   SessionResult r;
   controller::Outputs out;
   const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   while (r.games_done < plan_.games) {
     if (world_.time_s() >= plan_.max_sim_s) {
       r.cut_short = true;
@@ -39,7 +42,9 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
   r.ticks = world_.ticks();
   r.sim_s = world_.time_s();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  r.speed_factor = r.wall_s > 0.0 ? r.sim_s / r.wall_s : 0.0;
+  r.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  // CPU time of this single-threaded process: the factor on one core, whatever else the machine runs.
+  r.speed_factor = r.cpu_s > 0.0 ? r.sim_s / r.cpu_s : 0.0;
   return r;
 }
 
