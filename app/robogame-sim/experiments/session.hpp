@@ -37,7 +37,8 @@ struct SessionResult {
   int games_done = 0;         // complete games (ball handed back)
   double sim_s = 0.0;         // simulated time
   double wall_s = 0.0;        // time it took
-  double speed_factor = 0.0;  // sim_s / wall_s
+  double cpu_s = 0.0;         // processor time it took (one core)
+  double speed_factor = 0.0;  // sim_s / cpu_s: how much faster than real time on one core
   std::uint64_t ticks = 0;
   std::uint64_t scans = 0;
   bool cut_short = false;           // the time limit ended it
