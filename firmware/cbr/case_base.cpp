@@ -33,7 +33,7 @@ float updated_psi(float psi, Outcome outcome, int learning_rate) {
 CaseBase::CaseBase(const CbrParams& params, const Storage& storage)
     : params_(params),
       cases_(storage.cases),
-      next_in_bucket_(storage.next_in_bucket),
+      links_(storage.links),
       visit_epoch_(storage.visit_epoch),
       dirty_(storage.dirty),
       dirty_slots_(storage.dirty_slots),
@@ -103,7 +103,7 @@ CaseBase::CellKey CaseBase::cell_of(float x, float y, float heading) const {
           ch};
 }
 
-std::size_t CaseBase::bucket_of(PlayerId player, const CellKey& key) const {
+std::uint64_t CaseBase::key_hash(PlayerId player, const CellKey& key) const {
   std::uint64_t h = static_cast<std::uint64_t>(player) * 0x9E3779B97F4A7C15ULL;
   h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.cx)) * 0xC2B2AE3D27D4EB4FULL;
   h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.cy)) * 0x165667B19E3779F9ULL;
@@ -111,26 +111,28 @@ std::size_t CaseBase::bucket_of(PlayerId player, const CellKey& key) const {
   h ^= h >> 31;
   h *= 0x94D049BB133111EBULL;
   h ^= h >> 29;
-  return static_cast<std::size_t>(h) & bucket_mask_;
+  return h;
 }
 
 void CaseBase::link(std::uint32_t slot) {
   const Case& c = cases_[slot];
-  const std::size_t b = bucket_of(c.player, cell_of(c.x, c.y, c.heading));
-  next_in_bucket_[slot] = bucket_heads_[b];
+  const std::uint64_t h = key_hash(c.player, cell_of(c.x, c.y, c.heading));
+  const std::size_t b = static_cast<std::size_t>(h) & bucket_mask_;
+  links_[slot] = {bucket_heads_[b], static_cast<std::uint32_t>(h >> 32)};
   bucket_heads_[b] = slot;
 }
 
 void CaseBase::unlink(std::uint32_t slot) {
   const Case& c = cases_[slot];
-  const std::size_t b = bucket_of(c.player, cell_of(c.x, c.y, c.heading));
+  const std::size_t b =
+      static_cast<std::size_t>(key_hash(c.player, cell_of(c.x, c.y, c.heading))) & bucket_mask_;
   std::uint32_t* p = &bucket_heads_[b];
   while (*p != kNone) {
     if (*p == slot) {
-      *p = next_in_bucket_[slot];
+      *p = links_[slot].next;
       return;
     }
-    p = &next_in_bucket_[*p];
+    p = &links_[*p].next;
   }
 }
 
@@ -149,23 +151,38 @@ std::int32_t CaseBase::nearest_slot(const Observation& obs) const {
   }
   const double inv_rp2 = 1.0 / (params_.position_radius_m * params_.position_radius_m);
   const double inv_rh2 = 1.0 / (params_.heading_radius_rad * params_.heading_radius_rad);
-  const double obs_h = static_cast<double>(obs.heading);
+  const double obs_h = core::wrap_angle(static_cast<double>(obs.heading));
   double best = 1.0;  // the threshold: d^2 <= 1 matches
   std::int32_t best_slot = -1;
   for (std::int32_t dx = -1; dx <= 1; ++dx) {
     for (std::int32_t dy = -1; dy <= 1; ++dy) {
       for (int bi = 0; bi < bin_count; ++bi) {
         const CellKey key{centre.cx + dx, centre.cy + dy, bins[bi]};
-        for (std::uint32_t s = bucket_heads_[bucket_of(obs.player, key)]; s != kNone;
-             s = next_in_bucket_[s]) {
+        const std::uint64_t h = key_hash(obs.player, key);
+        const auto tag = static_cast<std::uint32_t>(h >> 32);
+        for (std::uint32_t s = bucket_heads_[static_cast<std::size_t>(h) & bucket_mask_]; s != kNone;
+             s = links_[s].next) {
+          if (links_[s].tag != tag) {
+            continue;  // another cell (or player) hashed to the same bucket
+          }
           const Case& c = cases_[s];
           if (c.player != obs.player) {
             continue;
           }
           const double ddx = static_cast<double>(c.x - obs.x);
           const double ddy = static_cast<double>(c.y - obs.y);
-          const double dh = core::angle_difference(obs_h, static_cast<double>(c.heading));
-          const double d2 = (ddx * ddx + ddy * ddy) * inv_rp2 + dh * dh * inv_rh2;
+          const double p2 = (ddx * ddx + ddy * ddy) * inv_rp2;
+          if (p2 > best) {
+            continue;
+          }
+          // Both headings are in [-pi, pi), so one correction wraps the difference.
+          double dh = obs_h - static_cast<double>(c.heading);
+          if (dh >= core::kPi) {
+            dh -= core::kTwoPi;
+          } else if (dh < -core::kPi) {
+            dh += core::kTwoPi;
+          }
+          const double d2 = p2 + dh * dh * inv_rh2;
           // Ties go to the lower slot so the result does not depend on chain order.
           if (d2 < best || (d2 == best && (best_slot < 0 || static_cast<std::int32_t>(s) < best_slot))) {
             best = d2;

@@ -72,6 +72,13 @@ struct CaseBaseCounters {
 // Returns the new value; never fails.
 float updated_psi(float psi, Outcome outcome, int learning_rate);
 
+// One slot's link in its bucket chain, with a tag of its cell key so that cases of other cells sharing
+// the bucket are skipped without touching the case array.
+struct ChainLink {
+  std::uint32_t next;
+  std::uint32_t tag;
+};
+
 class CaseBase {
  public:
   CaseBase(const CaseBase&) = delete;
@@ -130,7 +137,7 @@ class CaseBase {
  protected:
   struct Storage {
     Case* cases;
-    std::uint32_t* next_in_bucket;
+    ChainLink* links;
     std::uint32_t* visit_epoch;
     std::uint8_t* dirty;
     std::uint32_t* dirty_slots;
@@ -155,7 +162,7 @@ class CaseBase {
     std::int32_t ch;
   };
   CellKey cell_of(float x, float y, float heading) const;
-  std::size_t bucket_of(PlayerId player, const CellKey& key) const;
+  std::uint64_t key_hash(PlayerId player, const CellKey& key) const;
   std::int32_t nearest_slot(const Observation& obs) const;
   void link(std::uint32_t slot);
   void unlink(std::uint32_t slot);
@@ -164,7 +171,7 @@ class CaseBase {
 
   CbrParams params_;
   Case* cases_;
-  std::uint32_t* next_in_bucket_;
+  ChainLink* links_;
   std::uint32_t* visit_epoch_;
   std::uint8_t* dirty_;
   std::uint32_t* dirty_slots_;
@@ -192,16 +199,16 @@ class CaseBase {
   CaseBaseCounters counters_;
 };
 
-// Buckets: the smallest power of two >= max(N, 64), so chains stay short at any fill.
+// Buckets: the smallest power of two >= max(2 N, 64): few cases of other cells share a bucket.
 constexpr std::size_t case_base_bucket_count(std::size_t n) {
   std::size_t b = 64;
-  while (b < n) {
+  while (b < 2 * n) {
     b *= 2;
   }
   return b;
 }
 
-// Owns the storage for N cases. About 60 bytes per case: keep it static or allocate it once at start-up
+// Owns the storage for N cases. About 70 bytes per case: keep it static or allocate it once at start-up
 // (100 000 cases is about 6 MB, too large for a stack).
 template <std::size_t N, std::size_t RemovedCapacity = 1024>
 class CaseBaseStorage : public CaseBase {
@@ -219,7 +226,7 @@ class CaseBaseStorage : public CaseBase {
   static constexpr std::size_t kBuckets = case_base_bucket_count(N);
   // The CaseBase constructor runs before these exist and only keeps pointers; initialise() above fills them.
   Case cases_[N];
-  std::uint32_t next_[N];
+  ChainLink next_[N];
   std::uint32_t epochs_[N];
   std::uint8_t dirty_[N];
   std::uint32_t dirty_slots_[N];

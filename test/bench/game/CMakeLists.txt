@@ -1,0 +1,1 @@
+robogame_add_bench(bench_game SOURCES bench_game.cpp LIBS robogame_controller)
