@@ -16,8 +16,10 @@
 namespace robogame::config {
 
 struct LoopConfig {
-  double rate_hz = 50.0;            // control loop rate
-  double health_interval_s = 10.0;  // seconds between health lines in the log
+  double rate_hz = 50.0;                // control loop rate
+  double health_interval_s = 10.0;      // seconds between health lines in the log
+  bool realtime = false;                // SCHED_FIFO and mlockall for the service (a warning when refused)
+  std::int64_t realtime_priority = 50;  // SCHED_FIFO priority when realtime
 };
 
 struct LogConfig {

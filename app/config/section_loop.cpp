@@ -6,6 +6,8 @@ void load_loop_section(ConfigReader& reader, LoopConfig& out) {
   ConfigSection s = reader.section("loop");
   out.rate_hz = s.number("rate_hz", out.rate_hz, 1.0, 1000.0);
   out.health_interval_s = s.number("health_interval_s", out.health_interval_s, 0.5, 3600.0);
+  out.realtime = s.boolean("realtime", out.realtime);
+  out.realtime_priority = s.integer("realtime_priority", out.realtime_priority, 1, 99);
 }
 
 void load_log_section(ConfigReader& reader, LogConfig& out) {

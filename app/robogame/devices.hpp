@@ -14,6 +14,9 @@ class Devices {
   virtual void read(core::TimePoint now, controller::Inputs& in) = 0;
   // Sends the tick's outputs (drive setpoints) to the devices.
   virtual void write(core::TimePoint now, const controller::Outputs& out) = 0;
+  // Logs one line with the devices' states and counters (called with the loop's health line; the log is
+  // asynchronous). The default logs nothing.
+  virtual void log_health() const {}
 };
 
 }  // namespace robogame::app

@@ -3,9 +3,14 @@
 // Exit codes: 0 clean stop (SIGINT/SIGTERM, or --duration elapsed) or valid configuration with
 // --check-config; 1 a runtime failure (timer, device); 2 a usage error or an invalid configuration.
 
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -16,7 +21,10 @@
 #include "app/logging/logging.hpp"
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/control_server.hpp"
+#include "app/robogame/robot_devices.hpp"
 #include "app/robogame/service_loop.hpp"
+#include "hal/clock/monotonic_clock.hpp"
+#include "hal/clock/periodic_timer.hpp"
 #include "hal/systemd/service_notifier.hpp"
 
 namespace {
@@ -29,6 +37,25 @@ std::atomic<bool> g_stop{false};
 
 void on_signal(int /*signal*/) {
   g_stop.store(true);
+}
+
+// SCHED_FIFO for the (single) loop thread and every page locked in memory. A refusal is a warning: the
+// service runs as well, only with more jitter. Returns nothing; never fails.
+void apply_realtime(const robogame::config::LoopConfig& loop) {
+  if (!loop.realtime) {
+    return;
+  }
+  if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    spdlog::warn("loop: mlockall refused ({}); memory is not locked ([loop] realtime)", std::strerror(errno));
+  }
+  sched_param sp{};
+  sp.sched_priority = static_cast<int>(loop.realtime_priority);
+  if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+    spdlog::warn("loop: SCHED_FIFO priority {} refused ({}); running without ([loop] realtime_priority)",
+                 loop.realtime_priority, std::strerror(errno));
+  } else {
+    spdlog::info("loop: SCHED_FIFO priority {}", loop.realtime_priority);
+  }
 }
 
 void print_usage(std::FILE* out) {
@@ -146,12 +173,6 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
-  if (!opt.builtin_world) {
-    spdlog::error("the robot's device adapters are not wired into the service yet; use --builtin-world");
-    logging::shutdown_logging();
-    return kExitRuntime;
-  }
-
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
@@ -180,9 +201,25 @@ int main(int argc, char** argv) {
   }
 
   app::BuiltinWorld world;
-  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, world,
+  app::RobotDevicesParams device_params;
+  device_params.can = cfg.can;
+  device_params.drives = cfg.drives;
+  device_params.cup = cfg.cup;
+  device_params.model = cfg.controller.model;
+  app::RobotDevices robot(device_params);
+  app::Devices* devices = &world;
+  if (!opt.builtin_world) {
+    // A device that fails here is logged by name and retried from the loop; the robot stays stopped.
+    if (!robot.open(hal::monotonic_now())) {
+      spdlog::warn("devices: starting with a device missing; the robot stays stopped until it is back");
+    }
+    devices = &robot;
+  }
+  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, *devices,
                         {&notifier, &operator_state});
-  spdlog::info("robogame {}: model {}, built-in world", ROBOGAME_VERSION, cfg.robot.model);
+  spdlog::info("robogame {}: model {}, {}", ROBOGAME_VERSION, cfg.robot.model,
+               opt.builtin_world ? "built-in world" : "robot devices");
+  apply_realtime(cfg.loop);
   // The devices are up: from here systemd counts the service as started (Type=notify).
   notifier.notify_ready();
   std::optional<core::Duration> duration;
@@ -191,6 +228,18 @@ int main(int argc, char** argv) {
   }
   const int code = loop.run(g_stop, duration, error);
   notifier.notify_stopping();
+  if (!opt.builtin_world) {
+    // Stop and disable the drives: a few periods of zero setpoints, then disable operation and shutdown.
+    hal::PeriodicTimer stop_timer;
+    if (stop_timer.start(loop.period(), hal::monotonic_now(), error)) {
+      while (!robot.shutdown_step(hal::monotonic_now())) {
+        stop_timer.wait();
+      }
+    } else {
+      spdlog::error(
+          "drives: no timer for the orderly stop ({}); the drives' own heartbeat timeout stops them", error);
+    }
+  }
   control.stop();
   if (code != 0) {
     spdlog::error("loop: {}", error);

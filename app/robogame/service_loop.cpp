@@ -70,6 +70,7 @@ void ServiceLoop::log_health() const {
       std::chrono::duration_cast<std::chrono::microseconds>(stats_.max_work()).count(),
       std::chrono::duration_cast<std::chrono::microseconds>(stats_.max_lateness()).count(),
       outputs_.stop_reasons);
+  devices_.log_health();
 }
 
 int ServiceLoop::run(const std::atomic<bool>& stop, std::optional<core::Duration> duration,

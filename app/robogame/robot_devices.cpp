@@ -1,0 +1,277 @@
+#include "app/robogame/robot_devices.hpp"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+#include "firmware/protocol/cia402/cia301.hpp"
+#include "firmware/protocol/cia402/cia402.hpp"
+#include "hal/clock/monotonic_clock.hpp"
+
+namespace robogame::app {
+
+namespace {
+
+// CiA 402 controlwords for the orderly stop: "disable operation" (operation enabled -> switched on), then
+// "shutdown" (-> ready to switch on, the power stage off).
+constexpr std::uint16_t kControlwordDisableOperation = 0x0007;
+constexpr std::uint16_t kControlwordShutdown = 0x0006;
+
+// True when the peer of the transport's socket hung up (the rig's bus went away). Never fails.
+bool peer_hung_up(int fd) {
+  pollfd p{fd, 0, 0};
+  return ::poll(&p, 1, 0) == 1 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0;
+}
+
+}  // namespace
+
+const char* device_state_name(DeviceState state) {
+  switch (state) {
+    case DeviceState::kMissing:
+      return "missing";
+    case DeviceState::kFault:
+      return "fault";
+    case DeviceState::kOk:
+      return "ok";
+  }
+  return "?";
+}
+
+RobotDevices::RobotDevices(const RobotDevicesParams& params) : params_(params) {}
+
+RobotDevices::~RobotDevices() = default;
+
+bool RobotDevices::open(core::TimePoint now) {
+  try_open_drives(now);
+  try_open_cup(now);
+  spdlog::warn("laser: no laser adapter in this build; the robot stays stopped (laser stale)");
+  return bus_ != nullptr && cup_ != nullptr;
+}
+
+void RobotDevices::schedule_retry(core::TimePoint now, Backoff& b) const {
+  b.delay =
+      b.delay == core::Duration::zero() ? params_.reopen_min : std::min(b.delay * 2, params_.reopen_max);
+  b.next = now + b.delay;
+}
+
+void RobotDevices::try_open_drives(core::TimePoint now) {
+  std::string error;
+  transport_ =
+      hal::can::CanTransport::open(params_.can, hal::drive::DriveBus::receive_filters(params_.drives), error);
+  if (!transport_) {
+    if (!drive_backoff_.logged) {
+      spdlog::error("drives: {} (check [can] interface = \"{}\"); retrying with back-off", error,
+                    params_.can.interface);
+      drive_backoff_.logged = true;
+    }
+    schedule_retry(now, drive_backoff_);
+    return;
+  }
+  bus_ = std::make_unique<hal::drive::DriveBus>(params_.drives, *transport_);
+  ++drive_opens_;
+  if (drive_backoff_.logged) {
+    spdlog::info("drives: {} is back", params_.can.interface);
+  }
+  drive_backoff_ = Backoff{};
+}
+
+void RobotDevices::try_open_cup(core::TimePoint now) {
+  std::string error;
+  cup_ = hal::gpio::CupSwitch::open(now, params_.cup, error);
+  if (!cup_) {
+    if (!cup_backoff_.logged) {
+      spdlog::error("{} (check [cup] source = \"{}\", chip, line); retrying with back-off", error,
+                    params_.cup.source);
+      cup_backoff_.logged = true;
+    }
+    schedule_retry(now, cup_backoff_);
+    return;
+  }
+  ++cup_opens_;
+  if (cup_backoff_.logged) {
+    spdlog::info("cup switch: {} is back", params_.cup.source);
+  }
+  cup_backoff_ = Backoff{};
+}
+
+void RobotDevices::drop_drives() {
+  if (bus_) {
+    old_faults_ += bus_->counters().faults;
+    old_recoveries_ += bus_->counters().recoveries;
+  }
+  if (transport_) {
+    old_tx_ += transport_->counters().tx_frames;
+    old_rx_ += transport_->counters().rx_frames;
+    transport_->flush_log();
+  }
+  bus_.reset();
+  transport_.reset();
+  have_feedback_ = false;
+  measured_twist_ = {};
+}
+
+void RobotDevices::update_odometry(const hal::drive::WheelFeedback& fb) {
+  if (!fb.valid) {
+    have_feedback_ = false;
+    measured_twist_ = {};
+    return;
+  }
+  const core::Twist2 twist = motion::twist_from_wheels(params_.model, fb.motor_rpm);
+  if (have_feedback_ && fb.stamp > last_feedback_) {
+    // The wheels turned at (about) the previous measured speed since the previous sample.
+    odometry_ = motion::integrate(odometry_, measured_twist_, core::to_seconds(fb.stamp - last_feedback_));
+  }
+  if (!have_feedback_ || fb.stamp > last_feedback_) {
+    last_feedback_ = fb.stamp;
+  }
+  have_feedback_ = true;
+  measured_twist_ = twist;
+}
+
+void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
+  // Drives.
+  if (!bus_ && now >= drive_backoff_.next) {
+    try_open_drives(now);
+  }
+  if (bus_ && !bus_->running() && peer_hung_up(transport_->fd())) {
+    spdlog::warn("drives: the bus {} hung up; reopening", params_.can.interface);
+    drop_drives();
+    schedule_retry(now, drive_backoff_);
+  }
+  if (bus_) {
+    bus_->read(now);
+    update_odometry(bus_->feedback());
+    in.drives = bus_->status();
+  } else {
+    in.drives = {false, {}};
+  }
+  in.odometry = odometry_;
+  in.measured_twist = measured_twist_;
+
+  // Cup switch.
+  if (!cup_ && now >= cup_backoff_.next) {
+    try_open_cup(now);
+  }
+  if (cup_) {
+    cup_->poll(now);
+    in.ball_in_cup = cup_->ball_in_cup();
+    in.cup = cup_->status(now);
+    cup_ok_ = in.cup.ok;
+  } else {
+    in.ball_in_cup = false;
+    in.cup = {false, {}};
+  }
+
+  // Laser: not wired yet (its adapter is not on main). Stale, so the core keeps the robot stopped.
+  in.new_scan = nullptr;
+  in.laser = {false, {}};
+}
+
+void RobotDevices::write(core::TimePoint now, const controller::Outputs& out) {
+  if (!bus_) {
+    return;
+  }
+  std::array<double, hal::drive::kDrives> rpm{};
+  if (out.stop_reasons == controller::kStopNone) {
+    rpm = out.wheel_rpm;
+  } else {
+    ++stopped_ticks_;
+  }
+  bus_->write(now, rpm);
+}
+
+bool RobotDevices::shutdown_step(core::TimePoint now) {
+  if (!bus_) {
+    stop_phase_ = StopPhase::kDone;
+  }
+  switch (stop_phase_) {
+    case StopPhase::kIdle:
+      stop_started_ = now;
+      stop_phase_ = bus_->running() ? StopPhase::kRamp : StopPhase::kDone;
+      [[fallthrough]];
+    case StopPhase::kRamp: {
+      if (stop_phase_ == StopPhase::kDone) {
+        break;
+      }
+      bus_->read(now);
+      const hal::drive::WheelFeedback fb = bus_->feedback();
+      const bool standing = fb.valid && std::all_of(fb.motor_rpm.begin(), fb.motor_rpm.end(),
+                                                    [](double r) { return std::fabs(r) < 1.0; });
+      if (!bus_->running()) {
+        stop_phase_ = StopPhase::kDone;  // a fault stopped the drives meanwhile: they got a quick stop
+        break;
+      }
+      if (!standing && now - stop_started_ < params_.stop_ramp) {
+        bus_->write(now, std::array<double, hal::drive::kDrives>{});
+        return false;
+      }
+      stop_phase_ = StopPhase::kDisable;
+      [[fallthrough]];
+    }
+    case StopPhase::kDisable:
+    case StopPhase::kShutdown: {
+      // Each controlword goes as RPDO1 (target 0) and takes effect on the SYNC that follows.
+      const std::uint16_t cw =
+          stop_phase_ == StopPhase::kDisable ? kControlwordDisableOperation : kControlwordShutdown;
+      for (const std::uint8_t node : params_.drives.node_ids) {
+        transport_->write(now, protocol::cia402::encode_rpdo1(node, {cw, 0}));
+      }
+      transport_->write(now, protocol::cia301::encode_sync());
+      if (stop_phase_ == StopPhase::kDisable) {
+        stop_phase_ = StopPhase::kShutdown;
+        return false;
+      }
+      drives_disabled_ = true;
+      stop_phase_ = StopPhase::kDone;
+      spdlog::info("drives: stopped and disabled");
+      break;
+    }
+    case StopPhase::kDone:
+      break;
+  }
+  if (transport_) {
+    transport_->flush_log();
+  }
+  return true;
+}
+
+DeviceHealth RobotDevices::health() const {
+  DeviceHealth h;
+  h.laser = DeviceState::kMissing;
+  if (bus_) {
+    h.drives = bus_->running() ? DeviceState::kOk : DeviceState::kFault;
+    h.drive_faults = old_faults_ + bus_->counters().faults;
+    h.drive_recoveries = old_recoveries_ + bus_->counters().recoveries;
+  } else {
+    h.drive_faults = old_faults_;
+    h.drive_recoveries = old_recoveries_;
+  }
+  h.can_tx = old_tx_ + (transport_ ? transport_->counters().tx_frames : 0);
+  h.can_rx = old_rx_ + (transport_ ? transport_->counters().rx_frames : 0);
+  if (cup_) {
+    h.cup = cup_ok_ ? DeviceState::kOk : DeviceState::kFault;
+    h.cup_events = cup_->counters().events;
+  }
+  h.drive_opens = drive_opens_;
+  h.cup_opens = cup_opens_;
+  h.stopped_ticks = stopped_ticks_;
+  return h;
+}
+
+void RobotDevices::log_health() const {
+  const DeviceHealth h = health();
+  spdlog::info(
+      "devices: laser={} drives={} cup={} drive_opens={} drive_faults={} drive_recoveries={} can_tx={} "
+      "can_rx={} cup_opens={} cup_events={} stopped_ticks={}",
+      device_state_name(h.laser), device_state_name(h.drives), device_state_name(h.cup), h.drive_opens,
+      h.drive_faults, h.drive_recoveries, h.can_tx, h.can_rx, h.cup_opens, h.cup_events, h.stopped_ticks);
+}
+
+const char* RobotDevices::drive_error() const {
+  return bus_ ? bus_->error() : "";
+}
+
+}  // namespace robogame::app

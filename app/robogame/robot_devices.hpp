@@ -1,0 +1,129 @@
+#pragma once
+// The robot's real devices as the loop's `Devices`: the wheel drives (DriveBus over a CanTransport, "can0"
+// or the rig's "unix:/path"), the cup switch (GPIO line or the rig's event FIFO) and, once its adapter is
+// on main, the laser. Each tick read() fills controller::Inputs with what the adapters report (status and
+// stamps, wheel odometry, the debounced cup level) and write() sends the wheel setpoints: the core's
+// Outputs::wheel_rpm, or zero on every wheel when the tick has any stop reason.
+//
+// A device that cannot be opened (or whose transport the peer closed) is reported missing: its status is
+// not ok, so the core stops the robot, and the adapter is opened again with a doubling back-off between
+// reopen_min and reopen_max. Reopening allocates (the transport, the bus state machine); it only happens on
+// that recovery path, while the robot is stopped anyway, never on a tick of normal running.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "app/robogame/devices.hpp"
+#include "firmware/motion/kinematics.hpp"
+#include "hal/can/can_transport.hpp"
+#include "hal/drive/drive_bus.hpp"
+#include "hal/gpio/cup_switch.hpp"
+
+namespace robogame::app {
+
+struct RobotDevicesParams {
+  hal::can::CanParams can;
+  hal::drive::DriveParams drives;
+  hal::gpio::CupSwitchParams cup;
+  motion::OmniModel model;  // wheel rpm -> body twist for the odometry
+  core::Duration reopen_min = core::from_seconds(0.5);
+  core::Duration reopen_max = core::from_seconds(8.0);
+  // SIGTERM: zero setpoints for at most this long (until the wheels stand) before disabling the drives.
+  core::Duration stop_ramp = core::from_seconds(0.5);
+};
+
+enum class DeviceState : std::uint8_t {
+  kMissing,  // not opened (or closed by the peer); retried with back-off
+  kFault,    // opened, but reporting a fault or stale data
+  kOk,
+};
+
+// Returns "missing", "fault" or "ok". Never fails.
+const char* device_state_name(DeviceState state);
+
+struct DeviceHealth {
+  DeviceState laser = DeviceState::kMissing;
+  DeviceState drives = DeviceState::kMissing;
+  DeviceState cup = DeviceState::kMissing;
+  std::uint64_t drive_opens = 0;  // successful opens of the CAN transport
+  std::uint64_t cup_opens = 0;
+  std::uint64_t drive_faults = 0;  // DriveBus stops
+  std::uint64_t drive_recoveries = 0;
+  std::uint64_t can_tx = 0;
+  std::uint64_t can_rx = 0;
+  std::uint64_t cup_events = 0;
+  std::uint64_t stopped_ticks = 0;  // ticks written with zero setpoints because of a stop reason
+};
+
+class RobotDevices final : public Devices {
+ public:
+  explicit RobotDevices(const RobotDevicesParams& params);
+  ~RobotDevices() override;
+  RobotDevices(const RobotDevices&) = delete;
+  RobotDevices& operator=(const RobotDevices&) = delete;
+
+  // Opens every device once (start-up). Each failure is logged as one error line naming the device and the
+  // configuration key to check. Returns true when all opened; false leaves the missing ones to be retried
+  // by read().
+  bool open(core::TimePoint now);
+
+  void read(core::TimePoint now, controller::Inputs& in) override;
+  void write(core::TimePoint now, const controller::Outputs& out) override;
+  void log_health() const override;
+
+  // One step of the orderly stop for SIGTERM, called every period after the loop has ended: zero setpoints
+  // until the wheels stand (at most params.stop_ramp), then "disable operation" and then "shutdown" to every
+  // drive (RPDO1 + SYNC), then the CAN log is flushed. Returns true when the stop is complete (at once when
+  // the drives are missing); never fails.
+  bool shutdown_step(core::TimePoint now);
+  // True when the drives were running at the start of the stop and were sent disable and shutdown.
+  bool drives_disabled() const { return drives_disabled_; }
+
+  DeviceHealth health() const;
+  // The latest drive error line (empty when none). Never fails.
+  const char* drive_error() const;
+  hal::drive::DriveBus* drive_bus() { return bus_.get(); }
+
+ private:
+  void try_open_drives(core::TimePoint now);
+  void try_open_cup(core::TimePoint now);
+  void drop_drives();
+  void update_odometry(const hal::drive::WheelFeedback& fb);
+
+  struct Backoff {
+    core::TimePoint next{};
+    core::Duration delay{};
+    bool logged = false;  // the failure was logged once; later retries are only counted
+  };
+  void schedule_retry(core::TimePoint now, Backoff& b) const;
+
+  RobotDevicesParams params_;
+  std::unique_ptr<hal::can::CanTransport> transport_;
+  std::unique_ptr<hal::drive::DriveBus> bus_;
+  std::unique_ptr<hal::gpio::CupSwitch> cup_;
+  Backoff drive_backoff_;
+  Backoff cup_backoff_;
+  std::uint64_t drive_opens_ = 0;
+  std::uint64_t cup_opens_ = 0;
+  bool cup_ok_ = false;  // the cup's status at the latest read
+  std::uint64_t stopped_ticks_ = 0;
+  // Faults and recoveries of bus instances already dropped (a reopened bus starts its counters at 0).
+  std::uint64_t old_faults_ = 0;
+  std::uint64_t old_recoveries_ = 0;
+  std::uint64_t old_tx_ = 0;
+  std::uint64_t old_rx_ = 0;
+
+  enum class StopPhase : std::uint8_t { kIdle, kRamp, kDisable, kShutdown, kDone };
+  StopPhase stop_phase_ = StopPhase::kIdle;
+  core::TimePoint stop_started_{};
+  bool drives_disabled_ = false;
+
+  core::Pose2 odometry_;
+  core::Twist2 measured_twist_;
+  core::TimePoint last_feedback_{};
+  bool have_feedback_ = false;
+};
+
+}  // namespace robogame::app
