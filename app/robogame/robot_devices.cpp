@@ -40,7 +40,7 @@ const char* device_state_name(DeviceState state) {
   return "?";
 }
 
-RobotDevices::RobotDevices(const RobotDevicesParams& params) : params_(params) {}
+RobotDevices::RobotDevices(const RobotDevicesParams& params) : params_(params), odometry_(params.model) {}
 
 RobotDevices::~RobotDevices() = default;
 
@@ -109,26 +109,7 @@ void RobotDevices::drop_drives() {
   }
   bus_.reset();
   transport_.reset();
-  have_feedback_ = false;
-  measured_twist_ = {};
-}
-
-void RobotDevices::update_odometry(const hal::drive::WheelFeedback& fb) {
-  if (!fb.valid) {
-    have_feedback_ = false;
-    measured_twist_ = {};
-    return;
-  }
-  const core::Twist2 twist = motion::twist_from_wheels(params_.model, fb.motor_rpm);
-  if (have_feedback_ && fb.stamp > last_feedback_) {
-    // The wheels turned at (about) the previous measured speed since the previous sample.
-    odometry_ = motion::integrate(odometry_, measured_twist_, core::to_seconds(fb.stamp - last_feedback_));
-  }
-  if (!have_feedback_ || fb.stamp > last_feedback_) {
-    last_feedback_ = fb.stamp;
-  }
-  have_feedback_ = true;
-  measured_twist_ = twist;
+  odometry_.update(hal::drive::WheelFeedback{});  // invalid: the next bus starts afresh, no jump
 }
 
 void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
@@ -143,13 +124,13 @@ void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
   }
   if (bus_) {
     bus_->read(now);
-    update_odometry(bus_->feedback());
-    in.drives = bus_->status();
+    odometry_.update(bus_->feedback());
+    odometry_.fill(*bus_, in);
   } else {
     in.drives = {false, {}};
+    in.odometry = odometry_.pose();
+    in.measured_twist = core::Twist2{};
   }
-  in.odometry = odometry_;
-  in.measured_twist = measured_twist_;
 
   // Cup switch.
   if (!cup_ && now >= cup_backoff_.next) {

@@ -19,6 +19,7 @@
 #include "firmware/motion/kinematics.hpp"
 #include "hal/can/can_transport.hpp"
 #include "hal/drive/drive_bus.hpp"
+#include "hal/drive/wheel_odometry.hpp"
 #include "hal/gpio/cup_switch.hpp"
 
 namespace robogame::app {
@@ -90,7 +91,6 @@ class RobotDevices final : public Devices {
   void try_open_drives(core::TimePoint now);
   void try_open_cup(core::TimePoint now);
   void drop_drives();
-  void update_odometry(const hal::drive::WheelFeedback& fb);
 
   struct Backoff {
     core::TimePoint next{};
@@ -120,10 +120,7 @@ class RobotDevices final : public Devices {
   core::TimePoint stop_started_{};
   bool drives_disabled_ = false;
 
-  core::Pose2 odometry_;
-  core::Twist2 measured_twist_;
-  core::TimePoint last_feedback_{};
-  bool have_feedback_ = false;
+  hal::drive::WheelOdometry odometry_;  // survives a reopened bus: the pose holds across the gap
 };
 
 }  // namespace robogame::app
