@@ -1,0 +1,12 @@
+# Persistence of players, case bases, games, PSI history and paths in SQLite (WAL, synchronous=FULL).
+find_package(SQLite3 REQUIRED)
+find_package(spdlog REQUIRED)
+
+add_library(robogame_store STATIC
+  crc32c.cpp
+  path_codec.cpp
+  io_vfs.cpp
+  database.cpp
+  store.cpp)
+target_link_libraries(robogame_store PUBLIC SQLite::SQLite3 spdlog::spdlog Threads::Threads
+                      PRIVATE robogame_warnings)

@@ -1,0 +1,1081 @@
+#include "hal/store/database.hpp"
+
+#include <fcntl.h>
+#include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <string_view>
+
+#include "hal/store/crc32c.hpp"
+#include "hal/store/io_vfs.hpp"
+#include "hal/store/path_codec.hpp"
+
+namespace robogame::store {
+
+const char* status_code_name(StatusCode code) {
+  switch (code) {
+    case StatusCode::kOk:
+      return "ok";
+    case StatusCode::kIoError:
+      return "io-error";
+    case StatusCode::kCorrupt:
+      return "corrupt";
+    case StatusCode::kUnsupported:
+      return "unsupported";
+    case StatusCode::kInvalid:
+      return "invalid";
+    case StatusCode::kBusy:
+      return "busy";
+    case StatusCode::kDisabled:
+      return "disabled";
+  }
+  return "unknown";
+}
+
+const char* game_result_name(GameResult result) {
+  switch (result) {
+    case GameResult::kRunning:
+      return "running";
+    case GameResult::kPositive:
+      return "positive";
+    case GameResult::kNegative:
+      return "negative";
+    case GameResult::kAbandoned:
+      return "abandoned";
+  }
+  return "unknown";
+}
+
+bool parse_game_result(const char* text, GameResult& out) {
+  for (GameResult r :
+       {GameResult::kRunning, GameResult::kPositive, GameResult::kNegative, GameResult::kAbandoned}) {
+    if (text != nullptr && std::strcmp(text, game_result_name(r)) == 0) {
+      out = r;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+// Schema migrations: entry i brings the file from version i to i + 1. Never edit a released entry; append.
+constexpr const char* kMigrations[] = {
+    // 0 -> 1
+    "CREATE TABLE players(id INTEGER PRIMARY KEY, name TEXT NOT NULL, created_wall_ns INTEGER NOT NULL,"
+    " crc INTEGER NOT NULL);"
+    // The float fields of a case are stored as their IEEE-754 bit patterns (signed 32-bit INTEGER): they
+    // reload
+    // bit-exactly and take 4 bytes instead of a REAL's 8, which matters for the bytes written per period.
+    "CREATE TABLE cases(player INTEGER NOT NULL, id INTEGER NOT NULL, x_bits INTEGER NOT NULL,"
+    " y_bits INTEGER NOT NULL, heading_bits INTEGER NOT NULL, psi_bits INTEGER NOT NULL,"
+    " visits INTEGER NOT NULL, updated_ns INTEGER NOT NULL,"
+    " updated_wall_ns INTEGER NOT NULL, crc INTEGER NOT NULL, PRIMARY KEY(player, id)) WITHOUT ROWID;"
+    "CREATE TABLE games(id INTEGER PRIMARY KEY, player INTEGER NOT NULL, start_wall_ns INTEGER NOT NULL,"
+    " end_wall_ns INTEGER NOT NULL, duration_ns INTEGER NOT NULL, result TEXT NOT NULL,"
+    " evaluation_periods INTEGER NOT NULL, psi_start REAL NOT NULL, psi_end REAL NOT NULL,"
+    " crc INTEGER NOT NULL);"
+    "CREATE TABLE psi_history(game INTEGER NOT NULL, period INTEGER NOT NULL, t_ms INTEGER NOT NULL,"
+    " psi REAL NOT NULL, crc INTEGER NOT NULL, PRIMARY KEY(game, period)) WITHOUT ROWID;"
+    "CREATE TABLE paths(game INTEGER PRIMARY KEY, samples INTEGER NOT NULL, data BLOB NOT NULL,"
+    " crc INTEGER NOT NULL);",
+};
+static_assert(std::size(kMigrations) == kSchemaVersion, "one migration per schema version");
+
+constexpr const char* kTables[] = {"players", "cases", "games", "psi_history", "paths"};
+
+// A prepared statement that finalizes itself.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) { rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr); }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  int prepare_rc() const { return rc_; }
+  void bind(int index, std::int64_t v) { sqlite3_bind_int64(stmt_, index, v); }
+  void bind(int index, double v) { sqlite3_bind_double(stmt_, index, v); }
+  void bind_bits(int index, float v) { sqlite3_bind_int(stmt_, index, std::bit_cast<std::int32_t>(v)); }
+  void bind(int index, const char* text) { sqlite3_bind_text(stmt_, index, text, -1, SQLITE_TRANSIENT); }
+  void bind_blob(int index, std::span<const std::byte> blob) {
+    sqlite3_bind_blob(stmt_, index, blob.data(), static_cast<int>(blob.size()), SQLITE_TRANSIENT);
+  }
+  int step() { return sqlite3_step(stmt_); }
+  void reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  std::int64_t i64(int col) const { return sqlite3_column_int64(stmt_, col); }
+  float f32(int col) const { return static_cast<float>(sqlite3_column_double(stmt_, col)); }
+  float bits_f32(int col) const {
+    return std::bit_cast<float>(
+        static_cast<std::uint32_t>(static_cast<std::int32_t>(sqlite3_column_int64(stmt_, col))));
+  }
+  const char* text(int col) const { return reinterpret_cast<const char*>(sqlite3_column_text(stmt_, col)); }
+  std::span<const std::byte> blob(int col) const {
+    const void* p = sqlite3_column_blob(stmt_, col);
+    const int n = sqlite3_column_bytes(stmt_, col);
+    return {static_cast<const std::byte*>(p), static_cast<std::size_t>(n)};
+  }
+
+ private:
+  sqlite3_stmt* stmt_ = nullptr;
+  int rc_ = SQLITE_OK;
+};
+
+std::uint32_t crc_of(const PlayerRecord& p) {
+  return RowChecksum()
+      .add_u64(p.id)
+      .add_bytes(std::as_bytes(std::span(p.name, std::strlen(p.name))))
+      .add_i64(p.created_wall_ns)
+      .value();
+}
+std::uint32_t crc_of(const CaseUpdate& u) {
+  const cbr::Case& c = u.value;
+  return RowChecksum()
+      .add_u64(c.player)
+      .add_u64(c.id)
+      .add_f32(c.x)
+      .add_f32(c.y)
+      .add_f32(c.heading)
+      .add_f32(c.psi)
+      .add_u64(c.visits)
+      .add_i64(c.updated_ns)
+      .add_i64(u.wall_ns)
+      .value();
+}
+std::uint32_t crc_of(const StoredGame& g) {
+  return RowChecksum()
+      .add_u64(g.id)
+      .add_u64(g.player)
+      .add_i64(g.start_wall_ns)
+      .add_i64(g.end_wall_ns)
+      .add_i64(g.duration_ns)
+      .add_u64(static_cast<std::uint64_t>(g.result))
+      .add_u64(g.evaluation_periods)
+      .add_f32(g.psi_start)
+      .add_f32(g.psi_end)
+      .value();
+}
+std::uint32_t crc_of(GameId game, const PsiSample& s) {
+  return RowChecksum().add_u64(game).add_u64(s.period).add_i64(s.t_ms).add_f32(s.psi).value();
+}
+std::uint32_t crc_of_path(GameId game, std::int64_t samples, std::span<const std::byte> blob) {
+  return RowChecksum().add_u64(game).add_i64(samples).add_bytes(blob).value();
+}
+
+// Row readers: fill the record from the current row and return whether its checksum matches.
+bool read_player(const Statement& st, PlayerRecord& p) {
+  p = PlayerRecord{};
+  p.id = static_cast<cbr::PlayerId>(st.i64(0));
+  const char* name = st.text(1);
+  std::snprintf(p.name, sizeof p.name, "%s", name != nullptr ? name : "");
+  p.created_wall_ns = st.i64(2);
+  return static_cast<std::uint32_t>(st.i64(3)) == crc_of(p);
+}
+constexpr const char* kSelectPlayers = "SELECT id, name, created_wall_ns, crc FROM players ORDER BY id";
+
+bool read_case(const Statement& st, CaseUpdate& u) {
+  cbr::Case& c = u.value;
+  c.player = static_cast<cbr::PlayerId>(st.i64(0));
+  c.id = static_cast<cbr::CaseId>(st.i64(1));
+  c.x = st.bits_f32(2);
+  c.y = st.bits_f32(3);
+  c.heading = st.bits_f32(4);
+  c.psi = st.bits_f32(5);
+  c.visits = static_cast<std::uint32_t>(st.i64(6));
+  c.updated_ns = st.i64(7);
+  u.wall_ns = st.i64(8);
+  return static_cast<std::uint32_t>(st.i64(9)) == crc_of(u);
+}
+constexpr const char* kSelectCases =
+    "SELECT player, id, x_bits, y_bits, heading_bits, psi_bits, visits, updated_ns, updated_wall_ns, crc"
+    " FROM cases";
+
+bool read_game(const Statement& st, StoredGame& g) {
+  g.id = static_cast<GameId>(st.i64(0));
+  g.player = static_cast<cbr::PlayerId>(st.i64(1));
+  g.start_wall_ns = st.i64(2);
+  g.end_wall_ns = st.i64(3);
+  g.duration_ns = st.i64(4);
+  const bool known = parse_game_result(st.text(5), g.result);
+  g.evaluation_periods = static_cast<std::uint32_t>(st.i64(6));
+  g.psi_start = st.f32(7);
+  g.psi_end = st.f32(8);
+  return known && static_cast<std::uint32_t>(st.i64(9)) == crc_of(g);
+}
+constexpr const char* kSelectGames =
+    "SELECT id, player, start_wall_ns, end_wall_ns, duration_ns, result, evaluation_periods, psi_start,"
+    " psi_end, crc FROM games";
+
+bool read_psi(const Statement& st, GameId& game, PsiSample& s) {
+  game = static_cast<GameId>(st.i64(0));
+  s.period = static_cast<std::uint32_t>(st.i64(1));
+  s.t_ms = static_cast<std::int32_t>(st.i64(2));
+  s.psi = st.f32(3);
+  return static_cast<std::uint32_t>(st.i64(4)) == crc_of(game, s);
+}
+constexpr const char* kSelectPsi = "SELECT game, period, t_ms, psi, crc FROM psi_history";
+
+bool read_path_row(const Statement& st, GameId& game, std::int64_t& samples,
+                   std::span<const std::byte>& blob) {
+  game = static_cast<GameId>(st.i64(0));
+  samples = st.i64(1);
+  blob = st.blob(2);
+  return static_cast<std::uint32_t>(st.i64(3)) == crc_of_path(game, samples, blob);
+}
+constexpr const char* kSelectPaths = "SELECT game, samples, data, crc FROM paths";
+
+std::string utc_stamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y%m%dT%H%M%SZ", &tm);
+  return buffer;
+}
+
+bool file_exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+bool file_is_empty_or_missing(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) != 0 || st.st_size == 0;
+}
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) {
+    return ".";
+  }
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+// Makes the renames in a directory durable. Returns 0 or the errno.
+int sync_directory(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) {
+    return errno;
+  }
+  const int rc = ::fsync(fd) == 0 ? 0 : errno;
+  ::close(fd);
+  return rc;
+}
+
+// Renames PATH (and PATH-wal) to PATH.corrupt-STAMP[-n] and removes PATH-shm. Returns ok with `moved_to`.
+Status move_aside(const DatabaseParams& params, std::string& moved_to) {
+  const RenameFunction do_rename = params.rename != nullptr ? params.rename : ::rename;
+  const std::string base = params.path + ".corrupt-" + utc_stamp();
+  moved_to = base;
+  for (int n = 2; file_exists(moved_to) && n < 1000; ++n) {
+    moved_to = base + "-" + std::to_string(n);
+  }
+  if (do_rename(params.path.c_str(), moved_to.c_str()) != 0) {
+    const int e = errno;
+    return Status::error(StatusCode::kIoError, "cannot move " + params.path + " aside to " + moved_to + ": " +
+                                                   std::strerror(e) + " (errno " + std::to_string(e) + ")");
+  }
+  const std::string wal = params.path + "-wal";
+  if (file_exists(wal) && do_rename(wal.c_str(), (moved_to + "-wal").c_str()) != 0) {
+    // A WAL left beside a fresh file would be replayed into it: it must go, even if only by deletion.
+    const int e = errno;
+    spdlog::error("store: cannot rename {} aside ({}); deleting it", wal, std::strerror(e));
+    if (::unlink(wal.c_str()) != 0 && errno != ENOENT) {
+      return Status::error(StatusCode::kIoError, "cannot remove " + wal + ": " + std::strerror(errno));
+    }
+  }
+  ::unlink((params.path + "-shm").c_str());
+  if (const int e = sync_directory(directory_of(params.path)); e != 0) {
+    spdlog::warn("store: fsync of directory {} failed: {}", directory_of(params.path), std::strerror(e));
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+Database::~Database() {
+  sqlite3_close_v2(db_);
+}
+
+Status Database::error(const char* what, int rc) {
+  std::string message = what;
+  message += ": ";
+  message += db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+  message += " (SQLite code " + std::to_string(rc);
+  int sys = db_ != nullptr ? sqlite3_system_errno(db_) : 0;
+  if (sys == 0) {
+    sys = IoVfs::last_errno();  // SQLite keeps no errno for SQLITE_FULL
+  }
+  if (sys != 0 &&
+      ((rc & 0xFF) == SQLITE_IOERR || (rc & 0xFF) == SQLITE_FULL || (rc & 0xFF) == SQLITE_CANTOPEN)) {
+    message += ", errno " + std::to_string(sys) + " " + std::strerror(sys);
+  }
+  message += ")";
+  StatusCode code = StatusCode::kIoError;
+  switch (rc & 0xFF) {
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      code = StatusCode::kCorrupt;
+      break;
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      code = StatusCode::kBusy;
+      break;
+    default:
+      break;
+  }
+  return Status::error(code, std::move(message));
+}
+
+Status Database::exec(const char* sql, const char* what) {
+  const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, nullptr);
+  return rc == SQLITE_OK ? Status::ok() : error(what, rc);
+}
+
+Status Database::begin(const char* what) {
+  IoVfs::clear_last_errno();
+  return exec("BEGIN IMMEDIATE", what);
+}
+
+Status Database::commit(const char* what) {
+  const int rc = sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+  if (rc != SQLITE_OK) {
+    Status s = error(what, rc);
+    rollback();
+    return s;
+  }
+  return Status::ok();
+}
+
+void Database::rollback() {
+  if (sqlite3_get_autocommit(db_) == 0) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+}
+
+Status Database::configure(const DatabaseParams& params) {
+  sqlite3_extended_result_codes(db_, 1);
+  sqlite3_busy_timeout(db_, params.busy_timeout_ms);
+  // Must precede the first access in WAL mode so that no -shm file is ever mapped.
+  if (params.exclusive_locking) {
+    if (Status s = exec("PRAGMA locking_mode=EXCLUSIVE", "set exclusive locking"); !s.is_ok()) {
+      return s;
+    }
+  }
+  // page_size only takes effect before the first table is created, i.e. on a new file.
+  const std::string page_size = "PRAGMA page_size=" + std::to_string(params.page_size);
+  if (Status s = exec(page_size.c_str(), "set page size"); !s.is_ok()) {
+    return s;
+  }
+  {
+    Statement st(db_, "PRAGMA journal_mode=WAL");
+    if (st.prepare_rc() != SQLITE_OK) {
+      return error("set WAL mode", st.prepare_rc());
+    }
+    const int rc = st.step();
+    if (rc != SQLITE_ROW) {
+      return error("set WAL mode", rc);
+    }
+    if (std::string_view(st.text(0) != nullptr ? st.text(0) : "") != "wal") {
+      return Status::error(StatusCode::kIoError, "set WAL mode: SQLite kept journal mode '" +
+                                                     std::string(st.text(0) ? st.text(0) : "") + "'");
+    }
+  }
+  const std::string checkpoint =
+      "PRAGMA wal_autocheckpoint=" + std::to_string(params.wal_autocheckpoint_pages);
+  if (Status s = exec(checkpoint.c_str(), "set checkpoint interval"); !s.is_ok()) {
+    return s;
+  }
+  if (Status s = exec("PRAGMA synchronous=FULL", "set synchronous=FULL"); !s.is_ok()) {
+    return s;
+  }
+  return exec("PRAGMA cell_size_check=ON", "enable cell size checks");
+}
+
+Status Database::migrate(OpenReport& report) {
+  std::int64_t version = 0;
+  std::int64_t tables = 0;
+  {
+    Statement st(db_, "PRAGMA user_version");
+    const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+    if (rc != SQLITE_ROW) {
+      return error("read schema version", rc);
+    }
+    version = st.i64(0);
+  }
+  {
+    Statement st(db_, "SELECT count(*) FROM sqlite_schema");
+    const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+    if (rc != SQLITE_ROW) {
+      return error("read schema", rc);
+    }
+    tables = st.i64(0);
+  }
+  report.schema_version_found = static_cast<int>(version);
+  if (version > kSchemaVersion) {
+    return Status::error(StatusCode::kUnsupported,
+                         "schema version " + std::to_string(version) + " is newer than this build's " +
+                             std::to_string(kSchemaVersion) + "; file left untouched");
+  }
+  if (version < 0 || (version == 0 && tables > 0)) {
+    return Status::error(StatusCode::kCorrupt, "schema version " + std::to_string(version) + " with " +
+                                                   std::to_string(tables) + " tables present");
+  }
+  if (version == kSchemaVersion) {
+    return Status::ok();
+  }
+  if (Status s = begin("begin migration"); !s.is_ok()) {
+    return s;
+  }
+  for (auto v = version; v < kSchemaVersion; ++v) {
+    if (Status s = exec(kMigrations[v], "migrate schema"); !s.is_ok()) {
+      rollback();
+      return s;
+    }
+  }
+  const std::string set_version = "PRAGMA user_version=" + std::to_string(kSchemaVersion);
+  if (Status s = exec(set_version.c_str(), "set schema version"); !s.is_ok()) {
+    rollback();
+    return s;
+  }
+  return commit("commit migration");
+}
+
+Status Database::mark_running_abandoned(std::uint64_t& n) {
+  n = 0;
+  std::vector<StoredGame> running;
+  if (Status s = for_each_game(0,
+                               [&](const StoredGame& g) {
+                                 if (g.result == GameResult::kRunning) {
+                                   running.push_back(g);
+                                 }
+                               });
+      !s.is_ok()) {
+    return s;
+  }
+  if (running.empty()) {
+    return Status::ok();
+  }
+  if (Status s = begin("begin marking interrupted games"); !s.is_ok()) {
+    return s;
+  }
+  Statement st(db_, "UPDATE games SET result = ?, crc = ? WHERE id = ?");
+  for (StoredGame g : running) {
+    g.result = GameResult::kAbandoned;
+    st.bind(1, game_result_name(g.result));
+    st.bind(2, static_cast<std::int64_t>(crc_of(g)));
+    st.bind(3, static_cast<std::int64_t>(g.id));
+    if (const int rc = st.step(); rc != SQLITE_DONE) {
+      Status s = error("mark interrupted game abandoned", rc);
+      rollback();
+      return s;
+    }
+    st.reset();
+  }
+  n = running.size();
+  return commit("commit marking interrupted games");
+}
+
+namespace {
+
+// Opens and configures one file; used by open() twice (the file, then a fresh one after moving it aside).
+Status open_handle(const DatabaseParams& params, sqlite3*& db) {
+  const char* vfs = params.vfs.empty() ? nullptr : params.vfs.c_str();
+  const int rc = sqlite3_open_v2(params.path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, vfs);
+  if (rc != SQLITE_OK) {
+    std::string message =
+        "open " + params.path + ": " + (db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
+    sqlite3_close_v2(db);
+    db = nullptr;
+    return Status::error(StatusCode::kIoError, message);
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& out, OpenReport& report) {
+  out.reset();
+  report = OpenReport{};
+  if (!params.vfs.empty() && sqlite3_vfs_find(params.vfs.c_str()) == nullptr) {
+    return Status::error(StatusCode::kInvalid, "unknown SQLite VFS '" + params.vfs + "'");
+  }
+  const auto attempt = [&](std::unique_ptr<Database>& db) -> Status {
+    report.created = file_is_empty_or_missing(params.path);
+    sqlite3* handle = nullptr;
+    if (Status s = open_handle(params, handle); !s.is_ok()) {
+      return s;
+    }
+    db.reset(new Database(handle));
+    if (Status s = db->configure(params); !s.is_ok()) {
+      return s;
+    }
+    if (Status s = db->migrate(report); !s.is_ok()) {
+      return s;
+    }
+    if (Status s = db->check(); !s.is_ok()) {
+      return s;
+    }
+    return db->mark_running_abandoned(report.games_marked_abandoned);
+  };
+
+  std::unique_ptr<Database> db;
+  Status first = attempt(db);
+  if (first.is_ok()) {
+    out = std::move(db);
+    return first;
+  }
+  db.reset();
+  if (first.code == StatusCode::kUnsupported || first.code == StatusCode::kBusy ||
+      first.code == StatusCode::kInvalid) {
+    spdlog::error("store: cannot use {}: {}", params.path, first.message);
+    return first;
+  }
+  spdlog::error("store: {} is unusable ({}); moving it aside and starting from a fresh file", params.path,
+                first.message);
+  report.problem = first.message;
+  std::string moved_to;
+  if (Status s = move_aside(params, moved_to); !s.is_ok()) {
+    spdlog::error("store: {}; persistence is disabled", s.message);
+    return Status::error(s.code, first.message + "; " + s.message);
+  }
+  report.moved_aside = true;
+  report.moved_to = moved_to;
+  spdlog::error("store: moved {} aside to {}", params.path, moved_to);
+  OpenReport fresh_report;
+  Status fresh = attempt(db);
+  if (!fresh.is_ok()) {
+    spdlog::error("store: fresh file {} failed too: {}; persistence is disabled", params.path, fresh.message);
+    return fresh;
+  }
+  // Keep what can be verified: rows of the old file whose checksums still match.
+  std::unique_ptr<Database> old;
+  if (Database::open_read_only(moved_to, old).is_ok() && old != nullptr) {
+    std::uint64_t rows = 0;
+    if (Status s = db->copy_verified_rows_from(*old, rows); s.is_ok()) {
+      report.rows_salvaged = rows;
+      spdlog::warn("store: copied {} verified rows from {} into the fresh file", rows, moved_to);
+    } else {
+      spdlog::warn("store: nothing salvaged from {}: {}", moved_to, s.message);
+    }
+  }
+  report.created = true;
+  out = std::move(db);
+  return Status::ok();
+}
+
+Status Database::reopen(const DatabaseParams& params, std::unique_ptr<Database>& out) {
+  out.reset();
+  sqlite3* handle = nullptr;
+  if (Status s = open_handle(params, handle); !s.is_ok()) {
+    return s;
+  }
+  std::unique_ptr<Database> db(new Database(handle));
+  if (Status s = db->configure(params); !s.is_ok()) {
+    return s;
+  }
+  out = std::move(db);
+  return Status::ok();
+}
+
+Status Database::open_read_only(const std::string& path, std::unique_ptr<Database>& out) {
+  out.reset();
+  if (!file_exists(path)) {
+    return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
+  }
+  sqlite3* handle = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &handle, SQLITE_OPEN_READONLY, nullptr);
+  std::unique_ptr<Database> db(new Database(handle));
+  if (rc != SQLITE_OK) {
+    return db->error(("open " + path).c_str(), rc);
+  }
+  sqlite3_extended_result_codes(handle, 1);
+  Statement st(handle, "PRAGMA user_version");
+  const int step = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+  if (step != SQLITE_ROW) {
+    return db->error(("read schema version of " + path).c_str(), step);
+  }
+  const std::int64_t version = st.i64(0);
+  if (version != kSchemaVersion) {
+    return Status::error(version > kSchemaVersion ? StatusCode::kUnsupported : StatusCode::kCorrupt,
+                         path + " has schema version " + std::to_string(version) + ", this build reads " +
+                             std::to_string(kSchemaVersion));
+  }
+  out = std::move(db);
+  return Status::ok();
+}
+
+Status Database::check() {
+  {
+    Statement st(db_, "PRAGMA quick_check");
+    if (st.prepare_rc() != SQLITE_OK) {
+      return error("quick_check", st.prepare_rc());
+    }
+    std::string problems;
+    int rc = SQLITE_ROW;
+    int rows = 0;
+    while ((rc = st.step()) == SQLITE_ROW) {
+      const char* line = st.text(0);
+      if (line != nullptr && std::strcmp(line, "ok") != 0 && ++rows <= 3) {
+        problems += (problems.empty() ? "" : "; ") + std::string(line);
+      }
+    }
+    if (rc != SQLITE_DONE) {
+      return error("quick_check", rc);
+    }
+    if (!problems.empty()) {
+      return Status::error(StatusCode::kCorrupt, "quick_check: " + problems);
+    }
+  }
+  for (const char* table : kTables) {
+    Statement st(db_, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?");
+    st.bind(1, table);
+    const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+    if (rc == SQLITE_DONE) {
+      return Status::error(StatusCode::kCorrupt, std::string("table ") + table + " is missing");
+    }
+    if (rc != SQLITE_ROW) {
+      return error("read schema", rc);
+    }
+  }
+  // Row checksums: SQLite verifies structure, not values.
+  const auto scan = [&](const char* sql, const char* table, auto&& verify) -> Status {
+    Statement st(db_, sql);
+    if (st.prepare_rc() != SQLITE_OK) {
+      return error(table, st.prepare_rc());
+    }
+    int rc = SQLITE_ROW;
+    while ((rc = st.step()) == SQLITE_ROW) {
+      std::string what;
+      if (!verify(st, what)) {
+        return Status::error(StatusCode::kCorrupt,
+                             std::string(table) + " row " + what + ": checksum mismatch");
+      }
+    }
+    return rc == SQLITE_DONE ? Status::ok() : error(table, rc);
+  };
+  if (Status s = scan(kSelectPlayers, "players",
+                      [](const Statement& st, std::string& what) {
+                        PlayerRecord p;
+                        const bool ok = read_player(st, p);
+                        what = "id " + std::to_string(p.id);
+                        return ok;
+                      });
+      !s.is_ok()) {
+    return s;
+  }
+  if (Status s = scan(kSelectCases, "cases",
+                      [](const Statement& st, std::string& what) {
+                        CaseUpdate u;
+                        const bool ok = read_case(st, u);
+                        what =
+                            "player " + std::to_string(u.value.player) + " id " + std::to_string(u.value.id);
+                        return ok;
+                      });
+      !s.is_ok()) {
+    return s;
+  }
+  if (Status s = scan(kSelectGames, "games",
+                      [](const Statement& st, std::string& what) {
+                        StoredGame g;
+                        const bool ok = read_game(st, g);
+                        what = "id " + std::to_string(g.id);
+                        return ok;
+                      });
+      !s.is_ok()) {
+    return s;
+  }
+  if (Status s = scan(kSelectPsi, "psi_history",
+                      [](const Statement& st, std::string& what) {
+                        GameId game = 0;
+                        PsiSample p;
+                        const bool ok = read_psi(st, game, p);
+                        what = "game " + std::to_string(game) + " period " + std::to_string(p.period);
+                        return ok;
+                      });
+      !s.is_ok()) {
+    return s;
+  }
+  std::vector<PathSample> decoded;
+  return scan(kSelectPaths, "paths", [&decoded](const Statement& st, std::string& what) {
+    GameId game = 0;
+    std::int64_t samples = 0;
+    std::span<const std::byte> blob;
+    const bool ok = read_path_row(st, game, samples, blob);
+    what = "game " + std::to_string(game);
+    return ok && decode_path(blob, decoded) && static_cast<std::int64_t>(decoded.size()) == samples;
+  });
+}
+
+namespace {
+
+int insert_player(sqlite3* db, const PlayerRecord& p) {
+  Statement st(db, "INSERT OR REPLACE INTO players(id, name, created_wall_ns, crc) VALUES(?, ?, ?, ?)");
+  st.bind(1, static_cast<std::int64_t>(p.id));
+  st.bind(2, p.name);
+  st.bind(3, p.created_wall_ns);
+  st.bind(4, static_cast<std::int64_t>(crc_of(p)));
+  return st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+}
+
+int insert_game(sqlite3* db, const StoredGame& g) {
+  Statement st(db,
+               "INSERT OR REPLACE INTO games(id, player, start_wall_ns, end_wall_ns, duration_ns, result,"
+               " evaluation_periods, psi_start, psi_end, crc) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  st.bind(1, static_cast<std::int64_t>(g.id));
+  st.bind(2, static_cast<std::int64_t>(g.player));
+  st.bind(3, g.start_wall_ns);
+  st.bind(4, g.end_wall_ns);
+  st.bind(5, g.duration_ns);
+  st.bind(6, game_result_name(g.result));
+  st.bind(7, static_cast<std::int64_t>(g.evaluation_periods));
+  st.bind(8, static_cast<double>(g.psi_start));
+  st.bind(9, static_cast<double>(g.psi_end));
+  st.bind(10, static_cast<std::int64_t>(crc_of(g)));
+  return st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+}
+
+int insert_cases(sqlite3* db, std::span<const CaseUpdate> cases) {
+  Statement st(
+      db,
+      "INSERT OR REPLACE INTO cases(player, id, x_bits, y_bits, heading_bits, psi_bits, visits, updated_ns,"
+      " updated_wall_ns, crc) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  if (st.prepare_rc() != SQLITE_OK) {
+    return st.prepare_rc();
+  }
+  for (const CaseUpdate& u : cases) {
+    const cbr::Case& c = u.value;
+    st.bind(1, static_cast<std::int64_t>(c.player));
+    st.bind(2, static_cast<std::int64_t>(c.id));
+    st.bind_bits(3, c.x);
+    st.bind_bits(4, c.y);
+    st.bind_bits(5, c.heading);
+    st.bind_bits(6, c.psi);
+    st.bind(7, static_cast<std::int64_t>(c.visits));
+    st.bind(8, c.updated_ns);
+    st.bind(9, u.wall_ns);
+    st.bind(10, static_cast<std::int64_t>(crc_of(u)));
+    if (const int rc = st.step(); rc != SQLITE_DONE) {
+      return rc;
+    }
+    st.reset();
+  }
+  return SQLITE_DONE;
+}
+
+int insert_psi(sqlite3* db, GameId game, const PsiSample& s) {
+  Statement st(db, "INSERT OR REPLACE INTO psi_history(game, period, t_ms, psi, crc) VALUES(?, ?, ?, ?, ?)");
+  st.bind(1, static_cast<std::int64_t>(game));
+  st.bind(2, static_cast<std::int64_t>(s.period));
+  st.bind(3, static_cast<std::int64_t>(s.t_ms));
+  st.bind(4, static_cast<double>(s.psi));
+  st.bind(5, static_cast<std::int64_t>(crc_of(game, s)));
+  return st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+}
+
+int insert_path(sqlite3* db, GameId game, std::int64_t samples, std::span<const std::byte> blob) {
+  Statement st(db, "INSERT OR REPLACE INTO paths(game, samples, data, crc) VALUES(?, ?, ?, ?)");
+  st.bind(1, static_cast<std::int64_t>(game));
+  st.bind(2, samples);
+  st.bind_blob(3, blob);
+  st.bind(4, static_cast<std::int64_t>(crc_of_path(game, samples, blob)));
+  return st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+}
+
+}  // namespace
+
+Status Database::upsert_player(const PlayerRecord& player) {
+  if (Status s = begin("begin player"); !s.is_ok()) {
+    return s;
+  }
+  if (const int rc = insert_player(db_, player); rc != SQLITE_DONE) {
+    Status s = error("store player", rc);
+    rollback();
+    return s;
+  }
+  return commit("commit player");
+}
+
+Status Database::commit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases,
+                                   const StoredGame* started) {
+  if (started != nullptr && started->id == 0) {
+    return Status::error(StatusCode::kInvalid, "game id 0 is reserved");
+  }
+  if (Status s = begin("begin evaluation"); !s.is_ok()) {
+    return s;
+  }
+  if (started != nullptr) {
+    StoredGame running = *started;
+    running.result = GameResult::kRunning;
+    if (const int rc = insert_game(db_, running); rc != SQLITE_DONE) {
+      Status s = error("store game start", rc);
+      rollback();
+      return s;
+    }
+  }
+  if (const int rc = insert_cases(db_, cases); rc != SQLITE_DONE) {
+    Status s = error("store case updates", rc);
+    rollback();
+    return s;
+  }
+  if (game != 0) {
+    if (const int rc = insert_psi(db_, game, psi); rc != SQLITE_DONE) {
+      Status s = error("store PSI sample", rc);
+      rollback();
+      return s;
+    }
+  }
+  return commit("commit evaluation");
+}
+
+Status Database::commit_game_end(const StoredGame& game, std::span<const PathSample> path) {
+  if (game.id == 0 || game.result == GameResult::kRunning) {
+    return Status::error(StatusCode::kInvalid, "a finished game needs an id and a result");
+  }
+  std::vector<std::byte> blob;
+  encode_path(path, blob);
+  if (Status s = begin("begin game end"); !s.is_ok()) {
+    return s;
+  }
+  if (const int rc = insert_game(db_, game); rc != SQLITE_DONE) {
+    Status s = error("store game result", rc);
+    rollback();
+    return s;
+  }
+  if (const int rc = insert_path(db_, game.id, static_cast<std::int64_t>(path.size()), blob);
+      rc != SQLITE_DONE) {
+    Status s = error("store path", rc);
+    rollback();
+    return s;
+  }
+  return commit("commit game end");
+}
+
+Status Database::copy_verified_rows_from(Database& source, std::uint64_t& rows) {
+  rows = 0;
+  if (Status s = begin("begin salvage"); !s.is_ok()) {
+    return s;
+  }
+  const auto each = [&](const char* sql, auto&& copy) -> Status {
+    Statement st(source.db_, sql);
+    if (st.prepare_rc() != SQLITE_OK) {
+      return Status::ok();  // table unreadable: nothing to salvage from it
+    }
+    while (st.step() == SQLITE_ROW) {  // stops at the end or at the first damaged page
+      const int rc = copy(st);
+      if (rc != SQLITE_DONE && rc != SQLITE_OK) {
+        return error("salvage", rc);
+      }
+    }
+    return Status::ok();
+  };
+  Status s = each(kSelectPlayers, [&](const Statement& st) {
+    PlayerRecord p;
+    if (!read_player(st, p)) {
+      return SQLITE_OK;
+    }
+    ++rows;
+    return insert_player(db_, p);
+  });
+  if (s.is_ok()) {
+    s = each(kSelectCases, [&](const Statement& st) {
+      CaseUpdate u;
+      if (!read_case(st, u)) {
+        return SQLITE_OK;
+      }
+      ++rows;
+      return insert_cases(db_, std::span(&u, 1));
+    });
+  }
+  if (s.is_ok()) {
+    s = each(kSelectGames, [&](const Statement& st) {
+      StoredGame g;
+      if (!read_game(st, g)) {
+        return SQLITE_OK;
+      }
+      ++rows;
+      return insert_game(db_, g);
+    });
+  }
+  if (s.is_ok()) {
+    s = each(kSelectPsi, [&](const Statement& st) {
+      GameId game = 0;
+      PsiSample p;
+      if (!read_psi(st, game, p)) {
+        return SQLITE_OK;
+      }
+      ++rows;
+      return insert_psi(db_, game, p);
+    });
+  }
+  if (s.is_ok()) {
+    std::vector<PathSample> decoded;
+    s = each(kSelectPaths, [&](const Statement& st) {
+      GameId game = 0;
+      std::int64_t samples = 0;
+      std::span<const std::byte> blob;
+      if (!read_path_row(st, game, samples, blob) || !decode_path(blob, decoded)) {
+        return SQLITE_OK;
+      }
+      ++rows;
+      return insert_path(db_, game, samples, blob);
+    });
+  }
+  if (!s.is_ok()) {
+    rollback();
+    rows = 0;
+    return s;
+  }
+  return commit("commit salvage");
+}
+
+Status Database::max_game_id(GameId& out) {
+  out = 0;
+  Statement st(db_, "SELECT coalesce(max(id), 0) FROM games");
+  const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+  if (rc != SQLITE_ROW) {
+    return error("read largest game id", rc);
+  }
+  out = static_cast<GameId>(st.i64(0));
+  return Status::ok();
+}
+
+Status Database::load_cases(cbr::PlayerId player, std::span<cbr::Case> out, std::size_t& count,
+                            std::size_t& total) {
+  count = 0;
+  total = 0;
+  return for_each_case([&](const CaseUpdate& u) {
+    if (player != 0 && u.value.player != player) {
+      return;
+    }
+    ++total;
+    if (count < out.size()) {
+      out[count++] = u.value;
+    }
+  });
+}
+
+Status Database::for_each_case(const std::function<void(const CaseUpdate&)>& visit) {
+  const std::string sql = std::string(kSelectCases) + " ORDER BY player, id";
+  Statement st(db_, sql.c_str());
+  if (st.prepare_rc() != SQLITE_OK) {
+    return error("read cases", st.prepare_rc());
+  }
+  int rc = SQLITE_ROW;
+  while ((rc = st.step()) == SQLITE_ROW) {
+    CaseUpdate u;
+    if (!read_case(st, u)) {
+      return Status::error(StatusCode::kCorrupt, "cases row (player " + std::to_string(u.value.player) +
+                                                     ", id " + std::to_string(u.value.id) +
+                                                     "): checksum mismatch");
+    }
+    visit(u);
+  }
+  return rc == SQLITE_DONE ? Status::ok() : error("read cases", rc);
+}
+
+Status Database::for_each_game(cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit) {
+  const std::string sql = std::string(kSelectGames) + " WHERE ?1 = 0 OR player = ?1 ORDER BY id";
+  Statement st(db_, sql.c_str());
+  if (st.prepare_rc() != SQLITE_OK) {
+    return error("read games", st.prepare_rc());
+  }
+  st.bind(1, static_cast<std::int64_t>(player));
+  int rc = SQLITE_ROW;
+  while ((rc = st.step()) == SQLITE_ROW) {
+    StoredGame g;
+    if (!read_game(st, g)) {
+      return Status::error(StatusCode::kCorrupt, "games row " + std::to_string(g.id) + ": checksum mismatch");
+    }
+    visit(g);
+  }
+  return rc == SQLITE_DONE ? Status::ok() : error("read games", rc);
+}
+
+Status Database::players(std::vector<PlayerRecord>& out) {
+  out.clear();
+  Statement st(db_, kSelectPlayers);
+  if (st.prepare_rc() != SQLITE_OK) {
+    return error("read players", st.prepare_rc());
+  }
+  int rc = SQLITE_ROW;
+  while ((rc = st.step()) == SQLITE_ROW) {
+    PlayerRecord p;
+    if (!read_player(st, p)) {
+      return Status::error(StatusCode::kCorrupt,
+                           "players row " + std::to_string(p.id) + ": checksum mismatch");
+    }
+    out.push_back(p);
+  }
+  return rc == SQLITE_DONE ? Status::ok() : error("read players", rc);
+}
+
+Status Database::psi_history(GameId game, std::vector<PsiSample>& out) {
+  out.clear();
+  const std::string sql = std::string(kSelectPsi) + " WHERE game = ? ORDER BY period";
+  Statement st(db_, sql.c_str());
+  if (st.prepare_rc() != SQLITE_OK) {
+    return error("read PSI history", st.prepare_rc());
+  }
+  st.bind(1, static_cast<std::int64_t>(game));
+  int rc = SQLITE_ROW;
+  while ((rc = st.step()) == SQLITE_ROW) {
+    GameId g = 0;
+    PsiSample s;
+    if (!read_psi(st, g, s)) {
+      return Status::error(StatusCode::kCorrupt,
+                           "psi_history row of game " + std::to_string(game) + ": checksum mismatch");
+    }
+    out.push_back(s);
+  }
+  return rc == SQLITE_DONE ? Status::ok() : error("read PSI history", rc);
+}
+
+Status Database::path(GameId game, std::vector<PathSample>& out) {
+  out.clear();
+  const std::string sql = std::string(kSelectPaths) + " WHERE game = ?";
+  Statement st(db_, sql.c_str());
+  if (st.prepare_rc() != SQLITE_OK) {
+    return error("read path", st.prepare_rc());
+  }
+  st.bind(1, static_cast<std::int64_t>(game));
+  const int rc = st.step();
+  if (rc == SQLITE_DONE) {
+    return Status::ok();
+  }
+  if (rc != SQLITE_ROW) {
+    return error("read path", rc);
+  }
+  GameId g = 0;
+  std::int64_t samples = 0;
+  std::span<const std::byte> blob;
+  if (!read_path_row(st, g, samples, blob) || !decode_path(blob, out) ||
+      static_cast<std::int64_t>(out.size()) != samples) {
+    out.clear();
+    return Status::error(StatusCode::kCorrupt, "path of game " + std::to_string(game) + " is damaged");
+  }
+  return Status::ok();
+}
+
+Status Database::has_game(GameId game, bool& out) {
+  out = false;
+  Statement st(db_, "SELECT 1 FROM games WHERE id = ?");
+  st.bind(1, static_cast<std::int64_t>(game));
+  const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+    return error("look up game", rc);
+  }
+  out = rc == SQLITE_ROW;
+  return Status::ok();
+}
+
+}  // namespace robogame::store

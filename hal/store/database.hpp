@@ -1,0 +1,130 @@
+#pragma once
+// The synchronous SQLite layer of the store: opening with integrity checks, the schema and its migrations,
+// one transaction per game event, and the reads that start-up and robogame-tool need. Not thread-safe: one
+// thread owns a Database at a time (start-up, then the writer thread).
+//
+// Every fallible call returns a Status whose message names the operation, SQLite's text and code and, for
+// file-system errors, the errno; nothing throws.
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "firmware/cbr/case.hpp"
+#include "hal/store/records.hpp"
+#include "hal/store/status.hpp"
+
+namespace robogame::store {
+
+// The schema version this build writes (PRAGMA user_version).
+constexpr int kSchemaVersion = 1;
+
+// rename(2)-compatible hook: tests inject rename faults through it. Returns 0 or -1 with errno set.
+using RenameFunction = int (*)(const char* from, const char* to);
+
+struct DatabaseParams {
+  std::string path;                     // the database file; -wal and -shm live beside it
+  std::string vfs = "robogame-count";   // SQLite VFS name; "" = SQLite's default. See io_vfs.hpp
+  int page_size = 512;                  // bytes, for new files only; see docs/storage.md for the choice
+  int busy_timeout_ms = 2000;           // wait for another process's lock (robogame-tool reading)
+  int wal_autocheckpoint_pages = 1000;  // SQLite's default: checkpoint when the WAL passes this many pages
+  // EXCLUSIVE locking keeps the WAL index in heap memory instead of a memory-mapped -shm file whose dirty
+  // pages the kernel would write back after nearly every commit; the price is that no other process can
+  // open the file while the service has it (robogame-tool then reports it as locked).
+  bool exclusive_locking = true;
+  RenameFunction rename = nullptr;  // nullptr = ::rename
+};
+
+// What start-up found and did, for the log and the health report.
+struct OpenReport {
+  bool created = false;             // the file did not exist or was empty
+  bool moved_aside = false;         // a corrupt or unreadable file was renamed out of the way
+  std::string moved_to;             // its new name
+  std::string problem;              // why it was moved aside
+  std::uint64_t rows_salvaged = 0;  // rows copied back from the moved-aside file (checksums verified)
+  int schema_version_found = 0;     // user_version before migrations
+  std::uint64_t games_marked_abandoned = 0;  // games left "running" by a crash
+};
+
+class Database {
+ public:
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  // Opens `params.path` for writing: checks integrity (quick_check plus every row's checksum), migrates the
+  // schema, and turns games left running into abandoned ones. A corrupt or unreadable file is renamed to
+  // PATH.corrupt-YYYYmmddTHHMMSSZ (with its -wal), logged at error level, its verifiable rows are copied into
+  // a fresh file, and that fresh file is opened. Returns ok with `out` set; kUnsupported when the file has a
+  // newer schema (left untouched); kIoError when the file is locked by another writer, or when moving aside
+  // or creating the fresh file fails (then `out` is null). Never throws.
+  static Status open(const DatabaseParams& params, std::unique_ptr<Database>& out, OpenReport& report);
+
+  // Reopens a file that open() already accepted, without checks or repairs (after an I/O error at run time).
+  // Returns ok with `out` set, or the error.
+  static Status reopen(const DatabaseParams& params, std::unique_ptr<Database>& out);
+
+  // Opens read-only for inspection (robogame-tool). No check, no repair, no write. Returns ok with `out` set,
+  // or the error (missing file, not a database, newer schema).
+  static Status open_read_only(const std::string& path, std::unique_ptr<Database>& out);
+
+  // Checks the file: quick_check, schema version and tables, every row's checksum and every path blob's
+  // framing. Returns ok, or kCorrupt/kIoError with the first problem found.
+  Status check();
+
+  // ---- writes: each is one transaction (BEGIN IMMEDIATE ... COMMIT); on failure it is rolled back ----
+  // Inserts or replaces a player. Returns ok or the error.
+  Status upsert_player(const PlayerRecord& player);
+  // Stores the case updates and the PSI sample of one evaluation period of `game` (0: cases only). When
+  // `started` is given, the game's row is inserted in state running in the same transaction (the start of a
+  // game costs no commit of its own). Returns ok, kInvalid for a started game with id 0, or the error.
+  Status commit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases,
+                           const StoredGame* started = nullptr);
+  // Stores the finished game (inserting it if its start was lost) and its path. Returns ok, kInvalid for a
+  // running result or id 0, or the error.
+  Status commit_game_end(const StoredGame& game, std::span<const PathSample> path);
+
+  // ---- reads ----
+  // Largest game id in the file (0 when none). Returns ok or the error.
+  Status max_game_id(GameId& out);
+  // Copies the cases of `player` (0 = all players) into `out`, ordered by (player, id). `count` is what was
+  // copied, `total` what the file holds: total > count means the arena was too small. Returns ok or the
+  // error.
+  Status load_cases(cbr::PlayerId player, std::span<cbr::Case> out, std::size_t& count, std::size_t& total);
+  // Calls `visit` for every case (with its wall time), ordered by (player, id). Returns ok or the error.
+  Status for_each_case(const std::function<void(const CaseUpdate&)>& visit);
+  // Calls `visit` for every game of `player` (0 = all), ordered by id. Returns ok or the error.
+  Status for_each_game(cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit);
+  // All players, ordered by id. Returns ok or the error.
+  Status players(std::vector<PlayerRecord>& out);
+  // The PSI samples of one game, ordered by period. Returns ok or the error.
+  Status psi_history(GameId game, std::vector<PsiSample>& out);
+  // The path of one game (empty when none was stored). Returns ok, kCorrupt for a malformed blob, or the
+  // error.
+  Status path(GameId game, std::vector<PathSample>& out);
+  // Whether a game with this id is stored. Returns ok or the error.
+  Status has_game(GameId game, bool& out);
+
+  sqlite3* handle() { return db_; }
+
+ private:
+  explicit Database(sqlite3* db) : db_(db) {}
+  Status exec(const char* sql, const char* what);
+  Status configure(const DatabaseParams& params);
+  Status migrate(OpenReport& report);
+  Status mark_running_abandoned(std::uint64_t& n);
+  Status error(const char* what, int rc);
+  Status begin(const char* what);
+  Status commit(const char* what);
+  void rollback();
+  Status copy_verified_rows_from(Database& source, std::uint64_t& rows);
+
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace robogame::store

@@ -1,0 +1,466 @@
+#include "hal/store/io_vfs.hpp"
+
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <new>
+#include <string>
+#include <vector>
+
+namespace robogame::store {
+
+namespace {
+
+// What a write or truncate replaced, so a power cut can put it back.
+struct UndoEntry {
+  sqlite3_int64 offset = 0;
+  std::vector<unsigned char> old_bytes;  // the bytes that were below the old end of file
+  sqlite3_int64 old_size = 0;
+};
+
+}  // namespace
+
+struct IoVfs::State {
+  sqlite3_vfs vfs{};
+  sqlite3_vfs* root = nullptr;
+  std::string name;
+  bool injects = false;
+
+  std::atomic<std::uint64_t> writes{0};
+  std::atomic<std::uint64_t> bytes_written{0};
+  std::atomic<std::uint64_t> syncs{0};
+  std::atomic<std::uint64_t> truncates{0};
+  std::atomic<std::uint64_t> faults_injected{0};
+
+  // Fault state (only used when `injects`), guarded by `mutex`.
+  std::mutex mutex;
+  FaultPlan plan;
+  std::uint64_t plan_writes = 0;
+  std::uint64_t plan_syncs = 0;
+  std::uint64_t plan_truncates = 0;
+  bool power_off = false;
+  std::map<std::string, std::vector<UndoEntry>> undo;  // by file path, entries since its last sync
+};
+
+namespace {
+
+thread_local int t_last_errno = 0;
+
+// Remembers the errno of a failed operation (before later calls can overwrite it) and passes rc on.
+int failed(int rc) {
+  if (rc != SQLITE_OK && (rc & 0xFF) != SQLITE_BUSY && (rc & 0xFF) != SQLITE_LOCKED) {
+    t_last_errno = errno != 0 ? errno : t_last_errno;
+  }
+  return rc;
+}
+
+struct IoFile {
+  sqlite3_file base;
+  IoVfs::State* state;
+  sqlite3_file* real;
+  std::string* path;  // null for files without a name (temporary files): not tracked for power cuts
+};
+
+IoFile* as_io(sqlite3_file* f) {
+  return reinterpret_cast<IoFile*>(f);
+}
+
+// Decides whether the next operation of one kind fails. Returns the errno to inject, or 0.
+int take_fault(const FaultSpec& spec, std::uint64_t& seen) {
+  const std::uint64_t index = seen++;
+  if (spec.count > 0 && index >= spec.after && index < spec.after + spec.count) {
+    return spec.error;
+  }
+  return 0;
+}
+
+// Puts every tracked file back to its content at its last sync. Called with the state mutex held.
+void cut_power(IoVfs::State& s) {
+  s.power_off = true;
+  for (auto& [path, entries] : s.undo) {
+    if (entries.empty()) {
+      continue;
+    }
+    const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) {
+      continue;  // deleted since: nothing to put back
+    }
+    for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
+      if (!it->old_bytes.empty()) {
+        [[maybe_unused]] const ssize_t n =
+            ::pwrite(fd, it->old_bytes.data(), it->old_bytes.size(), static_cast<off_t>(it->offset));
+      }
+      [[maybe_unused]] const int rc = ::ftruncate(fd, static_cast<off_t>(it->old_size));
+    }
+    ::fsync(fd);
+    ::close(fd);
+    entries.clear();
+  }
+}
+
+// Records what [offset, offset + amount) currently holds before it is overwritten or truncated away.
+void record_undo(IoFile& f, sqlite3_int64 offset, sqlite3_int64 amount) {
+  sqlite3_int64 size = 0;
+  if (f.real->pMethods->xFileSize(f.real, &size) != SQLITE_OK) {
+    size = 0;
+  }
+  UndoEntry entry;
+  entry.offset = offset;
+  entry.old_size = size;
+  const sqlite3_int64 end = std::min(offset + amount, size);
+  if (end > offset) {
+    entry.old_bytes.resize(static_cast<std::size_t>(end - offset));
+    f.real->pMethods->xRead(f.real, entry.old_bytes.data(), static_cast<int>(end - offset), offset);
+  }
+  f.state->undo[*f.path].push_back(std::move(entry));
+}
+
+int io_close(sqlite3_file* file) {
+  IoFile* f = as_io(file);
+  const int rc = f->real->pMethods != nullptr ? f->real->pMethods->xClose(f->real) : SQLITE_OK;
+  delete f->path;
+  f->path = nullptr;
+  return rc;
+}
+
+int io_read(sqlite3_file* file, void* buffer, int amount, sqlite3_int64 offset) {
+  IoFile* f = as_io(file);
+  if (f->state->injects) {
+    std::lock_guard lock(f->state->mutex);
+    if (f->state->power_off) {
+      errno = EIO;
+      return failed(SQLITE_IOERR_READ);
+    }
+  }
+  const int rc = f->real->pMethods->xRead(f->real, buffer, amount, offset);
+  return rc == SQLITE_IOERR_SHORT_READ ? rc : failed(rc);
+}
+
+int io_write(sqlite3_file* file, const void* data, int amount, sqlite3_int64 offset) {
+  IoFile* f = as_io(file);
+  IoVfs::State& s = *f->state;
+  if (s.injects) {
+    std::lock_guard lock(s.mutex);
+    if (s.power_off) {
+      errno = EIO;
+      return failed(SQLITE_IOERR_WRITE);
+    }
+    if (s.plan.power_cut_after_writes > 0 && s.plan_writes >= s.plan.power_cut_after_writes) {
+      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
+      cut_power(s);
+      errno = EIO;
+      return failed(SQLITE_IOERR_WRITE);
+    }
+    if (const int error = take_fault(s.plan.write, s.plan_writes); error != 0) {
+      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
+      errno = error;
+      return failed(error == ENOSPC ? SQLITE_FULL : SQLITE_IOERR_WRITE);
+    }
+    if (s.plan.power_cut_after_writes > 0 && f->path != nullptr) {
+      record_undo(*f, offset, amount);
+    }
+  }
+  const int rc = f->real->pMethods->xWrite(f->real, data, amount, offset);
+  if (rc == SQLITE_OK) {
+    s.writes.fetch_add(1, std::memory_order_relaxed);
+    s.bytes_written.fetch_add(static_cast<std::uint64_t>(amount), std::memory_order_relaxed);
+  }
+  return failed(rc);
+}
+
+int io_truncate(sqlite3_file* file, sqlite3_int64 size) {
+  IoFile* f = as_io(file);
+  IoVfs::State& s = *f->state;
+  if (s.injects) {
+    std::lock_guard lock(s.mutex);
+    if (s.power_off) {
+      errno = EIO;
+      return failed(SQLITE_IOERR_TRUNCATE);
+    }
+    if (const int error = take_fault(s.plan.truncate, s.plan_truncates); error != 0) {
+      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
+      errno = error;
+      return failed(SQLITE_IOERR_TRUNCATE);
+    }
+    if (s.plan.power_cut_after_writes > 0 && f->path != nullptr) {
+      sqlite3_int64 old_size = 0;
+      if (f->real->pMethods->xFileSize(f->real, &old_size) == SQLITE_OK && old_size > size) {
+        record_undo(*f, size, old_size - size);
+      }
+    }
+  }
+  s.truncates.fetch_add(1, std::memory_order_relaxed);
+  return failed(f->real->pMethods->xTruncate(f->real, size));
+}
+
+int io_sync(sqlite3_file* file, int flags) {
+  IoFile* f = as_io(file);
+  IoVfs::State& s = *f->state;
+  if (s.injects) {
+    std::lock_guard lock(s.mutex);
+    if (s.power_off) {
+      errno = EIO;
+      return failed(SQLITE_IOERR_FSYNC);
+    }
+    if (const int error = take_fault(s.plan.sync, s.plan_syncs); error != 0) {
+      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
+      errno = error;
+      return failed(SQLITE_IOERR_FSYNC);
+    }
+    const int rc = f->real->pMethods->xSync(f->real, flags);
+    if (rc == SQLITE_OK && f->path != nullptr) {
+      s.undo[*f->path].clear();  // durable from here on
+    }
+    s.syncs.fetch_add(1, std::memory_order_relaxed);
+    return failed(rc);
+  }
+  s.syncs.fetch_add(1, std::memory_order_relaxed);
+  return failed(f->real->pMethods->xSync(f->real, flags));
+}
+
+int io_file_size(sqlite3_file* file, sqlite3_int64* size) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xFileSize(f->real, size);
+}
+int io_lock(sqlite3_file* file, int level) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xLock(f->real, level);
+}
+int io_unlock(sqlite3_file* file, int level) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xUnlock(f->real, level);
+}
+int io_check_reserved(sqlite3_file* file, int* out) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xCheckReservedLock(f->real, out);
+}
+int io_file_control(sqlite3_file* file, int op, void* arg) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xFileControl(f->real, op, arg);
+}
+int io_sector_size(sqlite3_file* file) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xSectorSize(f->real);
+}
+int io_device_characteristics(sqlite3_file* file) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xDeviceCharacteristics(f->real);
+}
+int io_shm_map(sqlite3_file* file, int region, int size, int extend, void volatile** out) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xShmMap(f->real, region, size, extend, out);
+}
+int io_shm_lock(sqlite3_file* file, int offset, int n, int flags) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xShmLock(f->real, offset, n, flags);
+}
+void io_shm_barrier(sqlite3_file* file) {
+  IoFile* f = as_io(file);
+  f->real->pMethods->xShmBarrier(f->real);
+}
+int io_shm_unmap(sqlite3_file* file, int delete_flag) {
+  IoFile* f = as_io(file);
+  return f->real->pMethods->xShmUnmap(f->real, delete_flag);
+}
+
+// Version 2: no xFetch/xUnfetch, so SQLite never reads through a memory map that would bypass the counters.
+const sqlite3_io_methods kIoMethods = {
+    2,
+    io_close,
+    io_read,
+    io_write,
+    io_truncate,
+    io_sync,
+    io_file_size,
+    io_lock,
+    io_unlock,
+    io_check_reserved,
+    io_file_control,
+    io_sector_size,
+    io_device_characteristics,
+    io_shm_map,
+    io_shm_lock,
+    io_shm_barrier,
+    io_shm_unmap,
+    nullptr,
+    nullptr,
+};
+
+IoVfs::State* state_of(sqlite3_vfs* vfs) {
+  return static_cast<IoVfs::State*>(vfs->pAppData);
+}
+
+int vfs_open(sqlite3_vfs* vfs, const char* name, sqlite3_file* file, int flags, int* out_flags) {
+  IoVfs::State* s = state_of(vfs);
+  IoFile* f = as_io(file);
+  f->base.pMethods = nullptr;
+  f->state = s;
+  f->real = reinterpret_cast<sqlite3_file*>(f + 1);
+  f->path = nullptr;
+  if (s->injects) {
+    std::lock_guard lock(s->mutex);
+    if (s->power_off) {
+      errno = EIO;
+      return SQLITE_CANTOPEN;
+    }
+  }
+  const int rc = s->root->xOpen(s->root, name, f->real, flags, out_flags);
+  if (rc != SQLITE_OK) {
+    return rc;
+  }
+  if (name != nullptr) {
+    try {
+      f->path = new std::string(name);
+    } catch (const std::bad_alloc&) {
+      f->real->pMethods->xClose(f->real);
+      return SQLITE_NOMEM;
+    }
+  }
+  f->base.pMethods = &kIoMethods;
+  return SQLITE_OK;
+}
+
+int vfs_delete(sqlite3_vfs* vfs, const char* name, int sync_dir) {
+  IoVfs::State* s = state_of(vfs);
+  if (s->injects) {
+    std::lock_guard lock(s->mutex);
+    if (s->power_off) {
+      errno = EIO;
+      return SQLITE_IOERR_DELETE;
+    }
+    s->undo.erase(name);
+  }
+  return s->root->xDelete(s->root, name, sync_dir);
+}
+
+int vfs_access(sqlite3_vfs* vfs, const char* name, int flags, int* out) {
+  return state_of(vfs)->root->xAccess(state_of(vfs)->root, name, flags, out);
+}
+int vfs_full_pathname(sqlite3_vfs* vfs, const char* name, int n, char* out) {
+  return state_of(vfs)->root->xFullPathname(state_of(vfs)->root, name, n, out);
+}
+void* vfs_dl_open(sqlite3_vfs* vfs, const char* name) {
+  return state_of(vfs)->root->xDlOpen(state_of(vfs)->root, name);
+}
+void vfs_dl_error(sqlite3_vfs* vfs, int n, char* out) {
+  state_of(vfs)->root->xDlError(state_of(vfs)->root, n, out);
+}
+void (*vfs_dl_sym(sqlite3_vfs* vfs, void* handle, const char* symbol))(void) {
+  return state_of(vfs)->root->xDlSym(state_of(vfs)->root, handle, symbol);
+}
+void vfs_dl_close(sqlite3_vfs* vfs, void* handle) {
+  state_of(vfs)->root->xDlClose(state_of(vfs)->root, handle);
+}
+int vfs_randomness(sqlite3_vfs* vfs, int n, char* out) {
+  return state_of(vfs)->root->xRandomness(state_of(vfs)->root, n, out);
+}
+int vfs_sleep(sqlite3_vfs* vfs, int us) {
+  return state_of(vfs)->root->xSleep(state_of(vfs)->root, us);
+}
+int vfs_current_time(sqlite3_vfs* vfs, double* out) {
+  return state_of(vfs)->root->xCurrentTime(state_of(vfs)->root, out);
+}
+int vfs_get_last_error(sqlite3_vfs* vfs, int n, char* out) {
+  const int root_errno = state_of(vfs)->root->xGetLastError(state_of(vfs)->root, n, out);
+  return t_last_errno != 0 ? t_last_errno : root_errno;
+}
+int vfs_current_time_int64(sqlite3_vfs* vfs, sqlite3_int64* out) {
+  return state_of(vfs)->root->xCurrentTimeInt64(state_of(vfs)->root, out);
+}
+
+IoVfs::State* make_state(const char* name, bool injects) {
+  auto* s = new IoVfs::State();  // lives for the process: SQLite keeps a pointer to it
+  s->root = sqlite3_vfs_find(nullptr);
+  if (s->root == nullptr) {
+    std::abort();
+  }
+  s->name = name;
+  s->injects = injects;
+  sqlite3_vfs& v = s->vfs;
+  v.iVersion = 2;
+  v.szOsFile = static_cast<int>(sizeof(IoFile)) + s->root->szOsFile;
+  v.mxPathname = s->root->mxPathname;
+  v.zName = s->name.c_str();
+  v.pAppData = s;
+  v.xOpen = vfs_open;
+  v.xDelete = vfs_delete;
+  v.xAccess = vfs_access;
+  v.xFullPathname = vfs_full_pathname;
+  v.xDlOpen = vfs_dl_open;
+  v.xDlError = vfs_dl_error;
+  v.xDlSym = vfs_dl_sym;
+  v.xDlClose = vfs_dl_close;
+  v.xRandomness = vfs_randomness;
+  v.xSleep = vfs_sleep;
+  v.xCurrentTime = vfs_current_time;
+  v.xGetLastError = vfs_get_last_error;
+  v.xCurrentTimeInt64 = vfs_current_time_int64;
+  sqlite3_vfs_register(&v, 0);
+  return s;
+}
+
+}  // namespace
+
+IoVfs& IoVfs::counting() {
+  static IoVfs instance(make_state("robogame-count", false));
+  return instance;
+}
+
+IoVfs& IoVfs::fault() {
+  static IoVfs instance(make_state("robogame-fault", true));
+  return instance;
+}
+
+int IoVfs::last_errno() {
+  return t_last_errno;
+}
+
+void IoVfs::clear_last_errno() {
+  t_last_errno = 0;
+}
+
+const char* IoVfs::name() const {
+  return state_->name.c_str();
+}
+
+IoCounters IoVfs::counters() const {
+  IoCounters c;
+  c.writes = state_->writes.load(std::memory_order_relaxed);
+  c.bytes_written = state_->bytes_written.load(std::memory_order_relaxed);
+  c.syncs = state_->syncs.load(std::memory_order_relaxed);
+  c.truncates = state_->truncates.load(std::memory_order_relaxed);
+  c.faults_injected = state_->faults_injected.load(std::memory_order_relaxed);
+  return c;
+}
+
+void IoVfs::reset_counters() {
+  state_->writes = 0;
+  state_->bytes_written = 0;
+  state_->syncs = 0;
+  state_->truncates = 0;
+  state_->faults_injected = 0;
+}
+
+void IoVfs::set_plan(const FaultPlan& plan) {
+  std::lock_guard lock(state_->mutex);
+  state_->plan = plan;
+  state_->plan_writes = 0;
+  state_->plan_syncs = 0;
+  state_->plan_truncates = 0;
+  state_->power_off = false;
+  state_->undo.clear();
+}
+
+bool IoVfs::power_was_cut() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->power_off;
+}
+
+}  // namespace robogame::store

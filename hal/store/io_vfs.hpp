@@ -1,0 +1,74 @@
+#pragma once
+// A SQLite VFS that wraps the platform's default one, counting what reaches the file system and, in its
+// fault-injecting instance, failing operations on request.
+//
+// Two instances are registered on first use: "robogame-count" (pass-through with counters; the store uses it
+// by default so bytes written per game can be reported in production) and "robogame-fault" (the same plus
+// the knobs of FaultPlan; only tests arm it). Power cut emulation: after N writes, every file is put back to
+// the content it had at its last successful xSync (everything not synced is dropped) and every later
+// operation fails, as if the power had gone and the process were still trying. Directory entries are not
+// modelled: a created or deleted file stays created or deleted.
+
+#include <cstdint>
+
+namespace robogame::store {
+
+struct IoCounters {
+  std::uint64_t writes = 0;
+  std::uint64_t bytes_written = 0;  // all files: database, WAL, journals (not the -shm memory map)
+  std::uint64_t syncs = 0;
+  std::uint64_t truncates = 0;
+  std::uint64_t faults_injected = 0;
+};
+
+// One kind of failure: after `after` successful operations of that kind (counted since set_plan), the next
+// `count` operations fail with `error` (EIO, ENOSPC, ...). count == 0 disables the fault.
+struct FaultSpec {
+  std::uint64_t after = 0;
+  std::uint64_t count = 0;
+  int error = 0;
+};
+
+struct FaultPlan {
+  FaultSpec write;
+  FaultSpec sync;
+  FaultSpec truncate;
+  // When > 0: the write after this many writes cuts the power (see above). 0 = never.
+  std::uint64_t power_cut_after_writes = 0;
+};
+
+class IoVfs {
+ public:
+  // The pass-through instance. Registered with SQLite on first call. Never fails (aborts only if SQLite
+  // has no default VFS, which a working SQLite build always has).
+  static IoVfs& counting();
+  // The fault-injecting instance, for tests. Same contract as counting().
+  static IoVfs& fault();
+
+  // Name to pass to sqlite3_open_v2. Never null.
+  const char* name() const;
+  // Returns a snapshot of the counters since the last reset_counters().
+  IoCounters counters() const;
+  void reset_counters();
+
+  // Arms `plan`, resetting the operation counts the plan is measured against and restoring power.
+  void set_plan(const FaultPlan& plan);
+  // Disarms every fault and restores power (files stay as the cut left them).
+  void clear_faults() { set_plan(FaultPlan{}); }
+  // Returns true once an armed power cut has happened (until the next set_plan).
+  bool power_was_cut() const;
+
+  // errno of the last failed file operation on the calling thread through either instance (injected or
+  // real), 0 when none since clear_last_errno(). SQLite itself keeps it only for some error codes.
+  static int last_errno();
+  static void clear_last_errno();
+
+  struct State;  // implementation detail, shared with the C callbacks
+
+  explicit IoVfs(State* state) : state_(state) {}
+
+ private:
+  State* state_;
+};
+
+}  // namespace robogame::store

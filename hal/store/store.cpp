@@ -1,0 +1,348 @@
+#include "hal/store/store.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "hal/store/io_vfs.hpp"
+
+namespace robogame::store {
+
+namespace {
+
+std::size_t chunks_for(std::size_t n, std::size_t per_chunk) {
+  return (n + per_chunk - 1) / per_chunk;
+}
+
+// Registers the wrapping VFS instances (io_vfs.hpp) before SQLite is asked for one by name.
+void register_vfs() {
+  IoVfs::counting();
+  IoVfs::fault();
+}
+
+}  // namespace
+
+Store::Store(StoreParams params) : params_(std::move(params)) {
+  params_.commit_attempts = std::max(params_.commit_attempts, 1);
+}
+
+std::unique_ptr<Store> Store::open(StoreParams params, Status& status, OpenReport& report) {
+  register_vfs();
+  std::unique_ptr<Store> store(new Store(std::move(params)));
+  status = Database::open(store->params_.database, store->db_, report);
+  if (!status.is_ok()) {
+    store->disabled_ = true;
+    store->db_.reset();
+    store->record_error(status.message);
+    spdlog::error("store: persistence disabled: {}", status.message);
+    return store;
+  }
+  GameId max_id = 0;
+  if (Status s = store->db_->max_game_id(max_id); !s.is_ok()) {
+    status = s;
+    store->disabled_ = true;
+    store->db_.reset();
+    store->record_error(s.message);
+    spdlog::error("store: persistence disabled: {}", s.message);
+    return store;
+  }
+  store->next_game_id_.store(max_id + 1, std::memory_order_relaxed);
+  store->pending_cases_.reserve(store->params_.max_cases_per_evaluation);
+  store->pending_path_.reserve(store->params_.max_path_samples_per_game);
+  if (report.moved_aside) {
+    spdlog::warn("store: {} started fresh after moving a damaged file to {} ({} rows kept)",
+                 store->params_.database.path, report.moved_to, report.rows_salvaged);
+  }
+  if (report.games_marked_abandoned > 0) {
+    spdlog::info("store: {} game(s) interrupted by a stop were marked abandoned",
+                 report.games_marked_abandoned);
+  }
+  return store;
+}
+
+Store::~Store() {
+  if (writer_.joinable()) {
+    stop_.store(true, std::memory_order_release);
+    notify_writer();
+    writer_.join();
+  }
+}
+
+Status Store::load_cases(cbr::PlayerId player, std::span<cbr::Case> arena, std::size_t& count,
+                         std::size_t& total) {
+  count = 0;
+  total = 0;
+  if (disabled_) {
+    return Status::error(StatusCode::kDisabled, "persistence is disabled");
+  }
+  if (started_) {
+    return Status::error(StatusCode::kInvalid, "load_cases() is for start-up, before start()");
+  }
+  return db_->load_cases(player, arena, count, total);
+}
+
+void Store::start() {
+  if (started_ || disabled_) {
+    return;
+  }
+  started_ = true;
+  writer_ = std::thread([this] { writer_main(); });
+}
+
+SubmitResult Store::admit(std::size_t messages) {
+  if (disabled_) {
+    disabled_drops_.fetch_add(1, std::memory_order_relaxed);
+    return SubmitResult::kDisabled;
+  }
+  if (messages > kQueueCapacity) {
+    return SubmitResult::kInvalid;
+  }
+  if (queue_.free_slots() < messages) {
+    queue_full_.fetch_add(1, std::memory_order_relaxed);
+    return SubmitResult::kQueueFull;
+  }
+  events_queued_.fetch_add(1, std::memory_order_relaxed);
+  return SubmitResult::kQueued;
+}
+
+void Store::notify_writer() {
+  wake_.fetch_add(1, std::memory_order_release);
+  wake_.notify_one();
+}
+
+SubmitResult Store::submit_player(const PlayerRecord& player) {
+  const SubmitResult r = admit(1);
+  if (r == SubmitResult::kQueued) {
+    queue_.push(Message{player});
+    notify_writer();
+  }
+  return r;
+}
+
+SubmitResult Store::submit_game_start(const StoredGame& game) {
+  if (game.id == 0) {
+    return SubmitResult::kInvalid;
+  }
+  const SubmitResult r = admit(1);
+  if (r == SubmitResult::kQueued) {
+    queue_.push(Message{GameStart{game}});
+    notify_writer();
+  }
+  return r;
+}
+
+SubmitResult Store::submit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases) {
+  const SubmitResult r = admit(chunks_for(cases.size(), kCasesPerMessage) + 1);
+  if (r != SubmitResult::kQueued) {
+    return r;
+  }
+  Message message{CaseChunk{}};
+  auto& chunk = std::get<CaseChunk>(message);
+  chunk.game = game;
+  for (std::size_t i = 0; i < cases.size(); i += kCasesPerMessage) {
+    chunk.count = static_cast<std::uint32_t>(std::min(kCasesPerMessage, cases.size() - i));
+    std::copy_n(cases.begin() + static_cast<std::ptrdiff_t>(i), chunk.count, chunk.cases);
+    queue_.push(message);
+  }
+  queue_.push(Message{EvaluationEnd{game, psi}});
+  notify_writer();
+  return r;
+}
+
+SubmitResult Store::submit_path(GameId game, std::span<const PathSample> samples) {
+  if (samples.empty()) {
+    return SubmitResult::kQueued;
+  }
+  const SubmitResult r = admit(chunks_for(samples.size(), kPathSamplesPerMessage));
+  if (r != SubmitResult::kQueued) {
+    return r;
+  }
+  Message message{PathChunk{}};
+  auto& chunk = std::get<PathChunk>(message);
+  chunk.game = game;
+  for (std::size_t i = 0; i < samples.size(); i += kPathSamplesPerMessage) {
+    chunk.count = static_cast<std::uint32_t>(std::min(kPathSamplesPerMessage, samples.size() - i));
+    std::copy_n(samples.begin() + static_cast<std::ptrdiff_t>(i), chunk.count, chunk.samples);
+    queue_.push(message);
+  }
+  notify_writer();
+  return r;
+}
+
+SubmitResult Store::submit_game_end(const StoredGame& game) {
+  if (game.id == 0 || game.result == GameResult::kRunning) {
+    return SubmitResult::kInvalid;
+  }
+  const SubmitResult r = admit(1);
+  if (r == SubmitResult::kQueued) {
+    queue_.push(Message{GameEnd{game}});
+    notify_writer();
+  }
+  return r;
+}
+
+StoreCounters Store::counters() const {
+  StoreCounters c;
+  c.events_queued = events_queued_.load(std::memory_order_relaxed);
+  c.queue_full = queue_full_.load(std::memory_order_relaxed);
+  c.disabled_drops = disabled_drops_.load(std::memory_order_relaxed);
+  c.transactions = transactions_.load(std::memory_order_relaxed);
+  c.commit_failures = commit_failures_.load(std::memory_order_relaxed);
+  c.events_lost = events_lost_.load(std::memory_order_relaxed);
+  c.games_durable = games_durable_.load(std::memory_order_relaxed);
+  c.last_durable_game = last_durable_game_.load(std::memory_order_relaxed);
+  c.path_samples_dropped = path_samples_dropped_.load(std::memory_order_relaxed);
+  c.cases_dropped = cases_dropped_.load(std::memory_order_relaxed);
+  const std::string& vfs = params_.database.vfs;
+  if (vfs == IoVfs::counting().name()) {
+    c.bytes_written = IoVfs::counting().counters().bytes_written;
+  } else if (vfs == IoVfs::fault().name()) {
+    c.bytes_written = IoVfs::fault().counters().bytes_written;
+  }
+  c.disabled = disabled_;
+  return c;
+}
+
+std::string Store::last_error() const {
+  std::lock_guard lock(error_mutex_);
+  return last_error_;
+}
+
+bool Store::wait_idle(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (processed_.load(std::memory_order_acquire) != queue_.pushed()) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+void Store::record_error(const std::string& message) {
+  std::lock_guard lock(error_mutex_);
+  last_error_ = message;
+}
+
+void Store::writer_main() {
+  Message message;
+  for (;;) {
+    const std::uint32_t seen = wake_.load(std::memory_order_acquire);
+    while (queue_.pop(message)) {
+      handle(message);
+      processed_.fetch_add(1, std::memory_order_release);
+    }
+    if (stop_.load(std::memory_order_acquire)) {
+      if (queue_.popped() == queue_.pushed()) {
+        return;
+      }
+      continue;
+    }
+    wake_.wait(seen, std::memory_order_acquire);
+  }
+}
+
+bool Store::run_transaction(const char* what, const std::function<Status(Database&)>& body) {
+  std::chrono::milliseconds backoff = params_.retry_backoff;
+  for (int attempt = 1; attempt <= params_.commit_attempts; ++attempt) {
+    Status s;
+    if (db_ == nullptr) {
+      s = Database::reopen(params_.database, db_);
+    }
+    if (s.is_ok()) {
+      s = body(*db_);
+      if (s.is_ok()) {
+        transactions_.fetch_add(1, std::memory_order_relaxed);
+        return true;
+      }
+    }
+    commit_failures_.fetch_add(1, std::memory_order_relaxed);
+    std::string message = std::string(what) + " (try " + std::to_string(attempt) + " of " +
+                          std::to_string(params_.commit_attempts) + "): " + s.message;
+    spdlog::warn("store: {}", message);
+    record_error(message);
+    if (s.code == StatusCode::kInvalid) {
+      break;
+    }
+    // After an I/O error the connection's view of the file is suspect: start again from the file.
+    db_.reset();
+    if (attempt < params_.commit_attempts) {
+      std::this_thread::sleep_for(backoff);
+      backoff *= 2;
+    }
+  }
+  events_lost_.fetch_add(1, std::memory_order_relaxed);
+  spdlog::error("store: gave up on {}; the event is lost (see the counters)", what);
+  return false;
+}
+
+void Store::handle(const Message& message) {
+  if (const auto* player = std::get_if<PlayerRecord>(&message)) {
+    run_transaction("store player", [&](Database& db) { return db.upsert_player(*player); });
+  } else if (const auto* start = std::get_if<GameStart>(&message)) {
+    if (!pending_path_.empty() && pending_path_game_ != start->game.id) {
+      path_samples_dropped_.fetch_add(pending_path_.size(), std::memory_order_relaxed);
+    }
+    pending_path_.clear();
+    pending_path_game_ = start->game.id;
+    pending_start_ = start->game;
+  } else if (const auto* cases = std::get_if<CaseChunk>(&message)) {
+    if (cases->game != pending_cases_game_) {
+      cases_dropped_.fetch_add(pending_cases_.size(), std::memory_order_relaxed);
+      pending_cases_.clear();
+      pending_cases_game_ = cases->game;
+    }
+    const std::size_t room =
+        params_.max_cases_per_evaluation - std::min(params_.max_cases_per_evaluation, pending_cases_.size());
+    const std::size_t take = std::min<std::size_t>(room, cases->count);
+    pending_cases_.insert(pending_cases_.end(), cases->cases, cases->cases + take);
+    cases_dropped_.fetch_add(cases->count - take, std::memory_order_relaxed);
+  } else if (const auto* evaluation = std::get_if<EvaluationEnd>(&message)) {
+    if (pending_cases_game_ != evaluation->game) {
+      cases_dropped_.fetch_add(pending_cases_.size(), std::memory_order_relaxed);
+      pending_cases_.clear();
+    }
+    const StoredGame* started =
+        pending_start_.has_value() && pending_start_->id == evaluation->game ? &*pending_start_ : nullptr;
+    if (!run_transaction("store evaluation period", [&](Database& db) {
+          return db.commit_evaluation(evaluation->game, evaluation->psi, pending_cases_, started);
+        })) {
+      cases_dropped_.fetch_add(pending_cases_.size(), std::memory_order_relaxed);
+    }
+    if (started != nullptr) {
+      pending_start_.reset();
+    }
+    pending_cases_.clear();
+    pending_cases_game_ = 0;
+  } else if (const auto* path = std::get_if<PathChunk>(&message)) {
+    if (path->game != pending_path_game_) {
+      path_samples_dropped_.fetch_add(pending_path_.size(), std::memory_order_relaxed);
+      pending_path_.clear();
+      pending_path_game_ = path->game;
+    }
+    const std::size_t room =
+        params_.max_path_samples_per_game - std::min(params_.max_path_samples_per_game, pending_path_.size());
+    const std::size_t take = std::min<std::size_t>(room, path->count);
+    pending_path_.insert(pending_path_.end(), path->samples, path->samples + take);
+    path_samples_dropped_.fetch_add(path->count - take, std::memory_order_relaxed);
+  } else if (const auto* end = std::get_if<GameEnd>(&message)) {
+    const std::span<const PathSample> samples = pending_path_game_ == end->game.id
+                                                    ? std::span<const PathSample>(pending_path_)
+                                                    : std::span<const PathSample>();
+    if (run_transaction("store game result",
+                        [&](Database& db) { return db.commit_game_end(end->game, samples); })) {
+      games_durable_.fetch_add(1, std::memory_order_relaxed);
+      last_durable_game_.store(end->game.id, std::memory_order_relaxed);
+      if (params_.on_game_durable) {
+        params_.on_game_durable(end->game.id);
+      }
+    }
+    pending_path_.clear();
+    pending_path_game_ = 0;
+    if (pending_start_.has_value() && pending_start_->id == end->game.id) {
+      pending_start_.reset();
+    }
+  }
+}
+
+}  // namespace robogame::store

@@ -1,0 +1,12 @@
+robogame_add_test(store_test SOURCES store_test.cpp LIBS robogame_store robogame_alloc_counter)
+robogame_add_test(store_fault_test SOURCES fault_test.cpp LIBS robogame_store)
+robogame_add_test(store_corrupt_test SOURCES corrupt_test.cpp LIBS robogame_store)
+
+# The kill -9 loop: store_crash_child is the process that gets killed.
+add_executable(store_crash_child crash_child.cpp)
+target_link_libraries(store_crash_child PRIVATE robogame_store robogame_warnings)
+robogame_add_test(store_crash_test SOURCES crash_test.cpp LIBS robogame_store LABELS unit crash)
+if(TARGET store_crash_test)
+  target_compile_definitions(store_crash_test PRIVATE STORE_CRASH_CHILD="$<TARGET_FILE:store_crash_child>")
+  add_dependencies(store_crash_test store_crash_child)
+endif()

@@ -1,0 +1,235 @@
+// Injected file-system faults (EIO, ENOSPC on write, fsync and rename; power cuts): the game goes on, the
+// error is reported, nothing acknowledged is lost.
+
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <set>
+
+#include "hal/store/io_vfs.hpp"
+#include "hal/store/store.hpp"
+#include "test/unit/store/store_fixture.hpp"
+#include "test/unit/store/verify.hpp"
+
+namespace robogame::store {
+namespace {
+
+using testing::GameShape;
+using testing::TempDir;
+
+// Collects acknowledgements from the writer thread.
+struct Acks {
+  std::mutex mutex;
+  std::set<GameId> ids;
+  std::set<GameId> snapshot() {
+    std::lock_guard lock(mutex);
+    return ids;
+  }
+};
+
+StoreParams fault_params(const std::string& path, Acks& acks) {
+  StoreParams p;
+  p.database.path = path;
+  p.database.vfs = IoVfs::fault().name();
+  p.retry_backoff = std::chrono::milliseconds(1);
+  p.on_game_durable = [&acks](GameId id) {
+    std::lock_guard lock(acks.mutex);
+    acks.ids.insert(id);
+  };
+  return p;
+}
+
+GameShape small_game() {
+  GameShape shape;
+  shape.path_samples = 120;
+  shape.evaluation_periods = 2;
+  return shape;
+}
+
+enum class Op { kWrite, kSync };
+struct FaultCase {
+  Op op;
+  int error;
+  const char* name;
+};
+
+class InjectedFault : public ::testing::TestWithParam<FaultCase> {
+ protected:
+  void TearDown() override { IoVfs::fault().clear_faults(); }
+};
+
+FaultPlan plan_for(const FaultCase& c, std::uint64_t after, std::uint64_t count) {
+  FaultPlan plan;
+  FaultSpec spec{after, count, c.error};
+  (c.op == Op::kWrite ? plan.write : plan.sync) = spec;
+  return plan;
+}
+
+// A single failed operation: the transaction is retried on a reopened connection and commits.
+TEST_P(InjectedFault, OneFailureIsRetriedAndReportedAndLosesNothing) {
+  TempDir dir;
+  Acks acks;
+  IoVfs::fault().clear_faults();
+  auto status = Status::ok();
+  OpenReport report;
+  auto store = Store::open(fault_params(dir.file("game.db"), acks), status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  store->start();
+  for (int i = 0; i < 3; ++i) {
+    testing::play_game(*store, 1, small_game());
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  const std::uint64_t injected_before = IoVfs::fault().counters().faults_injected;
+  IoVfs::fault().set_plan(plan_for(GetParam(), 3, 1));
+  for (int i = 0; i < 3; ++i) {
+    testing::play_game(*store, 1, small_game());
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  const StoreCounters c = store->counters();
+  EXPECT_EQ(IoVfs::fault().counters().faults_injected - injected_before, 1U);
+  EXPECT_EQ(c.commit_failures, 1U);
+  EXPECT_EQ(c.events_lost, 0U);
+  EXPECT_EQ(c.games_durable, 6U);
+  const std::string error = store->last_error();
+  EXPECT_NE(error.find(GetParam().error == ENOSPC && GetParam().op == Op::kWrite ? "full" : "I/O"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("errno " + std::to_string(GetParam().error)), std::string::npos) << error;
+  store.reset();
+  IoVfs::fault().clear_faults();
+  EXPECT_EQ(testing::expect_acknowledged_present(dir.file("game.db"), acks.snapshot()), 6U);
+}
+
+// A lasting fault: events are given up (counted, reported), the producer is never blocked, and once the
+// fault clears the store commits again. What was acknowledged before stays.
+TEST_P(InjectedFault, LastingFailureLosesOnlyUnacknowledgedEventsAndRecovers) {
+  TempDir dir;
+  Acks acks;
+  IoVfs::fault().clear_faults();
+  auto status = Status::ok();
+  OpenReport report;
+  auto store = Store::open(fault_params(dir.file("game.db"), acks), status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  store->start();
+  for (int i = 0; i < 2; ++i) {
+    testing::play_game(*store, 1, small_game());
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  const std::set<GameId> before = acks.snapshot();
+  ASSERT_EQ(before.size(), 2U);
+  IoVfs::fault().set_plan(plan_for(GetParam(), 0, 1'000'000));
+  for (int i = 0; i < 2; ++i) {
+    testing::play_game(*store, 1, small_game());
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(acks.snapshot(), before);  // nothing acknowledged while the disk refuses
+  EXPECT_GT(store->counters().events_lost, 0U);
+  EXPECT_FALSE(store->last_error().empty());
+  IoVfs::fault().clear_faults();
+  for (int i = 0; i < 2; ++i) {
+    testing::play_game(*store, 1, small_game());
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(acks.snapshot().size(), 4U);
+  store.reset();
+  testing::expect_acknowledged_present(dir.file("game.db"), acks.snapshot());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    WriteAndSync, InjectedFault,
+    ::testing::Values(FaultCase{Op::kWrite, EIO, "WriteEio"}, FaultCase{Op::kWrite, ENOSPC, "WriteEnospc"},
+                      FaultCase{Op::kSync, EIO, "SyncEio"}, FaultCase{Op::kSync, ENOSPC, "SyncEnospc"}),
+    [](const ::testing::TestParamInfo<FaultCase>& param_info) { return param_info.param.name; });
+
+// Power cut after N writes, for many N: everything not synced is dropped. After "power comes back", the file
+// opens without repair and holds every acknowledged game.
+TEST(PowerCut, EveryAcknowledgedGameSurvivesACutAfterAnyNumberOfWrites) {
+  std::size_t cuts = 0;
+  std::size_t acked_total = 0;
+  for (std::uint64_t n = 1; n < 450; n += 11) {
+    TempDir dir;
+    Acks acks;
+    FaultPlan plan;
+    plan.power_cut_after_writes = n;
+    IoVfs::fault().set_plan(plan);
+    {
+      auto status = Status::ok();
+      OpenReport report;
+      auto store = Store::open(fault_params(dir.file("game.db"), acks), status, report);
+      store->start();
+      for (int i = 0; i < 6 && !IoVfs::fault().power_was_cut(); ++i) {
+        testing::play_game(*store, 2, small_game());
+        store->wait_idle(std::chrono::seconds(30));
+      }
+      store->wait_idle(std::chrono::seconds(30));
+    }
+    cuts += IoVfs::fault().power_was_cut() ? 1 : 0;
+    IoVfs::fault().clear_faults();
+    const std::set<GameId> acked = acks.snapshot();
+    acked_total += acked.size();
+    SCOPED_TRACE("power cut after " + std::to_string(n) + " writes");
+    testing::expect_acknowledged_present(dir.file("game.db"), acked);
+  }
+  EXPECT_GT(cuts, 30U);         // the cut really happened in most of the 41 runs
+  EXPECT_GT(acked_total, 50U);  // and games were acknowledged before it
+}
+
+// rename(2) faults on the move-aside path: the store says why and runs without persistence (no crash, no
+// silent loss: nothing is acknowledged); with a working rename the next start moves the file aside.
+int g_rename_errno = 0;
+int faulty_rename(const char* from, const char* to) {
+  if (g_rename_errno != 0) {
+    errno = g_rename_errno;
+    return -1;
+  }
+  return ::rename(from, to);
+}
+
+class RenameFault : public ::testing::TestWithParam<int> {};
+
+TEST_P(RenameFault, CorruptFileThatCannotBeMovedAsideDisablesPersistenceWithAReason) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  {
+    std::ofstream garbage(path, std::ios::binary);
+    for (int i = 0; i < 4096; ++i) {
+      garbage.put(static_cast<char>((i * 37) & 0xFF));
+    }
+  }
+  StoreParams p;
+  p.database.path = path;
+  p.database.rename = faulty_rename;
+  g_rename_errno = GetParam();
+  Status status;
+  OpenReport report;
+  {
+    auto store = Store::open(p, status, report);
+    EXPECT_EQ(status.code, StatusCode::kIoError);
+    EXPECT_NE(status.message.find("cannot move"), std::string::npos) << status.message;
+    EXPECT_NE(status.message.find(std::strerror(GetParam())), std::string::npos) << status.message;
+    EXPECT_TRUE(store->counters().disabled);
+    store->start();
+    const GameId id = store->reserve_game_id();
+    EXPECT_EQ(store->submit_game_end(StoredGame{id, 1, 0, 0, 0, GameResult::kPositive, 1, 0.5F, 0.5F}),
+              SubmitResult::kDisabled);
+    EXPECT_EQ(store->counters().games_durable, 0U);
+  }
+  EXPECT_TRUE(std::filesystem::exists(path));  // left for a person to look at
+  g_rename_errno = 0;
+  auto store = Store::open(p, status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  EXPECT_TRUE(report.moved_aside);
+  EXPECT_TRUE(std::filesystem::exists(report.moved_to));
+  store->start();
+  testing::play_game(*store, 1, small_game());
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(store->counters().games_durable, 1U);
+}
+
+INSTANTIATE_TEST_SUITE_P(Errors, RenameFault, ::testing::Values(EIO, ENOSPC));
+
+}  // namespace
+}  // namespace robogame::store

@@ -1,0 +1,129 @@
+#pragma once
+// Helpers shared by the store tests and the crash-test child: temporary directories and a reference game
+// that exercises every record kind.
+
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hal/store/store.hpp"
+
+namespace robogame::store::testing {
+
+// A fresh directory under $TMPDIR (or /tmp), removed with everything in it on destruction.
+class TempDir {
+ public:
+  // `base` = nullptr: $TMPDIR or /tmp.
+  explicit TempDir(const char* base = nullptr) {
+    if (base == nullptr) {
+      base = std::getenv("TMPDIR");
+    }
+    std::string pattern = std::string(base != nullptr ? base : "/tmp") + "/robogame-store-XXXXXX";
+    std::vector<char> buffer(pattern.begin(), pattern.end());
+    buffer.push_back('\0');
+    path_ = ::mkdtemp(buffer.data()) != nullptr ? std::string(buffer.data()) : std::string();
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+// The shape of one game: a reference game is 5 minutes with a path at 2 Hz and 4 evaluation periods that each
+// update 12 cases of the player's base (new cases are added as ids grow).
+struct GameShape {
+  std::uint32_t evaluation_periods = 4;
+  std::uint32_t cases_per_period = 12;
+  std::uint32_t case_base_size = 250;
+  std::uint32_t path_samples = 600;
+  std::int32_t path_period_ms = 500;
+};
+
+inline CaseUpdate make_case(cbr::PlayerId player, cbr::CaseId id, std::uint64_t game, std::uint32_t period) {
+  CaseUpdate u;
+  u.value.id = id;
+  u.value.player = player;
+  u.value.x = 0.5F + 0.01F * static_cast<float>(id % 200);
+  u.value.y = -1.0F + 0.02F * static_cast<float>(id % 100);
+  u.value.heading = std::fmod(0.1F * static_cast<float>(id), 3.0F);
+  u.value.psi = std::fmod(0.37F * static_cast<float>(game + period + id), 1.0F);
+  u.value.visits = static_cast<std::uint32_t>(game + period);
+  u.value.updated_ns = static_cast<std::int64_t>(game * 1'000'000'000ULL + period);
+  u.wall_ns = 1'700'000'000'000'000'000LL + static_cast<std::int64_t>(game) * 1'000'000'000LL;
+  return u;
+}
+
+inline PathSample make_sample(std::uint32_t i, std::int32_t period_ms) {
+  PathSample s;
+  s.t_ms = static_cast<std::int32_t>(i) * period_ms;
+  const float t = static_cast<float>(i) * 0.05F;
+  if (i % 50 != 7) {  // now and then the tracker loses the person
+    s.person_x = 2.0F * std::cos(t);
+    s.person_y = 1.5F * std::sin(t);
+  }
+  s.robot_x = 0.5F * std::cos(0.5F * t);
+  s.robot_y = 0.5F * std::sin(0.5F * t);
+  s.robot_heading = std::fmod(t, 3.0F);
+  return s;
+}
+
+// Submits one whole game to `store`, waiting (test harness only) whenever the queue is full. Returns the id.
+inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& shape, std::uint64_t seed = 0) {
+  const GameId id = store.reserve_game_id();
+  const auto retry = [](auto&& submit) {
+    for (int i = 0; i < 100000; ++i) {
+      if (submit() != SubmitResult::kQueueFull) {
+        return;
+      }
+      ::usleep(200);
+    }
+  };
+  StoredGame game;
+  game.id = id;
+  game.player = player;
+  game.start_wall_ns = 1'700'000'000'000'000'000LL + static_cast<std::int64_t>(id) * 400'000'000'000LL;
+  game.psi_start = 0.5F;
+  retry([&] { return store.submit_game_start(game); });
+  std::vector<CaseUpdate> updates;
+  std::vector<PathSample> samples;
+  std::uint32_t next_sample = 0;
+  for (std::uint32_t period = 0; period < shape.evaluation_periods; ++period) {
+    updates.clear();
+    for (std::uint32_t k = 0; k < shape.cases_per_period; ++k) {
+      const auto case_id = static_cast<cbr::CaseId>(1 + (seed * 7919 + id * 131 + period * 17 + k * 23) %
+                                                            shape.case_base_size);
+      updates.push_back(make_case(player, case_id, id, period));
+    }
+    const PsiSample psi{period, static_cast<std::int32_t>((period + 1) * 60'000),
+                        0.5F + 0.05F * static_cast<float>(period)};
+    retry([&] { return store.submit_evaluation(id, psi, updates); });
+    // The path arrives in pieces during the game.
+    const std::uint32_t until = shape.path_samples * (period + 1) / shape.evaluation_periods;
+    samples.clear();
+    for (; next_sample < until; ++next_sample) {
+      samples.push_back(make_sample(next_sample, shape.path_period_ms));
+    }
+    retry([&] { return store.submit_path(id, samples); });
+  }
+  game.end_wall_ns = game.start_wall_ns + 300'000'000'000LL;
+  game.duration_ns = 295'000'000'000LL;
+  game.result = id % 3 == 0 ? GameResult::kNegative : GameResult::kPositive;
+  game.evaluation_periods = shape.evaluation_periods;
+  game.psi_end = 0.5F + 0.05F * static_cast<float>(shape.evaluation_periods);
+  retry([&] { return store.submit_game_end(game); });
+  return id;
+}
+
+}  // namespace robogame::store::testing

@@ -1,0 +1,303 @@
+#include "hal/store/store.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "hal/store/crc32c.hpp"
+#include "hal/store/io_vfs.hpp"
+#include "hal/store/path_codec.hpp"
+#include "test/support/alloc_counter.hpp"
+#include "test/unit/store/store_fixture.hpp"
+
+namespace robogame::store {
+namespace {
+
+using testing::GameShape;
+using testing::TempDir;
+
+StoreParams params_for(const std::string& path) {
+  StoreParams p;
+  p.database.path = path;
+  p.retry_backoff = std::chrono::milliseconds(1);
+  return p;
+}
+
+std::unique_ptr<Store> open_store(const StoreParams& p) {
+  Status status;
+  OpenReport report;
+  auto store = Store::open(p, status, report);
+  EXPECT_TRUE(status.is_ok()) << status.message;
+  return store;
+}
+
+// Bytes this process has caused to be written to storage (Linux task I/O accounting), or -1.
+long long proc_write_bytes() {
+  std::ifstream io("/proc/self/io");
+  std::string key;
+  long long value = 0;
+  while (io >> key >> value) {
+    if (key == "write_bytes:") {
+      return value;
+    }
+  }
+  return -1;
+}
+
+TEST(Crc32c, MatchesTheStandardCheckValue) {
+  const char* text = "123456789";
+  EXPECT_EQ(crc32c(std::as_bytes(std::span(text, 9))), 0xE3069283U);
+}
+
+TEST(PathCodec, RoundTripsToFixedPointAndKeepsMissingPerson) {
+  std::vector<PathSample> samples;
+  for (std::uint32_t i = 0; i < 100; ++i) {
+    samples.push_back(testing::make_sample(i, 500));
+  }
+  std::vector<std::byte> blob;
+  encode_path(samples, blob);
+  EXPECT_EQ(blob.size(), kPathHeaderBytes + 100 * kPathSampleBytes);
+  std::vector<PathSample> back;
+  ASSERT_TRUE(decode_path(blob, back));
+  ASSERT_EQ(back.size(), samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    EXPECT_EQ(back[i].t_ms, samples[i].t_ms);
+    EXPECT_EQ(std::isnan(back[i].person_x), std::isnan(samples[i].person_x)) << i;
+    if (!std::isnan(samples[i].person_x)) {
+      EXPECT_NEAR(back[i].person_x, samples[i].person_x, 0.006F);
+      EXPECT_NEAR(back[i].person_y, samples[i].person_y, 0.006F);
+    }
+    EXPECT_NEAR(back[i].robot_x, samples[i].robot_x, 0.006F);
+    EXPECT_NEAR(back[i].robot_heading, samples[i].robot_heading, 0.0001F);
+  }
+  blob.pop_back();
+  EXPECT_FALSE(decode_path(blob, back));
+  EXPECT_TRUE(back.empty());
+}
+
+TEST(PathCodec, DistanceSkipsStepsWithoutAPerson) {
+  std::vector<PathSample> samples(4);
+  samples[0].person_x = 0.0F;
+  samples[0].person_y = 0.0F;
+  samples[1].person_x = 3.0F;
+  samples[1].person_y = 4.0F;
+  // samples[2] has no person
+  samples[3].person_x = 100.0F;
+  samples[3].person_y = 0.0F;
+  EXPECT_DOUBLE_EQ(person_distance_m(samples), 5.0);
+}
+
+TEST(Store, StoresEveryRecordKindAndReadsItBack) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  std::vector<GameId> acked;
+  StoreParams p = params_for(path);
+  p.on_game_durable = [&acked](GameId id) { acked.push_back(id); };
+  GameId first = 0;
+  {
+    auto store = open_store(p);
+    store->start();
+    PlayerRecord player;
+    player.id = 7;
+    std::snprintf(player.name, sizeof player.name, "Ingrid");
+    player.created_wall_ns = 42;
+    EXPECT_EQ(store->submit_player(player), SubmitResult::kQueued);
+    first = testing::play_game(*store, 7, GameShape{});
+    testing::play_game(*store, 7, GameShape{});
+    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+    const StoreCounters c = store->counters();
+    EXPECT_EQ(c.games_durable, 2U);
+    EXPECT_EQ(c.last_durable_game, first + 1);
+    EXPECT_EQ(c.queue_full, 0U);
+    EXPECT_EQ(c.events_lost, 0U);
+    // 2 games x (4 periods, the first with the start, + end) + the player.
+    EXPECT_EQ(c.transactions, 11U);
+  }
+  EXPECT_EQ(acked, (std::vector<GameId>{first, first + 1}));
+
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::open_read_only(path, db).is_ok());
+  EXPECT_TRUE(db->check().is_ok());
+  std::vector<PlayerRecord> players;
+  ASSERT_TRUE(db->players(players).is_ok());
+  ASSERT_EQ(players.size(), 1U);
+  EXPECT_STREQ(players[0].name, "Ingrid");
+  std::vector<StoredGame> games;
+  ASSERT_TRUE(db->for_each_game(7, [&](const StoredGame& g) { games.push_back(g); }).is_ok());
+  ASSERT_EQ(games.size(), 2U);
+  EXPECT_EQ(games[0].id, first);
+  EXPECT_NE(games[0].result, GameResult::kRunning);
+  EXPECT_EQ(games[0].evaluation_periods, 4U);
+  EXPECT_FLOAT_EQ(games[0].psi_end, 0.7F);
+  std::vector<PsiSample> psi;
+  ASSERT_TRUE(db->psi_history(first, psi).is_ok());
+  ASSERT_EQ(psi.size(), 4U);
+  EXPECT_EQ(psi[3].period, 3U);
+  EXPECT_FLOAT_EQ(psi[3].psi, 0.65F);
+  std::vector<PathSample> samples;
+  ASSERT_TRUE(db->path(first, samples).is_ok());
+  EXPECT_EQ(samples.size(), 600U);
+  EXPECT_EQ(samples[599].t_ms, 599 * 500);
+  // The case base loads into a fixed arena; a small arena reports that it was too small.
+  std::array<cbr::Case, 8> small{};
+  std::size_t count = 0;
+  std::size_t total = 0;
+  ASSERT_TRUE(db->load_cases(7, small, count, total).is_ok());
+  EXPECT_EQ(count, 8U);
+  EXPECT_GT(total, 8U);
+  EXPECT_LE(total, 96U);  // 2 games x 4 periods x 12 updates, some of the same case
+}
+
+TEST(Store, LoadsTheCaseBaseBeforeStartAndContinuesGameIds) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  GameId last = 0;
+  {
+    auto store = open_store(params_for(path));
+    store->start();
+    last = testing::play_game(*store, 3, GameShape{});
+  }
+  auto store = open_store(params_for(path));
+  std::array<cbr::Case, 64> arena{};
+  std::size_t count = 0;
+  std::size_t total = 0;
+  ASSERT_TRUE(store->load_cases(3, arena, count, total).is_ok());
+  EXPECT_EQ(count, total);
+  EXPECT_GT(count, 0U);
+  EXPECT_EQ(arena[0].player, 3U);
+  EXPECT_EQ(store->reserve_game_id(), last + 1);
+  store->start();
+  EXPECT_EQ(store->load_cases(3, arena, count, total).code, StatusCode::kInvalid);
+}
+
+TEST(Store, AGameInterruptedBeforeItsEndIsMarkedAbandonedAtNextStart) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  GameId id = 0;
+  {
+    auto store = open_store(params_for(path));
+    store->start();
+    id = store->reserve_game_id();
+    StoredGame g;
+    g.id = id;
+    g.player = 1;
+    ASSERT_EQ(store->submit_game_start(g), SubmitResult::kQueued);
+    ASSERT_EQ(store->submit_evaluation(id, PsiSample{}, std::span<const CaseUpdate>()),
+              SubmitResult::kQueued);
+    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(10)));
+  }
+  Status status;
+  OpenReport report;
+  auto store = Store::open(params_for(path), status, report);
+  ASSERT_TRUE(status.is_ok());
+  EXPECT_EQ(report.games_marked_abandoned, 1U);
+  store.reset();
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::open_read_only(path, db).is_ok());
+  std::vector<StoredGame> games;
+  ASSERT_TRUE(db->for_each_game(0, [&](const StoredGame& g) { games.push_back(g); }).is_ok());
+  ASSERT_EQ(games.size(), 1U);
+  EXPECT_EQ(games[0].id, id);
+  EXPECT_EQ(games[0].result, GameResult::kAbandoned);
+}
+
+TEST(Store, SchemaVersionIsSetAndANewerFileIsLeftUntouched) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  { open_store(params_for(path)); }
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(raw, "PRAGMA user_version", -1, &st, nullptr);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(st, 0), kSchemaVersion);
+  sqlite3_finalize(st);
+  sqlite3_prepare_v2(raw, "PRAGMA journal_mode", -1, &st, nullptr);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
+  sqlite3_finalize(st);
+  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version=99", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+
+  Status status;
+  OpenReport report;
+  auto store = Store::open(params_for(path), status, report);
+  EXPECT_EQ(status.code, StatusCode::kUnsupported);
+  EXPECT_NE(status.message.find("99"), std::string::npos) << status.message;
+  EXPECT_FALSE(report.moved_aside);
+  EXPECT_TRUE(store->counters().disabled);
+  EXPECT_EQ(store->submit_game_end(StoredGame{1, 1, 0, 0, 0, GameResult::kPositive, 1, 0.5F, 0.5F}),
+            SubmitResult::kDisabled);
+  EXPECT_EQ(store->counters().disabled_drops, 1U);
+  EXPECT_TRUE(std::filesystem::exists(path));
+}
+
+TEST(Store, ProducerNeitherAllocatesNorBlocksAndAFullQueueIsCounted) {
+  TempDir dir;
+  auto store = open_store(params_for(dir.file("game.db")));
+  // Not started: nothing drains the queue, so it fills up.
+  std::array<CaseUpdate, 40> updates{};
+  std::array<PathSample, 100> samples{};
+  StoredGame game{1, 1, 0, 0, 0, GameResult::kPositive, 1, 0.5F, 0.5F};
+  std::size_t queued = 0;
+  std::size_t refused = 0;
+  {
+    robogame::test::AllocationScope scope;
+    for (int i = 0; i < 200; ++i) {
+      const SubmitResult a = store->submit_evaluation(1, PsiSample{}, updates);  // 3 + 1 messages
+      const SubmitResult b = store->submit_path(1, samples);                     // 4 messages
+      const SubmitResult c = store->submit_game_end(game);                       // 1 message
+      for (SubmitResult r : {a, b, c}) {
+        (r == SubmitResult::kQueued ? queued : refused) += 1;
+        EXPECT_NE(r, SubmitResult::kInvalid);
+      }
+    }
+    EXPECT_EQ(scope.allocations(), 0U);
+  }
+  EXPECT_GT(refused, 0U);
+  const StoreCounters c = store->counters();
+  EXPECT_EQ(c.queue_full, refused);
+  EXPECT_EQ(c.events_queued, queued);
+  std::array<CaseUpdate, Store::kQueueCapacity * Store::kCasesPerMessage> too_many{};
+  EXPECT_EQ(store->submit_evaluation(1, PsiSample{}, too_many), SubmitResult::kInvalid);
+}
+
+// Measures what one reference game costs the flash: every byte SQLite hands to the file system (database and
+// WAL, checkpoints included) through the counting VFS, and the kernel's write_bytes for the process.
+TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
+  TempDir dir;
+  StoreParams sp = params_for(dir.file("game.db"));
+  auto store = open_store(sp);
+  store->start();
+  const GameShape shape;
+  for (int i = 0; i < 20; ++i) {  // warm up: the case base grows to its steady size
+    testing::play_game(*store, 1, shape, 1);
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(60)));
+  const std::uint64_t vfs_before = store->counters().bytes_written;
+  const long long kernel_before = proc_write_bytes();
+  constexpr int kGames = 60;
+  for (int i = 0; i < kGames; ++i) {
+    testing::play_game(*store, 1, shape, 1);
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(120)));
+  const double vfs_per_game = static_cast<double>(store->counters().bytes_written - vfs_before) / kGames;
+  const long long kernel_after = proc_write_bytes();
+  std::printf("bytes per reference game (5 min, 600 path samples, 4 periods x 12 case updates):\n");
+  std::printf("  through SQLite's VFS (db + WAL + checkpoints): %.0f\n", vfs_per_game);
+  if (kernel_before >= 0 && kernel_after >= 0) {
+    std::printf("  kernel write_bytes of the process:            %.0f\n",
+                static_cast<double>(kernel_after - kernel_before) / kGames);
+  }
+  std::printf("  transactions per game: %.1f\n",
+              static_cast<double>(store->counters().transactions) / (kGames + 20));
+  EXPECT_EQ(store->counters().events_lost, 0U);
+  EXPECT_LE(vfs_per_game, 64.0 * 1024.0);
+}
+
+}  // namespace
+}  // namespace robogame::store

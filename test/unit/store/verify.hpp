@@ -1,0 +1,44 @@
+#pragma once
+// Checks after a crash or a fault: the file opens through the production path without being moved aside,
+// and every acknowledged game is there with its result.
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "hal/store/database.hpp"
+
+namespace robogame::store::testing {
+
+// Opens `path` as the service would at start-up (default VFS). Returns the number of stored finished games;
+// records a test failure when the file had to be moved aside or an acknowledged game is missing.
+inline std::size_t expect_acknowledged_present(const std::string& path, const std::set<GameId>& acked) {
+  DatabaseParams params;
+  params.path = path;
+  params.vfs = "";
+  std::unique_ptr<Database> db;
+  OpenReport report;
+  const Status s = Database::open(params, db, report);
+  EXPECT_TRUE(s.is_ok()) << s.message;
+  EXPECT_FALSE(report.moved_aside) << report.problem;
+  if (!s.is_ok() || db == nullptr) {
+    return 0;
+  }
+  EXPECT_TRUE(db->check().is_ok());
+  std::set<GameId> finished;
+  const Status r = db->for_each_game(0, [&](const StoredGame& g) {
+    if (g.result != GameResult::kRunning && g.result != GameResult::kAbandoned) {
+      finished.insert(g.id);
+    }
+  });
+  EXPECT_TRUE(r.is_ok()) << r.message;
+  for (GameId id : acked) {
+    EXPECT_TRUE(finished.count(id) == 1) << "acknowledged game " << id << " is missing";
+    std::vector<PathSample> samples;
+    EXPECT_TRUE(db->path(id, samples).is_ok());
+  }
+  return finished.size();
+}
+
+}  // namespace robogame::store::testing
