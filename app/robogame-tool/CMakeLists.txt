@@ -6,3 +6,6 @@ target_link_libraries(robogame-tool PRIVATE robogame_warnings)
 # Libraries that commands need are linked here, one line each.
 target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception)
 target_link_libraries(robogame-tool PRIVATE robogame_scip)
+target_link_libraries(robogame-tool PRIVATE robogame_store)
+target_compile_definitions(robogame-tool PRIVATE
+  ROBOGAME_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_report.py")

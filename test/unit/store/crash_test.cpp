@@ -83,7 +83,7 @@ void parse_acks(const std::string& buffer, std::set<GameId>& acked) {
 }
 
 TEST(CrashLoop, KillNineAtRandomMomentsLosesNoAcknowledgedGame) {
-  const int kCycles = std::getenv("CYC") ? std::atoi(std::getenv("CYC")) : 200;
+  constexpr int kCycles = 200;
   // A kill -9 does not lose the kernel's page cache, so this test needs no real disk: tmpfs (no fsync cost)
   // keeps the loop short. Power loss is the power-cut test's business (fault_test.cpp).
   testing::TempDir dir(::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : nullptr);
@@ -122,10 +122,12 @@ TEST(CrashLoop, KillNineAtRandomMomentsLosesNoAcknowledgedGame) {
     ::waitpid(child.pid, &status, 0);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
         << "cycle " << cycle << ": the child ended by itself (status " << status << ")";
-    parse_acks(buffer, acked);
+    std::set<GameId> new_acks;
+    parse_acks(buffer, new_acks);
+    acked.insert(new_acks.begin(), new_acks.end());
     SCOPED_TRACE("after kill " + std::to_string(cycle));
     const auto verify_start = std::chrono::steady_clock::now();
-    stored = testing::expect_acknowledged_present(db, acked);
+    stored = testing::expect_acknowledged_present(db, acked, &new_acks);
     verify_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - verify_start).count();
     if (::testing::Test::HasFailure()) {
       break;

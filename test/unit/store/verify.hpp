@@ -12,8 +12,11 @@
 namespace robogame::store::testing {
 
 // Opens `path` as the service would at start-up (default VFS). Returns the number of stored finished games;
-// records a test failure when the file had to be moved aside or an acknowledged game is missing.
-inline std::size_t expect_acknowledged_present(const std::string& path, const std::set<GameId>& acked) {
+// records a test failure when the file had to be moved aside or an acknowledged game is missing. The paths
+// of the games in `read_paths` (default: all of `acked`) are read back too (check() has verified every
+// stored path's checksum and framing already).
+inline std::size_t expect_acknowledged_present(const std::string& path, const std::set<GameId>& acked,
+                                               const std::set<GameId>* read_paths = nullptr) {
   DatabaseParams params;
   params.path = path;
   params.vfs = "";
@@ -35,8 +38,11 @@ inline std::size_t expect_acknowledged_present(const std::string& path, const st
   EXPECT_TRUE(r.is_ok()) << r.message;
   for (GameId id : acked) {
     EXPECT_TRUE(finished.count(id) == 1) << "acknowledged game " << id << " is missing";
+  }
+  for (GameId id : read_paths != nullptr ? *read_paths : acked) {
     std::vector<PathSample> samples;
     EXPECT_TRUE(db->path(id, samples).is_ok());
+    EXPECT_FALSE(samples.empty()) << "acknowledged game " << id << " has no path";
   }
   return finished.size();
 }

@@ -1,0 +1,346 @@
+// robogame-tool db: inspect a game database offline.
+//   db check PATH                      exit 0 when sound, 1 with the reason when not
+//   db stats PATH                      cases per player, mean PSI, games
+//   db export PATH --table cases|games CSV with a header on stdout
+//   db report PATH --player ID [--figure OUT.png] [--script PLOT.py]
+//                                      a caregiver's report: games played/won/lost, active minutes, distance
+//                                      walked, PSI trend; the figure is drawn by scripts/plot_report.py
+// Exit codes: 0 done, 1 the database is unsound or unreadable, 2 bad usage, 3 the figure failed.
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "app/robogame-tool/command.hpp"
+#include "hal/store/database.hpp"
+#include "hal/store/path_codec.hpp"
+
+extern char** environ;
+
+namespace robogame::tool {
+namespace {
+
+using store::Database;
+using store::GameResult;
+using store::Status;
+using store::StoredGame;
+
+constexpr const char* kUsage =
+    "usage: robogame-tool db check PATH\n"
+    "       robogame-tool db stats PATH\n"
+    "       robogame-tool db export PATH --table cases|games\n"
+    "       robogame-tool db report PATH --player ID [--figure OUT.png] [--script PLOT.py]\n";
+
+int usage_error(const char* why) {
+  std::fprintf(stderr, "robogame-tool db: %s\n%s", why, kUsage);
+  return 2;
+}
+
+// Value of `--name VALUE` in args, or nullptr.
+const std::string_view* option(std::span<const std::string_view> args, std::string_view name) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == name) {
+      return &args[i + 1];
+    }
+  }
+  return nullptr;
+}
+
+int open_or_fail(const std::string& path, std::unique_ptr<Database>& db) {
+  const Status s = Database::open_read_only(path, db);
+  if (!s.is_ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+double seconds(std::int64_t ns) {
+  return static_cast<double>(ns) / 1e9;
+}
+
+int run_check(const std::string& path) {
+  std::unique_ptr<Database> db;
+  if (int rc = open_or_fail(path, db); rc != 0) {
+    return rc;
+  }
+  const Status s = db->check();
+  if (!s.is_ok()) {
+    std::printf("%s: NOT sound: %s\n", path.c_str(), s.message.c_str());
+    return 1;
+  }
+  std::size_t cases = 0;
+  std::size_t games = 0;
+  db->for_each_case([&](const store::CaseUpdate&) { ++cases; });
+  db->for_each_game(0, [&](const StoredGame&) { ++games; });
+  std::printf("%s: sound (schema %d, %zu cases, %zu games)\n", path.c_str(), store::kSchemaVersion, cases,
+              games);
+  return 0;
+}
+
+int run_stats(const std::string& path) {
+  std::unique_ptr<Database> db;
+  if (int rc = open_or_fail(path, db); rc != 0) {
+    return rc;
+  }
+  struct PerPlayer {
+    std::size_t cases = 0;
+    double psi_sum = 0.0;
+    std::size_t games = 0;
+  };
+  std::map<cbr::PlayerId, PerPlayer> players;
+  Status s = db->for_each_case([&](const store::CaseUpdate& u) {
+    PerPlayer& p = players[u.value.player];
+    ++p.cases;
+    p.psi_sum += static_cast<double>(u.value.psi);
+  });
+  if (s.is_ok()) {
+    s = db->for_each_game(0, [&](const StoredGame& g) { ++players[g.player].games; });
+  }
+  if (!s.is_ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
+    return 1;
+  }
+  std::vector<store::PlayerRecord> records;
+  db->players(records);
+  std::map<cbr::PlayerId, std::string> names;
+  for (const auto& r : records) {
+    names[r.id] = r.name;
+  }
+  std::printf("%-8s %-20s %8s %9s %7s\n", "player", "name", "cases", "mean_psi", "games");
+  std::size_t total_cases = 0;
+  double total_psi = 0.0;
+  for (const auto& [id, p] : players) {
+    const double mean = p.cases > 0 ? p.psi_sum / static_cast<double>(p.cases) : std::nan("");
+    std::printf("%-8u %-20s %8zu %9.3f %7zu\n", id, names.count(id) ? names[id].c_str() : "-", p.cases, mean,
+                p.games);
+    total_cases += p.cases;
+    total_psi += p.psi_sum;
+  }
+  std::printf("all: %zu cases, mean PSI %.3f\n", total_cases,
+              total_cases > 0 ? total_psi / static_cast<double>(total_cases) : std::nan(""));
+  return 0;
+}
+
+int run_export(const std::string& path, std::string_view table) {
+  if (table != "cases" && table != "games") {
+    return usage_error("--table must be cases or games");
+  }
+  std::unique_ptr<Database> db;
+  if (int rc = open_or_fail(path, db); rc != 0) {
+    return rc;
+  }
+  Status s;
+  if (table == "cases") {
+    std::printf("player,id,x,y,heading,psi,visits,updated_ns,updated_wall_ns\n");
+    s = db->for_each_case([](const store::CaseUpdate& u) {
+      const cbr::Case& c = u.value;
+      std::printf("%u,%u,%.9g,%.9g,%.9g,%.9g,%u,%lld,%lld\n", c.player, c.id, static_cast<double>(c.x),
+                  static_cast<double>(c.y), static_cast<double>(c.heading), static_cast<double>(c.psi),
+                  c.visits, static_cast<long long>(c.updated_ns), static_cast<long long>(u.wall_ns));
+    });
+  } else {
+    std::printf(
+        "id,player,start_wall_ns,end_wall_ns,duration_s,result,evaluation_periods,psi_start,psi_end\n");
+    s = db->for_each_game(0, [](const StoredGame& g) {
+      std::printf("%llu,%u,%lld,%lld,%.3f,%s,%u,%.9g,%.9g\n", static_cast<unsigned long long>(g.id), g.player,
+                  static_cast<long long>(g.start_wall_ns), static_cast<long long>(g.end_wall_ns),
+                  seconds(g.duration_ns), store::game_result_name(g.result), g.evaluation_periods,
+                  static_cast<double>(g.psi_start), static_cast<double>(g.psi_end));
+    });
+  }
+  if (!s.is_ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+// Least-squares slope of y over 0..n-1, or NaN for fewer than two points.
+double slope(const std::vector<double>& y) {
+  const auto n = static_cast<double>(y.size());
+  if (y.size() < 2) {
+    return std::nan("");
+  }
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const auto x = static_cast<double>(i);
+    sx += x;
+    sy += y[i];
+    sxx += x * x;
+    sxy += x * y[i];
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+int run_figure(const std::string& script, const std::string& games_csv, const std::string& path_csv,
+               const std::string& out, cbr::PlayerId player) {
+  const std::string python = "/usr/bin/python3";  // Debian's, which sees python3-matplotlib
+  const std::string title = "player " + std::to_string(player);
+  std::vector<const char*> argv = {python.c_str(),   script.c_str(), games_csv.c_str(),
+                                   path_csv.c_str(), out.c_str(),    title.c_str(),
+                                   nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(argv.data()), environ) !=
+      0) {
+    std::fprintf(stderr, "robogame-tool db report: cannot run %s\n", python.c_str());
+    return 3;
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "robogame-tool db report: %s %s failed (status %d)\n", python.c_str(),
+                 script.c_str(), status);
+    return 3;
+  }
+  std::printf("figure: %s\n", out.c_str());
+  return 0;
+}
+
+int run_report(const std::string& path, std::span<const std::string_view> args) {
+  const std::string_view* player_text = option(args, "--player");
+  if (player_text == nullptr) {
+    return usage_error("report needs --player ID");
+  }
+  cbr::PlayerId player = 0;
+  const auto [end, ec] =
+      std::from_chars(player_text->data(), player_text->data() + player_text->size(), player);
+  if (ec != std::errc() || end != player_text->data() + player_text->size() || player == 0) {
+    return usage_error("--player needs a positive integer id");
+  }
+  std::unique_ptr<Database> db;
+  if (int rc = open_or_fail(path, db); rc != 0) {
+    return rc;
+  }
+  std::vector<StoredGame> games;
+  Status s = db->for_each_game(player, [&](const StoredGame& g) { games.push_back(g); });
+  if (!s.is_ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
+    return 1;
+  }
+  std::size_t won = 0, lost = 0, abandoned = 0;
+  double active_s = 0.0;
+  double distance_m = 0.0;
+  std::vector<double> psi_end;
+  std::vector<double> distances;
+  std::vector<store::PathSample> samples;
+  std::vector<store::PathSample> last_path;
+  for (const StoredGame& g : games) {
+    won += g.result == GameResult::kPositive ? 1 : 0;
+    lost += g.result == GameResult::kNegative ? 1 : 0;
+    abandoned += g.result == GameResult::kAbandoned || g.result == GameResult::kRunning ? 1 : 0;
+    active_s += seconds(g.duration_ns);
+    double d = 0.0;
+    if (db->path(g.id, samples).is_ok()) {
+      d = store::person_distance_m(samples);
+      if (!samples.empty()) {
+        last_path = samples;
+      }
+    }
+    distances.push_back(d);
+    distance_m += d;
+    if (g.result != GameResult::kRunning) {
+      psi_end.push_back(static_cast<double>(g.psi_end));
+    }
+  }
+  std::vector<store::PlayerRecord> records;
+  db->players(records);
+  std::string name = "-";
+  for (const auto& r : records) {
+    if (r.id == player) {
+      name = r.name;
+    }
+  }
+  std::printf("Session report for player %u (%s)\n", player, name.c_str());
+  std::printf("  games played:     %zu (won %zu, lost %zu, abandoned %zu)\n", games.size(), won, lost,
+              abandoned);
+  std::printf("  active minutes:   %.1f\n", active_s / 60.0);
+  std::printf("  distance walked:  %.1f m (from the tracked path)\n", distance_m);
+  if (!psi_end.empty()) {
+    const double trend = slope(psi_end);
+    std::printf(
+        "  PSI:              first game %.2f, last game %.2f, trend %+.3f per game (%s)\n", psi_end.front(),
+        psi_end.back(), std::isnan(trend) ? 0.0 : trend,
+        std::isnan(trend) || std::fabs(trend) < 0.005 ? "steady" : (trend > 0 ? "improving" : "declining"));
+  } else {
+    std::printf("  PSI:              no finished games\n");
+  }
+
+  const std::string_view* figure = option(args, "--figure");
+  if (figure == nullptr) {
+    return 0;
+  }
+  const std::string_view* script_arg = option(args, "--script");
+  const std::string script =
+      script_arg != nullptr ? std::string(*script_arg) : std::string(ROBOGAME_REPORT_SCRIPT);
+  char games_csv[] = "/tmp/robogame-report-games-XXXXXX";
+  char path_csv[] = "/tmp/robogame-report-path-XXXXXX";
+  const int games_fd = mkstemp(games_csv);
+  const int path_fd = mkstemp(path_csv);
+  if (games_fd < 0 || path_fd < 0) {
+    std::fprintf(stderr, "robogame-tool db report: cannot create temporary files\n");
+    return 3;
+  }
+  std::FILE* gf = fdopen(games_fd, "w");
+  std::FILE* pf = fdopen(path_fd, "w");
+  std::fprintf(gf, "id,start_wall_ns,result,duration_s,distance_m,psi_start,psi_end\n");
+  for (std::size_t i = 0; i < games.size(); ++i) {
+    const StoredGame& g = games[i];
+    std::fprintf(gf, "%llu,%lld,%s,%.3f,%.3f,%.6f,%.6f\n", static_cast<unsigned long long>(g.id),
+                 static_cast<long long>(g.start_wall_ns), store::game_result_name(g.result),
+                 seconds(g.duration_ns), distances[i], static_cast<double>(g.psi_start),
+                 static_cast<double>(g.psi_end));
+  }
+  std::fprintf(pf, "t_s,person_x,person_y,robot_x,robot_y\n");
+  for (const store::PathSample& p : last_path) {
+    std::fprintf(pf, "%.3f,%.3f,%.3f,%.3f,%.3f\n", p.t_ms / 1000.0, static_cast<double>(p.person_x),
+                 static_cast<double>(p.person_y), static_cast<double>(p.robot_x),
+                 static_cast<double>(p.robot_y));
+  }
+  std::fclose(gf);
+  std::fclose(pf);
+  const int rc = run_figure(script, games_csv, path_csv, std::string(*figure), player);
+  ::unlink(games_csv);
+  ::unlink(path_csv);
+  return rc;
+}
+
+int run_db(std::span<const std::string_view> args) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  if (args.size() < 2) {
+    return usage_error("missing PATH");
+  }
+  const std::string path(args[1]);
+  const auto rest = args.subspan(2);
+  if (args[0] == "check") {
+    return run_check(path);
+  }
+  if (args[0] == "stats") {
+    return run_stats(path);
+  }
+  if (args[0] == "export") {
+    const std::string_view* table = option(rest, "--table");
+    return table != nullptr ? run_export(path, *table) : usage_error("export needs --table cases|games");
+  }
+  if (args[0] == "report") {
+    return run_report(path, rest);
+  }
+  return usage_error("unknown db subcommand");
+}
+
+const CommandRegistration kRegistration{
+    {"db", "inspect a game database: check, stats, export, report", run_db}};
+
+}  // namespace
+}  // namespace robogame::tool
