@@ -4,3 +4,4 @@ add_library(robogame_config STATIC config_reader.cpp load_config.cpp ${config_se
 target_link_libraries(robogame_config PUBLIC PkgConfig::TOMLPLUSPLUS robogame_controller PRIVATE robogame_warnings)
 # The device sections carry the hal modules' own parameter structs.
 target_link_libraries(robogame_config PUBLIC robogame_can robogame_drive robogame_gpio robogame_urg)
+target_link_libraries(robogame_config PUBLIC robogame_store)

@@ -12,6 +12,7 @@
 #include "hal/drive/drive_bus.hpp"
 #include "hal/gpio/cup_switch.hpp"
 #include "hal/urg/urg_driver.hpp"
+#include "hal/store/store.hpp"
 
 namespace robogame::config {
 
@@ -53,6 +54,7 @@ struct Config {
   hal::gpio::CupSwitchParams cup;
   hal::urg::UrgParams laser;
   ControlConfig control;
+  store::StoreParams store;  // [store]; on_game_durable is set by the code that owns the store, not the file
 };
 
 struct LoadResult {
@@ -78,5 +80,6 @@ void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out);
 void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out);
 void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out);
 void load_control_section(ConfigReader& reader, ControlConfig& out);
+void load_store_section(ConfigReader& reader, store::StoreParams& out);
 
 }  // namespace robogame::config

@@ -667,7 +667,9 @@ Status Database::check() {
                       [](const Statement& st, std::string& what) {
                         PlayerRecord p;
                         const bool ok = read_player(st, p);
-                        what = "id " + std::to_string(p.id);
+                        if (!ok) {
+                          what = "id " + std::to_string(p.id);
+                        }
                         return ok;
                       });
       !s.is_ok()) {
@@ -677,8 +679,10 @@ Status Database::check() {
                       [](const Statement& st, std::string& what) {
                         CaseUpdate u;
                         const bool ok = read_case(st, u);
-                        what =
-                            "player " + std::to_string(u.value.player) + " id " + std::to_string(u.value.id);
+                        if (!ok) {
+                          what = "player " + std::to_string(u.value.player) + " id " +
+                                 std::to_string(u.value.id);
+                        }
                         return ok;
                       });
       !s.is_ok()) {
@@ -688,7 +692,9 @@ Status Database::check() {
                       [](const Statement& st, std::string& what) {
                         StoredGame g;
                         const bool ok = read_game(st, g);
-                        what = "id " + std::to_string(g.id);
+                        if (!ok) {
+                          what = "id " + std::to_string(g.id);
+                        }
                         return ok;
                       });
       !s.is_ok()) {
@@ -699,20 +705,23 @@ Status Database::check() {
                         GameId game = 0;
                         PsiSample p;
                         const bool ok = read_psi(st, game, p);
-                        what = "game " + std::to_string(game) + " period " + std::to_string(p.period);
+                        if (!ok) {
+                          what = "game " + std::to_string(game) + " period " + std::to_string(p.period);
+                        }
                         return ok;
                       });
       !s.is_ok()) {
     return s;
   }
-  std::vector<PathSample> decoded;
-  return scan(kSelectPaths, "paths", [&decoded](const Statement& st, std::string& what) {
+  return scan(kSelectPaths, "paths", [](const Statement& st, std::string& what) {
     GameId game = 0;
     std::int64_t samples = 0;
     std::span<const std::byte> blob;
-    const bool ok = read_path_row(st, game, samples, blob);
-    what = "game " + std::to_string(game);
-    return ok && decode_path(blob, decoded) && static_cast<std::int64_t>(decoded.size()) == samples;
+    const bool ok = read_path_row(st, game, samples, blob) && path_blob_well_formed(blob, samples);
+    if (!ok) {
+      what = "game " + std::to_string(game);
+    }
+    return ok;
   });
 }
 

@@ -28,7 +28,7 @@ constexpr int kSchemaVersion = 1;
 using RenameFunction = int (*)(const char* from, const char* to);
 
 struct DatabaseParams {
-  std::string path;                     // the database file; -wal and -shm live beside it
+  std::string path = "/var/lib/robogame/robogame.db";  // in the unit's StateDirectory; -wal beside it
   std::string vfs = "robogame-count";   // SQLite VFS name; "" = SQLite's default. See io_vfs.hpp
   int page_size = 512;                  // bytes, for new files only; see docs/storage.md for the choice
   int busy_timeout_ms = 2000;           // wait for another process's lock (robogame-tool reading)

@@ -91,6 +91,15 @@ bool decode_path(std::span<const std::byte> blob, std::vector<PathSample>& out) 
   return true;
 }
 
+bool path_blob_well_formed(std::span<const std::byte> blob, std::int64_t expected_samples) {
+  if (blob.size() < kPathHeaderBytes || blob[0] != kMagic || blob[1] != kVersion) {
+    return false;
+  }
+  const std::uint32_t count = get_u32(blob.data() + 4);
+  return static_cast<std::int64_t>(count) == expected_samples &&
+         blob.size() == kPathHeaderBytes + static_cast<std::size_t>(count) * kPathSampleBytes;
+}
+
 double person_distance_m(std::span<const PathSample> samples) {
   double total = 0.0;
   for (std::size_t i = 1; i < samples.size(); ++i) {

@@ -25,6 +25,10 @@ void encode_path(std::span<const PathSample> samples, std::vector<std::byte>& ou
 // blob is not a well-formed path (bad magic/version, length not matching the count).
 bool decode_path(std::span<const std::byte> blob, std::vector<PathSample>& out);
 
+// Whether a blob has encode_path's framing (magic, version, length matching the count) and holds
+// `expected_samples` samples, without decoding it. Returns false otherwise.
+bool path_blob_well_formed(std::span<const std::byte> blob, std::int64_t expected_samples);
+
 // Distance in metres the person walked: the sum of steps between consecutive samples that both have a
 // person. Returns 0 for fewer than two such samples.
 double person_distance_m(std::span<const PathSample> samples);

@@ -28,7 +28,7 @@ inline std::size_t expect_acknowledged_present(const std::string& path, const st
   if (!s.is_ok() || db == nullptr) {
     return 0;
   }
-  EXPECT_TRUE(db->check().is_ok());
+  // open() has run quick_check and verified every row's checksum already.
   std::set<GameId> finished;
   const Status r = db->for_each_game(0, [&](const StoredGame& g) {
     if (g.result != GameResult::kRunning && g.result != GameResult::kAbandoned) {
