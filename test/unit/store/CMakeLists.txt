@@ -18,3 +18,5 @@ if(TARGET store_tool_test)
   target_compile_definitions(store_tool_test PRIVATE ROBOGAME_TOOL="$<TARGET_FILE:robogame-tool>")
   add_dependencies(store_tool_test robogame-tool)
 endif()
+
+robogame_add_test(store_config_test SOURCES config_section_test.cpp LIBS robogame_config)
