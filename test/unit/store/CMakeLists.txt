@@ -1,7 +1,8 @@
-# Label host too: these join the writer thread, which hung under qemu-user in the cross runs.
-robogame_add_test(store_test SOURCES store_test.cpp LIBS robogame_store robogame_alloc_counter LABELS unit host)
-robogame_add_test(store_fault_test SOURCES fault_test.cpp LIBS robogame_store LABELS unit host)
-robogame_add_test(store_corrupt_test SOURCES corrupt_test.cpp LIBS robogame_store LABELS unit host)
+# Label host: these join the writer thread, which hung under qemu-user in the cross runs (native run only;
+# one label, since gtest_discover_tests does not pass a list-valued LABELS through reliably).
+robogame_add_test(store_test SOURCES store_test.cpp LIBS robogame_store robogame_alloc_counter LABELS host)
+robogame_add_test(store_fault_test SOURCES fault_test.cpp LIBS robogame_store LABELS host)
+robogame_add_test(store_corrupt_test SOURCES corrupt_test.cpp LIBS robogame_store LABELS host)
 
 # The kill -9 loop: store_crash_child is the process that gets killed.
 add_executable(store_crash_child crash_child.cpp)
