@@ -59,7 +59,7 @@ class RecordingReader {
 // (BreezySLAM converts ticks to degrees as ticks * 180 / 2000), laser 145 mm ahead of the axle.
 inline constexpr double kBreezyWheelRadius = 0.077;
 inline constexpr double kBreezyHalfAxle = 0.165;
-inline constexpr double kBreezyTicksPerTurn = 4000.0;
+inline constexpr double kBreezyTicksPerTurn = 2000.0;
 inline constexpr double kBreezyLaserOffset = 0.145;
 
 // Odometry file: lines `t,x,y,heading` (seconds, metres, radians; '#' comments), sorted by t.

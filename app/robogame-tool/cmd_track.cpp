@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/recordings/params_override.hpp"
 #include "app/recordings/recordings.hpp"
 #include "app/robogame-tool/command.hpp"
 #include "firmware/perception/tracker.hpp"
@@ -17,20 +18,30 @@ namespace robogame::tool {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: robogame-tool track --scans FILE --out TRACKS.csv [--odometry ODOM.csv]\n"
+    "usage: robogame-tool track --scans FILE --out TRACKS.csv [--odometry ODOM.csv] [--legs LEGS.csv]\n"
+    "       [--set section.name=value]... [--list-params]\n"
     "  Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
     "  odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
     "  per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
-    "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t).\n";
+    "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t).\n"
+    "  LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std of every leg candidate, "
+    "laser frame.\n";
 
 int run_track(std::span<const std::string_view> args) {
   std::string scans_path;
   std::string out_path;
   std::string odometry_path;
+  std::string legs_path;
+  perception::Params params;
+  std::string error;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
     if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (a == "--list-params") {
+      std::fputs(recordings::describe_perception_params(params).c_str(), stdout);
       return 0;
     }
     if (i + 1 >= args.size()) {
@@ -45,6 +56,13 @@ int run_track(std::span<const std::string_view> args) {
       out_path = value;
     } else if (a == "--odometry") {
       odometry_path = value;
+    } else if (a == "--set") {
+      if (!recordings::set_perception_param(params, value, error)) {
+        std::fprintf(stderr, "track: %s\n", error.c_str());
+        return 2;
+      }
+    } else if (a == "--legs") {
+      legs_path = value;
     } else {
       std::fprintf(stderr, "track: unknown option '%.*s'\n%s", static_cast<int>(a.size()), a.data(), kUsage);
       return 2;
@@ -54,7 +72,6 @@ int run_track(std::span<const std::string_view> args) {
     std::fprintf(stderr, "track: --scans and --out are required\n%s", kUsage);
     return 2;
   }
-  std::string error;
   recordings::RecordingReader reader;
   if (!reader.open(scans_path, error)) {
     std::fprintf(stderr, "track: %s\n", error.c_str());
@@ -73,7 +90,13 @@ int run_track(std::span<const std::string_view> args) {
   }
   std::fprintf(out, "# t,track_id,x,y,vx,vy,heading (laser frame)\n");
 
-  auto tracker = std::make_unique<perception::PersonTracker>();
+  std::FILE* legs_out = legs_path.empty() ? nullptr : std::fopen(legs_path.c_str(), "w");
+  if (!legs_path.empty() && legs_out == nullptr) {
+    std::fprintf(stderr, "track: cannot write '%s'\n", legs_path.c_str());
+    std::fclose(out);
+    return 1;
+  }
+  auto tracker = std::make_unique<perception::PersonTracker>(params);
   auto recorded = std::make_unique<recordings::RecordedScan>();
   std::vector<double> micros;
   std::set<std::uint32_t> ids;
@@ -107,6 +130,13 @@ int run_track(std::span<const std::string_view> args) {
     ++scans;
     micros.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
     const core::Pose2& laser = tracker->laser_pose();
+    if (legs_out != nullptr) {
+      for (const perception::LegCandidate& l : tracker->legs()) {
+        std::fprintf(legs_out, "%s,%.4f,%.4f,%.3f,%d,%d,%d,%.3f,%.3f\n", recorded->t_text.c_str(),
+                     l.position.x, l.position.y, l.width, l.last - l.first + 1, l.occluded ? 1 : 0,
+                     l.from_split ? 1 : 0, l.arc_mean, l.arc_std);
+      }
+    }
     if (!tracker->people().empty()) {
       ++scans_with_people;
     }
@@ -120,7 +150,7 @@ int run_track(std::span<const std::string_view> args) {
       ++rows;
     }
   }
-  const bool write_ok = std::fclose(out) == 0;
+  const bool write_ok = std::fclose(out) == 0 && (legs_out == nullptr || std::fclose(legs_out) == 0);
   std::sort(micros.begin(), micros.end());
   const double median = micros.empty() ? 0.0 : micros[micros.size() / 2];
   const double worst = micros.empty() ? 0.0 : micros.back();

@@ -190,6 +190,8 @@ std::size_t detect_legs(std::span<const ScanPoint> points, std::span<const Segme
       leg.first = s.first;
       leg.last = s.last;
       leg.occluded = occluded;
+      leg.arc_mean = iav.mean;
+      leg.arc_std = iav.stddev;
       add(leg);
       continue;
     }

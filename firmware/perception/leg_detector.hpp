@@ -38,6 +38,8 @@ struct LegCandidate {
   std::uint16_t last = 0;
   bool occluded = false;    // hidden on one side: width and centre are less certain
   bool from_split = false;  // one half of a merged two-leg segment
+  double arc_mean = 0.0;    // inscribed angle mean and deviation (0 when too few returns to test)
+  double arc_std = 0.0;
 };
 
 struct InscribedAngleStats {

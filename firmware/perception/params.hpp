@@ -69,14 +69,17 @@ struct TrackerParams {
   bool birth_from_single_leg = false;  // a lone leg starts a track only when set (more clutter)
   double min_track_separation = 0.45;  // no birth this close to an existing track
   double merge_distance = 0.25;        // two tracks closer than this: the younger one is deleted
-  int confirm_hits = 4;                // scans with a measurement before a track may be confirmed
-  double confirm_min_travel = 0.40;    // m it must have moved since its birth (clutter does not walk)
-  int confirm_max_age = 60;            // a tentative track not confirmed within this many scans is dropped
-  int tentative_miss_limit = 2;        // consecutive misses that drop a tentative track
-  int confirmed_miss_limit = 10;       // consecutive misses that drop a confirmed track (1 s at 10 Hz)
-  double max_position_sigma = 0.8;     // m, a track that has become this uncertain is dropped
-  double heading_min_speed = 0.15;     // m/s: below it the heading is held
-  double max_scan_interval = 1.0;      // s: a longer gap between scans resets all tracks
+  int confirm_hits = 8;                // scans with a measurement before a track may be confirmed
+  double confirm_min_travel = 1.00;    // m it must have moved since its birth (clutter does not walk)
+  // Net displacement / path length at confirmation: a track hopping between clutter returns zigzags.
+  double confirm_min_straightness = 0.9;
+  double confirm_min_speed = 0.30;  // m/s it must be moving at when confirmed
+  int confirm_max_age = 60;         // a tentative track not confirmed within this many scans is dropped
+  int tentative_miss_limit = 2;     // consecutive misses that drop a tentative track
+  int confirmed_miss_limit = 5;     // consecutive misses that drop a confirmed track (0.5 s at 10 Hz)
+  double max_position_sigma = 0.8;  // m, a track that has become this uncertain is dropped
+  double heading_min_speed = 0.15;  // m/s: below it the heading is held
+  double max_scan_interval = 1.0;   // s: a longer gap between scans resets all tracks
   KalmanParams kalman;
 };
 

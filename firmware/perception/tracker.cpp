@@ -170,6 +170,11 @@ void PersonTracker::associate_and_update(core::TimePoint stamp) {
     const double gate = std::min(tp.gate_max, tp.gate_base + 3.0 * t.filter.position_sigma_max());
     for (std::size_t l = 0; l < n_legs; ++l) {
       // A tentative track may not feed on static returns (that is how chairs would get confirmed).
+      // Static returns feed only the player (who may stand still for long while playing): a tentative
+      // track fed by them is how a chair would get confirmed, a confirmed one how it would stay.
+      if (leg_static_[l] && !(t.confirmed && t.id == player_id_)) {
+        continue;
+      }
       const double d = core::distance(predicted, legs_odom_[l]);
       if (d < gate) {
         solver_.set(2 * a, l, d);
@@ -230,7 +235,8 @@ void PersonTracker::associate_and_update(core::TimePoint stamp) {
       ++t.static_hits;
     }
     t.stamp = stamp;
-    t.travel = std::max(t.travel, core::distance(t.filter.position(), t.birth_position));
+    t.path_length += core::distance(t.filter.position(), t.last_position);
+    t.last_position = t.filter.position();
   }
 }
 
@@ -247,7 +253,10 @@ void PersonTracker::delete_and_confirm() {
       ++counters_.deletions;
       continue;
     }
-    if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits && t.travel >= tp.confirm_min_travel &&
+    const double displacement = core::distance(t.filter.position(), t.birth_position);
+    if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits && displacement >= tp.confirm_min_travel &&
+        t.filter.velocity().norm() >= tp.confirm_min_speed &&
+        displacement >= tp.confirm_min_straightness * t.path_length &&
         static_cast<double>(t.static_hits) <= params_.static_map.max_static_fraction * t.hits) {
       t.confirmed = true;
       t.id = next_id_++;
@@ -286,7 +295,11 @@ void PersonTracker::merge_close_tracks() {
 void PersonTracker::birth_tracks(core::TimePoint stamp) {
   const TrackerParams& tp = params_.tracker;
   const std::size_t n_legs = legs_.size();
-  auto free_leg = [this](std::size_t l) { return leg_owner_[l] < 0 && !leg_static_[l]; };
+  // Only free-standing legs start tracks: occluded pieces and halves of split blobs are mostly clutter
+  // (wall pieces behind a door frame, furniture) and are only used to update existing tracks.
+  auto free_leg = [this](std::size_t l) {
+    return leg_owner_[l] < 0 && !leg_static_[l] && !legs_[l].occluded && !legs_[l].from_split;
+  };
   auto nearest_free = [&](std::size_t l) {
     int best = -1;
     double best_d = tp.birth_pair_max_distance;
@@ -317,6 +330,7 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
     slot->active = true;
     slot->filter.reset(p, tp.kalman.sigma_measurement_pair, tp.kalman.initial_speed_sigma);
     slot->birth_position = p;
+    slot->last_position = p;
     slot->hits = 1;
     slot->stamp = stamp;
     slot->born = stamp;
@@ -349,14 +363,18 @@ void PersonTracker::update_static_map() {
   if (!params_.static_map.enabled) {
     return;
   }
-  // Returns of confirmed people stay out of the model, so that a player who stands still is not learnt
-  // as furniture. Points are marked through the legs that confirmed tracks own.
+  // Returns of the player and of walking confirmed people stay out of the model, so that a player who
+  // stands still is not learnt as furniture; everything else (clutter tracks included) goes in.
   std::size_t next_leg = 0;
   std::array<std::pair<std::uint16_t, std::uint16_t>, kMaxLegs> excluded{};
   for (std::size_t l = 0; l < legs_.size(); ++l) {
     const int owner = leg_owner_[l];
-    if (owner >= 0 && owner < static_cast<int>(kMaxTracks) &&
-        tracks_[static_cast<std::size_t>(owner)].confirmed) {
+    if (owner < 0 || owner >= static_cast<int>(kMaxTracks)) {
+      continue;
+    }
+    const Track& t = tracks_[static_cast<std::size_t>(owner)];
+    if (t.confirmed &&
+        (t.id == player_id_ || t.filter.velocity().norm() > params_.tracker.heading_min_speed)) {
       excluded[next_leg++] = {legs_[l].first, legs_[l].last};
     }
   }

@@ -79,7 +79,8 @@ class PersonTracker {
     std::uint32_t id = 0;  // given at confirmation; 0 while tentative
     ConstantVelocityKalman filter;
     core::Vec2 birth_position;
-    double travel = 0.0;  // largest distance from the birth position so far
+    core::Vec2 last_position;
+    double path_length = 0.0;  // length of the filtered path since birth
     int hits = 0;
     int static_hits = 0;
     int age = 0;

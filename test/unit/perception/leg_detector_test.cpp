@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/robogame-sim/world/ray_caster.hpp"
+#include "firmware/perception/assignment.hpp"
+#include "firmware/perception/kalman.hpp"
+#include "firmware/perception/leg_detector.hpp"
+
+namespace robogame::perception {
+namespace {
+
+struct Detection {
+  core::FixedVector<ScanPoint, core::kMaxBeams> points;
+  core::FixedVector<Segment, kMaxSegments> segments;
+  core::FixedVector<LegCandidate, kMaxLegs> legs;
+};
+
+// Casts a noise-free URG-04LX scan of `scene` from the origin and runs the detector on it.
+void detect(const sim::Scene& scene, Detection& d, const Params& params = {}) {
+  sim::LaserModel model;
+  model.range_noise_sigma = 0.0;
+  sim::RayCaster caster(model, 7);
+  core::LaserScan scan;
+  ASSERT_TRUE(caster.scan(scene, {}, core::time_from_ns(1), scan));
+  BeamTrigTable trig;
+  ASSERT_TRUE(trig.prepare(scan));
+  extract_points(scan, trig, params.segmentation, d.points);
+  EXPECT_EQ(segment_points(d.points.span(), params.segmentation, d.segments), 0U);
+  EXPECT_EQ(detect_legs(d.points.span(), d.segments.span(), params.legs, d.legs), 0U);
+}
+
+TEST(InscribedAngles, ArcOfACircleHasAConstantAngleAndALineHasPi) {
+  // Points on a half circle: every inscribed angle over the diameter is 90 degrees.
+  core::FixedVector<ScanPoint, 32> arc;
+  for (int i = 0; i <= 10; ++i) {
+    const double a = core::kPi * i / 10.0;
+    ScanPoint p;
+    p.position = {std::cos(a), std::sin(a)};
+    ASSERT_TRUE(arc.push_back(p));
+  }
+  const InscribedAngleStats s = inscribed_angle_stats(arc.span(), 0, 10, 20);
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.mean, core::kPi / 2, 1e-9);
+  EXPECT_NEAR(s.stddev, 0.0, 1e-6);
+
+  core::FixedVector<ScanPoint, 32> line;
+  for (int i = 0; i < 8; ++i) {
+    ScanPoint p;
+    p.position = {1.0, 0.1 * i};
+    ASSERT_TRUE(line.push_back(p));
+  }
+  const InscribedAngleStats l = inscribed_angle_stats(line.span(), 0, 7, 20);
+  EXPECT_NEAR(l.mean, core::kPi, 1e-9);
+  EXPECT_FALSE(inscribed_angle_stats(line.span(), 0, 1, 20).valid);
+}
+
+TEST(Segmentation, JumpThresholdGrowsWithRange) {
+  Params p;
+  EXPECT_LT(jump_threshold(p.segmentation, 1.0), jump_threshold(p.segmentation, 4.0));
+  EXPECT_DOUBLE_EQ(jump_threshold(p.segmentation, 0.0), p.segmentation.jump_base);
+}
+
+TEST(LegDetector, FindsBothLegsOfAStandingPersonInFrontOfAWall) {
+  sim::Scene scene;
+  scene.segments.push_back({{3.0, -3.0}, {3.0, 3.0}});
+  scene.circles.push_back({{1.5, 0.15}, 0.06});
+  scene.circles.push_back({{1.5, -0.15}, 0.06});
+  Detection d;
+  detect(scene, d);
+  ASSERT_EQ(d.legs.size(), 2U);
+  for (const LegCandidate& l : d.legs) {
+    EXPECT_NEAR(l.position.x, 1.5, 0.03);
+    EXPECT_NEAR(std::abs(l.position.y), 0.15, 0.03);
+    EXPECT_FALSE(l.occluded);
+  }
+}
+
+TEST(LegDetector, SplitsTwoTouchingLegsSeenAsOneBlob) {
+  sim::Scene scene;
+  scene.circles.push_back({{1.0, 0.065}, 0.07});
+  scene.circles.push_back({{1.0, -0.065}, 0.07});
+  Detection d;
+  detect(scene, d);
+  ASSERT_EQ(d.legs.size(), 2U);
+  EXPECT_TRUE(d.legs[0].from_split);
+  EXPECT_NEAR(std::abs(d.legs[0].position.y - d.legs[1].position.y), 0.13, 0.05);
+}
+
+TEST(LegDetector, RejectsWallsAndAPartlyHiddenPostHiddenOnBothSides) {
+  sim::Scene scene;
+  scene.segments.push_back({{2.0, -2.0}, {2.0, 2.0}});  // a wall: a line, far too wide
+  Detection d;
+  detect(scene, d);
+  EXPECT_TRUE(d.legs.empty());
+
+  // A leg-sized post seen only through a gap between two closer boxes: occluded on both sides.
+  sim::Scene gap;
+  gap.circles.push_back({{3.0, 0.0}, 0.06});
+  gap.segments.push_back({{1.0, 0.005}, {1.0, 0.5}});
+  gap.segments.push_back({{1.0, -0.5}, {1.0, -0.005}});
+  Detection g;
+  detect(gap, g);
+  for (const LegCandidate& l : g.legs) {
+    EXPECT_LT(l.position.x, 2.0) << "the hidden post must not be a leg";
+  }
+}
+
+TEST(Assignment, FindsTheMinimumCostMatchingNotTheGreedyOne) {
+  AssignmentSolver<3, 3> solver;
+  ASSERT_TRUE(solver.reset(2, 2, 0.0));
+  // Greedy would take (0,0)=1 then (1,1)=10: total 11. Optimal is (0,1)+(1,0) = 2+2 = 4.
+  solver.set(0, 0, 1.0);
+  solver.set(0, 1, 2.0);
+  solver.set(1, 0, 2.0);
+  solver.set(1, 1, 10.0);
+  EXPECT_DOUBLE_EQ(solver.solve(), 4.0);
+  EXPECT_EQ(solver.column_of(0), 1U);
+  EXPECT_EQ(solver.column_of(1), 0U);
+  EXPECT_FALSE(solver.reset(3, 2, 0.0));
+}
+
+TEST(Kalman, ConvergesToAConstantVelocity) {
+  ConstantVelocityKalman kf;
+  kf.reset({0.0, 0.0}, 0.1, 1.0);
+  for (int i = 1; i <= 50; ++i) {
+    kf.predict(0.1, 0.5);
+    kf.update({0.1 * i * 1.0, 0.1 * i * -0.5}, 0.05);
+  }
+  EXPECT_NEAR(kf.velocity().x, 1.0, 0.05);
+  EXPECT_NEAR(kf.velocity().y, -0.5, 0.05);
+  EXPECT_LT(kf.position_sigma_max(), 0.05);
+  EXPECT_TRUE(std::isinf(kf.update({NAN, 0.0}, 0.05)));
+}
+
+}  // namespace
+}  // namespace robogame::perception

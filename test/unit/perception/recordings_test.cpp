@@ -1,0 +1,134 @@
+// The tracker on real recordings (../shared/data/laser) and the CLEAR MOT scorer.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/recordings/clear_mot.hpp"
+#include "app/recordings/recordings.hpp"
+#include "firmware/perception/tracker.hpp"
+
+namespace robogame::recordings {
+namespace {
+
+std::string data_file(const std::string& name) {
+  return std::string(ROBOGAME_LASER_DATA_DIR) + "/" + name;
+}
+
+// Fails (does not skip) when the shared data set is missing: these numbers are part of the acceptance.
+void require_file(const std::string& path) {
+  ASSERT_TRUE(std::filesystem::exists(path))
+      << "real laser recording missing: " << path
+      << " (the shared data set must sit at ../shared/data/laser next to the checkout)";
+}
+
+struct RunResult {
+  std::size_t scans = 0;
+  std::size_t scans_with_people = 0;
+  std::vector<double> scan_times;
+  std::vector<PositionRow> tracks;  // laser frame
+};
+
+void run_recording(const std::string& path, RunResult& out) {
+  RecordingReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(path, error)) << error;
+  auto tracker = std::make_unique<perception::PersonTracker>();
+  auto scan = std::make_unique<RecordedScan>();
+  while (reader.next(*scan, error)) {
+    ASSERT_EQ(tracker->process(scan->scan, scan->has_odometry ? scan->odometry : core::Pose2{}),
+              perception::ScanStatus::kOk);
+    ++out.scans;
+    out.scan_times.push_back(scan->t);
+    out.scans_with_people += tracker->people().empty() ? 0 : 1;
+    for (const perception::PersonEstimate& p : tracker->people()) {
+      const core::Vec2 local = tracker->laser_pose().inverse_transform(p.position);
+      out.tracks.push_back({scan->t, static_cast<long>(p.track_id), local.x, local.y});
+    }
+  }
+  ASSERT_TRUE(error.empty()) << error;
+}
+
+TEST(RealRecordings, BreezySlamCorridorHasFewerThanOnePercentScansWithAPerson) {
+  const std::string path = data_file("breezyslam_exp1.dat");
+  require_file(path);
+  RunResult r;
+  run_recording(path, r);
+  EXPECT_EQ(r.scans, 756U);
+  const double rate = static_cast<double>(r.scans_with_people) / static_cast<double>(r.scans);
+  std::printf("breezyslam_exp1: %zu of %zu scans report a person (%.2f %%)\n", r.scans_with_people, r.scans,
+              100.0 * rate);
+  EXPECT_LT(rate, 0.01);
+}
+
+TEST(RealRecordings, ClearMotOnGeneralTrackingMoving1) {
+  const std::string scans = data_file("general_tracking_moving_1_scans.csv");
+  const std::string truth = data_file("general_tracking_moving_1_gt.csv");
+  require_file(scans);
+  require_file(truth);
+  RunResult r;
+  run_recording(scans, r);
+  EXPECT_EQ(r.scans, 873U);
+  std::vector<PositionRow> labels;
+  std::string error;
+  ASSERT_TRUE(load_positions(truth, labels, error)) << error;
+  ASSERT_EQ(labels.size(), 153U);
+  const ClearMotResult m = score_clear_mot(r.scan_times, r.tracks, labels, 0.75);
+  std::printf("general_tracking_moving_1: matches %zu misses %zu fp %zu idsw %zu motp %.3f mota %.3f\n",
+              m.matches, m.misses, m.false_positives, m.id_switches, m.motp, m.mota);
+  EXPECT_EQ(m.matches + m.misses, m.labels);
+  // Floors from what the tracker achieves today (docs/perception.md): a regression guard, not a goal.
+  EXPECT_GE(m.matches, 25U);
+  EXPECT_LE(m.id_switches, 2U);
+  EXPECT_LT(m.motp, 0.12);
+}
+
+TEST(ClearMot, CountsMatchesMissesFalsePositivesAndSwitches) {
+  const std::vector<double> scan_times{0.0, 1.0, 2.0, 3.0};
+  // Label 1 walks along x; labels arrive 50 ms after their scan.
+  const std::vector<PositionRow> labels{
+      {0.05, 1, 0.0, 0.0}, {1.05, 1, 0.1, 0.0}, {2.05, 1, 0.2, 0.0}, {3.05, 1, 0.3, 0.0}};
+  const std::vector<PositionRow> tracks{
+      {0.0, 7, 0.05, 0.0},  // match
+      {1.0, 7, 0.15, 0.0},  // match
+      {1.0, 9, 3.0, 3.0},   // false positive
+      // scan 2: nothing -> miss
+      {3.0, 8, 0.3, 0.1},  // match by another track: identity switch
+  };
+  const ClearMotResult m = score_clear_mot(scan_times, tracks, labels, 0.75);
+  EXPECT_EQ(m.frames, 4U);
+  EXPECT_EQ(m.matches, 3U);
+  EXPECT_EQ(m.misses, 1U);
+  EXPECT_EQ(m.false_positives, 1U);
+  EXPECT_EQ(m.id_switches, 1U);
+  EXPECT_NEAR(m.motp, (0.05 + 0.05 + 0.1) / 3.0, 1e-9);
+  EXPECT_NEAR(m.mota, 1.0 - 3.0 / 4.0, 1e-9);
+}
+
+TEST(Recordings, ReportsABadLineAndReadsOn) {
+  const std::string path = testing::TempDir() + "bad_scans.csv";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fprintf(
+      f, "# header\n1.0,1.0,laser,-1.0,0.5,0.02,5.6,3,1.0,inf,nan\n2.0,2.0,laser,-1.0,0.5,0.02,5.6,3,1.0\n");
+  std::fclose(f);
+  RecordingReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(path, error));
+  RecordedScan scan;
+  ASSERT_TRUE(reader.next(scan, error)) << error;
+  EXPECT_EQ(scan.t_text, "1.0");
+  EXPECT_EQ(scan.scan.count, 3U);
+  EXPECT_FLOAT_EQ(scan.scan.ranges[0], 1.0F);
+  EXPECT_FLOAT_EQ(scan.scan.ranges[1], 0.0F);  // inf = no return
+  EXPECT_FALSE(reader.next(scan, error));
+  EXPECT_NE(error.find("line 3"), std::string::npos) << error;
+  EXPECT_FALSE(reader.next(scan, error));
+  EXPECT_TRUE(error.empty());
+}
+
+}  // namespace
+}  // namespace robogame::recordings

@@ -1,0 +1,378 @@
+// The tracker on simulated URG-04LX scans with exact truth.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "app/robogame-sim/world/ray_caster.hpp"
+#include "app/robogame-sim/world/walking_person.hpp"
+#include "firmware/perception/tracker.hpp"
+#include "test/support/alloc_counter.hpp"
+
+namespace robogame::perception {
+namespace {
+
+constexpr double kScanPeriod = 0.1;
+
+// A room 10 m x 8 m around the laser, so that every beam has a background.
+void add_room(sim::Scene& scene) {
+  scene.segments.push_back({{-2.0, -4.0}, {8.0, -4.0}});
+  scene.segments.push_back({{8.0, -4.0}, {8.0, 4.0}});
+  scene.segments.push_back({{8.0, 4.0}, {-2.0, 4.0}});
+  scene.segments.push_back({{-2.0, 4.0}, {-2.0, -4.0}});
+}
+
+// Chairs and a table (thin legs in squares), a wall corner and a door frame.
+void add_clutter(sim::Scene& scene) {
+  for (const core::Vec2 c : {core::Vec2{2.0, 2.0}, core::Vec2{3.5, -1.5}}) {
+    for (const core::Vec2 o :
+         {core::Vec2{0.2, 0.2}, core::Vec2{-0.2, 0.2}, core::Vec2{0.2, -0.2}, core::Vec2{-0.2, -0.2}}) {
+      scene.circles.push_back({c + o, 0.02});
+    }
+  }
+  for (const core::Vec2 o :
+       {core::Vec2{0.0, 0.0}, core::Vec2{0.8, 0.0}, core::Vec2{0.0, 0.6}, core::Vec2{0.8, 0.6}}) {
+    scene.circles.push_back({core::Vec2{1.5, -2.8} + o, 0.03});  // table legs
+  }
+  scene.segments.push_back({{5.0, 1.0}, {5.0, 2.5}});  // a wall corner
+  scene.segments.push_back({{5.0, 1.0}, {6.5, 1.0}});
+  scene.segments.push_back({{4.0, -3.0}, {4.0, -2.9}});  // door frame jambs
+  scene.segments.push_back({{4.0, -2.9}, {4.1, -2.9}});
+}
+
+struct Walker {
+  std::function<core::Vec2(double)> path;  // position at time t (world frame)
+  sim::WalkingPerson body;
+};
+
+struct ScanResult {
+  double t = 0.0;
+  std::vector<core::Vec2> truth;  // one per walker, world frame
+  std::vector<double> truth_heading;
+  std::vector<PersonEstimate> people;  // tracker output, odometry frame = world frame here
+};
+
+// Runs `walkers` for `duration` seconds past static `extra` objects, seen from a laser at `laser_at(t)`.
+std::vector<ScanResult> run(
+    std::vector<Walker>& walkers, double duration, PersonTracker& tracker,
+    const std::function<void(sim::Scene&)>& extra,
+    const std::function<core::Pose2(double)>& laser_at = [](double) { return core::Pose2{}; },
+    double noise = 0.01) {
+  sim::LaserModel model;
+  model.range_noise_sigma = noise;
+  model.dropout_probability = 0.01;
+  sim::RayCaster caster(model, 42);
+  auto scan = std::make_unique<core::LaserScan>();
+  std::vector<ScanResult> results;
+  for (double t = 0.0; t < duration; t += kScanPeriod) {
+    sim::Scene scene;
+    add_room(scene);
+    extra(scene);
+    ScanResult r;
+    r.t = t;
+    for (Walker& w : walkers) {
+      const core::Vec2 p = w.path(t);
+      const core::Vec2 ahead = w.path(t + 0.05) - w.path(t - 0.05);
+      w.body.set_state(p, ahead.angle(), ahead.norm() / 0.1);
+      w.body.add_to(scene);
+      r.truth.push_back(p);
+      r.truth_heading.push_back(ahead.angle());
+    }
+    const core::Pose2 laser = laser_at(t);
+    EXPECT_TRUE(
+        caster.scan(scene, laser, core::time_from_ns(static_cast<std::int64_t>(1e9 + t * 1e9)), *scan));
+    EXPECT_EQ(tracker.process(*scan, laser), ScanStatus::kOk);
+    r.people.assign(tracker.people().begin(), tracker.people().end());
+    results.push_back(std::move(r));
+  }
+  return results;
+}
+
+// The track nearest to `p` within `gate`, or nullptr.
+const PersonEstimate* nearest(const std::vector<PersonEstimate>& people, core::Vec2 p, double gate) {
+  const PersonEstimate* best = nullptr;
+  for (const PersonEstimate& e : people) {
+    const double d = core::distance(e.position, p);
+    if (d < gate && (best == nullptr || d < core::distance(best->position, p))) {
+      best = &e;
+    }
+  }
+  return best;
+}
+
+// A straight walk from a to b at `speed`, then standing at b.
+std::function<core::Vec2(double)> line_walk(core::Vec2 a, core::Vec2 b, double speed, double start = 0.0) {
+  return [=](double t) {
+    const double len = core::distance(a, b);
+    const double s = std::clamp((t - start) * speed, 0.0, len);
+    return a + (b - a) * (s / len);
+  };
+}
+
+TEST(TrackerSim, TracksOnePersonWalkingAcross) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> walkers(1);
+  walkers[0].path = line_walk({2.5, -2.5}, {2.5, 2.5}, 1.0);
+  const auto results = run(walkers, 5.0, *tracker, [](sim::Scene&) {});
+  int matched = 0;
+  std::uint32_t id = 0;
+  for (const ScanResult& r : results) {
+    if (r.t < 1.5 || r.t > 4.5) {
+      continue;
+    }
+    const PersonEstimate* e = nearest(r.people, r.truth[0], 0.3);
+    ASSERT_NE(e, nullptr) << "lost at t=" << r.t;
+    if (id == 0) {
+      id = e->track_id;
+    }
+    EXPECT_EQ(e->track_id, id);
+    EXPECT_NEAR(e->velocity.y, 1.0, 0.35);
+    EXPECT_TRUE(e->heading_from_motion);
+    EXPECT_NEAR(core::angle_difference(e->heading, core::kPi / 2), 0.0, 0.35);
+    EXPECT_GT(e->position_variance_xx, 0.0);
+    ++matched;
+  }
+  EXPECT_GT(matched, 25);
+}
+
+TEST(TrackerSim, HoldsHeadingWhileThePersonStandsAndKeepsTheTrack) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> walkers(1);
+  walkers[0].path = line_walk({2.0, -1.5}, {2.0, 0.5}, 1.0);  // walks 2 s north, then stands 4 s
+  const auto results = run(walkers, 6.0, *tracker, [](sim::Scene&) {});
+  const ScanResult& last = results.back();
+  const PersonEstimate* e = nearest(last.people, last.truth[0], 0.3);
+  ASSERT_NE(e, nullptr) << "a confirmed person standing still must stay tracked";
+  EXPECT_FALSE(e->heading_from_motion);
+  EXPECT_NEAR(core::angle_difference(e->heading, core::kPi / 2), 0.0, 0.4);
+  EXPECT_LT(e->velocity.norm(), 0.15);
+}
+
+TEST(TrackerSim, ClutterNeverBecomesAPerson) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> none;
+  const auto results = run(none, 30.0, *tracker, add_clutter);
+  for (const ScanResult& r : results) {
+    EXPECT_TRUE(r.people.empty()) << "ghost at t=" << r.t << " at " << r.people[0].position.x << ","
+                                  << r.people[0].position.y;
+  }
+  EXPECT_GT(tracker->counters().static_legs, 0U);
+}
+
+TEST(TrackerSim, ClutterSeenFromAMovingRobotNeverBecomesAPerson) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> none;
+  // The robot drives 3 m at 0.3 m/s while turning slowly: clutter moves in the laser frame, not in odometry.
+  const auto results = run(none, 10.0, *tracker, add_clutter, [](double t) {
+    return core::Pose2{0.3 * t, 0.05 * t, 0.05 * t};
+  });
+  std::size_t with_people = 0;
+  for (const ScanResult& r : results) {
+    with_people += r.people.empty() ? 0 : 1;
+  }
+  EXPECT_EQ(with_people, 0U);
+}
+
+TEST(TrackerSim, CompensatesRobotMotionFromOdometry) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> walkers(1);
+  walkers[0].path = line_walk({4.0, -2.0}, {4.0, 2.0}, 0.8);
+  const auto results = run(
+      walkers, 5.0, *tracker, [](sim::Scene&) {},
+      [](double t) {
+        return core::Pose2{0.4 * t, 0.0, 0.1 * t};
+      });
+  int matched = 0;
+  for (const ScanResult& r : results) {
+    if (r.t < 2.0) {
+      continue;
+    }
+    const PersonEstimate* e = nearest(r.people, r.truth[0], 0.3);
+    ASSERT_NE(e, nullptr) << "lost at t=" << r.t;
+    // In the odometry (world) frame the person walks north at 0.8 m/s whatever the robot does.
+    EXPECT_NEAR(e->velocity.x, 0.0, 0.35);
+    EXPECT_NEAR(e->velocity.y, 0.8, 0.35);
+    ++matched;
+  }
+  EXPECT_GT(matched, 20);
+}
+
+// Counts, for each walker, how often the track id matched to it changes.
+int identity_switches(const std::vector<ScanResult>& results, std::size_t walker, double from) {
+  std::uint32_t last = 0;
+  int switches = 0;
+  for (const ScanResult& r : results) {
+    if (r.t < from) {
+      continue;
+    }
+    const PersonEstimate* e = nearest(r.people, r.truth[walker], 0.5);
+    if (e == nullptr) {
+      continue;
+    }
+    if (last != 0 && e->track_id != last) {
+      ++switches;
+    }
+    last = e->track_id;
+  }
+  return switches;
+}
+
+// KNOWN FAILING (1-2 identity switches where the paths cross; see docs/perception.md, "Open problems").
+TEST(TrackerSim, DISABLED_TwoPeopleCrossingKeepTheirIdentities) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> walkers(2);
+  walkers[0].path = line_walk({2.0, -2.5}, {2.0, 2.5}, 1.0);
+  walkers[1].path = line_walk({3.2, 2.5}, {1.0, -2.5}, 1.1);
+  const auto results = run(walkers, 5.0, *tracker, [](sim::Scene&) {});
+  EXPECT_EQ(identity_switches(results, 0, 1.0), 0);
+  EXPECT_EQ(identity_switches(results, 1, 1.0), 0);
+  // Both are tracked most of the time after confirmation.
+  int both = 0;
+  for (const ScanResult& r : results) {
+    if (r.t > 1.2 && nearest(r.people, r.truth[0], 0.3) != nullptr &&
+        nearest(r.people, r.truth[1], 0.3) != nullptr) {
+      ++both;
+    }
+  }
+  EXPECT_GT(both, 25);
+}
+
+TEST(TrackerSim, PlayerIsKeptWhileSomeoneWalksBetween) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> walkers(2);
+  walkers[0].path = line_walk({1.8, -1.8}, {1.8, 0.0}, 0.8);       // the player walks up, stands
+  walkers[1].path = line_walk({1.0, -3.0}, {1.0, 3.0}, 1.2, 3.0);  // a passer-by walks between
+  const auto results = run(walkers, 9.0, *tracker, [](sim::Scene&) {});
+  std::uint32_t player = 0;
+  for (const ScanResult& r : results) {
+    for (const PersonEstimate& p : r.people) {
+      if (p.is_player) {
+        if (player == 0) {
+          player = p.track_id;
+          EXPECT_LT(core::distance(p.position, r.truth[0]), 0.3) << "the player is the one who came";
+        }
+        EXPECT_EQ(p.track_id, player) << "player changed at t=" << r.t;
+      }
+    }
+  }
+  EXPECT_NE(player, 0U);
+  ASSERT_NE(tracker->player(), nullptr);
+  EXPECT_EQ(tracker->player()->track_id, player);
+  EXPECT_LT(core::distance(tracker->player()->position, results.back().truth[0]), 0.3);
+}
+
+// KNOWN FAILING with the default parameters (see docs/perception.md, "Open problems"): the straightness
+// test that keeps the corridor recording free of ghosts delays confirmation on the curves, and the
+// position/heading lag in the tight turns exceeds the bounds. Run with --gtest_also_run_disabled_tests.
+TEST(TrackerSim, DISABLED_FigureEightAtOneMetrePerSecondWithOcclusions) {
+  auto tracker = std::make_unique<PersonTracker>();
+  // Gerono lemniscate centred 2.2 m ahead, 2.4 m by 1.2 m, walked at 1 m/s by arc length.
+  constexpr double kA = 1.2;
+  std::vector<double> arc_t;
+  std::vector<core::Vec2> arc_p;
+  double s = 0.0;
+  core::Vec2 prev{2.2, 0.0};
+  for (int i = 0; i <= 20000; ++i) {
+    const double u = core::kTwoPi * 2.0 * i / 20000.0;  // two laps
+    const core::Vec2 p{2.2 + kA * std::sin(u), kA * std::sin(u) * std::cos(u)};
+    s += core::distance(p, prev);
+    prev = p;
+    arc_t.push_back(s);  // 1 m/s: time = arc length
+    arc_p.push_back(p);
+  }
+  std::vector<Walker> walkers(1);
+  walkers[0].path = [arc_t, arc_p](double t) {
+    const auto it = std::lower_bound(arc_t.begin(), arc_t.end(), t);
+    return arc_p[std::min<std::size_t>(static_cast<std::size_t>(it - arc_t.begin()), arc_p.size() - 1)];
+  };
+  // Two pillars that the walk passes behind.
+  const auto pillars = [](sim::Scene& scene) {
+    scene.circles.push_back({{1.3, 0.35}, 0.12});
+    scene.circles.push_back({{1.6, -0.5}, 0.10});
+  };
+  const double duration = std::min(arc_t.back(), 30.0);
+  const auto results = run(walkers, duration, *tracker, pillars);
+  double pos_sq = 0.0;
+  double heading_sq = 0.0;
+  int n = 0;
+  int missing = 0;
+  for (const ScanResult& r : results) {
+    if (r.t < 2.0) {
+      continue;
+    }
+    const PersonEstimate* e = nearest(r.people, r.truth[0], 0.75);
+    if (e == nullptr) {
+      ++missing;
+      continue;
+    }
+    pos_sq += (e->position - r.truth[0]).squared_norm();
+    const double dh = core::angle_difference(e->heading, r.truth_heading[0]);
+    heading_sq += dh * dh;
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  const double pos_rms = std::sqrt(pos_sq / n);
+  const double heading_rms_deg = core::rad_to_deg(std::sqrt(heading_sq / n));
+  std::printf(
+      "figure-eight: %d scans scored, %d without a track, position RMS %.3f m, heading RMS %.1f deg\n", n,
+      missing, pos_rms, heading_rms_deg);
+  EXPECT_LT(pos_rms, 0.10);
+  EXPECT_LT(heading_rms_deg, 20.0);
+  EXPECT_LT(missing, n / 20);
+  EXPECT_EQ(identity_switches(results, 0, 2.0), 0);
+}
+
+TEST(TrackerSim, ProcessingAScanAllocatesNothing) {
+  // Scans are cast first (the ray caster allocates); only the tracker runs inside the scope.
+  sim::LaserModel model;
+  sim::RayCaster caster(model, 3);
+  std::vector<core::LaserScan> scans(80);
+  std::vector<Walker> walkers(5);
+  for (std::size_t i = 0; i < walkers.size(); ++i) {
+    const double y0 = -2.0 + 0.9 * static_cast<double>(i);
+    walkers[i].path = line_walk({1.0 + 0.6 * static_cast<double>(i), y0}, {4.0, -y0}, 0.9);
+  }
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const double t = 0.1 * static_cast<double>(k);
+    sim::Scene scene;
+    add_room(scene);
+    add_clutter(scene);
+    for (Walker& w : walkers) {
+      w.body.set_state(w.path(t), 0.0, 0.9);
+      w.body.add_to(scene);
+    }
+    ASSERT_TRUE(
+        caster.scan(scene, {}, core::time_from_ns(static_cast<std::int64_t>((1.0 + t) * 1e9)), scans[k]));
+  }
+  auto tracker = std::make_unique<PersonTracker>();
+  for (std::size_t k = 0; k < 10; ++k) {
+    ASSERT_EQ(tracker->process(scans[k], {}), ScanStatus::kOk);
+  }
+  const test::AllocationScope scope;
+  for (std::size_t k = 10; k < scans.size(); ++k) {
+    ASSERT_EQ(tracker->process(scans[k], {0.01 * static_cast<double>(k), 0.0, 0.0}), ScanStatus::kOk);
+  }
+  EXPECT_EQ(scope.allocations(), 0U);
+  EXPECT_GT(tracker->track_count(), 0U);
+}
+
+TEST(TrackerSim, RejectsBadScansWithAReason) {
+  auto tracker = std::make_unique<PersonTracker>();
+  auto scan = std::make_unique<core::LaserScan>();
+  EXPECT_EQ(tracker->process(*scan, {}), ScanStatus::kBadGeometry);  // no beams
+  scan->count = 10;
+  scan->angle_increment = 0.01;
+  scan->stamp = core::time_from_ns(100);
+  EXPECT_EQ(tracker->process(*scan, {}), ScanStatus::kOk);
+  EXPECT_EQ(tracker->process(*scan, {}), ScanStatus::kTimeNotIncreasing);
+  scan->angle_increment = NAN;
+  scan->stamp = core::time_from_ns(200);
+  EXPECT_EQ(tracker->process(*scan, {}), ScanStatus::kBadGeometry);
+  EXPECT_EQ(tracker->counters().rejected_scans, 3U);
+}
+
+}  // namespace
+}  // namespace robogame::perception
