@@ -1,0 +1,1 @@
+robogame_add_bench(bench_perception SOURCES bench_perception.cpp LIBS robogame_perception robogame_sim_world)

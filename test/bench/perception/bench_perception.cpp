@@ -1,0 +1,82 @@
+// Time per 682-beam URG-04LX scan through the whole tracker (segmentation, legs, assignment, filters,
+// static map) with 0, 1 and 5 people walking in a furnished room. Reports the median (Google Benchmark's
+// aggregate) and the worst scan (counter "worst_us").
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "app/robogame-sim/world/ray_caster.hpp"
+#include "app/robogame-sim/world/walking_person.hpp"
+#include "firmware/perception/tracker.hpp"
+
+namespace {
+
+using namespace robogame;
+
+std::vector<core::LaserScan> make_scans(int people, int count) {
+  sim::RayCaster caster(sim::LaserModel{}, 11);
+  std::vector<sim::WalkingPerson> walkers(static_cast<std::size_t>(people));
+  std::vector<core::LaserScan> scans(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    const double t = 0.1 * k;
+    sim::Scene scene;
+    scene.segments.push_back({{-2.0, -4.0}, {6.0, -4.0}});
+    scene.segments.push_back({{6.0, -4.0}, {6.0, 4.0}});
+    scene.segments.push_back({{6.0, 4.0}, {-2.0, 4.0}});
+    for (const core::Vec2 c : {core::Vec2{2.0, 2.5}, core::Vec2{4.0, -2.5}}) {
+      for (const core::Vec2 o :
+           {core::Vec2{0.2, 0.2}, core::Vec2{-0.2, 0.2}, core::Vec2{0.2, -0.2}, core::Vec2{-0.2, -0.2}}) {
+        scene.circles.push_back({c + o, 0.02});
+      }
+    }
+    for (int i = 0; i < people; ++i) {
+      const double phase = 0.1 * t + 1.2 * i;
+      const core::Vec2 p{1.2 + 0.5 * i + 0.4 * std::sin(phase), -2.5 + 1.2 * i + 1.5 * std::sin(2.0 * phase)};
+      walkers[static_cast<std::size_t>(i)].set_state(p, 1.0, 1.0);
+      walkers[static_cast<std::size_t>(i)].add_to(scene);
+    }
+    caster.scan(scene, {}, core::time_from_ns(static_cast<std::int64_t>((1.0 + t) * 1e9)),
+                scans[static_cast<std::size_t>(k)]);
+  }
+  return scans;
+}
+
+void BM_TrackerScan(benchmark::State& state) {
+  const int people = static_cast<int>(state.range(0));
+  const auto scans = make_scans(people, 400);
+  auto tracker = std::make_unique<perception::PersonTracker>();
+  std::size_t k = 0;
+  double worst_us = 0.0;
+  std::int64_t stamp_ns = 1'000'000'000;
+  std::size_t tracks = 0;
+  for (auto _ : state) {
+    core::LaserScan& scan = const_cast<core::LaserScan&>(scans[k % scans.size()]);
+    stamp_ns += 100'000'000;
+    scan.stamp = core::time_from_ns(stamp_ns);  // keep time increasing across laps
+    const auto start = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(tracker->process(scan, {}));
+    const auto stop = std::chrono::steady_clock::now();
+    if (k > 0) {  // the first scan fills the trigonometry table
+      worst_us = std::max(worst_us, std::chrono::duration<double, std::micro>(stop - start).count());
+    }
+    tracks = std::max(tracks, tracker->track_count());
+    ++k;
+  }
+  state.counters["worst_us"] = worst_us;
+  state.counters["max_tracks"] = static_cast<double>(tracks);
+}
+BENCHMARK(BM_TrackerScan)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(5)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();
