@@ -205,6 +205,7 @@ int main(int argc, char** argv) {
   device_params.can = cfg.can;
   device_params.drives = cfg.drives;
   device_params.cup = cfg.cup;
+  device_params.laser = cfg.laser;
   device_params.model = cfg.controller.model;
   app::RobotDevices robot(device_params);
   app::Devices* devices = &world;

@@ -40,15 +40,22 @@ const char* device_state_name(DeviceState state) {
   return "?";
 }
 
-RobotDevices::RobotDevices(const RobotDevicesParams& params) : params_(params), odometry_(params.model) {}
+RobotDevices::RobotDevices(const RobotDevicesParams& params)
+    : params_(params), laser_(params.laser), odometry_(params.model) {}
 
 RobotDevices::~RobotDevices() = default;
 
 bool RobotDevices::open(core::TimePoint now) {
   try_open_drives(now);
   try_open_cup(now);
-  spdlog::warn("laser: no laser adapter in this build; the robot stays stopped (laser stale)");
-  return bus_ != nullptr && cup_ != nullptr;
+  // The laser opens on its first poll; its connect sequence then runs over the next ticks.
+  (void)laser_.poll(now);
+  if (laser_.last_fault() == hal::urg::UrgFault::kOpenFailed) {
+    spdlog::error("laser: {} (check [laser] device = \"{}\"); retrying with back-off", laser_.last_error(),
+                  params_.laser.device);
+    laser_missing_logged_ = true;
+  }
+  return bus_ != nullptr && cup_ != nullptr && laser_.state() != hal::urg::UrgState::kClosed;
 }
 
 void RobotDevices::schedule_retry(core::TimePoint now, Backoff& b) const {
@@ -146,9 +153,40 @@ void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
     in.cup = {false, {}};
   }
 
-  // Laser: not wired yet (its adapter is not on main). Stale, so the core keeps the robot stopped.
-  in.new_scan = nullptr;
-  in.laser = {false, {}};
+  read_laser(now, in);
+}
+
+DeviceState RobotDevices::laser_state(core::TimePoint now) const {
+  using hal::urg::UrgFault;
+  if (laser_.state() == hal::urg::UrgState::kClosed) {
+    // Gone (unplugged, never there): missing. Closed after a protocol or sensor fault: fault.
+    const UrgFault f = laser_.last_fault();
+    return f == UrgFault::kNone || f == UrgFault::kOpenFailed || f == UrgFault::kHangup ||
+                   f == UrgFault::kIoError
+               ? DeviceState::kMissing
+               : DeviceState::kFault;
+  }
+  // Connecting, or streaming with a scan too old for the core.
+  return laser_.stale(now) ? DeviceState::kFault : DeviceState::kOk;
+}
+
+void RobotDevices::read_laser(core::TimePoint now, controller::Inputs& in) {
+  // At most one poll(2) and a few read(2)s; the driver reopens a closed port after its own back-off.
+  const hal::urg::PollResult r = laser_.poll(now);
+  in.new_scan = r.status == hal::urg::PollStatus::kScan ? r.scan : nullptr;
+  const bool fresh = !laser_.stale(now);
+  in.laser = {fresh, fresh ? laser_.last_scan().stamp : core::TimePoint{}};
+
+  const DeviceState state = laser_state(now);
+  if (state == DeviceState::kMissing && laser_state_ != DeviceState::kMissing && !laser_missing_logged_) {
+    spdlog::error("laser: {} is gone ({}; check [laser] device); retrying with back-off",
+                  params_.laser.device, hal::urg::to_string(laser_.last_fault()));
+    laser_missing_logged_ = true;
+  } else if (state == DeviceState::kOk && laser_state_ != DeviceState::kOk && laser_missing_logged_) {
+    spdlog::info("laser: {} is back", params_.laser.device);
+    laser_missing_logged_ = false;
+  }
+  laser_state_ = state;
 }
 
 void RobotDevices::write(core::TimePoint now, const controller::Outputs& out) {
@@ -221,7 +259,10 @@ bool RobotDevices::shutdown_step(core::TimePoint now) {
 
 DeviceHealth RobotDevices::health() const {
   DeviceHealth h;
-  h.laser = DeviceState::kMissing;
+  h.laser = laser_state_;
+  h.laser_scans = laser_.counters().scans;
+  h.laser_connects = laser_.counters().connects;
+  h.laser_closes = laser_.counters().closes;
   if (bus_) {
     h.drives = bus_->running() ? DeviceState::kOk : DeviceState::kFault;
     h.drive_faults = old_faults_ + bus_->counters().faults;
@@ -245,10 +286,11 @@ DeviceHealth RobotDevices::health() const {
 void RobotDevices::log_health() const {
   const DeviceHealth h = health();
   spdlog::info(
-      "devices: laser={} drives={} cup={} drive_opens={} drive_faults={} drive_recoveries={} can_tx={} "
-      "can_rx={} cup_opens={} cup_events={} stopped_ticks={}",
-      device_state_name(h.laser), device_state_name(h.drives), device_state_name(h.cup), h.drive_opens,
-      h.drive_faults, h.drive_recoveries, h.can_tx, h.can_rx, h.cup_opens, h.cup_events, h.stopped_ticks);
+      "devices: laser={} drives={} cup={} laser_scans={} laser_connects={} laser_closes={} drive_opens={} "
+      "drive_faults={} drive_recoveries={} can_tx={} can_rx={} cup_opens={} cup_events={} stopped_ticks={}",
+      device_state_name(h.laser), device_state_name(h.drives), device_state_name(h.cup), h.laser_scans,
+      h.laser_connects, h.laser_closes, h.drive_opens, h.drive_faults, h.drive_recoveries, h.can_tx, h.can_rx,
+      h.cup_opens, h.cup_events, h.stopped_ticks);
 }
 
 const char* RobotDevices::drive_error() const {

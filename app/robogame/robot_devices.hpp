@@ -1,9 +1,9 @@
 #pragma once
 // The robot's real devices as the loop's `Devices`: the wheel drives (DriveBus over a CanTransport, "can0"
-// or the rig's "unix:/path"), the cup switch (GPIO line or the rig's event FIFO) and, once its adapter is
-// on main, the laser. Each tick read() fills controller::Inputs with what the adapters report (status and
-// stamps, wheel odometry, the debounced cup level) and write() sends the wheel setpoints: the core's
-// Outputs::wheel_rpm, or zero on every wheel when the tick has any stop reason.
+// or the rig's "unix:/path"), the cup switch (GPIO line or the rig's event FIFO) and the laser (hal/urg's
+// UrgDriver on a serial device). Each tick read() fills controller::Inputs with what the adapters report
+// (status and stamps, a new scan, wheel odometry, the debounced cup level) and write() sends the wheel
+// setpoints: the core's Outputs::wheel_rpm, or zero on every wheel when the tick has any stop reason.
 //
 // A device that cannot be opened (or whose transport the peer closed) is reported missing: its status is
 // not ok, so the core stops the robot, and the adapter is opened again with a doubling back-off between
@@ -21,6 +21,7 @@
 #include "hal/drive/drive_bus.hpp"
 #include "hal/drive/wheel_odometry.hpp"
 #include "hal/gpio/cup_switch.hpp"
+#include "hal/urg/urg_driver.hpp"
 
 namespace robogame::app {
 
@@ -28,6 +29,8 @@ struct RobotDevicesParams {
   hal::can::CanParams can;
   hal::drive::DriveParams drives;
   hal::gpio::CupSwitchParams cup;
+  // The laser reopens itself with its own doubling back-off ([laser] backoff_initial_s .. backoff_max_s).
+  hal::urg::UrgParams laser;
   motion::OmniModel model;  // wheel rpm -> body twist for the odometry
   core::Duration reopen_min = core::from_seconds(0.5);
   core::Duration reopen_max = core::from_seconds(8.0);
@@ -55,7 +58,10 @@ struct DeviceHealth {
   std::uint64_t can_tx = 0;
   std::uint64_t can_rx = 0;
   std::uint64_t cup_events = 0;
-  std::uint64_t stopped_ticks = 0;  // ticks written with zero setpoints because of a stop reason
+  std::uint64_t laser_scans = 0;     // scans handed to the core
+  std::uint64_t laser_connects = 0;  // streaming starts
+  std::uint64_t laser_closes = 0;    // the port closed after a fault (unplug, timeout, sensor fault...)
+  std::uint64_t stopped_ticks = 0;   // ticks written with zero setpoints because of a stop reason
 };
 
 class RobotDevices final : public Devices {
@@ -85,12 +91,15 @@ class RobotDevices final : public Devices {
   DeviceHealth health() const;
   // The latest drive error line (empty when none). Never fails.
   const char* drive_error() const;
+  const hal::urg::UrgDriver& laser() const { return laser_; }
   hal::drive::DriveBus* drive_bus() { return bus_.get(); }
 
  private:
   void try_open_drives(core::TimePoint now);
   void try_open_cup(core::TimePoint now);
   void drop_drives();
+  void read_laser(core::TimePoint now, controller::Inputs& in);
+  DeviceState laser_state(core::TimePoint now) const;
 
   struct Backoff {
     core::TimePoint next{};
@@ -108,6 +117,9 @@ class RobotDevices final : public Devices {
   std::uint64_t drive_opens_ = 0;
   std::uint64_t cup_opens_ = 0;
   bool cup_ok_ = false;  // the cup's status at the latest read
+  hal::urg::UrgDriver laser_;
+  DeviceState laser_state_ = DeviceState::kMissing;  // at the latest read
+  bool laser_missing_logged_ = false;
   std::uint64_t stopped_ticks_ = 0;
   // Faults and recoveries of bus instances already dropped (a reopened bus starts its counters at 0).
   std::uint64_t old_faults_ = 0;

@@ -26,15 +26,15 @@ namespace robogame::hal::urg {
 using namespace std::chrono_literals;
 
 struct UrgParams {
-  std::string device = "/dev/ttyACM0";   // a stable udev path (/dev/serial/by-id/...) survives renumbering
-  int baud = 115200;                     // ignored by USB CDC-ACM, used on a real UART
-  std::uint8_t cluster = 1;              // steps merged per value (1 = full resolution)
-  std::uint8_t scan_interval = 0;        // scans skipped between two sent
-  core::Duration reply_timeout = 500ms;  // for each reply of the connect sequence
-  core::Duration drain_quiet = 100ms;    // silence that ends the drain after QT
-  core::Duration drain_max = 1500ms;     // a sensor that will not go quiet is a fault
-  core::Duration scan_timeout = 300ms;   // no scan for this long while streaming: close and reopen
-  core::Duration stale_after = 250ms;    // the laser is stale for the core when its newest scan is older
+  std::string device = "/dev/robogame-laser";  // config/99-robogame.rules links it to the ttyACM of 15d1:0000
+  int baud = 115200;                           // ignored by USB CDC-ACM, used on a real UART
+  std::uint8_t cluster = 1;                    // steps merged per value (1 = full resolution)
+  std::uint8_t scan_interval = 0;              // scans skipped between two sent
+  core::Duration reply_timeout = 500ms;        // for each reply of the connect sequence
+  core::Duration drain_quiet = 100ms;          // silence that ends the drain after QT
+  core::Duration drain_max = 1500ms;           // a sensor that will not go quiet is a fault
+  core::Duration scan_timeout = 300ms;         // no scan for this long while streaming: close and reopen
+  core::Duration stale_after = 250ms;  // the laser is stale for the core when its newest scan is older
   core::Duration backoff_initial = 100ms;
   core::Duration backoff_max = 1000ms;
   int max_consecutive_errors = 4;   // bad replies in a row before a reconnect (urg_node uses 4 too)

@@ -1,3 +1,12 @@
-# Label host: starts the CAN log's writer thread (see test/unit/can): native dev run only.
-robogame_add_test(robot_devices_test SOURCES robot_devices_test.cpp
-                  LIBS robogame_service robogame_emu_drives robogame_emu_cup robogame_logging LABELS host)
+# Label host: starts the CAN log's writer thread and the URG emulator's thread (see test/unit/can): native
+# dev run only. The laser is a pty opened through libserialport: the pty shim is preloaded as in
+# test/unit/urg (ROBOGAME_PTY_PRELOAD).
+if(ROBOGAME_BUILD_TESTS)
+  add_executable(robot_devices_test robot_devices_test.cpp)
+  target_link_libraries(robot_devices_test PRIVATE robogame_service robogame_emu_drives robogame_emu_cup
+                                                   robogame_urg_emulator robogame_logging GTest::gtest
+                                                   GTest::gtest_main robogame_warnings)
+  add_dependencies(robot_devices_test robogame_pty_shim)
+  gtest_discover_tests(robot_devices_test PROPERTIES LABELS host ENVIRONMENT "LD_PRELOAD=${ROBOGAME_PTY_PRELOAD}"
+                       DISCOVERY_TIMEOUT 60)
+endif()

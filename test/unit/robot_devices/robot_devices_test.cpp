@@ -1,6 +1,8 @@
-// RobotDevices against the rig's emulated drives (unix CAN transport) and cup switch (FIFO), stepped with
-// a synthetic clock: bring-up, setpoints reaching the motors only without a stop reason, odometry, the cup
-// level, a missing device reported and reopened with back-off, the bus hanging up, and the orderly stop.
+// RobotDevices against the rig's emulated drives (unix CAN transport), cup switch (FIFO) and URG-04LX (pty),
+// stepped with a synthetic clock (or the real one once the laser emulator, which runs in real time, is
+// up): bring-up, setpoints reaching the motors only without a stop reason, odometry, the cup level, scans
+// reaching the inputs, a missing device reported and reopened with back-off, the bus hanging up, the laser
+// unplugged and plugged back, and the orderly stop.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,10 +12,14 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "app/robogame-rig/emulators/cup/emulated_cup.hpp"
 #include "app/robogame-rig/emulators/drives/emulated_drive_bus.hpp"
+#include "app/robogame-rig/emulators/urg/urg_emulator.hpp"
 #include "app/robogame/robot_devices.hpp"
+#include "firmware/controller/controller.hpp"
+#include "hal/clock/monotonic_clock.hpp"
 
 namespace robogame::app {
 namespace {
@@ -27,9 +33,11 @@ class RobotDevicesTest : public ::testing::Test {
     const std::string base = ::testing::TempDir() + "robogame_devices_" + std::to_string(::getpid());
     can_path_ = base + ".can";
     fifo_path_ = base + ".cup";
+    laser_path_ = base + ".laser";  // absent unless a test starts the laser emulator
     params_.can.interface = "unix:" + can_path_;
     params_.cup.source = "fifo:" + fifo_path_;
     params_.cup.active_low = false;
+    params_.laser.device = laser_path_;
     params_.model = motion::robotino3();
     params_.reopen_min = std::chrono::milliseconds(200);
     params_.reopen_max = std::chrono::milliseconds(800);
@@ -37,6 +45,9 @@ class RobotDevicesTest : public ::testing::Test {
   ~RobotDevicesTest() override {
     std::remove(can_path_.c_str());
     std::remove(fifo_path_.c_str());
+    if (laser_) {
+      laser_->stop();
+    }
   }
 
   void start_emulators() {
@@ -47,9 +58,37 @@ class RobotDevicesTest : public ::testing::Test {
     ASSERT_TRUE(cup_) << error;
   }
 
-  // One loop tick: read, a core stand-in (outputs_ as set by the test), write, then the emulators.
+  // The URG emulator at laser_path_ (every step 1.5 m). It runs in real time, so from here on the ticks
+  // are paced by the real clock.
+  void start_laser() {
+    laser_ = std::make_unique<rig::UrgEmulator>(rig::UrgEmulatorParams{laser_path_},
+                                                [](std::uint32_t, std::span<std::uint32_t> ranges) {
+                                                  for (std::uint32_t& r : ranges) {
+                                                    r = 1500;
+                                                  }
+                                                });
+    ASSERT_TRUE(laser_->start()) << laser_->error();
+    real_time_ = true;
+    now_ = hal::monotonic_now();
+  }
+
+  // Opens the devices. Returns true when the drives and the cup opened (the laser is not asked for).
+  bool open_devices() {
+    devices_ = std::make_unique<RobotDevices>(params_);
+    (void)devices_->open(now_);
+    return devices_->health().drive_opens == 1 && devices_->health().cup_opens == 1;
+  }
+
+  // One loop tick: read, a core stand-in (outputs_ as set by the test; with `core_` its stop reasons come
+  // from the real controller), write, then the emulators.
   void tick() {
+    in_.now = now_;
     devices_->read(now_, in_);
+    if (core_) {
+      controller::Outputs core_out;
+      core_->step(in_, core_out);
+      out_.stop_reasons = core_out.stop_reasons;
+    }
     devices_->write(now_, out_);
     if (drives_) {
       drives_->step(now_);
@@ -57,7 +96,12 @@ class RobotDevicesTest : public ::testing::Test {
     if (cup_) {
       cup_->step(now_);
     }
-    now_ += kTick;
+    if (real_time_) {
+      std::this_thread::sleep_for(kTick);
+      now_ = hal::monotonic_now();
+    } else {
+      now_ += kTick;
+    }
   }
   bool run_until(const std::function<bool()>& pred, int limit = 300) {
     for (int i = 0; i < limit && !pred(); ++i) {
@@ -76,10 +120,14 @@ class RobotDevicesTest : public ::testing::Test {
 
   std::string can_path_;
   std::string fifo_path_;
+  std::string laser_path_;
   RobotDevicesParams params_;
   std::unique_ptr<rig::EmulatedDriveBus> drives_;
   std::unique_ptr<rig::EmulatedCupSwitch> cup_;
+  std::unique_ptr<rig::UrgEmulator> laser_;
   std::unique_ptr<RobotDevices> devices_;
+  std::unique_ptr<controller::Controller> core_;
+  bool real_time_ = false;
   controller::Inputs in_;
   controller::Outputs out_;
   core::TimePoint now_ = core::time_from_ns(10'000'000'000);
@@ -87,10 +135,10 @@ class RobotDevicesTest : public ::testing::Test {
 
 TEST_F(RobotDevicesTest, SetpointsReachTheMotorsOnlyWithoutAStopReasonAndOdometryFollows) {
   start_emulators();
-  devices_ = std::make_unique<RobotDevices>(params_);
-  ASSERT_TRUE(devices_->open(now_));
+  ASSERT_TRUE(open_devices());
   ASSERT_TRUE(run_until([&] { return in_.drives.ok; })) << devices_->drive_error();
-  EXPECT_FALSE(in_.laser.ok);  // no laser adapter yet: the core keeps the robot stopped
+  EXPECT_FALSE(in_.laser.ok);  // no laser here: the core would keep the robot stopped
+  EXPECT_EQ(devices_->health().laser, DeviceState::kMissing);
 
   // 0.2 m/s forward as the core would command it.
   out_.command = {0.2, 0.0, 0.0};
@@ -124,8 +172,7 @@ TEST_F(RobotDevicesTest, SetpointsReachTheMotorsOnlyWithoutAStopReasonAndOdometr
 
 TEST_F(RobotDevicesTest, CupLevelIsDebouncedFromTheRigFifo) {
   start_emulators();
-  devices_ = std::make_unique<RobotDevices>(params_);
-  ASSERT_TRUE(devices_->open(now_));
+  ASSERT_TRUE(open_devices());
   tick();
   EXPECT_TRUE(in_.cup.ok);
   EXPECT_FALSE(in_.ball_in_cup);
@@ -154,8 +201,7 @@ TEST_F(RobotDevicesTest, MissingDevicesAreReportedAndReopenedWithBackoff) {
 
 TEST_F(RobotDevicesTest, BusHangingUpStopsAndReconnectsToTheNextRig) {
   start_emulators();
-  devices_ = std::make_unique<RobotDevices>(params_);
-  ASSERT_TRUE(devices_->open(now_));
+  ASSERT_TRUE(open_devices());
   out_.wheel_rpm = {500.0, -500.0, 0.0};
   ASSERT_TRUE(run_until([&] { return in_.drives.ok; })) << devices_->drive_error();
 
@@ -171,10 +217,67 @@ TEST_F(RobotDevicesTest, BusHangingUpStopsAndReconnectsToTheNextRig) {
   EXPECT_GE(devices_->health().drive_faults, 1U);
 }
 
+TEST_F(RobotDevicesTest, LaserScansReachTheInputsAndAnUnplugStopsTheRobotOnThatTick) {
+  start_emulators();
+  start_laser();
+  ASSERT_TRUE(open_devices());
+  core_ = std::make_unique<controller::Controller>(controller::ControllerParams{});
+  out_.wheel_rpm = {300.0, -300.0, 300.0};  // what the core stand-in wants while nothing stops it
+  out_.stop_reasons = controller::kStopNotStarted;  // until the first tick has run the core
+  ASSERT_TRUE(run_until([&] { return out_.stop_reasons == controller::kStopNone; }, 250))
+      << "stop reasons 0x" << std::hex << out_.stop_reasons << std::dec << " laser "
+      << device_state_name(devices_->health().laser) << " " << hal::urg::to_string(devices_->laser().state());
+  EXPECT_EQ(devices_->health().laser, DeviceState::kOk);
+
+  // About a second: scans arrive at 10 Hz as new_scan, each with the emulated 1.5 m on every beam.
+  int scans = 0;
+  for (int i = 0; i < 50; ++i) {
+    tick();
+    if (in_.new_scan != nullptr) {
+      ++scans;
+      EXPECT_EQ(in_.new_scan->count, 682);
+      EXPECT_FLOAT_EQ(in_.new_scan->ranges[341], 1.5F);
+      EXPECT_EQ(in_.laser.stamp, in_.new_scan->stamp);
+    }
+  }
+  EXPECT_GE(scans, 5);
+  EXPECT_TRUE(in_.laser.ok);
+  EXPECT_EQ(drives_->drive(0).target_velocity(), 300) << "nothing stops the robot: the setpoints go out";
+
+  // Unplug: on the tick the laser stops being ok, the core has a laser stop and the drives get zero.
+  laser_->unplug();
+  bool seen = false;
+  for (int i = 0; i < 50 && !seen; ++i) {
+    tick();
+    if (devices_->health().laser != DeviceState::kOk) {
+      seen = true;
+      EXPECT_FALSE(in_.laser.ok);
+      EXPECT_NE(out_.stop_reasons & controller::kStopLaserStale, 0U);
+      EXPECT_TRUE(all_targets(0)) << "the setpoints of the tick that saw the unplug";
+    }
+  }
+  ASSERT_TRUE(seen);
+  ASSERT_TRUE(run_until([&] { return devices_->health().laser == DeviceState::kMissing; }, 50));
+  for (int i = 0; i < 10; ++i) {
+    tick();
+  }
+  EXPECT_TRUE(all_targets(0));
+  EXPECT_GE(devices_->laser().counters().open_failures, 1U) << "reopened with back-off while gone";
+
+  // Plugged back: the driver reconnects, scans and setpoints resume.
+  laser_->replug();
+  ASSERT_TRUE(run_until([&] { return out_.stop_reasons == controller::kStopNone; }, 250))
+      << "laser " << device_state_name(devices_->health().laser);
+  tick();
+  EXPECT_EQ(drives_->drive(0).target_velocity(), 300);
+  EXPECT_EQ(devices_->health().laser, DeviceState::kOk);
+  EXPECT_EQ(devices_->health().laser_connects, 2U);
+  EXPECT_GT(devices_->health().laser_scans, static_cast<std::uint64_t>(scans));
+}
+
 TEST_F(RobotDevicesTest, OrderlyStopRampsToZeroThenDisablesEveryDrive) {
   start_emulators();
-  devices_ = std::make_unique<RobotDevices>(params_);
-  ASSERT_TRUE(devices_->open(now_));
+  ASSERT_TRUE(open_devices());
   ASSERT_TRUE(run_until([&] { return in_.drives.ok; })) << devices_->drive_error();
   out_.wheel_rpm = {800.0, 800.0, 800.0};
   for (int i = 0; i < 50; ++i) {
