@@ -4,15 +4,9 @@ robogame_add_test(store_test SOURCES store_test.cpp LIBS robogame_store robogame
 robogame_add_test(store_fault_test SOURCES fault_test.cpp LIBS robogame_store LABELS host)
 robogame_add_test(store_corrupt_test SOURCES corrupt_test.cpp LIBS robogame_store LABELS host)
 
-# The kill -9 loop: store_crash_child is the process that gets killed.
-add_executable(store_crash_child crash_child.cpp)
-target_link_libraries(store_crash_child PRIVATE robogame_store robogame_warnings)
-# Label crash (not unit): it forks and execs a host binary, so it stays out of the cross runs under qemu-user.
+# The kill -9 loop (its child is a fork of the test process). Label crash (not unit): it forks, so it stays
+# out of the cross runs under qemu-user.
 robogame_add_test(store_crash_test SOURCES crash_test.cpp LIBS robogame_store LABELS crash)
-if(TARGET store_crash_test)
-  target_compile_definitions(store_crash_test PRIVATE STORE_CRASH_CHILD="$<TARGET_FILE:store_crash_child>")
-  add_dependencies(store_crash_test store_crash_child)
-endif()
 
 # Label tool (not unit): it runs the robogame-tool binary, which under a cross build needs the emulator.
 robogame_add_test(store_tool_test SOURCES tool_test.cpp LIBS robogame_store LABELS tool)

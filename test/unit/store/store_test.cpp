@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -51,6 +52,25 @@ long long proc_write_bytes() {
 TEST(Crc32c, MatchesTheStandardCheckValue) {
   const char* text = "123456789";
   EXPECT_EQ(crc32c(std::as_bytes(std::span(text, 9))), 0xE3069283U);
+}
+
+// The iSCSI test vectors (RFC 3720, B.4): 32 bytes each, so the eight-byte steps are taken too.
+TEST(Crc32c, MatchesTheIscsiTestVectorsAndExtendsInPieces) {
+  std::array<std::uint8_t, 32> zeros{};
+  std::array<std::uint8_t, 32> ones{};
+  std::array<std::uint8_t, 32> rising{};
+  for (std::size_t i = 0; i < 32; ++i) {
+    ones[i] = 0xFF;
+    rising[i] = static_cast<std::uint8_t>(i);
+  }
+  EXPECT_EQ(crc32c(std::as_bytes(std::span(zeros))), 0x8A9136AAU);
+  EXPECT_EQ(crc32c(std::as_bytes(std::span(ones))), 0x62A8AB43U);
+  EXPECT_EQ(crc32c(std::as_bytes(std::span(rising))), 0x46DD794EU);
+  // Any split gives the same checksum as one pass.
+  const auto all = std::as_bytes(std::span(rising));
+  for (std::size_t cut = 0; cut <= all.size(); ++cut) {
+    EXPECT_EQ(crc32c(all.subspan(cut), crc32c(all.first(cut))), 0x46DD794EU) << cut;
+  }
 }
 
 TEST(PathCodec, RoundTripsToFixedPointAndKeepsMissingPerson) {
