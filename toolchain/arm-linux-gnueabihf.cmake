@@ -9,5 +9,8 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-arm -L /usr/arm-linux-gnueabihf)
+# The loader and libc come from the multiarch packages (libc6:ARCH, pulled in by the -dev:ARCH libraries),
+# not from /usr/arm-linux-gnueabihf: the cross toolchain's loader is an older glibc build than the multiarch libc.so.6,
+# and that pair hangs in pthread_create (a walk of the loader's stack cache list that never ends).
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-arm -L /)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/arm-linux-gnueabihf/pkgconfig:/usr/share/pkgconfig)

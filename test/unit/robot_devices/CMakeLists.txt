@@ -1,5 +1,4 @@
-# Label host: starts the CAN log's writer thread and the URG emulator's thread (see test/unit/can): native
-# dev run only. The laser is a pty opened through libserialport: the pty shim is preloaded as in
+# Label host (native run only): the laser is a pty opened through libserialport: the pty shim is preloaded as in
 # test/unit/urg (ROBOGAME_PTY_PRELOAD).
 if(ROBOGAME_BUILD_TESTS)
   add_executable(robot_devices_test robot_devices_test.cpp)

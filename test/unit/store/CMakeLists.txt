@@ -1,8 +1,6 @@
-# Label host: these join the writer thread, which hung under qemu-user in the cross runs (native run only;
-# one label, since gtest_discover_tests does not pass a list-valued LABELS through reliably).
-robogame_add_test(store_test SOURCES store_test.cpp LIBS robogame_store robogame_alloc_counter LABELS host)
-robogame_add_test(store_fault_test SOURCES fault_test.cpp LIBS robogame_store LABELS host)
-robogame_add_test(store_corrupt_test SOURCES corrupt_test.cpp LIBS robogame_store LABELS host)
+robogame_add_test(store_test SOURCES store_test.cpp LIBS robogame_store robogame_alloc_counter)
+robogame_add_test(store_fault_test SOURCES fault_test.cpp LIBS robogame_store)
+robogame_add_test(store_corrupt_test SOURCES corrupt_test.cpp LIBS robogame_store)
 
 # The kill -9 loop (its child is a fork of the test process). Label crash (not unit): it forks, so it stays
 # out of the cross runs under qemu-user.
