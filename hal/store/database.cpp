@@ -540,34 +540,40 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
     spdlog::error("store: cannot use {}: {}", params.path, first.message);
     return first;
   }
-  spdlog::error("store: {} is unusable ({}); moving it aside and starting from a fresh file", params.path,
-                first.message);
+  // One error line for the whole move-aside (the operator's one place to look), written once its outcome
+  // is known.
   report.problem = first.message;
   std::string moved_to;
   if (Status s = move_aside(params, moved_to); !s.is_ok()) {
-    spdlog::error("store: {}; persistence is disabled", s.message);
+    spdlog::error("store: {} is unusable ({}) and cannot be moved aside ({}); persistence is disabled",
+                  params.path, first.message, s.message);
     return Status::error(s.code, first.message + "; " + s.message);
   }
   report.moved_aside = true;
   report.moved_to = moved_to;
-  spdlog::error("store: moved {} aside to {}", params.path, moved_to);
   OpenReport fresh_report;
   Status fresh = attempt(db);
   if (!fresh.is_ok()) {
-    spdlog::error("store: fresh file {} failed too: {}; persistence is disabled", params.path, fresh.message);
+    spdlog::error(
+        "store: {} was unusable ({}) and moved aside to {}; the fresh file failed too ({}); "
+        "persistence is disabled",
+        params.path, first.message, moved_to, fresh.message);
     return fresh;
   }
   // Keep what can be verified: rows of the old file whose checksums still match.
   std::unique_ptr<Database> old;
+  std::string salvage = "nothing could be read from it";
   if (Database::open_read_only(moved_to, old).is_ok() && old != nullptr) {
     std::uint64_t rows = 0;
     if (Status s = db->copy_verified_rows_from(*old, rows); s.is_ok()) {
       report.rows_salvaged = rows;
-      spdlog::warn("store: copied {} verified rows from {} into the fresh file", rows, moved_to);
+      salvage = std::to_string(rows) + " verified rows copied into the fresh file";
     } else {
-      spdlog::warn("store: nothing salvaged from {}: {}", moved_to, s.message);
+      salvage = "nothing salvaged: " + s.message;
     }
   }
+  spdlog::error("store: {} was unusable ({}); moved it aside to {} and started a fresh file; {}", params.path,
+                first.message, moved_to, salvage);
   report.created = true;
   out = std::move(db);
   return Status::ok();

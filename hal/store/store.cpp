@@ -49,10 +49,6 @@ std::unique_ptr<Store> Store::open(StoreParams params, Status& status, OpenRepor
   store->next_game_id_.store(max_id + 1, std::memory_order_relaxed);
   store->pending_cases_.reserve(store->params_.max_cases_per_evaluation);
   store->pending_path_.reserve(store->params_.max_path_samples_per_game);
-  if (report.moved_aside) {
-    spdlog::warn("store: {} started fresh after moving a damaged file to {} ({} rows kept)",
-                 store->params_.database.path, report.moved_to, report.rows_salvaged);
-  }
   if (report.games_marked_abandoned > 0) {
     spdlog::info("store: {} game(s) interrupted by a stop were marked abandoned",
                  report.games_marked_abandoned);
