@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/config/config.hpp"
+#include "app/game_store/game_recorder.hpp"
 #include "app/logging/logging.hpp"
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/control_server.hpp"
@@ -25,6 +26,7 @@
 #include "app/robogame/service_loop.hpp"
 #include "hal/clock/monotonic_clock.hpp"
 #include "hal/clock/periodic_timer.hpp"
+#include "hal/clock/wall_clock.hpp"
 #include "hal/systemd/service_notifier.hpp"
 
 namespace {
@@ -69,6 +71,8 @@ void print_usage(std::FILE* out) {
       "  --builtin-world    run against a built-in minimal world instead of the robot's devices\n"
       "                     (no laser returns, no person: the loop, timing and shutdown run, the\n"
       "                     robot stays still)\n"
+      "  --builtin-player   the built-in world with a scripted player who takes the ball and hands\n"
+      "                     it back: real games, kept in the store ([store] path)\n"
       "  --duration SEC     stop after SEC seconds (default: run until SIGINT/SIGTERM)\n"
       "  --version          print the version\n"
       "\n"
@@ -79,6 +83,7 @@ struct Options {
   std::string config_path;
   bool check_config = false;
   bool builtin_world = false;
+  bool builtin_player = false;
   std::optional<std::string> log_level;
   std::optional<double> duration_s;
 };
@@ -104,6 +109,9 @@ std::optional<int> parse_options(int argc, char** argv, Options& opt) {
       opt.check_config = true;
     } else if (arg == "--builtin-world") {
       opt.builtin_world = true;
+    } else if (arg == "--builtin-player") {
+      opt.builtin_world = true;
+      opt.builtin_player = true;
     } else if (arg == "--log-level") {
       const char* v = value(arg);
       if (v == nullptr) {
@@ -200,7 +208,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  app::BuiltinWorld world;
+  app::BuiltinPlayerParams player;
+  player.enabled = opt.builtin_player;
+  app::BuiltinWorld world(player);
   app::RobotDevicesParams device_params;
   device_params.can = cfg.can;
   device_params.drives = cfg.drives;
@@ -216,10 +226,22 @@ int main(int argc, char** argv) {
     }
     devices = &robot;
   }
+  // The store: the case base and the game history in [store] path (the unit's StateDirectory). A file
+  // that cannot be used is logged by the store and the robot plays on without persistence.
+  app::GameRecorderParams recorder_params;
+  recorder_params.store = cfg.store;
+  const std::int64_t wall_offset_ns = hal::wall_clock_ns() - core::to_ns(hal::monotonic_now());
+  const auto recorder = app::GameRecorder::open(recorder_params, wall_offset_ns, [](store::GameId id) {
+    spdlog::info("committed game {}", id);  // on the store's writer thread, once the game is durable
+  });
   app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, *devices,
-                        {&notifier, &operator_state});
+                        {&notifier, &operator_state, recorder.get()});
+  recorder->load(loop.controller());
+  recorder->start();
   spdlog::info("robogame {}: model {}, {}", ROBOGAME_VERSION, cfg.robot.model,
-               opt.builtin_world ? "built-in world" : "robot devices");
+               opt.builtin_player  ? "built-in world with a scripted player"
+               : opt.builtin_world ? "built-in world"
+                                   : "robot devices");
   apply_realtime(cfg.loop);
   // The devices are up: from here systemd counts the service as started (Type=notify).
   notifier.notify_ready();
@@ -241,6 +263,8 @@ int main(int argc, char** argv) {
           "drives: no timer for the orderly stop ({}); the drives' own heartbeat timeout stops them", error);
     }
   }
+  // Everything queued reaches the file (a game under way is stored as abandoned) before the exit.
+  recorder->close(hal::monotonic_now(), loop.controller().case_base());
   control.stop();
   if (code != 0) {
     spdlog::error("loop: {}", error);

@@ -16,7 +16,8 @@ ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
       controller_(controller_params),
       devices_(devices),
       notifier_(links.notifier),
-      operator_state_(links.operator_state) {
+      operator_state_(links.operator_state),
+      recorder_(links.recorder) {
   stats_.period = period_;
 }
 
@@ -34,6 +35,9 @@ void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint6
     outputs_.stop_reasons |= kStopOperator;
   }
   devices_.write(now, outputs_);
+  if (recorder_ != nullptr) {
+    recorder_->record(inputs_, outputs_, controller_);  // after the setpoints are out: never blocks
+  }
   const core::TimePoint done = hal::monotonic_now();
   const core::Duration work = done - now;
   stats_.record(work, core::age(now, deadline), missed);
@@ -71,6 +75,9 @@ void ServiceLoop::log_health() const {
       std::chrono::duration_cast<std::chrono::microseconds>(stats_.max_lateness()).count(),
       outputs_.stop_reasons);
   devices_.log_health();
+  if (recorder_ != nullptr) {
+    recorder_->log_health();
+  }
 }
 
 int ServiceLoop::run(const std::atomic<bool>& stop, std::optional<core::Duration> duration,

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "app/game_store/game_recorder.hpp"
 #include "app/robogame/devices.hpp"
 #include "app/robogame/operator_state.hpp"
 #include "app/robogame/tick_stats.hpp"
@@ -22,6 +23,7 @@ inline constexpr std::uint32_t kStopOperator = 1U << 31;
 struct ServiceLoopLinks {
   hal::ServiceNotifier* notifier = nullptr;  // systemd watchdog pings
   OperatorState* operator_state = nullptr;   // requests from the control socket, status snapshots back
+  GameRecorder* recorder = nullptr;          // the game's events go to the store after every tick
 };
 
 struct ServiceLoopParams {
@@ -49,6 +51,8 @@ class ServiceLoop {
 
   const TickStats& stats() const { return stats_; }
   const controller::Outputs& last_outputs() const { return outputs_; }
+  // The core, for start-up work before the first tick (loading the stored case base).
+  controller::Controller& controller() { return controller_; }
   std::uint64_t watchdog_pings() const { return watchdog_pings_; }
   core::Duration period() const { return period_; }
 
@@ -65,6 +69,7 @@ class ServiceLoop {
   bool previous_overran_ = false;
   hal::ServiceNotifier* notifier_;
   OperatorState* operator_state_;
+  GameRecorder* recorder_;
   core::TimePoint next_watchdog_{};
   std::uint64_t watchdog_pings_ = 0;
 };

@@ -1,2 +1,2 @@
-add_library(robogame_hal_clock STATIC periodic_timer.cpp)
+add_library(robogame_hal_clock STATIC periodic_timer.cpp wall_clock.cpp)
 target_link_libraries(robogame_hal_clock PUBLIC robogame_core PRIVATE robogame_warnings)

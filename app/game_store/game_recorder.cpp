@@ -1,0 +1,264 @@
+#include "app/game_store/game_recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+#include "firmware/perception/tracker.hpp"
+
+namespace robogame::app {
+
+namespace {
+
+store::GameResult stored_result(game::Result r) {
+  switch (r) {
+    case game::Result::kPositive:
+      return store::GameResult::kPositive;
+    case game::Result::kNegative:
+      return store::GameResult::kNegative;
+    case game::Result::kAbandoned:
+    case game::Result::kNone:
+      break;
+  }
+  return store::GameResult::kAbandoned;
+}
+
+}  // namespace
+
+GameRecorder::GameRecorder(const GameRecorderParams& params, std::int64_t wall_offset_ns)
+    : params_(params), wall_offset_ns_(wall_offset_ns) {}
+
+GameRecorder::~GameRecorder() = default;
+
+std::unique_ptr<GameRecorder> GameRecorder::open(const GameRecorderParams& params,
+                                                 std::int64_t wall_offset_ns, DurableCallback on_durable) {
+  std::unique_ptr<GameRecorder> r(new GameRecorder(params, wall_offset_ns));
+  store::StoreParams sp = params.store;
+  sp.on_game_durable = std::move(on_durable);
+  store::Status status;
+  store::OpenReport report;
+  // The store logs a disabled store and a moved-aside file itself, one line each.
+  r->store_ = store::Store::open(std::move(sp), status, report);
+  r->disabled_ = !status.is_ok();
+  const std::size_t cases = std::max<std::size_t>(params.store.max_cases_per_evaluation, 1);
+  r->changes_.resize(cases);
+  r->updates_.resize(cases);
+  return r;
+}
+
+std::size_t GameRecorder::load(controller::Controller& controller) {
+  if (disabled_ || !store_) {
+    return 0;
+  }
+  cbr::CaseBase& base = controller.case_base();
+  std::vector<cbr::Case> arena(base.capacity() - base.size());
+  std::size_t count = 0;
+  std::size_t total = 0;
+  const store::Status s = store_->load_cases(0, arena, count, total);
+  if (!s.is_ok()) {
+    spdlog::error("store: cannot load the case base: {}; starting with an empty one", s.message);
+    return 0;
+  }
+  std::size_t loaded = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (base.load(arena[i]) == cbr::LoadStatus::kOk) {
+      ++loaded;
+    }
+  }
+  // The controller's game ids continue after the stored games (the store's next free id).
+  const store::GameId next = store_->reserve_game_id();
+  controller.game().set_next_game_id(static_cast<std::uint32_t>(next));
+  spdlog::info("store: {}: {} cases loaded, next game {}", params_.store.database.path, loaded, next);
+  if (total > count || loaded < count) {
+    spdlog::warn("store: {} of {} stored cases did not fit or were refused by the case base (capacity {})",
+                 total - loaded, total, base.capacity());
+  }
+  return loaded;
+}
+
+void GameRecorder::start() {
+  if (store_) {
+    store_->start();
+  }
+}
+
+void GameRecorder::count(store::SubmitResult r) {
+  if (r != store::SubmitResult::kQueued) {
+    ++counters_.refused;
+  }
+}
+
+std::int32_t GameRecorder::game_ms(core::TimePoint t) const {
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(t - game_start_).count();
+  return static_cast<std::int32_t>(std::clamp<std::int64_t>(ms, 0, INT32_MAX));
+}
+
+void GameRecorder::record(const controller::Inputs& in, const controller::Outputs& out,
+                          controller::Controller& controller) {
+  if (!store_) {
+    return;  // closed
+  }
+  for (const game::GameEvent& e : out.events) {
+    switch (e.kind) {
+      case game::EventKind::kGameStarted:
+        on_game_started(e);
+        break;
+      case game::EventKind::kPeriodEnded:
+        on_period_ended(e, controller.case_base());
+        break;
+      case game::EventKind::kGameEnded:
+        on_game_ended(e, e.result);
+        break;
+      default:
+        break;
+    }
+  }
+  sample_path(in, out, controller);
+}
+
+void GameRecorder::on_game_started(const game::GameEvent& e) {
+  if (in_game_) {
+    // A start without the previous end (the controller never does this): close the old one first.
+    on_game_ended(e, game::Result::kAbandoned);
+  }
+  in_game_ = true;
+  game_start_ = e.time;
+  next_path_ = e.time;
+  periods_ = 0;
+  path_count_ = 0;
+  game_ = store::StoredGame{};
+  game_.id = e.game_id;
+  game_.player = e.player;
+  game_.start_wall_ns = wall_ns(e.time);
+  game_.psi_start = e.psi;
+  last_psi_ = e.psi;
+  ++counters_.games_started;
+  count(store_->submit_game_start(game_));
+}
+
+std::size_t GameRecorder::drain_changes(cbr::CaseBase& cases, core::TimePoint t) {
+  // Every pending change up to the buffer: the rest stays pending in the case base for the next period.
+  // Removals (evictions) are not stored: the store keeps the cases it has (docs/storage.md).
+  std::size_t n = 0;
+  while (n < updates_.size()) {
+    const std::size_t got =
+        cases.export_changes(std::span<cbr::CaseChange>(changes_.data(), updates_.size() - n));
+    if (got == 0) {
+      break;
+    }
+    for (std::size_t i = 0; i < got; ++i) {
+      if (changes_[i].kind == cbr::CaseChange::Kind::kUpsert) {
+        updates_[n++] = store::CaseUpdate{changes_[i].value, wall_ns(t)};
+      }
+    }
+  }
+  if (cases.pending_changes() > 0) {
+    ++counters_.cases_deferred;
+  }
+  counters_.case_updates += n;
+  return n;
+}
+
+void GameRecorder::on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases) {
+  const std::size_t n = drain_changes(cases, e.time);
+  const store::GameId id = in_game_ ? game_.id : e.game_id;
+  const store::PsiSample psi{e.period > 0 ? e.period - 1 : 0, in_game_ ? game_ms(e.time) : 0, e.psi};
+  periods_ = std::max(periods_, e.period);
+  last_psi_ = e.psi;
+  ++counters_.evaluations;
+  count(store_->submit_evaluation(id, psi, std::span<const store::CaseUpdate>(updates_.data(), n)));
+}
+
+void GameRecorder::on_game_ended(const game::GameEvent& e, game::Result result) {
+  if (!in_game_) {
+    return;
+  }
+  flush_path();
+  game_.end_wall_ns = wall_ns(e.time);
+  game_.duration_ns = core::to_ns(e.time) - core::to_ns(game_start_);
+  game_.result = stored_result(result);
+  game_.evaluation_periods = e.kind == game::EventKind::kGameEnded ? e.count : periods_;
+  game_.psi_end = e.psi;
+  in_game_ = false;
+  ++counters_.games_ended;
+  count(store_->submit_game_end(game_));
+}
+
+void GameRecorder::sample_path(const controller::Inputs& in, const controller::Outputs& out,
+                               const controller::Controller& controller) {
+  if (!in_game_ || in.now < next_path_) {
+    return;
+  }
+  next_path_ = in.now + params_.path_interval;
+  store::PathSample& s = path_[path_count_++];
+  s = store::PathSample{};
+  s.t_ms = game_ms(in.now);
+  const perception::PersonEstimate* person = in.person != nullptr ? in.person : controller.tracker().player();
+  if (out.telemetry.person_present && person != nullptr) {
+    s.person_x = static_cast<float>(person->position.x);
+    s.person_y = static_cast<float>(person->position.y);
+  }
+  s.robot_x = static_cast<float>(in.odometry.position.x);
+  s.robot_y = static_cast<float>(in.odometry.position.y);
+  s.robot_heading = static_cast<float>(in.odometry.heading);
+  ++counters_.path_samples;
+  if (path_count_ == path_.size()) {
+    flush_path();
+  }
+}
+
+void GameRecorder::flush_path() {
+  if (path_count_ > 0) {
+    count(store_->submit_path(game_.id, std::span<const store::PathSample>(path_.data(), path_count_)));
+    path_count_ = 0;
+  }
+}
+
+bool GameRecorder::close(core::TimePoint now, cbr::CaseBase& cases) {
+  if (!store_) {
+    return true;
+  }
+  if (in_game_) {
+    game::GameEvent end;
+    end.kind = game::EventKind::kStateChanged;  // not a controller game end: periods come from the count
+    end.time = now;
+    end.psi = last_psi_;
+    on_game_ended(end, game::Result::kAbandoned);
+  }
+  // Cases made since the last period end (a game cut short) are kept too, in a transaction of their own.
+  if (const std::size_t n = drain_changes(cases, now); n > 0) {
+    count(store_->submit_evaluation(0, store::PsiSample{},
+                                    std::span<const store::CaseUpdate>(updates_.data(), n)));
+  }
+  bool drained = true;
+  if (!disabled_) {
+    store_->start();  // a store never started still commits what was queued
+    drained = store_->wait_idle(params_.close_timeout);
+    if (!drained) {
+      spdlog::error("store: the writer did not commit everything within {} ms; the rest is lost",
+                    params_.close_timeout.count());
+    }
+  }
+  const store::StoreCounters c = store_->counters();
+  spdlog::info("store: closed: {} games durable, {} events lost, {} refused", c.games_durable, c.events_lost,
+               counters_.refused);
+  store_.reset();  // joins the writer after the queue is empty
+  return drained;
+}
+
+store::StoreCounters GameRecorder::store_counters() const {
+  return store_ ? store_->counters() : store::StoreCounters{};
+}
+
+void GameRecorder::log_health() const {
+  const store::StoreCounters c = store_counters();
+  spdlog::info(
+      "store: {} games_started={} games_durable={} evaluations={} case_updates={} path_samples={} refused={} "
+      "queue_full={} commit_failures={} events_lost={} cases_dropped={} path_dropped={} bytes_written={}",
+      disabled_ ? "disabled" : "ok", counters_.games_started, c.games_durable, counters_.evaluations,
+      counters_.case_updates, counters_.path_samples, counters_.refused, c.queue_full, c.commit_failures,
+      c.events_lost, c.cases_dropped, c.path_samples_dropped, c.bytes_written);
+}
+
+}  // namespace robogame::app

@@ -1,0 +1,121 @@
+#pragma once
+// The game's persistence as the service and the simulator both use it: the one piece of code between the
+// controller's game events and hal/store.
+//   open   the store at [store] path (checks, migrations; a damaged file is moved aside by the store with
+//          one log line and the game starts from an empty base; a store that cannot open at all disables
+//          persistence and the game goes on without it)
+//   load   the stored case base into the controller's fixed arena; game ids continue after the stored ones
+//   record once per tick after Controller::step: game start, one evaluation per period (the case updates
+//          drained from the case base and the PSI), path samples while a game runs, game end. Never blocks,
+//          never allocates: a submission the store's queue refuses is counted, not waited for.
+//   close  a game still running is ended as abandoned (the operator stopped it); everything queued is
+//          committed, then the store is closed.
+// on_durable(id) is called on the store's writer thread once game `id` is committed (docs/storage.md,
+// invariant A): the service logs `committed game ID`, the simulator prints it.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "firmware/controller/controller.hpp"
+#include "hal/store/store.hpp"
+
+namespace robogame::app {
+
+struct GameRecorderParams {
+  store::StoreParams store;  // its on_game_durable is set by the recorder
+  // One path sample (person and robot) per interval while a game runs; 0.5 s matches the store's
+  // max_path_samples_per_game of 7200 for an hour.
+  core::Duration path_interval = core::from_seconds(0.5);
+  // How long close() waits for the writer to commit what is queued.
+  std::chrono::milliseconds close_timeout{10000};
+};
+
+struct GameRecorderCounters {
+  std::uint64_t games_started = 0;
+  std::uint64_t games_ended = 0;
+  std::uint64_t evaluations = 0;
+  std::uint64_t case_updates = 0;    // handed to the store with the evaluations
+  std::uint64_t path_samples = 0;    // taken (handed to the store in batches)
+  std::uint64_t refused = 0;         // submissions the store refused: queue full, disabled or invalid
+  std::uint64_t cases_deferred = 0;  // periods that left changes in the case base for the next one
+};
+
+class GameRecorder {
+ public:
+  using DurableCallback = std::function<void(store::GameId)>;
+
+  // Opens the store. `wall_offset_ns` turns the controller's time into wall time (UTC ns since the epoch)
+  // for the stored rows: wall = offset + to_ns(t). Returns a recorder in any case; when the store could not
+  // be opened (logged by the store at error level) it is disabled and every submission is counted as
+  // refused. Never throws.
+  static std::unique_ptr<GameRecorder> open(const GameRecorderParams& params, std::int64_t wall_offset_ns,
+                                            DurableCallback on_durable);
+  ~GameRecorder();
+  GameRecorder(const GameRecorder&) = delete;
+  GameRecorder& operator=(const GameRecorder&) = delete;
+
+  // Start-up, before start() and the first tick: copies the stored cases of every player into the
+  // controller's case base and makes its game ids continue after the stored ones. Logs one line. Returns
+  // the number of cases loaded (0 when the store is disabled or empty).
+  std::size_t load(controller::Controller& controller);
+  // Starts the store's writer thread. Returns nothing; a disabled store stays disabled.
+  void start();
+
+  // One tick, after Controller::step with `in` and `out`: submits this tick's game events and path sample.
+  // Never blocks, never allocates, never fails (refusals are counted).
+  void record(const controller::Inputs& in, const controller::Outputs& out,
+              controller::Controller& controller);
+
+  // Ends a running game as abandoned at `now`, submits the case changes still pending in `cases` (made
+  // since the last period end), lets the writer commit everything queued (at most params.close_timeout)
+  // and closes the store. Returns true when the queue was drained in time (events the store gave up on are
+  // in its counters); false when it timed out. Later calls do nothing.
+  bool close(core::TimePoint now, cbr::CaseBase& cases);
+
+  bool enabled() const { return !disabled_; }
+  // Store counters (zeros after close()). Any thread.
+  store::StoreCounters store_counters() const;
+  const GameRecorderCounters& counters() const { return counters_; }
+  // One `store:` log line: games, evaluations, queue refusals, commit failures, lost events. Async log.
+  void log_health() const;
+
+ private:
+  GameRecorder(const GameRecorderParams& params, std::int64_t wall_offset_ns);
+  std::int64_t wall_ns(core::TimePoint t) const { return wall_offset_ns_ + core::to_ns(t); }
+  std::int32_t game_ms(core::TimePoint t) const;
+  void count(store::SubmitResult r);
+  void on_game_started(const game::GameEvent& e);
+  std::size_t drain_changes(cbr::CaseBase& cases, core::TimePoint t);
+  void on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases);
+  void on_game_ended(const game::GameEvent& e, game::Result result);
+  void sample_path(const controller::Inputs& in, const controller::Outputs& out,
+                   const controller::Controller& controller);
+  void flush_path();
+
+  GameRecorderParams params_;
+  std::int64_t wall_offset_ns_;
+  std::unique_ptr<store::Store> store_;
+  bool disabled_ = false;
+
+  // The game being played (in_game_), as it will be stored.
+  bool in_game_ = false;
+  store::StoredGame game_{};
+  core::TimePoint game_start_{};
+  core::TimePoint next_path_{};
+  std::uint32_t periods_ = 0;
+  float last_psi_ = 0.5F;
+
+  // Buffers sized at open: the loop side never allocates.
+  std::vector<cbr::CaseChange> changes_;
+  std::vector<store::CaseUpdate> updates_;
+  std::array<store::PathSample, store::Store::kPathSamplesPerMessage> path_{};
+  std::size_t path_count_ = 0;
+
+  GameRecorderCounters counters_;
+};
+
+}  // namespace robogame::app

@@ -1,0 +1,287 @@
+// The store glue (app/game_store) in the service's loop: ServiceLoop ticks with a synthetic clock against
+// the built-in world's scripted player, so that real games are played by the real controller; the store
+// is a real SQLite file in a temporary folder. What is asserted is what the database holds afterwards,
+// read back through hal/store, against what the on_durable callback reported.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include "app/game_store/game_recorder.hpp"
+#include "app/robogame/builtin_world.hpp"
+#include "app/robogame/service_loop.hpp"
+#include "hal/store/database.hpp"
+#include "test/support/alloc_counter.hpp"
+
+namespace robogame::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::path(::testing::TempDir()) /
+            ("robogame_recorder_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+// What the database holds, read back through hal/store.
+struct Stored {
+  std::vector<store::StoredGame> games;
+  std::size_t cases = 0;
+  std::vector<std::size_t> psi_samples;   // per game
+  std::vector<std::size_t> path_samples;  // per game
+};
+
+Stored read_back(const std::string& path) {
+  Stored s;
+  std::unique_ptr<store::Database> db;
+  const store::Status st = store::Database::open_read_only(path, db);
+  EXPECT_TRUE(st.is_ok()) << st.message;
+  if (!st.is_ok()) {
+    return s;
+  }
+  EXPECT_TRUE(db->for_each_game(0, [&](const store::StoredGame& g) { s.games.push_back(g); }).is_ok());
+  EXPECT_TRUE(db->for_each_case([&](const store::CaseUpdate&) { ++s.cases; }).is_ok());
+  for (const store::StoredGame& g : s.games) {
+    std::vector<store::PsiSample> psi;
+    std::vector<store::PathSample> samples;
+    EXPECT_TRUE(db->psi_history(g.id, psi).is_ok());
+    EXPECT_TRUE(db->path(g.id, samples).is_ok());
+    s.psi_samples.push_back(psi.size());
+    s.path_samples.push_back(samples.size());
+  }
+  return s;
+}
+
+// The service's loop with the scripted player and a recorder, stepped with a synthetic clock.
+class RecordedService {
+ public:
+  explicit RecordedService(const std::string& db_path) {
+    GameRecorderParams params;
+    params.store.database.path = db_path;
+    recorder_ = GameRecorder::open(params, 1'700'000'000'000'000'000, [this](store::GameId id) {
+      std::lock_guard lock(mutex_);
+      committed_.push_back(id);
+    });
+    BuiltinPlayerParams player;
+    player.enabled = true;
+    world_ = std::make_unique<BuiltinWorld>(player);
+    loop_ = std::make_unique<ServiceLoop>(ServiceLoopParams{50.0, 3600.0}, controller::ControllerParams{},
+                                          *world_, ServiceLoopLinks{nullptr, nullptr, recorder_.get()});
+    loaded_ = recorder_->load(loop_->controller());
+  }
+
+  void tick() {
+    loop_->tick(now_, now_, 0);
+    now_ += loop_->period();
+  }
+  // Ticks until `n` games have ended in all (the player handed the ball back and the game, after its cup
+  // settle time, saw it). Returns whether they did.
+  bool play_games(std::uint64_t n) {
+    for (int i = 0; i < 200'000 && recorder_->counters().games_ended < n; ++i) {
+      tick();
+    }
+    return recorder_->counters().games_ended >= n;
+  }
+  bool run_until_state(game::State s) {
+    for (int i = 0; i < 50'000 && loop_->last_outputs().telemetry.state != s; ++i) {
+      tick();
+    }
+    return loop_->last_outputs().telemetry.state == s;
+  }
+  std::vector<store::GameId> committed() {
+    std::lock_guard lock(mutex_);
+    return committed_;
+  }
+
+  std::unique_ptr<GameRecorder> recorder_;
+  std::unique_ptr<BuiltinWorld> world_;
+  std::unique_ptr<ServiceLoop> loop_;
+  std::size_t loaded_ = 0;
+  core::TimePoint now_ = core::time_from_ns(1'000'000'000);
+
+ private:
+  std::mutex mutex_;
+  std::vector<store::GameId> committed_;
+};
+
+TEST(GameRecorder, TheGamesInTheDatabaseAreExactlyTheOnesReportedCommitted) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  std::vector<store::GameId> committed;
+  std::size_t cases_in_base = 0;
+  {
+    RecordedService service(path);
+    EXPECT_EQ(service.loaded_, 0U);
+    service.recorder_->start();
+    // Three games: won in the first period, after one lost period, after two lost periods.
+    ASSERT_TRUE(service.play_games(3));
+    // A fourth game under way when the service stops: stored as abandoned.
+    ASSERT_TRUE(service.run_until_state(game::State::kEvaluate));
+    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller().case_base()));
+    committed = service.committed();
+    cases_in_base = service.loop_->controller().case_base().size();
+    const GameRecorderCounters& c = service.recorder_->counters();
+    EXPECT_EQ(c.games_started, 4U);
+    EXPECT_EQ(c.games_ended, 4U);
+    EXPECT_EQ(c.refused, 0U);
+    EXPECT_GT(c.case_updates, 0U);
+  }
+  const Stored s = read_back(path);
+  std::vector<store::GameId> stored;
+  for (const store::StoredGame& g : s.games) {
+    stored.push_back(g.id);
+  }
+  std::sort(committed.begin(), committed.end());
+  EXPECT_EQ(stored, committed);
+  ASSERT_EQ(s.games.size(), 4U);
+  EXPECT_EQ(stored, (std::vector<store::GameId>{1, 2, 3, 4}));
+  const store::GameResult positive = store::GameResult::kPositive;
+  EXPECT_EQ(s.games[0].result, positive);
+  EXPECT_EQ(s.games[1].result, positive);
+  EXPECT_EQ(s.games[2].result, positive);
+  EXPECT_EQ(s.games[3].result, store::GameResult::kAbandoned);
+  // Periods played: the hold times of the scripted player (5 s, 25 s, 45 s against 20 s periods).
+  EXPECT_EQ(s.games[0].evaluation_periods, 1U);
+  EXPECT_EQ(s.games[1].evaluation_periods, 2U);
+  EXPECT_EQ(s.games[2].evaluation_periods, 3U);
+  EXPECT_EQ(s.psi_samples[0], 1U);
+  EXPECT_EQ(s.psi_samples[1], 2U);
+  EXPECT_EQ(s.psi_samples[2], 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GT(s.path_samples[i], 10U) << "game " << i + 1;
+    EXPECT_GT(s.games[i].duration_ns, 0) << "game " << i + 1;
+    EXPECT_GE(s.games[i].end_wall_ns, s.games[i].start_wall_ns);
+  }
+  // Every case the controller learnt is stored (no eviction in a base this size).
+  EXPECT_GT(s.cases, 0U);
+  EXPECT_EQ(s.cases, cases_in_base);
+}
+
+TEST(GameRecorder, ASecondStartLoadsTheCaseBaseAndContinuesTheGameIds) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  std::vector<cbr::Case> first_cases;
+  {
+    RecordedService service(path);
+    service.recorder_->start();
+    ASSERT_TRUE(service.play_games(2));
+    ASSERT_TRUE(service.run_until_state(game::State::kRoam));
+    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller().case_base()));
+    const auto cases = service.loop_->controller().case_base().cases();
+    first_cases.assign(cases.begin(), cases.end());
+    EXPECT_EQ(service.committed(), (std::vector<store::GameId>{1, 2}));
+  }
+  ASSERT_FALSE(first_cases.empty());
+  RecordedService second(path);
+  EXPECT_EQ(second.loaded_, first_cases.size());
+  const cbr::CaseBase& base = second.loop_->controller().case_base();
+  ASSERT_EQ(base.size(), first_cases.size());
+  auto by_id = [](const cbr::Case& a, const cbr::Case& b) { return a.id < b.id; };
+  std::vector<cbr::Case> reloaded(base.cases().begin(), base.cases().end());
+  std::sort(reloaded.begin(), reloaded.end(), by_id);
+  std::sort(first_cases.begin(), first_cases.end(), by_id);
+  for (std::size_t i = 0; i < reloaded.size(); ++i) {
+    EXPECT_EQ(reloaded[i].id, first_cases[i].id);
+    EXPECT_EQ(reloaded[i].psi, first_cases[i].psi);  // bit-exact
+    EXPECT_EQ(reloaded[i].x, first_cases[i].x);
+    EXPECT_EQ(reloaded[i].visits, first_cases[i].visits);
+  }
+  second.recorder_->start();
+  ASSERT_TRUE(second.play_games(1));
+  ASSERT_TRUE(second.run_until_state(game::State::kRoam));
+  EXPECT_TRUE(second.recorder_->close(second.now_, second.loop_->controller().case_base()));
+  EXPECT_EQ(second.committed(), (std::vector<store::GameId>{3}));
+  EXPECT_EQ(read_back(path).games.size(), 3U);
+}
+
+TEST(GameRecorder, ADamagedFileIsMovedAsideWithOneLogLineAndTheGameStartsEmpty) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << std::string(4096, 'x');
+  }
+  std::ostringstream log;
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("capture", std::make_shared<spdlog::sinks::ostream_sink_mt>(log)));
+  {
+    RecordedService service(path);
+    EXPECT_TRUE(service.recorder_->enabled());
+    EXPECT_EQ(service.loaded_, 0U);
+    EXPECT_EQ(service.loop_->controller().case_base().size(), 0U);
+    service.recorder_->start();
+    ASSERT_TRUE(service.play_games(1));
+    ASSERT_TRUE(service.run_until_state(game::State::kRoam));
+    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller().case_base()));
+    EXPECT_EQ(service.committed(), (std::vector<store::GameId>{1}));
+  }
+  spdlog::set_default_logger(previous);
+  std::size_t moved_lines = 0;
+  std::size_t error_lines = 0;
+  std::istringstream lines(log.str());
+  for (std::string line; std::getline(lines, line);) {
+    moved_lines += line.find("moved it aside to") != std::string::npos ? 1 : 0;
+    error_lines += line.find("[error]") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(moved_lines, 1U) << log.str();
+  EXPECT_EQ(error_lines, 1U) << log.str();
+  std::size_t aside = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("robogame.db.corrupt-", 0) == 0 && name.find("-wal") == std::string::npos) {
+      ++aside;
+      EXPECT_EQ(fs::file_size(entry.path()), 4096U) << "the damaged file, as it was";
+    }
+  }
+  EXPECT_EQ(aside, 1U);
+  EXPECT_EQ(read_back(path).games.size(), 1U);
+}
+
+TEST(GameRecorder, RecordingAGameAllocatesNothing) {
+  TempDir dir;
+  RecordedService service(dir.file("robogame.db"));
+  service.tick();  // first tick: start-up work allowed
+  std::size_t allocations = 0;
+  {
+    // The store is not started yet: its writer thread (which allocates) does not run, and the events of
+    // one game fit in its queue.
+    test::AllocationScope scope;
+    if (!service.play_games(1)) {
+      ADD_FAILURE() << "no game";
+    }
+    allocations = scope.allocations();
+  }
+  EXPECT_EQ(allocations, 0U);
+  EXPECT_EQ(service.recorder_->counters().games_ended, 1U);
+  EXPECT_EQ(service.recorder_->counters().refused, 0U);
+  EXPECT_TRUE(service.recorder_->close(
+      service.now_, service.loop_->controller().case_base()));  // starts the writer, commits, closes
+  EXPECT_EQ(service.committed(), (std::vector<store::GameId>{1}));
+}
+
+}  // namespace
+}  // namespace robogame::app
