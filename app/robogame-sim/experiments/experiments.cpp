@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "app/game_store/game_recorder.hpp"
 #include "app/robogame-sim/experiments/game_probe.hpp"
 #include "app/robogame-sim/experiments/output.hpp"
 #include "app/robogame-sim/experiments/session.hpp"
 #include "app/robogame-sim/sim/scene.hpp"
 #include "firmware/cbr/case_base.hpp"
+#include "hal/clock/wall_clock.hpp"
 #ifdef ROBOGAME_SIM_HAVE_FIELD
 #include "firmware/field/potential_field.hpp"
 #endif
@@ -415,13 +417,33 @@ int run_field(const Options& o) {
 #endif
 }
 
+// Opens the store at `path` for play --db, loads its case base into the controller and starts the writer.
+// Each durable game prints `committed game ID` on its own line on stdout (from the writer thread; one
+// printf call per line, so it never interleaves with the status lines). Returns the recorder, or nullptr
+// (with the reason on stderr) when the file cannot be used.
+std::unique_ptr<app::GameRecorder> open_recorder(const std::string& path, controller::Controller& ctrl) {
+  app::GameRecorderParams params;
+  params.store.database.path = path;
+  // Simulated time starts at 0: the rows get wall times from the start of this run.
+  auto recorder = app::GameRecorder::open(params, hal::wall_clock_ns(), [](store::GameId id) {
+    std::printf("committed game %llu\n", static_cast<unsigned long long>(id));
+    std::fflush(stdout);
+  });
+  if (!recorder->enabled()) {
+    std::fprintf(stderr, "robogame-sim: %s: the store could not be opened (see the log line above)\n",
+                 path.c_str());
+    return nullptr;
+  }
+  const std::size_t loaded = recorder->load(ctrl);
+  std::printf("store %s: %zu cases loaded, mean PSI %.2f\n", path.c_str(), loaded,
+              ctrl.case_base().mean_psi());
+  recorder->start();
+  return recorder;
+}
+
 int run_play(const Options& o) {
   Scene scene;
   if (!load_scene(o, scene) || !prepare_out(o)) {
-    return 1;
-  }
-  if (!o.db.empty()) {
-    std::fprintf(stderr, "robogame-sim: play --db needs hal/store, which this build does not have yet\n");
     return 1;
   }
   const PlayerPreset preset = o.player.value_or(PlayerPreset::kImproving);
@@ -434,11 +456,20 @@ int run_play(const Options& o) {
   g.learning_rate = o.learning_rate;
   g.seed = o.seed;
   auto ctrl = make_controller(g, *cases);
+  // --db: the case base and the game history live in a store file, through the service's own glue.
+  std::unique_ptr<app::GameRecorder> recorder;
+  if (!o.db.empty()) {
+    recorder = open_recorder(o.db, *ctrl);
+    if (!recorder) {
+      return 1;
+    }
+  }
   SessionPlan plan;
   plan.preset = preset;
   plan.games = games;
   plan.seed = o.seed;
   plan.max_sim_s = kMaxSessionS;
+  plan.linger_s = recorder ? 1.0 : 0.0;
   Session session(scene, world_params(g), plan, *ctrl);
   std::ostringstream csv;
   csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game\n";
@@ -448,7 +479,12 @@ int run_play(const Options& o) {
   double next_sample = 0.0;
   double taken_at = 0.0;
   int returned = 0;
+  core::TimePoint last_now{};
   const SessionResult r = session.run([&](const TickView& v) {
+    if (recorder) {
+      recorder->record(v.in, v.out, *ctrl);
+      last_now = v.in.now;
+    }
     const double t = v.world.time_s();
     if (v.events.ball_taken)
       taken_at = t;
@@ -478,6 +514,10 @@ int run_play(const Options& o) {
           std::string(phase_name(v.world.player().phase())).c_str(), v.game.periods_won, v.game.periods_lost);
     }
   });
+  if (recorder && !recorder->close(last_now, ctrl->case_base())) {
+    std::fprintf(stderr, "robogame-sim: %s: not every game could be committed\n", o.db.c_str());
+    return 1;
+  }
   JsonObject j;
   j.string("player", std::string(preset_name(preset)))
       .integer("seed", static_cast<long long>(o.seed))

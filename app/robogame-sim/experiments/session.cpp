@@ -15,7 +15,8 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
   controller::Outputs out;
   const auto wall_start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  while (r.games_done < plan_.games) {
+  double linger_until = 0.0;
+  while (r.games_done < plan_.games || world_.time_s() < linger_until) {
     if (world_.time_s() >= plan_.max_sim_s) {
       r.cut_short = true;
       break;
@@ -32,11 +33,14 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
     }
     if (ev.ball_returned) {
       ++r.games_done;
+      if (r.games_done == plan_.games) {
+        linger_until = world_.time_s() + plan_.linger_s;
+      }
       world_.player().set_parts(parts_for_game(plan_.preset, r.games_done, plan_.games));
     }
     if (on_tick) {
       const GameSnapshot game = probe_game(controller_, out);
-      on_tick(TickView{world_, game, out, ev, r.games_done});
+      on_tick(TickView{world_, game, out, ev, r.games_done, in});
     }
   }
   r.ticks = world_.ticks();

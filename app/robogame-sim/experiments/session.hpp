@@ -22,6 +22,9 @@ struct SessionPlan {
   double max_sim_s = 3600.0;  // simulated seconds before the session is cut short
   std::uint64_t seed = 1;
   cbr::PlayerId player_id = 1;  // the id the controller files the person's cases under
+  // Simulated seconds run on after the last ball came back, so that the controller, which accepts the cup
+  // level after its settle time, has ended the game too (play --db stores it as played, not abandoned).
+  double linger_s = 0.0;
 };
 
 // What one tick looked like, for recorders and the live status line.
@@ -31,6 +34,7 @@ struct TickView {
   const controller::Outputs& out;
   const WorldEvents& events;
   int games_done = 0;
+  const controller::Inputs& in;  // what the controller was given on this tick
 };
 
 struct SessionResult {
