@@ -42,7 +42,8 @@ std::size_t format_candump_line(char* out, std::size_t size, std::int64_t stamp_
 
 std::unique_ptr<CandumpLog> CandumpLog::open(const std::string& path, const std::string& interface_name,
                                              std::string& error) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
+  // Appended to: a transport reopened after the bus went away keeps what the earlier one logged.
+  std::FILE* file = std::fopen(path.c_str(), "a");
   if (file == nullptr) {
     error = "can.log: cannot open '" + path + "' for writing: " + std::strerror(errno);
     return nullptr;
