@@ -41,15 +41,26 @@ const char* device_state_name(DeviceState state) {
 }
 
 RobotDevices::RobotDevices(const RobotDevicesParams& params)
-    : params_(params), laser_(params.laser), odometry_(params.model) {}
+    : params_(params), laser_(params.laser), odometry_(params.model) {
+  opener_.set_job(DeviceOpener::kDrives, [this](core::TimePoint now) { open_drives_job(now); });
+  opener_.set_job(DeviceOpener::kCup, [this](core::TimePoint now) { open_cup_job(now); });
+  // The laser's port is closed while this runs: poll() then only tries to open it (libserialport
+  // allocates) and, when that works, sends the wake-up bytes; the loop takes over from the drain on.
+  opener_.set_job(DeviceOpener::kLaser, [this](core::TimePoint now) { (void)laser_.poll(now); });
+  opener_.start();
+}
 
 RobotDevices::~RobotDevices() = default;
 
 bool RobotDevices::open(core::TimePoint now) {
-  try_open_drives(now);
-  try_open_cup(now);
+  // Start-up: the jobs run right here, on the caller's thread.
+  open_drives_job(now);
+  adopt_drives(now);
+  open_cup_job(now);
+  adopt_cup(now);
   // The laser opens on its first poll; its connect sequence then runs over the next ticks.
   (void)laser_.poll(now);
+  laser_counters_ = laser_.counters();
   if (laser_.last_fault() == hal::urg::UrgFault::kOpenFailed) {
     spdlog::error("laser: {} (check [laser] device = \"{}\"); retrying with back-off", laser_.last_error(),
                   params_.laser.device);
@@ -64,43 +75,65 @@ void RobotDevices::schedule_retry(core::TimePoint now, Backoff& b) const {
   b.next = now + b.delay;
 }
 
-void RobotDevices::try_open_drives(core::TimePoint now) {
+void RobotDevices::open_drives_job(core::TimePoint /*now*/) {
+  if (dead_transport_) {
+    dead_transport_->flush_log();
+  }
+  dead_bus_.reset();  // the bus refers to its transport: it goes first
+  dead_transport_.reset();
   std::string error;
-  transport_ =
+  new_transport_ =
       hal::can::CanTransport::open(params_.can, hal::drive::DriveBus::receive_filters(params_.drives), error);
-  if (!transport_) {
-    if (!drive_backoff_.logged) {
+  if (!new_transport_) {
+    if (!drive_failure_logged_) {
       spdlog::error("drives: {} (check [can] interface = \"{}\"); retrying with back-off", error,
                     params_.can.interface);
-      drive_backoff_.logged = true;
+      drive_failure_logged_ = true;
     }
+    return;
+  }
+  new_bus_ = std::make_unique<hal::drive::DriveBus>(params_.drives, *new_transport_);
+  if (drive_failure_logged_) {
+    spdlog::info("drives: {} is back", params_.can.interface);
+    drive_failure_logged_ = false;
+  }
+}
+
+void RobotDevices::adopt_drives(core::TimePoint now) {
+  if (!new_bus_) {
     schedule_retry(now, drive_backoff_);
     return;
   }
-  bus_ = std::make_unique<hal::drive::DriveBus>(params_.drives, *transport_);
+  transport_ = std::move(new_transport_);
+  bus_ = std::move(new_bus_);
   ++drive_opens_;
-  if (drive_backoff_.logged) {
-    spdlog::info("drives: {} is back", params_.can.interface);
-  }
   drive_backoff_ = Backoff{};
 }
 
-void RobotDevices::try_open_cup(core::TimePoint now) {
+void RobotDevices::open_cup_job(core::TimePoint now) {
   std::string error;
-  cup_ = hal::gpio::CupSwitch::open(now, params_.cup, error);
-  if (!cup_) {
-    if (!cup_backoff_.logged) {
+  new_cup_ = hal::gpio::CupSwitch::open(now, params_.cup, error);
+  if (!new_cup_) {
+    if (!cup_failure_logged_) {
       spdlog::error("{} (check [cup] source = \"{}\", chip, line); retrying with back-off", error,
                     params_.cup.source);
-      cup_backoff_.logged = true;
+      cup_failure_logged_ = true;
     }
+    return;
+  }
+  if (cup_failure_logged_) {
+    spdlog::info("cup switch: {} is back", params_.cup.source);
+    cup_failure_logged_ = false;
+  }
+}
+
+void RobotDevices::adopt_cup(core::TimePoint now) {
+  if (!new_cup_) {
     schedule_retry(now, cup_backoff_);
     return;
   }
+  cup_ = std::move(new_cup_);
   ++cup_opens_;
-  if (cup_backoff_.logged) {
-    spdlog::info("cup switch: {} is back", params_.cup.source);
-  }
   cup_backoff_ = Backoff{};
 }
 
@@ -112,17 +145,22 @@ void RobotDevices::drop_drives() {
   if (transport_) {
     old_tx_ += transport_->counters().tx_frames;
     old_rx_ += transport_->counters().rx_frames;
-    transport_->flush_log();
   }
-  bus_.reset();
-  transport_.reset();
+  // No drives job runs while a bus is in use, so the helper is not touching these: it flushes the CAN log
+  // and destroys them before its next open.
+  dead_bus_ = std::move(bus_);
+  dead_transport_ = std::move(transport_);
   odometry_.update(hal::drive::WheelFeedback{});  // invalid: the next bus starts afresh, no jump
 }
 
 void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
   // Drives.
-  if (!bus_ && now >= drive_backoff_.next) {
-    try_open_drives(now);
+  if (opener_.done(DeviceOpener::kDrives)) {
+    adopt_drives(now);
+    opener_.release(DeviceOpener::kDrives);
+  }
+  if (!bus_ && !opener_.busy(DeviceOpener::kDrives) && now >= drive_backoff_.next) {
+    (void)opener_.request(DeviceOpener::kDrives, now);
   }
   if (bus_ && !bus_->running() && peer_hung_up(transport_->fd())) {
     spdlog::warn("drives: the bus {} hung up; reopening", params_.can.interface);
@@ -140,8 +178,12 @@ void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
   }
 
   // Cup switch.
-  if (!cup_ && now >= cup_backoff_.next) {
-    try_open_cup(now);
+  if (opener_.done(DeviceOpener::kCup)) {
+    adopt_cup(now);
+    opener_.release(DeviceOpener::kCup);
+  }
+  if (!cup_ && !opener_.busy(DeviceOpener::kCup) && now >= cup_backoff_.next) {
+    (void)opener_.request(DeviceOpener::kCup, now);
   }
   if (cup_) {
     cup_->poll(now);
@@ -171,11 +213,30 @@ DeviceState RobotDevices::laser_state(core::TimePoint now) const {
 }
 
 void RobotDevices::read_laser(core::TimePoint now, controller::Inputs& in) {
-  // At most one poll(2) and a few read(2)s; the driver reopens a closed port after its own back-off.
-  const hal::urg::PollResult r = laser_.poll(now);
-  in.new_scan = r.status == hal::urg::PollStatus::kScan ? r.scan : nullptr;
-  const bool fresh = !laser_.stale(now);
-  in.laser = {fresh, fresh ? laser_.last_scan().stamp : core::TimePoint{}};
+  in.new_scan = nullptr;
+  in.laser = {false, {}};
+  if (laser_with_opener_) {
+    if (!opener_.done(DeviceOpener::kLaser)) {
+      return;  // the helper is opening the port: the laser is not there yet (laser_state_ stays)
+    }
+    opener_.release(DeviceOpener::kLaser);
+    laser_with_opener_ = false;
+  }
+  if (laser_.state() == hal::urg::UrgState::kClosed) {
+    // Opening the port allocates: the helper does it once the driver's back-off has passed.
+    if (now >= laser_.next_deadline() && opener_.request(DeviceOpener::kLaser, now)) {
+      laser_counters_ = laser_.counters();
+      laser_with_opener_ = true;
+      return;
+    }
+  } else {
+    // At most one poll(2) and a few read(2)s. A fault closes the port; the reopen goes to the helper.
+    const hal::urg::PollResult r = laser_.poll(now);
+    in.new_scan = r.status == hal::urg::PollStatus::kScan ? r.scan : nullptr;
+    const bool fresh = !laser_.stale(now);
+    in.laser = {fresh, fresh ? laser_.last_scan().stamp : core::TimePoint{}};
+  }
+  laser_counters_ = laser_.counters();
 
   const DeviceState state = laser_state(now);
   if (state == DeviceState::kMissing && laser_state_ != DeviceState::kMissing && !laser_missing_logged_) {
@@ -260,9 +321,9 @@ bool RobotDevices::shutdown_step(core::TimePoint now) {
 DeviceHealth RobotDevices::health() const {
   DeviceHealth h;
   h.laser = laser_state_;
-  h.laser_scans = laser_.counters().scans;
-  h.laser_connects = laser_.counters().connects;
-  h.laser_closes = laser_.counters().closes;
+  h.laser_scans = laser_counters_.scans;  // a copy: the helper may be opening the port right now
+  h.laser_connects = laser_counters_.connects;
+  h.laser_closes = laser_counters_.closes;
   if (bus_) {
     h.drives = bus_->running() ? DeviceState::kOk : DeviceState::kFault;
     h.drive_faults = old_faults_ + bus_->counters().faults;

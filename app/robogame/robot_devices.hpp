@@ -7,14 +7,17 @@
 //
 // A device that cannot be opened (or whose transport the peer closed) is reported missing: its status is
 // not ok, so the core stops the robot, and the adapter is opened again with a doubling back-off between
-// reopen_min and reopen_max. Reopening allocates (the transport, the bus state machine); it only happens on
-// that recovery path, while the robot is stopped anyway, never on a tick of normal running.
+// reopen_min and reopen_max (the laser: its driver's own back-off). Opening allocates (the transport, the
+// bus state machine, libserialport's port, the CAN log's thread): after start-up that work runs on a
+// helper thread (DeviceOpener), which also destroys a dropped bus, so read() and write() neither allocate
+// nor free on any tick, the recovery path included.
 
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "app/robogame/device_opener.hpp"
 #include "app/robogame/devices.hpp"
 #include "firmware/motion/kinematics.hpp"
 #include "hal/can/can_transport.hpp"
@@ -93,10 +96,19 @@ class RobotDevices final : public Devices {
   const char* drive_error() const;
   const hal::urg::UrgDriver& laser() const { return laser_; }
   hal::drive::DriveBus* drive_bus() { return bus_.get(); }
+  // For tests with a synthetic clock: waits (at most `timeout`) until the helper has run every requested
+  // open. Returns true when it has.
+  bool wait_for_opener(std::chrono::milliseconds timeout) const {
+    return opener_.wait_until_settled(timeout);
+  }
 
  private:
-  void try_open_drives(core::TimePoint now);
-  void try_open_cup(core::TimePoint now);
+  // Jobs: run by the helper thread after start-up (by open() itself before); results in the new_* members.
+  void open_drives_job(core::TimePoint now);
+  void open_cup_job(core::TimePoint now);
+  // Loop side: takes a finished job's results (pointer moves only) or schedules the next try.
+  void adopt_drives(core::TimePoint now);
+  void adopt_cup(core::TimePoint now);
   void drop_drives();
   void read_laser(core::TimePoint now, controller::Inputs& in);
   DeviceState laser_state(core::TimePoint now) const;
@@ -104,7 +116,6 @@ class RobotDevices final : public Devices {
   struct Backoff {
     core::TimePoint next{};
     core::Duration delay{};
-    bool logged = false;  // the failure was logged once; later retries are only counted
   };
   void schedule_retry(core::TimePoint now, Backoff& b) const;
 
@@ -114,12 +125,24 @@ class RobotDevices final : public Devices {
   std::unique_ptr<hal::gpio::CupSwitch> cup_;
   Backoff drive_backoff_;
   Backoff cup_backoff_;
+  // Written by the jobs, read by the loop only between done() and release() (see DeviceOpener).
+  std::unique_ptr<hal::can::CanTransport> new_transport_;
+  std::unique_ptr<hal::drive::DriveBus> new_bus_;
+  std::unique_ptr<hal::gpio::CupSwitch> new_cup_;
+  // A dropped bus, destroyed by the next drives job (written by the loop only while no job runs).
+  std::unique_ptr<hal::drive::DriveBus> dead_bus_;
+  std::unique_ptr<hal::can::CanTransport> dead_transport_;
+  // The jobs' own: the failure was logged once; later retries are only counted.
+  bool drive_failure_logged_ = false;
+  bool cup_failure_logged_ = false;
   std::uint64_t drive_opens_ = 0;
   std::uint64_t cup_opens_ = 0;
   bool cup_ok_ = false;  // the cup's status at the latest read
   hal::urg::UrgDriver laser_;
   DeviceState laser_state_ = DeviceState::kMissing;  // at the latest read
   bool laser_missing_logged_ = false;
+  bool laser_with_opener_ = false;        // the helper is opening the laser's port: hands off laser_
+  hal::urg::UrgCounters laser_counters_;  // as of the latest tick the loop owned laser_
   std::uint64_t stopped_ticks_ = 0;
   // Faults and recoveries of bus instances already dropped (a reopened bus starts its counters at 0).
   std::uint64_t old_faults_ = 0;
@@ -133,6 +156,9 @@ class RobotDevices final : public Devices {
   bool drives_disabled_ = false;
 
   hal::drive::WheelOdometry odometry_;  // survives a reopened bus: the pose holds across the gap
+
+  // Last member: destroyed (its thread joined) first, while everything its jobs touch still exists.
+  DeviceOpener opener_;
 };
 
 }  // namespace robogame::app

@@ -9,6 +9,11 @@ namespace robogame::test {
 // Number of global operator new calls since the process started (all threads).
 std::size_t allocation_count();
 
+// Calls of the global operator new and operator delete made by the calling thread since it started: for
+// code that must not allocate or free while other threads (helpers, emulators) do.
+std::size_t thread_allocation_count();
+std::size_t thread_deallocation_count();
+
 // Counts the allocations made between construction and allocations().
 class AllocationScope {
  public:

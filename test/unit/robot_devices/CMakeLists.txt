@@ -3,7 +3,7 @@
 if(ROBOGAME_BUILD_TESTS)
   add_executable(robot_devices_test robot_devices_test.cpp)
   target_link_libraries(robot_devices_test PRIVATE robogame_service robogame_emu_drives robogame_emu_cup
-                                                   robogame_urg_emulator robogame_logging GTest::gtest
+                                                   robogame_urg_emulator robogame_logging robogame_alloc_counter GTest::gtest
                                                    GTest::gtest_main robogame_warnings)
   add_dependencies(robot_devices_test robogame_pty_shim)
   gtest_discover_tests(robot_devices_test PROPERTIES LABELS host ENVIRONMENT "LD_PRELOAD=${ROBOGAME_PTY_PRELOAD}"

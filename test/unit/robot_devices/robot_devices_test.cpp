@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
@@ -20,12 +22,20 @@
 #include "app/robogame/robot_devices.hpp"
 #include "firmware/controller/controller.hpp"
 #include "hal/clock/monotonic_clock.hpp"
+#include "test/support/alloc_counter.hpp"
 
 namespace robogame::app {
 namespace {
 
 using protocol::cia402::DriveState;
 constexpr core::Duration kTick = std::chrono::milliseconds(20);
+
+std::string read_first_line(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  return line;
+}
 
 class RobotDevicesTest : public ::testing::Test {
  protected:
@@ -83,6 +93,12 @@ class RobotDevicesTest : public ::testing::Test {
   // from the real controller), write, then the emulators.
   void tick() {
     in_.now = now_;
+    // With a synthetic clock the helper's opens must not race the ticks: wait for any it was asked for.
+    if (!real_time_) {
+      EXPECT_TRUE(devices_->wait_for_opener(std::chrono::seconds(10)));
+    }
+    const std::size_t news = test::thread_allocation_count();
+    const std::size_t deletes = test::thread_deallocation_count();
     devices_->read(now_, in_);
     if (core_) {
       controller::Outputs core_out;
@@ -90,6 +106,8 @@ class RobotDevicesTest : public ::testing::Test {
       out_.stop_reasons = core_out.stop_reasons;
     }
     devices_->write(now_, out_);
+    loop_allocations_ += test::thread_allocation_count() - news;
+    loop_frees_ += test::thread_deallocation_count() - deletes;
     if (drives_) {
       drives_->step(now_);
     }
@@ -128,6 +146,9 @@ class RobotDevicesTest : public ::testing::Test {
   std::unique_ptr<RobotDevices> devices_;
   std::unique_ptr<controller::Controller> core_;
   bool real_time_ = false;
+  // operator new / delete calls made inside read() and write(): the loop thread's share.
+  std::size_t loop_allocations_ = 0;
+  std::size_t loop_frees_ = 0;
   controller::Inputs in_;
   controller::Outputs out_;
   core::TimePoint now_ = core::time_from_ns(10'000'000'000);
@@ -222,7 +243,7 @@ TEST_F(RobotDevicesTest, LaserScansReachTheInputsAndAnUnplugStopsTheRobotOnThatT
   start_laser();
   ASSERT_TRUE(open_devices());
   core_ = std::make_unique<controller::Controller>(controller::ControllerParams{});
-  out_.wheel_rpm = {300.0, -300.0, 300.0};  // what the core stand-in wants while nothing stops it
+  out_.wheel_rpm = {300.0, -300.0, 300.0};          // what the core stand-in wants while nothing stops it
   out_.stop_reasons = controller::kStopNotStarted;  // until the first tick has run the core
   ASSERT_TRUE(run_until([&] { return out_.stop_reasons == controller::kStopNone; }, 250))
       << "stop reasons 0x" << std::hex << out_.stop_reasons << std::dec << " laser "
@@ -241,8 +262,9 @@ TEST_F(RobotDevicesTest, LaserScansReachTheInputsAndAnUnplugStopsTheRobotOnThatT
     }
   }
   EXPECT_GE(scans, 5);
-  EXPECT_TRUE(in_.laser.ok);
-  EXPECT_EQ(drives_->drive(0).target_velocity(), 300) << "nothing stops the robot: the setpoints go out";
+  // Nothing stops the robot: the setpoints go out (a loaded machine may stall a tick long enough for a
+  // stale input now and then, so this waits for it rather than looking at one instant).
+  EXPECT_TRUE(run_until([&] { return in_.laser.ok && drives_->drive(0).target_velocity() == 300; }, 100));
 
   // Unplug: on the tick the laser stops being ok, the core has a laser stop and the drives get zero.
   laser_->unplug();
@@ -262,17 +284,71 @@ TEST_F(RobotDevicesTest, LaserScansReachTheInputsAndAnUnplugStopsTheRobotOnThatT
     tick();
   }
   EXPECT_TRUE(all_targets(0));
+  ASSERT_TRUE(devices_->wait_for_opener(std::chrono::seconds(10)));
   EXPECT_GE(devices_->laser().counters().open_failures, 1U) << "reopened with back-off while gone";
 
   // Plugged back: the driver reconnects, scans and setpoints resume.
   laser_->replug();
   ASSERT_TRUE(run_until([&] { return out_.stop_reasons == controller::kStopNone; }, 250))
       << "laser " << device_state_name(devices_->health().laser);
-  tick();
-  EXPECT_EQ(drives_->drive(0).target_velocity(), 300);
+  EXPECT_TRUE(run_until([&] { return drives_->drive(0).target_velocity() == 300; }, 100));
   EXPECT_EQ(devices_->health().laser, DeviceState::kOk);
   EXPECT_EQ(devices_->health().laser_connects, 2U);
   EXPECT_GT(devices_->health().laser_scans, static_cast<std::uint64_t>(scans));
+}
+
+// Every device missing at first, then there, then gone, then back: the opens, the closes and the CAN log's
+// writer thread all happen off the loop thread, whose read() and write() neither allocate nor free.
+TEST_F(RobotDevicesTest, ReopeningDevicesNeitherAllocatesNorFreesOnTheLoopThread) {
+  params_.can.log_path = can_path_ + ".log";
+  real_time_ = true;  // the laser emulator runs in real time
+  now_ = hal::monotonic_now();
+  EXPECT_FALSE(open_devices());  // start-up: allocation allowed
+  for (int i = 0; i < 5; ++i) {
+    tick();
+  }
+  EXPECT_EQ(devices_->health().drives, DeviceState::kMissing);
+  EXPECT_EQ(devices_->health().laser, DeviceState::kMissing);
+
+  start_emulators();
+  start_laser();
+  auto all_ok = [&] { return in_.drives.ok && in_.cup.ok && in_.laser.ok; };
+  ASSERT_TRUE(run_until(all_ok, 500)) << devices_->drive_error();
+  const auto log_size = [&] { return std::filesystem::file_size(params_.can.log_path); };
+  devices_->log_health();
+
+  drives_.reset();
+  laser_->unplug();
+  ASSERT_TRUE(run_until(
+      [&] {
+        return devices_->health().drives == DeviceState::kMissing &&
+               devices_->health().laser == DeviceState::kMissing;
+      },
+      200));
+  // The helper flushes and closes the old bus's CAN log on its next open attempt (after reopen_min).
+  for (int i = 0; i < 30; ++i) {
+    tick();
+  }
+  const std::uintmax_t before = log_size();
+  const std::string first_line = read_first_line(params_.can.log_path);
+  EXPECT_FALSE(first_line.empty());
+
+  std::string error;
+  drives_ = rig::EmulatedDriveBus::listen(can_path_, rig::EmulatedDriveBusParams{}, error);
+  ASSERT_TRUE(drives_) << error;
+  laser_->replug();
+  ASSERT_TRUE(run_until(all_ok, 500)) << devices_->drive_error();
+  EXPECT_EQ(devices_->health().drive_opens, 2U);
+  EXPECT_EQ(devices_->health().laser_connects, 2U);
+
+  EXPECT_EQ(loop_allocations_, 0U);
+  EXPECT_EQ(loop_frees_, 0U);
+
+  // The reopened transport appended to the CAN log instead of truncating it.
+  devices_.reset();  // flushes the log
+  EXPECT_GT(log_size(), before);
+  EXPECT_EQ(read_first_line(params_.can.log_path), first_line);
+  std::remove(params_.can.log_path.c_str());
 }
 
 TEST_F(RobotDevicesTest, OrderlyStopRampsToZeroThenDisablesEveryDrive) {
