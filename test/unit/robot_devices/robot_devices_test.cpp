@@ -71,12 +71,13 @@ class RobotDevicesTest : public ::testing::Test {
   // The URG emulator at laser_path_ (every step 1.5 m). It runs in real time, so from here on the ticks
   // are paced by the real clock.
   void start_laser() {
-    laser_ = std::make_unique<rig::UrgEmulator>(rig::UrgEmulatorParams{laser_path_},
-                                                [](std::uint32_t, std::span<std::uint32_t> ranges) {
-                                                  for (std::uint32_t& r : ranges) {
-                                                    r = 1500;
-                                                  }
-                                                });
+    rig::UrgEmulatorParams emulator;  // defaults, but for the link (the struct grows new knobs)
+    emulator.link_path = laser_path_;
+    laser_ = std::make_unique<rig::UrgEmulator>(emulator, [](std::uint32_t, std::span<std::uint32_t> ranges) {
+      for (std::uint32_t& r : ranges) {
+        r = 1500;
+      }
+    });
     ASSERT_TRUE(laser_->start()) << laser_->error();
     real_time_ = true;
     now_ = hal::monotonic_now();
