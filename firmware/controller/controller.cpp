@@ -67,13 +67,27 @@ void Controller::update_obstacles(const Inputs& in, const perception::PersonEsti
   if (person != nullptr) {
     person_robot = in.odometry.inverse_transform(person->position);
   }
-  // Collect in the robot frame, then keep them in the odometry frame so that they stay put while the
-  // robot moves until the next scan.
-  (void)motion::collect_obstacles(params_.envelope, *in.new_scan, params_.perception.laser_mount,
-                                  person_robot, obstacles_robot_);
-  obstacles_odom_.clear();
-  for (const core::Vec2 p : obstacles_robot_) {
-    (void)obstacles_odom_.push_back(in.odometry.transform(p));  // same capacity: always fits
+  // Kept in the robot frame of this scan with the odometry of this moment, so that they stay put in the
+  // world while the robot moves until the next scan. A scan whose geometry the table refuses has no
+  // usable points (the tracker refuses it too).
+  obstacles_scan_odometry_ = in.odometry;
+  if (!obstacle_trig_.prepare(*in.new_scan)) {
+    obstacles_scan_.clear();
+    return;
+  }
+  (void)motion::collect_obstacles(params_.envelope, *in.new_scan, obstacle_trig_,
+                                  params_.perception.laser_mount, person_robot, obstacles_scan_);
+}
+
+void Controller::move_obstacles_to(const core::Pose2& odometry) {
+  // One rotation for all points: the scan's robot frame seen from the current one.
+  const core::Pose2 rel = odometry.relative(obstacles_scan_odometry_);
+  const double c = std::cos(rel.heading);
+  const double s = std::sin(rel.heading);
+  obstacles_robot_.clear();
+  for (const core::Vec2 p : obstacles_scan_) {
+    (void)obstacles_robot_.push_back(
+        {rel.position.x + c * p.x - s * p.y, rel.position.y + s * p.x + c * p.y});  // same capacity
   }
 }
 
@@ -121,11 +135,10 @@ void Controller::step(const Inputs& in, Outputs& out) {
   if (odometry_ok && in.new_scan != nullptr && (out.stop_reasons & kStopLaserStale) == 0U) {
     update_obstacles(in, person);
   }
-  obstacles_robot_.clear();
   if (odometry_ok) {
-    for (const core::Vec2 p : obstacles_odom_) {
-      (void)obstacles_robot_.push_back(in.odometry.inverse_transform(p));
-    }
+    move_obstacles_to(in.odometry);
+  } else {
+    obstacles_robot_.clear();
   }
   gi.obstacles = obstacles_robot_.span();
 

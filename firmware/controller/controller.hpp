@@ -1,10 +1,12 @@
 #pragma once
 
 #include <memory>
+#include <span>
 
 #include "firmware/cbr/case_base.hpp"
 #include "firmware/controller/inputs.hpp"
 #include "firmware/controller/outputs.hpp"
+#include "firmware/core/beam_trig.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
 #include "firmware/field/potential_field.hpp"
@@ -65,11 +67,14 @@ class Controller {
   const perception::PersonTracker& tracker() const { return *tracker_; }
   perception::PersonTracker& tracker() { return *tracker_; }
   const ControllerParams& params() const { return params_; }
+  // The obstacle points the envelope used on the last tick, in that tick's robot frame.
+  std::span<const core::Vec2> obstacles() const { return obstacles_robot_.span(); }
 
  private:
   std::uint32_t stale_reasons(const Inputs& in) const;
   const perception::PersonEstimate* current_person(const Inputs& in);
   void update_obstacles(const Inputs& in, const perception::PersonEstimate* person);
+  void move_obstacles_to(const core::Pose2& odometry);
 
   ControllerParams params_;
   std::unique_ptr<cbr::DefaultCaseBase> owned_cases_;
@@ -77,9 +82,11 @@ class Controller {
   std::unique_ptr<perception::PersonTracker> tracker_;
   game::Game game_;
 
-  // Obstacle points of the latest scan in the odometry frame, and the same moved into the robot frame of
-  // the current tick.
-  core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_odom_;
+  // Obstacle points of the latest scan in the robot frame at that scan (with the odometry pose of that
+  // moment), and the same moved into the robot frame of the current tick by one rigid transform.
+  core::BeamTrigTable obstacle_trig_;
+  core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_scan_;
+  core::Pose2 obstacles_scan_odometry_;
   core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_robot_;
   core::Twist2 previous_command_;
   core::TimePoint last_now_{};

@@ -86,18 +86,26 @@ EnvelopeResult apply_envelope(const EnvelopeParams& params, const EnvelopeContex
 }
 
 bool collect_obstacles(const EnvelopeParams& params, const core::LaserScan& scan,
-                       const core::Pose2& laser_mount, const std::optional<core::Vec2>& person,
-                       core::IFixedVector<core::Vec2>& out) {
+                       const core::BeamTrigTable& trig, const core::Pose2& laser_mount,
+                       const std::optional<core::Vec2>& person, core::IFixedVector<core::Vec2>& out) {
   out.clear();
-  const double excl2 = params.person_exclusion_radius_m * params.person_exclusion_radius_m;
   const std::size_t n = std::min<std::size_t>(scan.count, scan.ranges.size());
-  bool fitted = true;
+  if (trig.count() != n) {
+    return false;
+  }
+  const double excl2 = params.person_exclusion_radius_m * params.person_exclusion_radius_m;
+  // The mount's rotation once per scan; each beam is then its range times the table's direction.
+  const double mc = std::cos(laser_mount.heading);
+  const double ms = std::sin(laser_mount.heading);
+  const core::Vec2 origin = laser_mount.position;
   for (std::size_t i = 0; i < n; ++i) {
     if (!scan.valid(i)) {
       continue;
     }
     const double r = static_cast<double>(scan.ranges[i]);
-    const core::Vec2 p = laser_mount.transform(core::unit_vector(scan.angle_of(i)) * r);
+    const double lx = r * trig.cos_of(i);
+    const double ly = r * trig.sin_of(i);
+    const core::Vec2 p{origin.x + mc * lx - ms * ly, origin.y + ms * lx + mc * ly};
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       continue;
     }
@@ -105,11 +113,10 @@ bool collect_obstacles(const EnvelopeParams& params, const core::LaserScan& scan
       continue;
     }
     if (!out.push_back(p)) {
-      fitted = false;
-      break;
+      return false;
     }
   }
-  return fitted;
+  return true;
 }
 
 }  // namespace robogame::motion

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 
+#include "firmware/core/beam_trig.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/laser_scan.hpp"
 #include "firmware/core/pose2.hpp"
@@ -61,10 +62,12 @@ EnvelopeResult apply_envelope(const EnvelopeParams& params, const EnvelopeContex
                               const core::Twist2& twist);
 
 // Converts a scan into obstacle points in the robot frame (laser_mount: the laser's pose on the robot),
-// dropping invalid beams and points within the exclusion radius of the person. Returns false when out
-// was too small (out then holds the first out.capacity() points, the rest are lost).
+// dropping invalid beams and points within the exclusion radius of the person. `trig` must be prepared
+// for the scan's geometry (one table serves every scan of a sensor, so no trigonometry per beam). Returns
+// false when out was too small (out then holds the first out.capacity() points, the rest are lost) or
+// when trig was not prepared for this many beams (out is then empty).
 bool collect_obstacles(const EnvelopeParams& params, const core::LaserScan& scan,
-                       const core::Pose2& laser_mount, const std::optional<core::Vec2>& person,
-                       core::IFixedVector<core::Vec2>& out);
+                       const core::BeamTrigTable& trig, const core::Pose2& laser_mount,
+                       const std::optional<core::Vec2>& person, core::IFixedVector<core::Vec2>& out);
 
 }  // namespace robogame::motion

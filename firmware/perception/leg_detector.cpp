@@ -5,25 +5,6 @@
 
 namespace robogame::perception {
 
-bool BeamTrigTable::prepare(const core::LaserScan& scan) {
-  if (scan.count == 0 || scan.count > core::kMaxBeams || !std::isfinite(scan.angle_min) ||
-      !std::isfinite(scan.angle_increment) || scan.angle_increment <= 0.0) {
-    return false;
-  }
-  if (scan.count == count_ && scan.angle_min == angle_min_ && scan.angle_increment == angle_increment_) {
-    return true;
-  }
-  for (std::size_t i = 0; i < scan.count; ++i) {
-    const double a = scan.angle_of(i);
-    cos_[i] = std::cos(a);
-    sin_[i] = std::sin(a);
-  }
-  count_ = scan.count;
-  angle_min_ = scan.angle_min;
-  angle_increment_ = scan.angle_increment;
-  return true;
-}
-
 std::size_t extract_points(const core::LaserScan& scan, const BeamTrigTable& trig,
                            const SegmentationParams& params, core::IFixedVector<ScanPoint>& points) {
   points.clear();

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <span>
 
+#include "firmware/core/beam_trig.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/laser_scan.hpp"
 #include "firmware/core/vec2.hpp"
@@ -48,23 +49,8 @@ struct InscribedAngleStats {
   bool valid = false;  // fewer than three returns give no angle
 };
 
-// Cosine and sine of every beam angle, recomputed only when the scan geometry changes (the trigonometry is
-// the most expensive part of a scan otherwise).
-class BeamTrigTable {
- public:
-  // Makes the table match the scan's geometry. Returns false (table unchanged) when the geometry is bad:
-  // no beams, more than core::kMaxBeams, or a non-finite or non-positive increment.
-  bool prepare(const core::LaserScan& scan);
-  double cos_of(std::size_t beam) const { return cos_[beam]; }
-  double sin_of(std::size_t beam) const { return sin_[beam]; }
-
- private:
-  double angle_min_ = 0.0;
-  double angle_increment_ = 0.0;
-  std::size_t count_ = 0;
-  std::array<double, core::kMaxBeams> cos_{};
-  std::array<double, core::kMaxBeams> sin_{};
-};
+// The per-beam trigonometry table, shared with the controller (firmware/core/beam_trig.hpp).
+using BeamTrigTable = core::BeamTrigTable;
 
 // Converts the scan's valid returns (range_min <= r <= min(range_max, params.max_range), finite) into
 // points. `trig` must have been prepared for this scan. Returns the number of valid returns stored.

@@ -2,7 +2,8 @@
 //  - case retrieval against the number of cases (1 000 / 10 000 / 100 000), same storage for all sizes;
 //  - Controller::step per tick (median, p99, worst) with 10 000 and 100 000 cases, in a simulated game
 //    with the person tracker running on synthetic scans (perception included), or with the person
-//    injected (the whole game exercised).
+//    injected (the whole game exercised). Wall time and this thread's CPU time per tick are both kept:
+//    on a shared machine the wall time's tail is mostly the process being preempted.
 // Run: build/release/test/bench/game/bench_game (see docs/game.md for recorded numbers).
 
 #include <benchmark/benchmark.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <vector>
@@ -107,6 +109,23 @@ void BM_RetrievalTrajectory(benchmark::State& state) {
 }
 BENCHMARK(BM_RetrievalTrajectory)->Arg(1000)->Arg(10000)->Arg(100000);
 
+// CPU time of this thread in microseconds: unlike wall time it does not count the time the process
+// waits while another one runs on a shared machine (one system call per reading: ~1 us resolution).
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+// The q-quantile (0..1) of the samples (sorts them). Returns 0 for no samples.
+double percentile(std::vector<double>& v, double q) {
+  if (v.empty()) {
+    return 0.0;
+  }
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
 // A round room of radius 4 m around the robot's start and a person's two legs, seen from the robot.
 void make_scan(core::LaserScan& s, core::TimePoint stamp, const core::Pose2& robot, core::Vec2 person,
                double person_heading) {
@@ -150,7 +169,11 @@ void run_game(benchmark::State& state, cbr::CaseBase& base, bool inject_person) 
   core::TimePoint state_since = now;
   game::State last_state = game::State::kRoam;
   std::vector<double> tick_us;
+  std::vector<double> tick_cpu_us;
+  std::vector<double> scan_tick_us;
   tick_us.reserve(1 << 20);
+  tick_cpu_us.reserve(1 << 20);
+  scan_tick_us.reserve(1 << 18);
   std::uint64_t evaluate_ticks = 0;
   perception::PersonEstimate est;
   for (auto _ : state) {
@@ -178,12 +201,18 @@ void run_game(benchmark::State& state, cbr::CaseBase& base, bool inject_person) 
       est.stamp = now;
       in.person = &est;
     }
+    const double cpu0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     ctl.step(in, out);
     const auto t1 = std::chrono::steady_clock::now();
+    const double cpu1 = thread_cpu_us();
     const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     state.SetIterationTime(us * 1e-6);
     tick_us.push_back(us);
+    tick_cpu_us.push_back(cpu1 - cpu0);
+    if (in.new_scan != nullptr) {
+      scan_tick_us.push_back(us);
+    }
 
     // The world moves on.
     if (out.telemetry.state != last_state) {
@@ -207,14 +236,12 @@ void run_game(benchmark::State& state, cbr::CaseBase& base, bool inject_person) 
     now += core::from_seconds(dt);
     t += dt;
   }
-  std::sort(tick_us.begin(), tick_us.end());
-  const auto pct = [&](double q) {
-    return tick_us[std::min(tick_us.size() - 1,
-                            static_cast<std::size_t>(q * static_cast<double>(tick_us.size())))];
-  };
-  state.counters["median_us"] = pct(0.5);
-  state.counters["p99_us"] = pct(0.99);
-  state.counters["max_us"] = tick_us.back();
+  state.counters["median_us"] = percentile(tick_us, 0.5);
+  state.counters["p99_us"] = percentile(tick_us, 0.99);
+  state.counters["max_us"] = percentile(tick_us, 1.0);
+  state.counters["cpu_median_us"] = percentile(tick_cpu_us, 0.5);
+  state.counters["cpu_p99_us"] = percentile(tick_cpu_us, 0.99);
+  state.counters["scan_median_us"] = percentile(scan_tick_us, 0.5);
   state.counters["cases"] = static_cast<double>(base.size());
   state.counters["games"] = static_cast<double>(ctl.game().counters().games_started);
   state.counters["evaluate_frac"] = static_cast<double>(evaluate_ticks) / static_cast<double>(tick_us.size());

@@ -53,6 +53,44 @@ TEST(Controller, EachStaleInputStopsOnTheSameTick) {
   EXPECT_EQ(out.stop_reasons, kStopLoopOverrun);
 }
 
+// The obstacles of a scan stay where they are in the world while the robot moves between scans: each
+// tick they are the scan's points seen from the robot's current odometry pose.
+TEST(Controller, ObstaclePointsStayPutInTheWorldBetweenScans) {
+  const ControllerParams params;
+  Controller c{params};
+  core::LaserScan scan;
+  scan.angle_min = -1.5;
+  scan.angle_increment = 0.01;
+  scan.count = 300;
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    scan.ranges[i] = 1.5F + 0.5F * static_cast<float>(std::sin(0.05 * static_cast<double>(i)));
+  }
+  const core::Pose2 at_scan{1.0, -0.5, 0.7};
+  core::TimePoint now = core::time_from_ns(1'000'000'000);
+  scan.stamp = now;
+  Inputs in = fresh_inputs(now);
+  in.odometry = at_scan;
+  in.new_scan = &scan;
+  Outputs out;
+  c.step(in, out);
+  ASSERT_EQ(c.obstacles().size(), scan.count);
+
+  const core::Pose2 later{1.3, -0.2, 1.1};
+  now += core::from_seconds(0.02);
+  in = fresh_inputs(now);
+  in.odometry = later;
+  c.step(in, out);
+  ASSERT_EQ(c.obstacles().size(), scan.count);
+  const core::Pose2& mount = params.perception.laser_mount;
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    const core::Vec2 in_robot =
+        mount.transform(core::unit_vector(scan.angle_of(i)) * static_cast<double>(scan.ranges[i]));
+    const core::Vec2 expected = later.inverse_transform(at_scan.transform(in_robot));
+    EXPECT_NEAR(c.obstacles()[i].x, expected.x, 1e-9);
+    EXPECT_NEAR(c.obstacles()[i].y, expected.y, 1e-9);
+  }
+}
+
 // A small world: the robot moves exactly as commanded (odometry = truth), the person is handed to the
 // controller as a perception estimate, no obstacles.
 class World {

@@ -83,15 +83,42 @@ TEST(Envelope, CollectObstaclesDropsThePersonAndInvalidBeams) {
   scan.ranges[0] = 2.0F;
   scan.ranges[1] = 1.0F;   // straight ahead: the person's leg
   scan.ranges[2] = 0.01F;  // error code
+  core::BeamTrigTable trig;
+  ASSERT_TRUE(trig.prepare(scan));
   core::FixedVector<core::Vec2, 8> out;
   const core::Pose2 mount{0.1, 0.0, 0.0};
-  ASSERT_TRUE(collect_obstacles(p, scan, mount, core::Vec2{1.15, 0.0}, out));
+  ASSERT_TRUE(collect_obstacles(p, scan, trig, mount, core::Vec2{1.15, 0.0}, out));
   ASSERT_EQ(out.size(), 1U);
   EXPECT_NEAR(out[0].x, 0.1 + 2.0 * std::cos(-0.1), 1e-6);
   core::FixedVector<core::Vec2, 1> tiny;
   scan.ranges[2] = 3.0F;
-  EXPECT_FALSE(collect_obstacles(p, scan, mount, std::nullopt, tiny));
+  EXPECT_FALSE(collect_obstacles(p, scan, trig, mount, std::nullopt, tiny));
   EXPECT_EQ(tiny.size(), 1U);
+}
+
+TEST(Envelope, CollectObstaclesTurnsWithTheMountAndRefusesAnUnpreparedTable) {
+  const EnvelopeParams p;
+  core::LaserScan scan;
+  scan.angle_min = -1.0;
+  scan.angle_increment = 0.5;
+  scan.count = 5;
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    scan.ranges[i] = 1.0F + 0.25F * static_cast<float>(i);
+  }
+  core::BeamTrigTable trig;
+  core::FixedVector<core::Vec2, 8> out;
+  const core::Pose2 mount{0.1, -0.05, 0.3};
+  EXPECT_FALSE(collect_obstacles(p, scan, trig, mount, std::nullopt, out));  // not prepared
+  EXPECT_TRUE(out.empty());
+  ASSERT_TRUE(trig.prepare(scan));
+  ASSERT_TRUE(collect_obstacles(p, scan, trig, mount, std::nullopt, out));
+  ASSERT_EQ(out.size(), 5U);
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    const core::Vec2 expected =
+        mount.transform(core::unit_vector(scan.angle_of(i)) * static_cast<double>(scan.ranges[i]));
+    EXPECT_NEAR(out[i].x, expected.x, 1e-9);
+    EXPECT_NEAR(out[i].y, expected.y, 1e-9);
+  }
 }
 
 // The property test of the issue: at least 10 000 generated scenarios, each a sequence of ticks with a
