@@ -81,5 +81,14 @@ void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out);
 void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out);
 void load_control_section(ConfigReader& reader, ControlConfig& out);
 void load_store_section(ConfigReader& reader, store::StoreParams& out);
+// The game core's tables: [game], [cbr], [motion], [envelope], [roam], [field] (section_game.cpp), then the
+// checks across them (the approach point outside the minimum person distance).
+void load_game_section(ConfigReader& reader, game::GameParams& out);
+void load_cbr_section(ConfigReader& reader, cbr::CbrParams& out);
+void load_motion_section(ConfigReader& reader, motion::MotionLimits& out);
+void load_envelope_section(ConfigReader& reader, motion::EnvelopeParams& out);
+void load_roam_section(ConfigReader& reader, motion::RoamParams& out);
+void load_field_section(ConfigReader& reader, field::FieldParams& out);
+void load_game_core_sections(ConfigReader& reader, controller::ControllerParams& out);
 
 }  // namespace robogame::config

@@ -33,13 +33,12 @@ float updated_psi(float psi, Outcome outcome, int learning_rate) {
 CaseBase::CaseBase(const CbrParams& params, const Storage& storage)
     : params_(params),
       cases_(storage.cases),
-      links_(storage.links),
+      index_(storage.index),
+      index_mask_(storage.index_size - 1),
       visit_epoch_(storage.visit_epoch),
       dirty_(storage.dirty),
       dirty_slots_(storage.dirty_slots),
       visited_slots_(storage.visited_slots),
-      bucket_heads_(storage.bucket_heads),
-      bucket_mask_(storage.bucket_count - 1),
       removed_ids_(storage.removed_ids),
       removed_capacity_(storage.removed_capacity),
       capacity_(storage.capacity) {
@@ -53,14 +52,16 @@ CaseBase::CaseBase(const CbrParams& params, const Storage& storage)
   if (params_.eviction_sample == 0) {
     params_.eviction_sample = 1;
   }
-  cell_size_ = params_.position_radius_m;
-  heading_bins_ = std::max<std::int32_t>(
-      1, static_cast<std::int32_t>(std::min(std::floor(core::kTwoPi / params_.heading_radius_rad), 4096.0)));
-  heading_bin_width_ = core::kTwoPi / static_cast<double>(heading_bins_);
+  inv_block_size_ = 1.0 / (2.0 * params_.position_radius_m);
+  // Heading bins at least 2 r_heading wide, so the window [h - r, h + r] touches one or two of them.
+  heading_bins_ =
+      std::max<std::int32_t>(1, static_cast<std::int32_t>(std::min(
+                                    std::floor(core::kTwoPi / (2.0 * params_.heading_radius_rad)), 4096.0)));
+  inv_heading_bin_width_ = static_cast<double>(heading_bins_) / core::kTwoPi;
 }
 
 void CaseBase::initialise() {
-  std::fill(bucket_heads_, bucket_heads_ + bucket_mask_ + 1, kNone);
+  std::fill(index_, index_ + index_mask_ + 1, IndexEntry{0U, kNoSlot, 0.0F, 0.0F, 0.0F});
   std::fill(visit_epoch_, visit_epoch_ + capacity_, 0U);
   std::fill(dirty_, dirty_ + capacity_, std::uint8_t{0});
   size_ = 0;
@@ -95,100 +96,137 @@ double CaseBase::mean_psi() const {
   return size_ == 0 ? 0.5 : psi_sum_ / static_cast<double>(size_);
 }
 
-CaseBase::CellKey CaseBase::cell_of(float x, float y, float heading) const {
-  const double h = core::wrap_angle(static_cast<double>(heading));
-  std::int32_t ch = static_cast<std::int32_t>(std::floor((h + core::kPi) / heading_bin_width_));
-  ch = std::clamp(ch, 0, heading_bins_ - 1);
-  return {clamp_cell(static_cast<double>(x) / cell_size_), clamp_cell(static_cast<double>(y) / cell_size_),
-          ch};
+std::int32_t CaseBase::block_of(double v) const {
+  return clamp_cell(v * inv_block_size_);
 }
 
-std::uint64_t CaseBase::key_hash(PlayerId player, const CellKey& key) const {
+std::int32_t CaseBase::heading_bin_of(double wrapped_heading) const {
+  const auto b =
+      static_cast<std::int32_t>(std::floor((wrapped_heading + core::kPi) * inv_heading_bin_width_));
+  return std::clamp(b, 0, heading_bins_ - 1);
+}
+
+std::uint64_t CaseBase::key_hash(PlayerId player, std::int32_t bx, std::int32_t by, std::int32_t hb) {
   std::uint64_t h = static_cast<std::uint64_t>(player) * 0x9E3779B97F4A7C15ULL;
-  h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.cx)) * 0xC2B2AE3D27D4EB4FULL;
-  h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.cy)) * 0x165667B19E3779F9ULL;
-  h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.ch)) * 0x27D4EB2F165667C5ULL;
+  h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(bx)) * 0xC2B2AE3D27D4EB4FULL;
+  h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(by)) * 0x165667B19E3779F9ULL;
+  h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(hb)) * 0x27D4EB2F165667C5ULL;
   h ^= h >> 31;
   h *= 0x94D049BB133111EBULL;
   h ^= h >> 29;
   return h;
 }
 
+std::uint64_t CaseBase::case_hash(const Case& c) const {
+  return key_hash(c.player, block_of(static_cast<double>(c.x)), block_of(static_cast<double>(c.y)),
+                  heading_bin_of(static_cast<double>(c.heading)));
+}
+
 void CaseBase::link(std::uint32_t slot) {
   const Case& c = cases_[slot];
-  const std::uint64_t h = key_hash(c.player, cell_of(c.x, c.y, c.heading));
-  const std::size_t b = static_cast<std::size_t>(h) & bucket_mask_;
-  links_[slot] = {bucket_heads_[b], static_cast<std::uint32_t>(h >> 32)};
-  bucket_heads_[b] = slot;
+  const std::uint64_t h = case_hash(c);
+  std::size_t i = static_cast<std::size_t>(h) & index_mask_;
+  while (index_[i].slot != kNoSlot) {
+    i = (i + 1) & index_mask_;  // the table is at most half full: an empty entry is near
+  }
+  index_[i] = {c.player, slot, c.x, c.y, c.heading};
 }
 
 void CaseBase::unlink(std::uint32_t slot) {
   const Case& c = cases_[slot];
-  const std::size_t b =
-      static_cast<std::size_t>(key_hash(c.player, cell_of(c.x, c.y, c.heading))) & bucket_mask_;
-  std::uint32_t* p = &bucket_heads_[b];
-  while (*p != kNone) {
-    if (*p == slot) {
-      *p = links_[slot].next;
-      return;
+  const std::uint64_t h = case_hash(c);
+  std::size_t hole = static_cast<std::size_t>(h) & index_mask_;
+  while (index_[hole].slot != slot) {
+    if (index_[hole].slot == kNoSlot) {
+      return;  // not indexed (cannot happen for a stored case)
     }
-    p = &links_[*p].next;
+    hole = (hole + 1) & index_mask_;
   }
+  // Backward-shift deletion: move later entries of the run into the hole when their home does not lie
+  // cyclically in (hole, j], so that every entry stays reachable from its home without tombstones.
+  std::size_t j = hole;
+  for (;;) {
+    j = (j + 1) & index_mask_;
+    const IndexEntry& e = index_[j];
+    if (e.slot == kNoSlot) {
+      break;
+    }
+    const std::size_t home = static_cast<std::size_t>(case_hash(cases_[e.slot])) & index_mask_;
+    const std::size_t dist_home = (j - home) & index_mask_;
+    const std::size_t dist_hole = (j - hole) & index_mask_;
+    if (dist_home >= dist_hole) {
+      index_[hole] = e;
+      hole = j;
+    }
+  }
+  index_[hole] = IndexEntry{0U, kNoSlot, 0.0F, 0.0F, 0.0F};
 }
 
 std::int32_t CaseBase::nearest_slot(const Observation& obs) const {
   if (!finite3(obs.x, obs.y, obs.heading)) {
     return -1;
   }
-  const CellKey centre = cell_of(obs.x, obs.y, obs.heading);
-  std::int32_t bins[3] = {centre.ch, 0, 0};
-  int bin_count = 1;
-  if (heading_bins_ >= 2) {
-    bins[bin_count++] = (centre.ch + 1) % heading_bins_;
-  }
-  if (heading_bins_ >= 3) {
-    bins[bin_count++] = (centre.ch + heading_bins_ - 1) % heading_bins_;
-  }
-  const double inv_rp2 = 1.0 / (params_.position_radius_m * params_.position_radius_m);
-  const double inv_rh2 = 1.0 / (params_.heading_radius_rad * params_.heading_radius_rad);
+  const double rp = params_.position_radius_m;
+  const double ox = static_cast<double>(obs.x);
+  const double oy = static_cast<double>(obs.y);
+  // The blocks that the square [x - r, x + r] x [y - r, y + r] touches: two in each direction (one when
+  // the square's edge falls exactly on a border; three only through rounding, kept for completeness).
+  const std::int32_t bx0 = block_of(ox - rp);
+  const std::int32_t bx1 = std::min(block_of(ox + rp), bx0 + 2);
+  const std::int32_t by0 = block_of(oy - rp);
+  const std::int32_t by1 = std::min(block_of(oy + rp), by0 + 2);
   const double obs_h = core::wrap_angle(static_cast<double>(obs.heading));
+  // The heading bins that the window [h - r_h, h + r_h] touches, going forward from its start (wrapping):
+  // one or two, three only when rounding puts the window's ends just outside a bin exactly 2 r_h wide.
+  std::int32_t bins[3] = {heading_bin_of(core::wrap_angle(obs_h - params_.heading_radius_rad)), 0, 0};
+  const std::int32_t last_bin = heading_bin_of(core::wrap_angle(obs_h + params_.heading_radius_rad));
+  int bin_count = 1;
+  while (bins[bin_count - 1] != last_bin && bin_count < 3) {
+    bins[bin_count] = (bins[bin_count - 1] + 1) % heading_bins_;
+    ++bin_count;
+  }
+  std::uint64_t hashes[27];
+  int probes = 0;
+  for (std::int32_t bx = bx0; bx <= bx1; ++bx) {
+    for (std::int32_t by = by0; by <= by1; ++by) {
+      for (int b = 0; b < bin_count; ++b) {
+        hashes[probes] = key_hash(obs.player, bx, by, bins[b]);
+        // Ask for all runs at once: they are independent, so their cache misses overlap.
+        __builtin_prefetch(&index_[static_cast<std::size_t>(hashes[probes]) & index_mask_]);
+        ++probes;
+      }
+    }
+  }
+  const double inv_rp2 = 1.0 / (rp * rp);
+  const double inv_rh2 = 1.0 / (params_.heading_radius_rad * params_.heading_radius_rad);
   double best = 1.0;  // the threshold: d^2 <= 1 matches
   std::int32_t best_slot = -1;
-  for (std::int32_t dx = -1; dx <= 1; ++dx) {
-    for (std::int32_t dy = -1; dy <= 1; ++dy) {
-      for (int bi = 0; bi < bin_count; ++bi) {
-        const CellKey key{centre.cx + dx, centre.cy + dy, bins[bi]};
-        const std::uint64_t h = key_hash(obs.player, key);
-        const auto tag = static_cast<std::uint32_t>(h >> 32);
-        for (std::uint32_t s = bucket_heads_[static_cast<std::size_t>(h) & bucket_mask_]; s != kNone;
-             s = links_[s].next) {
-          if (links_[s].tag != tag) {
-            continue;  // another cell (or player) hashed to the same bucket
-          }
-          const Case& c = cases_[s];
-          if (c.player != obs.player) {
-            continue;
-          }
-          const double ddx = static_cast<double>(c.x - obs.x);
-          const double ddy = static_cast<double>(c.y - obs.y);
-          const double p2 = (ddx * ddx + ddy * ddy) * inv_rp2;
-          if (p2 > best) {
-            continue;
-          }
-          // Both headings are in [-pi, pi), so one correction wraps the difference.
-          double dh = obs_h - static_cast<double>(c.heading);
-          if (dh >= core::kPi) {
-            dh -= core::kTwoPi;
-          } else if (dh < -core::kPi) {
-            dh += core::kTwoPi;
-          }
-          const double d2 = p2 + dh * dh * inv_rh2;
-          // Ties go to the lower slot so the result does not depend on chain order.
-          if (d2 < best || (d2 == best && (best_slot < 0 || static_cast<std::int32_t>(s) < best_slot))) {
-            best = d2;
-            best_slot = static_cast<std::int32_t>(s);
-          }
-        }
+  for (int k = 0; k < probes; ++k) {
+    for (std::size_t i = static_cast<std::size_t>(hashes[k]) & index_mask_; index_[i].slot != kNoSlot;
+         i = (i + 1) & index_mask_) {
+      const IndexEntry& e = index_[i];
+      if (e.player != obs.player) {
+        continue;  // another player's case in the same run
+      }
+      const double ddx = static_cast<double>(e.x - obs.x);
+      const double ddy = static_cast<double>(e.y - obs.y);
+      const double p2 = (ddx * ddx + ddy * ddy) * inv_rp2;
+      if (p2 > best) {
+        continue;
+      }
+      // Both headings are in [-pi, pi), so one correction wraps the difference.
+      double dh = obs_h - static_cast<double>(e.heading);
+      if (dh >= core::kPi) {
+        dh -= core::kTwoPi;
+      } else if (dh < -core::kPi) {
+        dh += core::kTwoPi;
+      }
+      const double d2 = p2 + dh * dh * inv_rh2;
+      // Ties go to the lower slot so the result does not depend on the order in the table.
+      const auto s = static_cast<std::int32_t>(e.slot);
+      if (d2 < best || (d2 == best && (best_slot < 0 || s < best_slot))) {
+        best = d2;
+        best_slot = s;
       }
     }
   }

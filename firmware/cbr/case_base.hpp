@@ -5,11 +5,15 @@
 // Storage is owned by CaseBaseStorage<N> (static or allocated once at start-up); everything else takes a
 // CaseBase&, so code is not templated on the capacity. After construction nothing allocates.
 //
-// Index: a hash of the cell key (player, floor(x / r_pos), floor(y / r_pos), heading bin) to a bucket of
-// an intrusive singly linked list through the slots. A match needs |dx|, |dy| <= r_pos and |dheading| <=
-// r_heading, so the 3 x 3 x 3 neighbouring cells hold every possible match. Because a new case is only
-// created when no case lies within the threshold, the number of cases per cell is bounded by a packing
-// limit, so retrieval cost does not grow with the total number of cases.
+// Index: an open-addressing hash table (linear probing) with one entry per case, keyed by (player, block,
+// heading bin): a block is a square of 2 r_pos x 2 r_pos, a heading bin at least 2 r_heading wide. Each
+// entry carries the case's player, x, y and heading, so the distance test reads only the index, never the
+// case array. A match needs |dx|, |dy| <= r_pos and |dheading| <= r_heading, so the 2 x 2 blocks and the
+// two heading bins around the query hold every possible match: eight keys. The entries of one key lie
+// between its home slot and the next empty slot, contiguous in memory, so a query reads eight short runs,
+// all requested at once, whatever the number of cases. Because a new case is only created when no case
+// lies within the threshold, the number of cases per key is bounded by a packing limit, so the work per
+// query does not grow with the total number of cases (loaded cases may crowd a key: slower, still exact).
 
 #include <cstddef>
 #include <cstdint>
@@ -72,11 +76,15 @@ struct CaseBaseCounters {
 // Returns the new value; never fails.
 float updated_psi(float psi, Outcome outcome, int learning_rate);
 
-// One slot's link in its bucket chain, with a tag of its cell key so that cases of other cells sharing
-// the bucket are skipped without touching the case array.
-struct ChainLink {
-  std::uint32_t next;
-  std::uint32_t tag;
+// One entry of the index: a case's player and key fields, so the distance test reads nothing else. slot
+// == kNoSlot marks an empty entry. 20 bytes, so about three entries per cache line.
+inline constexpr std::uint32_t kNoSlot = 0xFFFFFFFFU;
+struct IndexEntry {
+  PlayerId player;
+  std::uint32_t slot;
+  float x;
+  float y;
+  float heading;
 };
 
 class CaseBase {
@@ -137,13 +145,12 @@ class CaseBase {
  protected:
   struct Storage {
     Case* cases;
-    ChainLink* links;
+    IndexEntry* index;
+    std::size_t index_size;  // power of two, at least twice the capacity
     std::uint32_t* visit_epoch;
     std::uint8_t* dirty;
     std::uint32_t* dirty_slots;
     std::uint32_t* visited_slots;
-    std::uint32_t* bucket_heads;
-    std::size_t bucket_count;  // power of two
     CaseId* removed_ids;
     std::size_t removed_capacity;
     std::size_t capacity;
@@ -156,13 +163,10 @@ class CaseBase {
  private:
   static constexpr std::uint32_t kNone = 0xFFFFFFFFU;
 
-  struct CellKey {
-    std::int32_t cx;
-    std::int32_t cy;
-    std::int32_t ch;
-  };
-  CellKey cell_of(float x, float y, float heading) const;
-  std::uint64_t key_hash(PlayerId player, const CellKey& key) const;
+  std::int32_t block_of(double v) const;
+  std::int32_t heading_bin_of(double wrapped_heading) const;
+  static std::uint64_t key_hash(PlayerId player, std::int32_t bx, std::int32_t by, std::int32_t hb);
+  std::uint64_t case_hash(const Case& c) const;
   std::int32_t nearest_slot(const Observation& obs) const;
   void link(std::uint32_t slot);
   void unlink(std::uint32_t slot);
@@ -171,20 +175,19 @@ class CaseBase {
 
   CbrParams params_;
   Case* cases_;
-  ChainLink* links_;
+  IndexEntry* index_;
+  std::size_t index_mask_;
   std::uint32_t* visit_epoch_;
   std::uint8_t* dirty_;
   std::uint32_t* dirty_slots_;
   std::uint32_t* visited_slots_;
-  std::uint32_t* bucket_heads_;
-  std::size_t bucket_mask_;
   CaseId* removed_ids_;
   std::size_t removed_capacity_;
   std::size_t capacity_;
 
-  double cell_size_;
+  double inv_block_size_;
   std::int32_t heading_bins_;
-  double heading_bin_width_;
+  double inv_heading_bin_width_;
 
   std::size_t size_ = 0;
   std::size_t dirty_count_ = 0;
@@ -199,8 +202,9 @@ class CaseBase {
   CaseBaseCounters counters_;
 };
 
-// Buckets: the smallest power of two >= max(2 N, 64): few cases of other cells share a bucket.
-constexpr std::size_t case_base_bucket_count(std::size_t n) {
+// Index entries: the smallest power of two >= max(2 N, 64), so the table is at most half full and the
+// runs of linear probing stay short.
+constexpr std::size_t case_base_index_size(std::size_t n) {
   std::size_t b = 64;
   while (b < 2 * n) {
     b *= 2;
@@ -208,30 +212,29 @@ constexpr std::size_t case_base_bucket_count(std::size_t n) {
   return b;
 }
 
-// Owns the storage for N cases. About 70 bytes per case: keep it static or allocate it once at start-up
-// (100 000 cases is about 6 MB, too large for a stack).
+// Owns the storage for N cases. About 85 bytes per case: keep it static or allocate it once at start-up
+// (100 000 cases is about 8.5 MB, too large for a stack).
 template <std::size_t N, std::size_t RemovedCapacity = 1024>
 class CaseBaseStorage : public CaseBase {
-  static_assert(N > 0 && N < 0xFFFFFFFFU, "case base capacity out of range");
+  static_assert(N > 0 && N < 0x7FFFFFFFU, "case base capacity out of range");
 
  public:
   static constexpr std::size_t kCapacity = N;
   explicit CaseBaseStorage(const CbrParams& params = CbrParams{})
-      : CaseBase(params, Storage{cases_, next_, epochs_, dirty_, dirty_slots_, visited_, heads_, kBuckets,
+      : CaseBase(params, Storage{cases_, index_, kIndexSize, epochs_, dirty_, dirty_slots_, visited_,
                                  removed_, RemovedCapacity, N}) {
     initialise();
   }
 
  private:
-  static constexpr std::size_t kBuckets = case_base_bucket_count(N);
+  static constexpr std::size_t kIndexSize = case_base_index_size(N);
   // The CaseBase constructor runs before these exist and only keeps pointers; initialise() above fills them.
   Case cases_[N];
-  ChainLink next_[N];
+  IndexEntry index_[kIndexSize];
   std::uint32_t epochs_[N];
   std::uint8_t dirty_[N];
   std::uint32_t dirty_slots_[N];
   std::uint32_t visited_[N];
-  std::uint32_t heads_[kBuckets];
   CaseId removed_[RemovedCapacity];
 };
 

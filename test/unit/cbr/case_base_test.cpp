@@ -127,6 +127,112 @@ TEST(CaseBase, IndexAgreesWithBruteForce) {
   EXPECT_GT(found, 300);  // the query set really exercises matches, not only misses
 }
 
+// The index under churn: a small full base keeps evicting (backward-shift deletion in the index) while
+// cases are created in a few crowded places; after every step the index answers as a brute-force scan.
+TEST(CaseBase, IndexStaysExactThroughEvictionsAndCrowdedBlocks) {
+  CbrParams params;
+  params.eviction_sample = 5;
+  auto base = std::make_unique<CaseBaseStorage<300>>(params);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> jitter(-0.9F, 0.9F);
+  std::uniform_real_distribution<float> ang(-3.2F, 3.2F);
+  std::uniform_int_distribution<int> spot(0, 3);
+  std::uniform_int_distribution<int> player(1, 3);
+  const std::array<std::array<float, 2>, 4> spots = {
+      {{0.0F, 0.0F}, {0.79F, 0.81F}, {-2.0F, 1.6F}, {5.0F, -5.0F}}};
+  const double rp = base->params().position_radius_m;
+  const double rh = base->params().heading_radius_rad;
+  auto brute = [&](const Observation& o) {
+    double best = 1.0;
+    const Case* expect = nullptr;
+    for (const Case& c : base->cases()) {
+      if (c.player != o.player) {
+        continue;
+      }
+      const double dx = c.x - o.x;
+      const double dy = c.y - o.y;
+      const double dh = core::angle_difference(o.heading, c.heading);
+      const double d2 = (dx * dx + dy * dy) / (rp * rp) + dh * dh / (rh * rh);
+      if (d2 <= best && (expect == nullptr || d2 < best)) {
+        best = d2;
+        expect = &c;
+      }
+    }
+    return expect;
+  };
+  int matched = 0;
+  for (int step = 0; step < 6000; ++step) {
+    if (step % 40 == 0) {
+      base->begin_period();  // nothing is in use any more: every slot may be evicted again
+    }
+    const auto& centre = spots[static_cast<std::size_t>(spot(rng))];
+    const Observation o =
+        obs(centre[0] + jitter(rng), centre[1] + jitter(rng), ang(rng), static_cast<PlayerId>(player(rng)));
+    const Case* expect = brute(o);
+    ASSERT_EQ(base->nearest(o), expect) << "step " << step;
+    const Match m = base->observe(o, 0.5F, kT0);
+    if (!m.ok) {
+      ASSERT_TRUE(base->full());  // every sampled slot was in use this period: refused, nothing changed
+      continue;
+    }
+    ASSERT_EQ(m.created, expect == nullptr) << "step " << step;
+    matched += m.created ? 0 : 1;
+    // Every stored case is found again at its own key.
+    if (step % 500 == 0) {
+      for (const Case& c : base->cases()) {
+        const Case* self = base->nearest(obs(c.x, c.y, c.heading, c.player));
+        ASSERT_NE(self, nullptr);
+        EXPECT_EQ(self->id, c.id);
+      }
+    }
+  }
+  EXPECT_GT(base->counters().evicted, 1000U);  // the deletion path really ran
+  EXPECT_GT(matched, 1000);
+}
+
+// Many loaded cases in one block (the store may hold any layout) make long runs in the index; retrieval
+// stays exact and other blocks are unaffected.
+TEST(CaseBase, ManyCasesInOneBlockStayExact) {
+  auto base = std::make_unique<CaseBaseStorage<2000>>();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> tiny(0.0F, 0.05F);
+  std::uniform_real_distribution<float> ang(-3.1F, 3.1F);
+  for (CaseId id = 1; id <= 1500; ++id) {
+    Case c;
+    c.id = id;
+    c.player = 1;
+    c.x = 0.1F + tiny(rng);
+    c.y = 0.1F + tiny(rng);
+    c.heading = ang(rng);
+    c.psi = static_cast<float>(id % 100) / 100.0F;
+    ASSERT_EQ(base->load(c), LoadStatus::kOk);
+  }
+  Case far;
+  far.id = 5000;
+  far.player = 1;
+  far.x = 3.0F;
+  far.y = 3.0F;
+  ASSERT_EQ(base->load(far), LoadStatus::kOk);
+  for (int q = 0; q < 200; ++q) {
+    const Observation o = obs(0.1F + tiny(rng), 0.1F + tiny(rng), ang(rng));
+    const Case* got = base->nearest(o);
+    ASSERT_NE(got, nullptr);
+    // No loaded case is nearer than the one returned.
+    const double rp2 = base->params().position_radius_m * base->params().position_radius_m;
+    const double rh2 = base->params().heading_radius_rad * base->params().heading_radius_rad;
+    auto d2 = [&](const Case& c) {
+      const double dx = c.x - o.x;
+      const double dy = c.y - o.y;
+      const double dh = core::angle_difference(o.heading, c.heading);
+      return (dx * dx + dy * dy) / rp2 + dh * dh / rh2;
+    };
+    for (const Case& c : base->cases()) {
+      ASSERT_GE(d2(c), d2(*got));
+    }
+  }
+  EXPECT_EQ(base->nearest(obs(3.1F, 3.0F, 0.0F))->id, 5000U);
+}
+
 TEST(CaseBase, PeriodResultMovesVisitedCasesExactlyByTheRule) {
   auto base = std::make_unique<CaseBaseStorage<64>>();
   // Three cases with different PSI, loaded; one more that is not visited.
