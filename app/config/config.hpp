@@ -3,6 +3,7 @@
 // table with ConfigReader and documents its keys in config/robogame.toml.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -11,8 +12,8 @@
 #include "hal/can/can_transport.hpp"
 #include "hal/drive/drive_bus.hpp"
 #include "hal/gpio/cup_switch.hpp"
-#include "hal/urg/urg_driver.hpp"
 #include "hal/store/store.hpp"
+#include "hal/urg/urg_driver.hpp"
 
 namespace robogame::config {
 
@@ -90,5 +91,14 @@ void load_envelope_section(ConfigReader& reader, motion::EnvelopeParams& out);
 void load_roam_section(ConfigReader& reader, motion::RoamParams& out);
 void load_field_section(ConfigReader& reader, field::FieldParams& out);
 void load_game_core_sections(ConfigReader& reader, controller::ControllerParams& out);
+// [perception] with its sub-tables, into the controller's perception parameters.
+void load_perception_section(ConfigReader& reader, perception::Params& out);
+
+// Applies "name=value" assignments named as in the [perception] section ("tracker.gate_base=0.4",
+// "static_map.enabled=false") to `params`, each parsed and range-checked as in the file (for the tools'
+// --set). Returns every error (key "perception.NAME", or "<override>" for a malformed assignment, which
+// applies none); a value with an error leaves its field unchanged.
+std::vector<ConfigError> apply_perception_overrides(std::span<const std::string> assignments,
+                                                    perception::Params& params);
 
 }  // namespace robogame::config

@@ -29,6 +29,7 @@ LoadResult load_config_text(std::string_view toml_text, std::string_view source_
   load_control_section(reader, result.config.control);
   load_store_section(reader, result.config.store);
   load_game_core_sections(reader, result.config.controller);
+  load_perception_section(reader, result.config.controller.perception);
   reader.finish();
   result.errors = reader.errors();
   return result;

@@ -4,7 +4,7 @@ add_executable(robogame-tool main.cpp ${tool_commands})
 target_compile_definitions(robogame-tool PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")
 target_link_libraries(robogame-tool PRIVATE robogame_warnings)
 # Libraries that commands need are linked here, one line each.
-target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception)
+target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception robogame_config)
 target_link_libraries(robogame-tool PRIVATE robogame_scip)
 target_link_libraries(robogame-tool PRIVATE robogame_store)
 target_compile_definitions(robogame-tool PRIVATE

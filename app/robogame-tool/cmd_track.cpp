@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "app/recordings/params_override.hpp"
+#include "app/config/config.hpp"
 #include "app/recordings/recordings.hpp"
 #include "app/robogame-tool/command.hpp"
 #include "firmware/perception/tracker.hpp"
@@ -19,29 +19,28 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: robogame-tool track --scans FILE --out TRACKS.csv [--odometry ODOM.csv] [--legs LEGS.csv]\n"
-    "       [--set section.name=value]... [--list-params]\n"
+    "       [--config robogame.toml] [--set name=value]...\n"
     "  Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
     "  odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
     "  per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
     "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t).\n"
     "  LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std of every leg candidate, "
-    "laser frame.\n";
+    "laser frame.\n"
+    "  Parameters: the defaults, then the [perception] section of --config, then each --set, named as in\n"
+    "  that section (tracker.gate_base=0.4, static_map.enabled=false), checked as the file is.\n";
 
 int run_track(std::span<const std::string_view> args) {
   std::string scans_path;
   std::string out_path;
   std::string odometry_path;
   std::string legs_path;
-  perception::Params params;
+  std::string config_path;
+  std::vector<std::string> overrides;
   std::string error;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
     if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (a == "--list-params") {
-      std::fputs(recordings::describe_perception_params(params).c_str(), stdout);
       return 0;
     }
     if (i + 1 >= args.size()) {
@@ -56,11 +55,10 @@ int run_track(std::span<const std::string_view> args) {
       out_path = value;
     } else if (a == "--odometry") {
       odometry_path = value;
+    } else if (a == "--config") {
+      config_path = value;
     } else if (a == "--set") {
-      if (!recordings::set_perception_param(params, value, error)) {
-        std::fprintf(stderr, "track: %s\n", error.c_str());
-        return 2;
-      }
+      overrides.push_back(value);
     } else if (a == "--legs") {
       legs_path = value;
     } else {
@@ -70,6 +68,24 @@ int run_track(std::span<const std::string_view> args) {
   }
   if (scans_path.empty() || out_path.empty()) {
     std::fprintf(stderr, "track: --scans and --out are required\n%s", kUsage);
+    return 2;
+  }
+  perception::Params params;
+  if (!config_path.empty()) {
+    const config::LoadResult loaded = config::load_config_file(config_path);
+    for (const config::ConfigError& e : loaded.errors) {
+      std::fprintf(stderr, "track: %s\n", config::format_error(config_path, e).c_str());
+    }
+    if (!loaded.ok()) {
+      return 2;
+    }
+    params = loaded.config.controller.perception;
+  }
+  const std::vector<config::ConfigError> bad = config::apply_perception_overrides(overrides, params);
+  for (const config::ConfigError& e : bad) {
+    std::fprintf(stderr, "track: --set: %s: %s\n", e.key.c_str(), e.message.c_str());
+  }
+  if (!bad.empty()) {
     return 2;
   }
   recordings::RecordingReader reader;

@@ -25,6 +25,8 @@ struct SegmentationParams {
   int max_gap_beams = 1;
   // Returns farther than this are ignored (the URG-04LX's own limit is 5.6 m; legs beyond 8 m have 2 points).
   double max_range = 8.0;
+
+  bool operator==(const SegmentationParams&) const = default;
 };
 
 struct LegParams {
@@ -48,14 +50,23 @@ struct LegParams {
   double line_std_max = 0.20;
   // The returns lie on the front of the leg; its centre is this much farther along the beam.
   double leg_radius = 0.05;
+
+  bool operator==(const LegParams&) const = default;
 };
 
 struct KalmanParams {
-  double sigma_acceleration = 1.5;       // m/s^2, white-noise acceleration of a walking person (facts: 0.5-1)
-  double sigma_measurement_pair = 0.08;  // m, centre between two legs (legs swing about 0.15 m around it)
+  // m/s^2, white-noise acceleration of a walking person (facts.md: 0.5-1 for straight walking). A person
+  // turning at walking speed (0.3 m radius at 1 m/s) accelerates sideways by 3 m/s^2; 5 with the pair at
+  // 0.05 m and the single leg at 0.20 m follows such turns better and lowers the false positives on real
+  // data (docs/perception.md, tuning table) but changes the game simulation's outcome (SimExperiments),
+  // so it is not the default yet.
+  double sigma_acceleration = 1.5;
+  double sigma_measurement_pair = 0.08;     // m, centre between two legs (legs swing about 0.15 m around it)
   double sigma_measurement_single = 0.18;   // m, one leg seen: the centre is somewhere around it
   double initial_speed_sigma = 0.8;         // m/s, velocity uncertainty of a new track
   double velocity_damping_per_miss = 0.85;  // coast with a slowing velocity so occluded tracks do not run off
+
+  bool operator==(const KalmanParams&) const = default;
 };
 
 struct TrackerParams {
@@ -81,6 +92,8 @@ struct TrackerParams {
   double heading_min_speed = 0.15;  // m/s: below it the heading is held
   double max_scan_interval = 1.0;   // s: a longer gap between scans resets all tracks
   KalmanParams kalman;
+
+  bool operator==(const TrackerParams&) const = default;
 };
 
 struct StaticMapParams {
@@ -89,6 +102,13 @@ struct StaticMapParams {
   int static_score = 15;             // a cell hit in this many more scans than it was missed is "static"
   int max_score = 60;                // cap, so a removed chair is forgotten after about max_score scans
   double max_static_fraction = 0.5;  // legs with more static returns than this do not birth or confirm
+  // Static legs feed only the player, and only while it moves slower than this (m/s): a player who
+  // stands long in one place may have been learnt as static, but a walking player passing a post must
+  // not be captured by it (0.3 does that: test WalkingPlayerPassingAPostIsNotCapturedByIt). The default
+  // (no limit) keeps the behaviour the game simulation's experiments were tuned with (docs/perception.md).
+  double player_static_max_speed = 1000.0;
+
+  bool operator==(const StaticMapParams&) const = default;
 };
 
 struct PlayerParams {
@@ -96,6 +116,8 @@ struct PlayerParams {
   double reacquire_radius = 0.8;  // m: a new track born this close to where the player was lost takes over
   double reacquire_time = 3.0;    // s during which a lost player can be taken over by a new track
   int player_miss_limit = 20;     // the player's track coasts longer through occlusions than others (2 s)
+
+  bool operator==(const PlayerParams&) const = default;
 };
 
 struct Params {

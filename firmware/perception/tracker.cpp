@@ -169,10 +169,12 @@ void PersonTracker::associate_and_update(core::TimePoint stamp) {
     const core::Vec2 predicted = t.filter.position();
     const double gate = std::min(tp.gate_max, tp.gate_base + 3.0 * t.filter.position_sigma_max());
     for (std::size_t l = 0; l < n_legs; ++l) {
-      // A tentative track may not feed on static returns (that is how chairs would get confirmed).
-      // Static returns feed only the player (who may stand still for long while playing): a tentative
-      // track fed by them is how a chair would get confirmed, a confirmed one how it would stay.
-      if (leg_static_[l] && !(t.confirmed && t.id == player_id_)) {
+      // Static returns feed only the standing player (who may stand still for long while playing): a
+      // tentative track fed by them is how a chair would get confirmed, a confirmed one how it would
+      // stay, and a walking player passing a post would stop at the post.
+      const bool player_standing = t.confirmed && t.id == player_id_ &&
+                                   t.filter.velocity().norm() < params_.static_map.player_static_max_speed;
+      if (leg_static_[l] && !player_standing) {
         continue;
       }
       const double d = core::distance(predicted, legs_odom_[l]);

@@ -1,11 +1,13 @@
 // Time per 682-beam URG-04LX scan through the whole tracker (segmentation, legs, assignment, filters,
 // static map) with 0, 1 and 5 people walking in a furnished room. Reports the median (Google Benchmark's
-// aggregate) and the worst scan (counter "worst_us").
+// aggregate); per scan, the median and worst wall-clock time (median_us, worst_us) and thread CPU time
+// (median_cpu_us, worst_cpu_us: what the tracker costs when other processes share the core).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -45,28 +47,54 @@ std::vector<core::LaserScan> make_scans(int people, int count) {
   return scans;
 }
 
+// Thread CPU time: unlike the wall clock it does not count the time other processes hold the core.
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+double median_of(std::vector<double>& v) {
+  if (v.empty()) {
+    return 0.0;
+  }
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 void BM_TrackerScan(benchmark::State& state) {
   const int people = static_cast<int>(state.range(0));
   const auto scans = make_scans(people, 400);
   auto tracker = std::make_unique<perception::PersonTracker>();
   std::size_t k = 0;
-  double worst_us = 0.0;
   std::int64_t stamp_ns = 1'000'000'000;
   std::size_t tracks = 0;
+  std::vector<double> wall_us;
+  std::vector<double> cpu_us;
+  wall_us.reserve(1'000'000);
+  cpu_us.reserve(1'000'000);
   for (auto _ : state) {
     core::LaserScan& scan = const_cast<core::LaserScan&>(scans[k % scans.size()]);
     stamp_ns += 100'000'000;
     scan.stamp = core::time_from_ns(stamp_ns);  // keep time increasing across laps
+    const double cpu_start = thread_cpu_us();
     const auto start = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(tracker->process(scan, {}));
     const auto stop = std::chrono::steady_clock::now();
-    if (k > 0) {  // the first scan fills the trigonometry table
-      worst_us = std::max(worst_us, std::chrono::duration<double, std::micro>(stop - start).count());
+    const double cpu_stop = thread_cpu_us();
+    if (k > 0 && wall_us.size() < wall_us.capacity()) {  // the first scan fills the trigonometry table
+      wall_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+      cpu_us.push_back(cpu_stop - cpu_start);
     }
     tracks = std::max(tracks, tracker->track_count());
     ++k;
   }
-  state.counters["worst_us"] = worst_us;
+  const double worst_wall = wall_us.empty() ? 0.0 : *std::max_element(wall_us.begin(), wall_us.end());
+  const double worst_cpu = cpu_us.empty() ? 0.0 : *std::max_element(cpu_us.begin(), cpu_us.end());
+  state.counters["median_us"] = median_of(wall_us);
+  state.counters["worst_us"] = worst_wall;
+  state.counters["median_cpu_us"] = median_of(cpu_us);
+  state.counters["worst_cpu_us"] = worst_cpu;
   state.counters["max_tracks"] = static_cast<double>(tracks);
 }
 BENCHMARK(BM_TrackerScan)

@@ -106,3 +106,84 @@ TEST(Config, LaserSectionIsRead) {
 
 }  // namespace
 }  // namespace robogame::config
+
+namespace robogame::config {
+namespace {
+
+TEST(Config, PerceptionSectionIsReadAndChecked) {
+  const LoadResult r = load_config_text(
+      "[perception]\nlaser_x_m = 0.12\nlaser_heading_deg = 90\n"
+      "[perception.tracker]\nconfirm_hits = 5\n"
+      "[perception.tracker.kalman]\nsigma_acceleration = 3\n"
+      "[perception.static_map]\nenabled = false\n",
+      "t");
+  for (const auto& e : r.errors) {
+    ADD_FAILURE() << format_error("t", e);
+  }
+  const perception::Params& p = r.config.controller.perception;
+  EXPECT_DOUBLE_EQ(p.laser_mount.position.x, 0.12);
+  EXPECT_NEAR(p.laser_mount.heading, core::kPi / 2, 1e-12);
+  EXPECT_EQ(p.tracker.confirm_hits, 5);
+  EXPECT_DOUBLE_EQ(p.tracker.kalman.sigma_acceleration, 3.0);
+  EXPECT_FALSE(p.static_map.enabled);
+  EXPECT_DOUBLE_EQ(p.tracker.gate_base, perception::TrackerParams{}.gate_base);  // untouched: default
+
+  EXPECT_TRUE(has_error(load_config_text("[perception.tracker]\nconfirm_min_straightness = 1.5\n", "t"),
+                        "perception.tracker.confirm_min_straightness", ""));
+  EXPECT_TRUE(has_error(load_config_text("[perception.tracker]\ngate_base = 1.0\ngate_max = 0.5\n", "t"),
+                        "perception.tracker.gate_base", "gate_max"));
+  EXPECT_TRUE(has_error(load_config_text("[perception.static_map]\nstatic_score = 30\nmax_score = 20\n", "t"),
+                        "perception.static_map.max_score", "static_score"));
+  EXPECT_TRUE(has_error(load_config_text("[perception.legs]\niav_mean_min = 2.9\n", "t"),
+                        "perception.legs.iav_mean_min", "iav_mean_max"));
+  EXPECT_TRUE(has_error(load_config_text("[perception.tracker.kalman]\nsigma_acc = 3\n", "t"),
+                        "perception.tracker.kalman.sigma_acc", ""));
+}
+
+TEST(Config, ShippedPerceptionSectionHoldsTheCodeDefaults) {
+  // config/robogame.toml documents every key with its value; a default changed in params.hpp but not
+  // there (or the reverse) fails here.
+  const LoadResult shipped = load_config_file(ROBOGAME_SHIPPED_CONFIG);
+  ASSERT_TRUE(shipped.ok());
+  const perception::Params& p = shipped.config.controller.perception;
+  const perception::Params d;
+  EXPECT_EQ(p.segmentation, d.segmentation);
+  EXPECT_EQ(p.legs, d.legs);
+  EXPECT_EQ(p.tracker, d.tracker);
+  EXPECT_EQ(p.static_map, d.static_map);
+  EXPECT_EQ(p.player, d.player);
+  EXPECT_DOUBLE_EQ(p.laser_mount.position.x, d.laser_mount.position.x);
+  EXPECT_DOUBLE_EQ(p.laser_mount.position.y, d.laser_mount.position.y);
+  EXPECT_DOUBLE_EQ(p.laser_mount.heading, d.laser_mount.heading);
+}
+
+TEST(Config, PerceptionOverridesAreCheckedLikeTheFile) {
+  perception::Params p;
+  const std::vector<std::string> good{"tracker.kalman.sigma_acceleration=2.5", "static_map.enabled=false",
+                                      "tracker.confirm_hits=4"};
+  EXPECT_TRUE(apply_perception_overrides(good, p).empty());
+  EXPECT_DOUBLE_EQ(p.tracker.kalman.sigma_acceleration, 2.5);
+  EXPECT_FALSE(p.static_map.enabled);
+  EXPECT_EQ(p.tracker.confirm_hits, 4);
+
+  const std::vector<std::string> out_of_range{"tracker.confirm_min_straightness=2"};
+  const auto e1 = apply_perception_overrides(out_of_range, p);
+  ASSERT_EQ(e1.size(), 1U);
+  EXPECT_EQ(e1[0].key, "perception.tracker.confirm_min_straightness");
+  EXPECT_DOUBLE_EQ(p.tracker.confirm_min_straightness, perception::TrackerParams{}.confirm_min_straightness);
+
+  const std::vector<std::string> unknown{"tracker.no_such_key=1"};
+  const auto e2 = apply_perception_overrides(unknown, p);
+  ASSERT_EQ(e2.size(), 1U);
+  EXPECT_EQ(e2[0].key, "perception.tracker.no_such_key");
+
+  const std::vector<std::string> malformed{"tracker.gate_base"};
+  const auto e3 = apply_perception_overrides(malformed, p);
+  ASSERT_EQ(e3.size(), 1U);
+  EXPECT_EQ(e3[0].key, "<override>");
+  const std::vector<std::string> not_a_value{"tracker.gate_base=fast"};
+  EXPECT_FALSE(apply_perception_overrides(not_a_value, p).empty());
+}
+
+}  // namespace
+}  // namespace robogame::config

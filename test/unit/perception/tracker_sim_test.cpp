@@ -264,9 +264,25 @@ TEST(TrackerSim, PlayerIsKeptWhileSomeoneWalksBetween) {
   EXPECT_LT(core::distance(tracker->player()->position, results.back().truth[0]), 0.3);
 }
 
-// KNOWN FAILING with the default parameters (see docs/perception.md, "Open problems"): the straightness
-// test that keeps the corridor recording free of ghosts delays confirmation on the curves, and the
-// position/heading lag in the tight turns exceeds the bounds. Run with --gtest_also_run_disabled_tests.
+TEST(TrackerSim, WalkingPlayerPassingAPostIsNotCapturedByIt) {
+  Params params;
+  params.static_map.player_static_max_speed = 0.3;  // not the default yet (docs/perception.md)
+  auto tracker = std::make_unique<PersonTracker>(params);
+  std::vector<Walker> walkers(1);
+  walkers[0].path = line_walk({1.5, -2.0}, {1.5, 2.5}, 1.0);  // passes 0.1 m from the post's surface
+  const auto post = [](sim::Scene& scene) { scene.circles.push_back({{1.78, 0.6}, 0.12}); };
+  const auto results = run(walkers, 5.5, *tracker, post);
+  const ScanResult& last = results.back();
+  ASSERT_NE(tracker->player(), nullptr);
+  EXPECT_LT(core::distance(tracker->player()->position, last.truth[0]), 0.3)
+      << "player at " << tracker->player()->position.x << "," << tracker->player()->position.y;
+}
+
+// KNOWN FAILING with the default parameters (see docs/perception.md, "Open problems"): position RMS
+// 0.30 m and heading RMS 48 deg (0.147 m and 27 deg with the better settings measured there), from the
+// scans where only one leg is seen (one leg behind a pillar or merged with it at the tight ends of the
+// eight) and, with the defaults, the player's track stopping at a pillar. Run with
+// --gtest_also_run_disabled_tests.
 TEST(TrackerSim, DISABLED_FigureEightAtOneMetrePerSecondWithOcclusions) {
   auto tracker = std::make_unique<PersonTracker>();
   // Gerono lemniscate centred 2.2 m ahead, 2.4 m by 1.2 m, walked at 1 m/s by arc length.

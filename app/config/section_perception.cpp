@@ -1,0 +1,143 @@
+#include "app/config/config.hpp"
+#include "firmware/core/angles.hpp"
+
+namespace robogame::config {
+namespace {
+
+// Reads a count of scans or returns into an int field.
+int count(ConfigSection& s, std::string_view key, int fallback, std::int64_t min, std::int64_t max) {
+  return static_cast<int>(s.integer(key, fallback, min, max));
+}
+
+void load_segmentation(ConfigSection s, perception::SegmentationParams& out) {
+  out.jump_base = s.number("jump_base", out.jump_base, 0.01, 1.0);
+  out.jump_per_metre = s.number("jump_per_metre", out.jump_per_metre, 0.0, 0.5);
+  out.max_gap_beams = count(s, "max_gap_beams", out.max_gap_beams, 0, 10);
+  out.max_range = s.number("max_range", out.max_range, 0.5, 60.0);
+}
+
+void load_legs(ConfigSection s, perception::LegParams& out) {
+  out.min_points = count(s, "min_points", out.min_points, 2, 100);
+  out.min_width = s.number("min_width", out.min_width, 0.0, 1.0);
+  out.max_width = s.number("max_width", out.max_width, 0.01, 1.0);
+  out.max_occluded_width = s.number("max_occluded_width", out.max_occluded_width, 0.01, 1.0);
+  out.merged_min_width = s.number("merged_min_width", out.merged_min_width, 0.01, 2.0);
+  out.merged_max_width = s.number("merged_max_width", out.merged_max_width, 0.01, 2.0);
+  out.iav_min_points = count(s, "iav_min_points", out.iav_min_points, 3, 1000);
+  out.iav_drop_ends_above = count(s, "iav_drop_ends_above", out.iav_drop_ends_above, 3, 1000);
+  out.iav_mean_min = s.number("iav_mean_min", out.iav_mean_min, 0.0, core::kPi);
+  out.iav_mean_max = s.number("iav_mean_max", out.iav_mean_max, 0.0, core::kPi);
+  out.iav_std_max = s.number("iav_std_max", out.iav_std_max, 0.0, core::kPi);
+  out.line_mean_tol = s.number("line_mean_tol", out.line_mean_tol, 0.0, core::kPi);
+  out.line_std_max = s.number("line_std_max", out.line_std_max, 0.0, core::kPi);
+  out.leg_radius = s.number("leg_radius", out.leg_radius, 0.0, 0.3);
+  if (out.min_width > out.max_width) {
+    s.error("min_width", "must not be above max_width");
+  }
+  if (out.merged_min_width >= out.merged_max_width) {
+    s.error("merged_min_width", "must be below merged_max_width");
+  }
+  if (out.iav_mean_min >= out.iav_mean_max) {
+    s.error("iav_mean_min", "must be below iav_mean_max");
+  }
+}
+
+void load_kalman(ConfigSection s, perception::KalmanParams& out) {
+  out.sigma_acceleration = s.number("sigma_acceleration", out.sigma_acceleration, 0.01, 50.0);
+  out.sigma_measurement_pair = s.number("sigma_measurement_pair", out.sigma_measurement_pair, 0.001, 2.0);
+  out.sigma_measurement_single =
+      s.number("sigma_measurement_single", out.sigma_measurement_single, 0.001, 2.0);
+  out.initial_speed_sigma = s.number("initial_speed_sigma", out.initial_speed_sigma, 0.01, 10.0);
+  out.velocity_damping_per_miss =
+      s.number("velocity_damping_per_miss", out.velocity_damping_per_miss, 0.0, 1.0);
+}
+
+void load_tracker(ConfigSection s, perception::TrackerParams& out) {
+  out.gate_base = s.number("gate_base", out.gate_base, 0.01, 5.0);
+  out.gate_max = s.number("gate_max", out.gate_max, 0.01, 5.0);
+  out.gate_missing_cost = s.number("gate_missing_cost", out.gate_missing_cost, 0.0, 5.0);
+  out.pair_max_distance = s.number("pair_max_distance", out.pair_max_distance, 0.05, 3.0);
+  out.birth_pair_max_distance = s.number("birth_pair_max_distance", out.birth_pair_max_distance, 0.05, 3.0);
+  out.birth_from_single_leg = s.boolean("birth_from_single_leg", out.birth_from_single_leg);
+  out.min_track_separation = s.number("min_track_separation", out.min_track_separation, 0.0, 5.0);
+  out.merge_distance = s.number("merge_distance", out.merge_distance, 0.0, 5.0);
+  out.confirm_hits = count(s, "confirm_hits", out.confirm_hits, 1, 1000);
+  out.confirm_min_travel = s.number("confirm_min_travel", out.confirm_min_travel, 0.0, 20.0);
+  out.confirm_min_straightness = s.number("confirm_min_straightness", out.confirm_min_straightness, 0.0, 1.0);
+  out.confirm_min_speed = s.number("confirm_min_speed", out.confirm_min_speed, 0.0, 5.0);
+  out.confirm_max_age = count(s, "confirm_max_age", out.confirm_max_age, 1, 100000);
+  out.tentative_miss_limit = count(s, "tentative_miss_limit", out.tentative_miss_limit, 0, 1000);
+  out.confirmed_miss_limit = count(s, "confirmed_miss_limit", out.confirmed_miss_limit, 0, 1000);
+  out.max_position_sigma = s.number("max_position_sigma", out.max_position_sigma, 0.01, 10.0);
+  out.heading_min_speed = s.number("heading_min_speed", out.heading_min_speed, 0.0, 5.0);
+  out.max_scan_interval = s.number("max_scan_interval", out.max_scan_interval, 0.01, 60.0);
+  if (out.gate_base > out.gate_max) {
+    s.error("gate_base", "must not be above gate_max");
+  }
+  if (out.confirm_max_age < out.confirm_hits) {
+    s.error("confirm_max_age", "must not be below confirm_hits (no track could ever be confirmed)");
+  }
+  load_kalman(s.section("kalman"), out.kalman);
+}
+
+void load_static_map(ConfigSection s, perception::StaticMapParams& out) {
+  out.enabled = s.boolean("enabled", out.enabled);
+  // The grid has a fixed number of cells: smaller cells cover less than the laser's reach and alias.
+  out.cell_size = s.number("cell_size", out.cell_size, 0.05, 0.5);
+  out.static_score = count(s, "static_score", out.static_score, 1, 255);
+  out.max_score = count(s, "max_score", out.max_score, 1, 255);  // a cell's score is one byte
+  out.max_static_fraction = s.number("max_static_fraction", out.max_static_fraction, 0.0, 1.0);
+  out.player_static_max_speed = s.number("player_static_max_speed", out.player_static_max_speed, 0.0, 1000.0);
+  if (out.max_score < out.static_score) {
+    s.error("max_score", "must not be below static_score (no cell could ever become static)");
+  }
+}
+
+void load_player(ConfigSection s, perception::PlayerParams& out) {
+  out.acquire_range = s.number("acquire_range", out.acquire_range, 0.1, 20.0);
+  out.reacquire_radius = s.number("reacquire_radius", out.reacquire_radius, 0.0, 10.0);
+  out.reacquire_time = s.number("reacquire_time", out.reacquire_time, 0.0, 600.0);
+  out.player_miss_limit = count(s, "player_miss_limit", out.player_miss_limit, 0, 10000);
+}
+
+}  // namespace
+
+void load_perception_section(ConfigReader& reader, perception::Params& out) {
+  ConfigSection s = reader.section("perception");
+  out.laser_mount.position.x = s.number("laser_x_m", out.laser_mount.position.x, -2.0, 2.0);
+  out.laser_mount.position.y = s.number("laser_y_m", out.laser_mount.position.y, -2.0, 2.0);
+  out.laser_mount.heading = core::deg_to_rad(
+      s.number("laser_heading_deg", core::rad_to_deg(out.laser_mount.heading), -180.0, 180.0));
+  load_segmentation(s.section("segmentation"), out.segmentation);
+  load_legs(s.section("legs"), out.legs);
+  load_tracker(s.section("tracker"), out.tracker);
+  load_static_map(s.section("static_map"), out.static_map);
+  load_player(s.section("player"), out.player);
+}
+
+std::vector<ConfigError> apply_perception_overrides(std::span<const std::string> assignments,
+                                                    perception::Params& params) {
+  // Each "name=value" becomes the dotted TOML key "perception.name = value", so an override is parsed
+  // and range-checked exactly as the file's [perception] section is.
+  std::string text;
+  for (const std::string& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      return {{"<override>", "expected name=value, got '" + a + "'", 0}};
+    }
+    text += "perception." + a.substr(0, eq) + " = " + a.substr(eq + 1) + "\n";
+  }
+  toml::table root;
+  try {
+    root = toml::parse(std::string_view(text), std::string_view("<override>"));
+  } catch (const toml::parse_error& err) {
+    return {
+        {"<override>", std::string(err.description()), static_cast<std::uint32_t>(err.source().begin.line)}};
+  }
+  ConfigReader reader(root);
+  load_perception_section(reader, params);
+  reader.finish();
+  return reader.errors();
+}
+
+}  // namespace robogame::config
