@@ -61,6 +61,8 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.birth_from_single_leg = s.boolean("birth_from_single_leg", out.birth_from_single_leg);
   out.min_track_separation = s.number("min_track_separation", out.min_track_separation, 0.0, 5.0);
   out.merge_distance = s.number("merge_distance", out.merge_distance, 0.0, 5.0);
+  out.merge_max_velocity_difference =
+      s.number("merge_max_velocity_difference", out.merge_max_velocity_difference, 0.0, 100.0);
   out.confirm_hits = count(s, "confirm_hits", out.confirm_hits, 1, 1000);
   out.confirm_min_travel = s.number("confirm_min_travel", out.confirm_min_travel, 0.0, 20.0);
   out.confirm_min_straightness = s.number("confirm_min_straightness", out.confirm_min_straightness, 0.0, 1.0);

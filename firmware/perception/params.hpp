@@ -80,8 +80,11 @@ struct TrackerParams {
   bool birth_from_single_leg = false;  // a lone leg starts a track only when set (more clutter)
   double min_track_separation = 0.45;  // no birth this close to an existing track
   double merge_distance = 0.25;        // two tracks closer than this: the younger one is deleted
-  int confirm_hits = 8;                // scans with a measurement before a track may be confirmed
-  double confirm_min_travel = 1.00;    // m it must have moved since its birth (clutter does not walk)
+  // ... and only when their velocities differ by less than this (m/s): two tracks on one person follow the
+  // same legs, two people crossing walk different ways (the crossing test: centres 0.09 m apart).
+  double merge_max_velocity_difference = 0.5;
+  int confirm_hits = 8;              // scans with a measurement before a track may be confirmed
+  double confirm_min_travel = 1.00;  // m it must have moved since its birth (clutter does not walk)
   // Net displacement / path length at confirmation: a track hopping between clutter returns zigzags.
   double confirm_min_straightness = 0.9;
   double confirm_min_speed = 0.30;  // m/s it must be moving at when confirmed

@@ -283,8 +283,11 @@ void PersonTracker::merge_close_tracks() {
     for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
       Track& a = tracks_[i];
       Track& b = tracks_[j];
+      // Two tracks on one person move alike; two people crossing close do not, and must both live.
       if (!a.active || !b.active ||
-          core::distance(a.filter.position(), b.filter.position()) >= params_.tracker.merge_distance) {
+          core::distance(a.filter.position(), b.filter.position()) >= params_.tracker.merge_distance ||
+          core::distance(a.filter.velocity(), b.filter.velocity()) >=
+              params_.tracker.merge_max_velocity_difference) {
         continue;
       }
       Track& loser = rank(a) >= rank(b) ? b : a;

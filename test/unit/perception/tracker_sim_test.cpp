@@ -220,8 +220,8 @@ int identity_switches(const std::vector<ScanResult>& results, std::size_t walker
   return switches;
 }
 
-// KNOWN FAILING (1-2 identity switches where the paths cross; see docs/perception.md, "Open problems").
-TEST(TrackerSim, DISABLED_TwoPeopleCrossingKeepTheirIdentities) {
+// The paths cross with the centres 0.09 m apart at t = 2.5 s: the two tracks must not be merged into one.
+TEST(TrackerSim, TwoPeopleCrossingKeepTheirIdentities) {
   auto tracker = std::make_unique<PersonTracker>();
   std::vector<Walker> walkers(2);
   walkers[0].path = line_walk({2.0, -2.5}, {2.0, 2.5}, 1.0);
