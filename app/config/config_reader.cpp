@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace robogame::config {
@@ -37,6 +38,32 @@ std::string number_text(double v) {
 }
 
 }  // namespace
+
+bool parse_document(std::string_view toml_text, std::string_view source_name, toml::table& root,
+                    std::vector<ConfigError>& errors) {
+  try {
+    // Debian's toml++ is built with exceptions: a syntax error arrives as parse_error.
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& err) {
+    errors.push_back(
+        {"<syntax>", std::string(err.description()), static_cast<std::uint32_t>(err.source().begin.line)});
+    return false;
+  }
+  return true;
+}
+
+bool read_document(const std::string& path, std::string_view what, std::string& text,
+                   std::vector<ConfigError>& errors) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    errors.push_back({"<file>", "cannot read the " + std::string(what), 0});
+    return false;
+  }
+  std::ostringstream content;
+  content << in.rdbuf();
+  text = content.str();
+  return true;
+}
 
 std::string format_error(std::string_view file, const ConfigError& error) {
   std::string out(file);

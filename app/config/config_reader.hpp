@@ -22,6 +22,14 @@ struct ConfigError {
 // Formats "FILE:LINE: key: message" (LINE omitted when unknown).
 std::string format_error(std::string_view file, const ConfigError& error);
 
+// Parses TOML text into `root`. Returns false and appends one "<syntax>" error (with its line) when the
+// text is not TOML; never throws.
+bool parse_document(std::string_view toml_text, std::string_view source_name, toml::table& root,
+                    std::vector<ConfigError>& errors);
+// Reads a whole file into `text`. Returns false and appends one "<file>" error saying `what` cannot be read.
+bool read_document(const std::string& path, std::string_view what, std::string& text,
+                   std::vector<ConfigError>& errors);
+
 class ConfigReader;
 
 // One table of the document, e.g. [loop]. A missing table reads as empty: every key takes its default.

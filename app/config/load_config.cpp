@@ -1,6 +1,3 @@
-#include <fstream>
-#include <sstream>
-
 #include "app/config/config.hpp"
 
 namespace robogame::config {
@@ -8,12 +5,7 @@ namespace robogame::config {
 LoadResult load_config_text(std::string_view toml_text, std::string_view source_name) {
   LoadResult result;
   toml::table root;
-  try {
-    // Debian's toml++ is built with exceptions: a syntax error arrives as parse_error.
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& err) {
-    result.errors.push_back(
-        {"<syntax>", std::string(err.description()), static_cast<std::uint32_t>(err.source().begin.line)});
+  if (!parse_document(toml_text, source_name, root, result.errors)) {
     return result;
   }
   ConfigReader reader(root);
@@ -36,15 +28,12 @@ LoadResult load_config_text(std::string_view toml_text, std::string_view source_
 }
 
 LoadResult load_config_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    LoadResult result;
-    result.errors.push_back({"<file>", "cannot read the configuration file", 0});
+  std::string text;
+  LoadResult result;
+  if (!read_document(path, "configuration file", text, result.errors)) {
     return result;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_config_text(text.str(), path);
+  return load_config_text(text, path);
 }
 
 }  // namespace robogame::config

@@ -87,17 +87,25 @@ bool EmulatedCupSwitch::step(core::TimePoint now) {
     if (e.level == level_) {
       continue;  // not an edge
     }
-    gpioevent_data record{};
-    record.timestamp = static_cast<std::uint64_t>(core::to_ns(e.at));
-    record.id = e.level ? GPIOEVENT_EVENT_RISING_EDGE : GPIOEVENT_EVENT_FALLING_EDGE;
     level_ = e.level;  // the contact moved whether or not the record gets through
-    if (::write(fd_, &record, sizeof record) != static_cast<ssize_t>(sizeof record)) {
+    if (!write_record(e.at, e.level)) {
       ok = false;  // lost, like an overflowing kernel event queue
       continue;
     }
     ++edges_written_;
   }
   return ok;
+}
+
+bool EmulatedCupSwitch::write_record(core::TimePoint at, bool level) {
+  gpioevent_data record{};
+  record.timestamp = static_cast<std::uint64_t>(core::to_ns(at));
+  record.id = level ? GPIOEVENT_EVENT_RISING_EDGE : GPIOEVENT_EVENT_FALLING_EDGE;
+  return ::write(fd_, &record, sizeof record) == static_cast<ssize_t>(sizeof record);
+}
+
+bool EmulatedCupSwitch::reassert(core::TimePoint now) {
+  return write_record(now, level_);
 }
 
 }  // namespace robogame::rig

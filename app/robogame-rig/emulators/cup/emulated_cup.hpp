@@ -36,6 +36,11 @@ class EmulatedCupSwitch {
   // Writes the edges that are due. Returns false when a write failed (the reader's pipe is full or gone).
   bool step(core::TimePoint now);
 
+  // Writes one record of the contact's present level at `now` (rising when active). The rig calls it when a
+  // new service connects: a FIFO has no line to read at open, so this stands in for the level read there.
+  // Returns false when the write failed.
+  bool reassert(core::TimePoint now);
+
   void set_stuck(bool stuck) { stuck_ = stuck; }
   // Toggles every `period` from `now` on until stop_flapping().
   void start_flapping(core::TimePoint now, core::Duration period);
@@ -50,6 +55,7 @@ class EmulatedCupSwitch {
     bool level;
   };
   void schedule(core::TimePoint now, bool level);
+  bool write_record(core::TimePoint at, bool level);
   core::Duration next_gap(core::Duration span);
 
   int fd_;

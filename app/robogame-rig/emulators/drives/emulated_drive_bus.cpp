@@ -84,12 +84,19 @@ void EmulatedDriveBus::set_bus_off(core::TimePoint now, bool bus_off) {
   bus_off_ = bus_off;
 }
 
+int EmulatedDriveBus::poll_fd() const {
+  return link_ ? link_->fd() : listen_fd_;
+}
+
 bool EmulatedDriveBus::step(core::TimePoint now) {
   if (!link_ && listen_fd_ >= 0) {
     const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd >= 0) {
       std::string error;
       link_ = hal::can::CanTransport::adopt(fd, hal::can::CanParams{}, {}, error);
+      if (link_) {
+        ++masters_accepted_;
+      }
     }
   }
   core::FixedVector<CanFrame, 64> out;
@@ -102,6 +109,9 @@ bool EmulatedDriveBus::step(core::TimePoint now) {
     } else if (!bus_off_) {
       for (const CanFrame& f : in) {
         ++frames_from_master_;
+        if (observer_) {
+          observer_(now, f);
+        }
         for (EmulatedDrive& d : drives_) {
           d.handle(now, f, out);
         }

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -49,6 +50,18 @@ class EmulatedDriveBus {
   std::uint64_t frames_from_master() const { return frames_from_master_; }
   // Queues frames a knob produced (EMCY, fault) for sending on the next step.
   Outbox& pending() { return pending_; }
+  // The descriptor to wait on (POLLIN) for the master's next frame or connection: the connected master's
+  // socket, else the listening socket, else -1. Changes when a master connects or goes.
+  int poll_fd() const;
+  // Called from step() for every frame the master sent (bus on), with step's `now`; empty: not called.
+  // For the rig's latency measurement and logs.
+  void set_frame_observer(std::function<void(core::TimePoint, const protocol::CanFrame&)> observer) {
+    observer_ = std::move(observer);
+  }
+  // True while a master is connected. Returns it; never fails.
+  bool master_connected() const { return link_ != nullptr; }
+  // Masters accepted so far (a restarted service is a new one).
+  std::uint64_t masters_accepted() const { return masters_accepted_; }
 
  private:
   EmulatedDriveBus(int listen_fd, std::unique_ptr<hal::can::CanTransport> link,
@@ -62,6 +75,8 @@ class EmulatedDriveBus {
   core::FixedVector<protocol::CanFrame, 64> pending_;
   bool bus_off_ = false;
   std::uint64_t frames_from_master_ = 0;
+  std::uint64_t masters_accepted_ = 0;
+  std::function<void(core::TimePoint, const protocol::CanFrame&)> observer_;
 };
 
 }  // namespace robogame::rig

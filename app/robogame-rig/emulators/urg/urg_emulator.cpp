@@ -539,6 +539,9 @@ void UrgEmulator::send_scan(Clock::time_point now, bool single) {
     ++counters_.scans_sent;
   }
   send(std::string_view(w.written().data(), w.size()));
+  if (!single && params_.on_scan_sent) {
+    params_.on_scan_sent(Clock::now());
+  }
 }
 
 }  // namespace robogame::rig

@@ -28,6 +28,9 @@ struct UrgEmulatorParams {
   std::chrono::nanoseconds scan_period = std::chrono::milliseconds(100);  // 600 rpm
   std::uint32_t start_timestamp_ms = 0;  // sensor clock at power-up (set near 2^24 to test the wrap)
   bool start_in_scip2 = false;           // real URG-04LX: false
+  // Called on the emulator thread right after the last byte of each streamed (MD/MS) scan was written to
+  // the pty, with that time (the rig's latency measurement). Empty: not called.
+  std::function<void(std::chrono::steady_clock::time_point)> on_scan_sent;
 };
 
 struct UrgEmulatorCounters {

@@ -1,0 +1,95 @@
+// robogame-rig: the simulated world behind emulated devices, for running the unchanged robogame service
+// against it (docs/rig.md).
+//
+// Exit codes: 0 clean stop (SIGINT/SIGTERM or the `quit` command); 1 a device or file could not be created;
+// 2 a usage or configuration error.
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <string_view>
+
+#include "app/robogame-rig/rig/rig.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int /*signal*/) {
+  g_stop.store(true);
+}
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: robogame-rig --config FILE\n"
+               "\n"
+               "Runs the simulated room, person and ball (as robogame-sim) in real time behind emulated\n"
+               "devices: CiA 402 drives on DIR/can0.sock, a URG-04LX on a pty linked at DIR/laser, the cup\n"
+               "switch on DIR/cup.fifo. Writes the service's configuration for them and then DIR/ready.\n"
+               "Start the service with LD_PRELOAD set to the pty shim (docs/rig.md).\n"
+               "\n"
+               "  --config FILE   the rig's configuration (TOML; see config/rig.toml)\n"
+               "  --help          this text\n"
+               "\n%s\n"
+               "exit codes: 0 clean stop, 1 device or file failure, 2 usage or configuration error\n",
+               robogame::rig::rig_command_usage());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace robogame;
+  std::string config_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--config" && i + 1 < argc) {
+      config_path = argv[++i];
+    } else if (arg == "--help" || arg == "-h") {
+      print_usage(stdout);
+      return kExitOk;
+    } else {
+      std::fprintf(stderr, "robogame-rig: %s '%s'\n",
+                   arg == "--config" ? "--config needs a value" : "unknown option", argv[i]);
+      print_usage(stderr);
+      return kExitUsage;
+    }
+  }
+  if (config_path.empty()) {
+    std::fprintf(stderr, "robogame-rig: --config FILE is required\n");
+    print_usage(stderr);
+    return kExitUsage;
+  }
+  const rig::RigConfigResult loaded = rig::load_rig_config(config_path);
+  for (const config::ConfigError& e : loaded.errors) {
+    std::fprintf(stderr, "%s\n", config::format_error(config_path, e).c_str());
+  }
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "robogame-rig: %zu configuration error(s); not starting\n", loaded.errors.size());
+    return kExitUsage;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  rig::Rig rig(loaded.params);
+  std::string error;
+  if (!rig.start(error)) {
+    std::fprintf(stderr, "robogame-rig: %s\n", error.c_str());
+    return kExitRuntime;
+  }
+  rig.run(g_stop);
+  if (!rig.finish(error)) {
+    std::fprintf(stderr, "robogame-rig: latency log: %s\n", error.c_str());
+    return kExitRuntime;
+  }
+  return kExitOk;
+}

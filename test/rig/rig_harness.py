@@ -1,0 +1,212 @@
+"""Harness of the rig tests: starts robogame-rig and the unchanged robogame service against it, sends
+fault commands, and reads what happened from the rig's log (its own monotonic time stamps), the service's
+log and the service's candump log of the CAN traffic.
+
+Times: the rig's log lines, the candump stamps (the service loop's `now`) and time.monotonic() here are all
+CLOCK_MONOTONIC, so they compare directly."""
+import os
+import re
+import shutil
+import signal
+import struct
+import subprocess
+import time
+
+TICK_S = 0.02  # the service's period at 50 Hz
+
+
+class Failure(Exception):
+    pass
+
+
+class Checks:
+    """Collects named checks; each prints PASS/FAIL at once."""
+
+    def __init__(self):
+        self.failed = []
+        self.passed = 0
+
+    def check(self, name, ok, detail=""):
+        if ok:
+            self.passed += 1
+            print("PASS", name, ("(" + detail + ")") if detail else "", flush=True)
+        else:
+            self.failed.append(name)
+            print("FAIL", name + ":", detail, flush=True)
+        return ok
+
+    def exit_code(self):
+        print("%d passed, %d failed%s" % (self.passed, len(self.failed),
+                                          (": " + ", ".join(self.failed)) if self.failed else ""), flush=True)
+        return 1 if self.failed else 0
+
+
+def rpdo1(path, since=None):
+    """[(stamp, node, controlword, target)] of every RPDO1 (0x201..0x203) the service sent, from a candump
+    log, optionally from `since` on."""
+    out = []
+    if not os.path.exists(path):
+        return out
+    rx = re.compile(r"^\((\d+\.\d+)\) \S+ 20([123])#([0-9A-Fa-f]{12})\s*$")
+    with open(path) as f:
+        for line in f:
+            m = rx.match(line)
+            if m:
+                t = float(m.group(1))
+                if since is not None and t < since:
+                    continue
+                cw, target = struct.unpack("<Hi", bytes.fromhex(m.group(3)))
+                out.append((t, int(m.group(2)), cw, target))
+    return out
+
+
+class Rig:
+    def __init__(self, rig_bin, work, extra_rig="", extra_service=""):
+        self.bin = rig_bin
+        self.work = work
+        self.dir = os.path.join(work, "dev")
+        self.log_path = os.path.join(work, "rig.log")
+        self.can_log = os.path.join(work, "can.log.candump")
+        self.config = os.path.join(work, "rig.toml")
+        with open(self.config, "w") as f:
+            f.write('[rig]\ndir = "%s"\n%s\n[service]\ncan_log = "%s"\nhealth_interval_s = 1.0\n%s\n' %
+                    (self.dir, extra_rig, self.can_log, extra_service))
+        self.proc = None
+        self.ready = {}
+
+    def start(self, timeout=30.0):
+        self.proc = subprocess.Popen([self.bin, "--config", self.config], stdout=open(self.log_path, "w"),
+                                     stderr=subprocess.STDOUT)
+        ready = os.path.join(self.dir, "ready")
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if os.path.exists(ready):
+                with open(ready) as f:
+                    self.ready = dict(l.strip().split("=", 1) for l in f if "=" in l)
+                return
+            if self.proc.poll() is not None:
+                raise Failure("robogame-rig exited with %s: %s" % (self.proc.returncode, self.text()[-2000:]))
+            time.sleep(0.05)
+        raise Failure("robogame-rig did not write its ready file within %.0f s" % timeout)
+
+    def text(self):
+        with open(self.log_path) as f:
+            return f.read()
+
+    def lines(self, pattern):
+        """[(stamp, match)] of rig log lines matching `pattern` (a regex over the text after the stamp)."""
+        rx = re.compile(pattern)
+        out = []
+        for line in self.text().splitlines():
+            stamp, _, rest = line.partition(" ")
+            m = rx.search(rest)
+            if m:
+                try:
+                    out.append((float(stamp), m))
+                except ValueError:
+                    pass
+        return out
+
+    def command(self, cmd, timeout=5.0):
+        """Sends one command; returns the rig's monotonic time at which it applied it."""
+        applied = lambda: [s for s, m in self.lines(r"^command: (.*)$") if m.group(1) == cmd]
+        before = len(applied())
+        with open(self.ready["control"], "w") as f:
+            f.write(cmd + "\n")
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            hits = applied()
+            if len(hits) > before:
+                return hits[-1]
+            time.sleep(0.02)
+        raise Failure("the rig did not apply '%s' within %.0f s" % (cmd, timeout))
+
+    def stop(self):
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        return self.proc.returncode if self.proc is not None else None
+
+    def summary(self):
+        hits = self.lines(r"^summary: (.*)$")
+        if not hits:
+            return {}
+        return dict(kv.split("=", 1) for kv in hits[-1][1].group(1).split())
+
+
+class Service:
+    def __init__(self, service_bin, config, preload, log_path):
+        self.bin = service_bin
+        self.config = config
+        self.preload = preload
+        self.log_path = log_path
+        self.proc = None
+
+    def start(self):
+        env = dict(os.environ)
+        if self.preload:
+            env["LD_PRELOAD"] = self.preload
+        env.pop("JOURNAL_STREAM", None)
+        env.pop("NOTIFY_SOCKET", None)
+        env.setdefault("ASAN_OPTIONS", "detect_leaks=1")
+        self.proc = subprocess.Popen([self.bin, "--config", self.config], env=env,
+                                     stdout=open(self.log_path, "a"), stderr=subprocess.STDOUT)
+
+    def text(self):
+        with open(self.log_path) as f:
+            return f.read()
+
+    def _latest(self, tag):
+        """The key=value fields of the latest log line with ` TAG: `, {} before the first."""
+        last = None
+        for line in self.text().splitlines():
+            if " %s: " % tag in line:
+                last = line
+        if last is None:
+            return {}
+        return dict(kv.split("=", 1) for kv in last.split(" %s: " % tag, 1)[1].split() if "=" in kv)
+
+    def devices(self):
+        return self._latest("devices")
+
+    def health(self):
+        return self._latest("health")
+
+    def wait_devices(self, want, timeout):
+        """Waits until the latest devices line has every key=value of `want`. Returns True when it did."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            d = self.devices()
+            if all(d.get(k) == v for k, v in want.items()):
+                return True
+            if self.proc.poll() is not None:
+                return False
+            time.sleep(0.1)
+        return False
+
+    def kill(self):
+        self.proc.send_signal(signal.SIGKILL)
+        self.proc.wait()
+        return time.monotonic()
+
+    def terminate(self, timeout=20):
+        self.proc.send_signal(signal.SIGTERM)
+        try:
+            return self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+            return None
+
+    def running(self):
+        return self.proc is not None and self.proc.poll() is None
+
+
+def fresh_dir(path):
+    shutil.rmtree(path, ignore_errors=True)
+    os.makedirs(path)
+    return path

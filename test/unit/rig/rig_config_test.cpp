@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include "app/config/config.hpp"
+#include "app/robogame-rig/rig/rig_config.hpp"
+
+namespace robogame::rig {
+namespace {
+
+bool has_error(const RigConfigResult& r, const std::string& key, const std::string& part) {
+  for (const config::ConfigError& e : r.errors) {
+    if (e.key == key && e.message.find(part) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(RigConfig, ShippedFileIsValidAndPathsFollowTheDirectory) {
+  const RigConfigResult r = load_rig_config(ROBOGAME_SHIPPED_RIG_CONFIG);
+  ASSERT_TRUE(r.ok()) << (r.errors.empty() ? "" : config::format_error("rig.toml", r.errors.front()));
+  EXPECT_EQ(r.params.dir, "/tmp/robogame-rig");
+  EXPECT_EQ(r.params.can_socket(), "/tmp/robogame-rig/can0.sock");
+  EXPECT_EQ(r.params.ready_file, "/tmp/robogame-rig/ready");
+  EXPECT_EQ(r.params.service_config, "/tmp/robogame-rig/robogame.toml");
+  EXPECT_EQ(r.params.store_path, "/tmp/robogame-rig/robogame.db");
+  EXPECT_DOUBLE_EQ(r.params.envelope.max_speed_mps, 0.6);
+}
+
+TEST(RigConfig, EveryProblemIsNamedWithItsKeyAndLine) {
+  const RigConfigResult r = parse_rig_config(
+      "[rig]\n"
+      "tick_s = 5.0\n"
+      "player = \"expert\"\n"
+      "colour = \"red\"\n"
+      "[envelope]\n"
+      "max_speed_mps = \"fast\"\n",
+      "bad.toml");
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(has_error(r, "rig.dir", "required"));
+  EXPECT_TRUE(has_error(r, "rig.tick_s", ""));
+  EXPECT_TRUE(has_error(r, "rig.player", "skilled"));
+  EXPECT_TRUE(has_error(r, "rig.colour", "unknown"));
+  EXPECT_TRUE(has_error(r, "envelope.max_speed_mps", ""));
+  EXPECT_EQ(r.errors.size(), 5U);
+  for (const config::ConfigError& e : r.errors) {
+    if (e.key == "rig.colour") {
+      EXPECT_EQ(e.line, 4U);
+    }
+  }
+}
+
+TEST(RigConfig, RelativeOrOverlongDirectoryIsRefused) {
+  EXPECT_TRUE(has_error(parse_rig_config("[rig]\ndir = \"dev\"\n", "x"), "rig.dir", "absolute"));
+  const std::string long_dir = "/" + std::string(100, 'a');
+  EXPECT_TRUE(has_error(parse_rig_config("[rig]\ndir = \"" + long_dir + "\"\n", "x"), "rig.dir", "too long"));
+  EXPECT_TRUE(has_error(parse_rig_config("[rig\n", "x"), "<syntax>", ""));
+}
+
+TEST(RigConfig, ServiceConfigurationPointsAtTheRigsDevicesAndIsValidForTheService) {
+  RigConfigResult r = parse_rig_config(
+      "[rig]\ndir = \"/tmp/rig x\"\n[service]\nrate_hz = 40\ncan_log = \"/tmp/can.log.candump\"\n", "x");
+  ASSERT_TRUE(r.ok());
+  const std::string text = service_config_text(r.params);
+  const config::LoadResult service = config::load_config_text(text, "service.toml");
+  ASSERT_TRUE(service.ok()) << config::format_error("service.toml", service.errors.front()) << "\n" << text;
+  EXPECT_EQ(service.config.can.interface, "unix:/tmp/rig x/can0.sock");
+  EXPECT_EQ(service.config.can.log_path, "/tmp/can.log.candump");
+  EXPECT_EQ(service.config.laser.device, "/tmp/rig x/laser");
+  EXPECT_EQ(service.config.cup.source, "fifo:/tmp/rig x/cup.fifo");
+  EXPECT_TRUE(service.config.cup.rig_initial_active);
+  EXPECT_DOUBLE_EQ(service.config.loop.rate_hz, 40.0);
+  EXPECT_EQ(service.config.store.database.path, "/tmp/rig x/robogame.db");
+}
+
+}  // namespace
+}  // namespace robogame::rig
