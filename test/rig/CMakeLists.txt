@@ -16,3 +16,5 @@ function(robogame_add_rig_test name script timeout)
 endfunction()
 
 robogame_add_rig_test(rig_devices rig_devices_test.py 120)
+robogame_add_rig_test(rig_games rig_games_test.py 300)
+robogame_add_rig_test(rig_faults rig_faults_test.py 240)

@@ -7,9 +7,7 @@ the drives stop on their own heartbeat timeout and a restarted service brings th
 every drive disabled and exit 0.
 
 usage: rig_devices_test.py --rig BIN --service BIN --work DIR [--preload LD_PRELOAD]"""
-import argparse
 import os
-import re
 import sys
 import time
 
@@ -21,8 +19,11 @@ HEARTBEAT_TIMEOUT_S = 0.15  # [drives] heartbeat_timeout_s (default)
 CONSUMER_TIMEOUT_S = 0.15   # [drives] drive_consumer_ms (default): the drives' own stop
 
 
-def quick_stopped_from(checks, name, can_log, detect_by, until):
-    """Every RPDO1 stamped in [detect_by, until] is a quick stop with target 0, and there are some."""
+def quick_stopped_from(checks, name, can_log, detect_bound, until):
+    """Every RPDO1 from the second service tick after `detect_bound` (one tick after detection) up to
+    `until` is a quick stop with target 0, and there are some."""
+    ticks = h.tick_stamps(can_log, detect_bound)
+    detect_by = ticks[1] if len(ticks) > 1 else detect_bound + h.TICK_S
     frames = [f for f in h.rpdo1(can_log, since=detect_by) if f[0] <= until]
     bad = [f for f in frames if f[2] != 0x0002 or f[3] != 0]
     return checks.check(name, frames and not bad,
@@ -42,20 +43,13 @@ def first_stop_tick_is_whole(checks, name, can_log, since):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--rig", required=True)
-    ap.add_argument("--service", required=True)
-    ap.add_argument("--work", required=True)
-    ap.add_argument("--preload", default="")
-    a = ap.parse_args()
+    a = h.arguments()
     work = h.fresh_dir(a.work)
     checks = h.Checks()
-    rig = h.Rig(a.rig, work)
-    service = None
-    try:
-        rig.start()
-        service = h.Service(a.service, rig.ready["service_config"], a.preload, os.path.join(work, "service1.log"))
-        service.start()
+
+    def body(session):
+        rig = session.rig
+        service = session.start_service(rig.ready["service_config"], "service1.log")
         checks.check("drives and cup come up", service.wait_devices({"drives": "ok", "cup": "ok"}, 40.0),
                      str(service.devices()))
         enabled = {int(m.group(1)) for _, m in rig.lines(r"^drive (\d): operation enabled")}
@@ -68,7 +62,7 @@ def main():
         time.sleep(0.3)
         first_stop_tick_is_whole(checks, "bus-off: the detecting tick quick-stops all drives", rig.can_log, t)
         quick_stopped_from(checks, "bus-off: quick stop from one tick after detection until bus-on", rig.can_log,
-                           t + 2 * h.TICK_S, t_clear)
+                           t, t_clear)
         checks.check("bus-off: drives recover", service.wait_devices({"drives": "ok"}, 15.0), str(service.devices()))
 
         # A drive's heartbeat lost: detected once it is heartbeat_timeout old.
@@ -79,7 +73,7 @@ def main():
         time.sleep(0.3)
         first_stop_tick_is_whole(checks, "heartbeat lost: the detecting tick quick-stops all drives", rig.can_log, t)
         quick_stopped_from(checks, "heartbeat lost: quick stop from one tick after detection until it is back",
-                           rig.can_log, t + HEARTBEAT_TIMEOUT_S + 2 * h.TICK_S, t_clear)
+                           rig.can_log, t + HEARTBEAT_TIMEOUT_S, t_clear)
         checks.check("heartbeat lost: drives recover", service.wait_devices({"drives": "ok"}, 15.0),
                      str(service.devices()))
         d = service.devices()
@@ -104,14 +98,10 @@ def main():
                      "after %s s" % {n: round(s - t_kill, 3) for n, s in lost.items()})
 
         # Restart: a new service run (its own CAN log) brings the drives back.
-        config2 = os.path.join(work, "service2.toml")
-        with open(rig.ready["service_config"]) as f:
-            text = f.read()
         can2 = os.path.join(work, "can2.log.candump")
-        with open(config2, "w") as f:
-            f.write(re.sub(r'(?m)^log = ".*"$', 'log = "%s"' % can2, text))
-        service = h.Service(a.service, config2, a.preload, os.path.join(work, "service2.log"))
-        service.start()
+        config2 = h.service_config_with_can_log(rig.ready["service_config"], os.path.join(work, "service2.toml"),
+                                                can2)
+        service = session.start_service(config2, "service2.log")
         checks.check("restart: drives and cup come up again", service.wait_devices({"drives": "ok", "cup": "ok"}, 40.0),
                      str(service.devices()))
         runs = rig.lines(r"^service: CAN master connected \(run (\d+)\)")
@@ -130,14 +120,8 @@ def main():
         time.sleep(0.3)
         left = {int(m.group(1)) for s, m in rig.lines(r"^drive (\d): ready to switch on") if s >= t_term}
         checks.check("SIGTERM: the rig sees every drive in ready to switch on", left == {1, 2, 3}, str(sorted(left)))
-    except h.Failure as e:
-        checks.check("harness", False, str(e))
-    finally:
-        if service is not None and service.running():
-            service.terminate()
-        code = rig.stop()
-        checks.check("the rig exits 0", code == 0, "exit %s" % code)
-        print(rig.lines(r"^summary: .*$")[-1][1].group(0) if rig.lines(r"^summary: .*$") else "no rig summary")
+
+    h.run(checks, h.Session(a, h.Rig(a.rig, work)), body)
     return checks.exit_code()
 
 

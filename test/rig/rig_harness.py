@@ -4,6 +4,7 @@ log and the service's candump log of the CAN traffic.
 
 Times: the rig's log lines, the candump stamps (the service loop's `now`) and time.monotonic() here are all
 CLOCK_MONOTONIC, so they compare directly."""
+import argparse
 import os
 import re
 import shutil
@@ -173,6 +174,10 @@ class Service:
     def devices(self):
         return self._latest("devices")
 
+    def health_line(self):
+        lines = [l for l in self.text().splitlines() if " health: " in l]
+        return lines[-1].split(" health: ", 1)[1] if lines else ""
+
     def health(self):
         return self._latest("health")
 
@@ -206,7 +211,114 @@ class Service:
         return self.proc is not None and self.proc.poll() is None
 
 
+def moving_since(can_log, since):
+    """Whether any RPDO1 stamped after `since` has a non-zero target."""
+    return any(f[3] != 0 for f in rpdo1(can_log, since=since))
+
+
+def wait_moving(can_log, timeout, window=0.3):
+    """Waits until the service has sent a non-zero setpoint within the last `window` seconds. Returns the
+    time it did, or None."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        now = time.monotonic()
+        if moving_since(can_log, now - window):
+            return now
+        time.sleep(0.1)
+    return None
+
+
+def stopped_between(can_log, t0, t1):
+    """(ok, detail): every RPDO1 stamped in [t0, t1] has target 0, and there is at least one."""
+    frames = [f for f in rpdo1(can_log, since=t0) if f[0] <= t1]
+    moving = [f for f in frames if f[3] != 0]
+    ok = bool(frames) and not moving
+    return ok, "%d RPDO1 in [%.3f, %.3f] (%.3f s), %d non-zero%s" % (
+        len(frames), t0, t1, t1 - t0, len(moving), (": first %s" % (moving[0],)) if moving else "")
+
+
+def tick_stamps(can_log, since):
+    """Sorted stamps (the loop's `now`) of the service ticks that sent RPDO1s after `since`."""
+    return sorted({f[0] for f in rpdo1(can_log, since=since)})
+
+
+def first_zero_after(can_log, since):
+    """Stamp of the first tick after `since` whose RPDO1s all have target 0, or None."""
+    ticks = {}
+    for f in rpdo1(can_log, since=since):
+        ticks.setdefault(f[0], []).append(f[3])
+    for t in sorted(ticks):
+        if all(v == 0 for v in ticks[t]):
+            return t
+    return None
+
+
+def service_config_with_can_log(source, target, can_log):
+    """Copies the rig's service configuration to `target` with another [can] log (a restarted service
+    truncates its log file, so each run gets its own)."""
+    with open(source) as f:
+        text = f.read()
+    with open(target, "w") as f:
+        f.write(re.sub(r'(?m)^log = ".*"$', 'log = "%s"' % can_log, text))
+    return target
+
+
 def fresh_dir(path):
     shutil.rmtree(path, ignore_errors=True)
     os.makedirs(path)
     return path
+
+
+def arguments(extra=None):
+    """The command line every rig test takes (--rig, --service, --work, --preload), plus `extra(parser)`."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rig", required=True)
+    ap.add_argument("--service", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--preload", default="")
+    if extra is not None:
+        extra(ap)
+    return ap.parse_args()
+
+
+class Session:
+    """The rig and the current service run of one test; `service` is replaced on a restart."""
+
+    def __init__(self, args, rig):
+        self.args = args
+        self.rig = rig
+        self.service = None
+
+    def start_service(self, config, log_name):
+        self.service = Service(self.args.service, config, self.args.preload, os.path.join(self.args.work, log_name))
+        self.service.start()
+        return self.service
+
+
+def run(checks, session, body):
+    """Starts the rig, runs body(session) (a Failure is a failed check), then stops the service and the rig
+    (the rig must exit 0). Returns the rig's summary fields."""
+    try:
+        session.rig.start()
+        body(session)
+    except Failure as e:
+        checks.check("harness", False, str(e))
+    finally:
+        if session.service is not None and session.service.running():
+            session.service.terminate()
+        code = session.rig.stop()
+        checks.check("the rig exits 0", code == 0, "exit %s" % code)
+    summary = session.rig.summary()
+    print("rig summary:", " ".join("%s=%s" % kv for kv in summary.items()), flush=True)
+    return summary
+
+
+def envelope_held(checks, summary, kinds):
+    """Checks that the rig's summary counts no violation of each of `kinds` (speed, accel, person)."""
+    detail = {"speed": "speed %s (max %s m/s)" % (summary.get("speed_violations"), summary.get("max_speed")),
+              "accel": "acceleration %s (max %s m/s^2)" % (summary.get("accel_violations"), summary.get("max_accel")),
+              "person": "person %s (closest approach %s m)" % (summary.get("person_violations"),
+                                                              summary.get("min_approach_distance"))}
+    return checks.check("the rig's envelope check saw no %s violation" % "/".join(kinds),
+                        bool(summary) and all(summary.get(k + "_violations") == "0" for k in kinds),
+                        ", ".join(detail[k] for k in kinds))

@@ -119,17 +119,18 @@ bool Rig::start(std::string& error) {
 
   UrgEmulatorParams urg;
   urg.link_path = params_.laser_link();
-  if (!params_.latency_log.empty()) {
-    urg.on_scan_sent = [this](std::chrono::steady_clock::time_point t) {
-      std::lock_guard<std::mutex> lock(latency_mutex_);
-      scans_sent_ns_.push_back(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count());
-    };
-  }
+  urg.scan_period = core::from_seconds(params_.laser_period_s);
   laser_ = std::make_unique<UrgEmulator>(urg, [this](std::uint32_t, std::span<std::uint32_t> ranges) {
     std::lock_guard<std::mutex> lock(scan_mutex_);
     std::copy_n(scan_steps_.begin(), std::min(ranges.size(), scan_steps_.size()), ranges.begin());
   });
+  if (!params_.latency_log.empty()) {
+    laser_->set_scan_sent_observer([this](std::chrono::steady_clock::time_point t) {
+      std::lock_guard<std::mutex> lock(latency_mutex_);
+      scans_sent_ns_.push_back(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count());
+    });
+  }
   if (!laser_->start()) {
     error = "laser emulator: " + laser_->error();
     return false;
@@ -221,8 +222,16 @@ void Rig::tick(core::TimePoint now) {
           master_lost_[i] ? "lost: stopping on its own (0x6007)" : "back");
     }
   }
+  const std::uint64_t bumps_before = world_->robot().counters().bumps;
   const sim::WorldEvents ev = world_->step(measured_);
-  const double t = world_->time_s();
+  const std::uint64_t bumps = world_->robot().counters().bumps;
+  if (bumps != bumps_before && bumps <= 5) {
+    // The world refused the move (wall, obstacle or the person's body): the wheels slip, the service's
+    // odometry runs ahead of the truth.
+    const core::Pose2& p = world_->robot().pose();
+    log(now, "bump: the robot at (%.2f, %.2f) could not move at %.2f m/s; person %.2f m away", p.position.x,
+        p.position.y, std::hypot(measured_.vx, measured_.vy), world_->person_distance());
+  }
   if (ev.ball_taken) {
     ++counters_.games_started;
     game_started_at_ = now;
@@ -255,7 +264,7 @@ void Rig::tick(core::TimePoint now) {
     }
   }
   const unsigned broke =
-      envelope_.check({t, measured_, world_->robot().pose(), world_->person().pose().position});
+      envelope_.check({seconds(now), measured_, world_->robot().pose(), world_->person().pose().position});
   const EnvelopeCounters& e = envelope_.counters();
   if ((broke & 1U) != 0 && e.speed_violations <= 5) {
     log(now, "violation: speed %.3f m/s above %.3f", e.max_speed, params_.envelope.max_speed_mps);

@@ -48,6 +48,7 @@ RigConfigResult parse_rig_config(std::string_view toml_text, std::string_view so
       s.error("dir", "too long: the CAN socket path DIR/can0.sock must fit a unix socket address");
     }
     p.tick_s = s.number("tick_s", p.tick_s, 0.001, 0.1);
+    p.laser_period_s = s.number("laser_period_s", p.laser_period_s, 0.05, 0.2);
     p.seed = static_cast<std::uint64_t>(s.integer("seed", static_cast<std::int64_t>(p.seed), 0, INT64_MAX));
     p.scene = s.string("scene", p.scene);
     p.player = s.choice("player", p.player,

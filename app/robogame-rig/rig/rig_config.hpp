@@ -26,6 +26,7 @@ struct EnvelopeParams {
 struct RigParams {
   std::string dir;                 // [rig] dir: where the devices appear (required)
   double tick_s = 0.02;            // world step
+  double laser_period_s = 0.1;     // the emulated URG-04LX scan period (600 rpm)
   std::uint64_t seed = 1;          // the world's noise and the player's choices
   std::string scene;               // scene file; empty = the built-in lab (config/scenes/lab.toml)
   std::string player = "skilled";  // player preset (docs/simulator.md)

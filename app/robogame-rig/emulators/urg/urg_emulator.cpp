@@ -539,8 +539,8 @@ void UrgEmulator::send_scan(Clock::time_point now, bool single) {
     ++counters_.scans_sent;
   }
   send(std::string_view(w.written().data(), w.size()));
-  if (!single && params_.on_scan_sent) {
-    params_.on_scan_sent(Clock::now());
+  if (!single && scan_sent_) {
+    scan_sent_(Clock::now());
   }
 }
 

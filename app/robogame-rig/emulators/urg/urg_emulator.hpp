@@ -28,9 +28,6 @@ struct UrgEmulatorParams {
   std::chrono::nanoseconds scan_period = std::chrono::milliseconds(100);  // 600 rpm
   std::uint32_t start_timestamp_ms = 0;  // sensor clock at power-up (set near 2^24 to test the wrap)
   bool start_in_scip2 = false;           // real URG-04LX: false
-  // Called on the emulator thread right after the last byte of each streamed (MD/MS) scan was written to
-  // the pty, with that time (the rig's latency measurement). Empty: not called.
-  std::function<void(std::chrono::steady_clock::time_point)> on_scan_sent;
 };
 
 struct UrgEmulatorCounters {
@@ -52,6 +49,11 @@ class UrgEmulator {
 
   // Creates the pty and the symlink and starts the thread. Returns false (with error()) on failure.
   bool start();
+  // Called on the emulator thread right after the last byte of each streamed (MD/MS) scan was written to
+  // the pty, with that time (the rig's latency measurement). Set before start(); empty: not called.
+  void set_scan_sent_observer(std::function<void(std::chrono::steady_clock::time_point)> observer) {
+    scan_sent_ = std::move(observer);
+  }
   // Stops the thread, closes the pty and removes the symlink.
   void stop();
 
@@ -89,6 +91,7 @@ class UrgEmulator {
 
   UrgEmulatorParams params_;
   UrgScene scene_;
+  std::function<void(std::chrono::steady_clock::time_point)> scan_sent_;
   std::string error_;
   std::thread thread_;
   int wake_[2] = {-1, -1};

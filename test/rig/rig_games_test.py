@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Rig test: the unchanged robogame service plays full games in real time against robogame-rig (the
+simulator's room, a skilled simulated player, the emulated laser, drives and cup switch).
+
+Asserts: the laser, drives and cup come up; at least --games games are played to the end (the player takes
+the ball from the cup and hands it back, seen by the rig); the robot moved (non-zero setpoints in the
+service's candump log); the service's loop overran on at most --max-overrun-share of its ticks (the
+documented tolerance for this shared build machine, docs/rig.md); the rig's own envelope check saw no speed,
+acceleration or person-distance violation; SIGTERM ends the service with exit 0.
+Not yet asserted: the games in the service's database (the service has no store glue yet, docs/rig.md).
+
+usage: rig_games_test.py --rig BIN --service BIN --work DIR [--preload LD_PRELOAD] [--games N]"""
+import os
+import sys
+import time
+
+sys.dont_write_bytecode = True  # nothing written into the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rig_harness as h  # noqa: E402
+
+
+def main():
+    a = h.arguments(lambda ap: (ap.add_argument("--games", type=int, default=3),
+                                ap.add_argument("--play-timeout", type=float, default=200.0),
+                                ap.add_argument("--max-overrun-share", type=float, default=0.02)))
+    h.fresh_dir(a.work)
+    checks = h.Checks()
+
+    def body(session):
+        rig = session.rig
+        service = session.start_service(rig.ready["service_config"], "service.log")
+        up = service.wait_devices({"laser": "ok", "drives": "ok", "cup": "ok"}, 40.0)
+        checks.check("laser, drives and cup come up", up, str(service.devices()))
+        if not up:
+            raise h.Failure("devices did not come up")
+        t_up = time.monotonic()
+        end = t_up + a.play_timeout
+        done = []
+        while time.monotonic() < end and service.running():
+            done = rig.lines(r"^game: ball back in the cup \(game (\d+) done after ([\d.]+) s\)")
+            if len(done) >= a.games:
+                break
+            time.sleep(0.5)
+        started = rig.lines(r"^game: ball taken by the player \(game (\d+) starts\)")
+        checks.check("%d full games played in real time" % a.games, len(done) >= a.games,
+                     "%d started, %d done in %.0f s: %s" % (len(started), len(done), time.monotonic() - t_up,
+                                                           [float(m.group(2)) for _, m in done]))
+        checks.check("the robot moved", h.moving_since(rig.can_log, t_up), "")
+        health = service.health()
+        ticks, overruns = int(health.get("ticks", "0")), int(health.get("overruns", "0"))
+        checks.check("overruns on at most %.1f %% of the ticks" % (100 * a.max_overrun_share),
+                     ticks > 0 and overruns <= a.max_overrun_share * ticks, service.health_line())
+        code = service.terminate()
+        checks.check("SIGTERM: exit 0", code == 0, "exit %s" % code)
+
+    session = h.Session(a, h.Rig(a.rig, a.work, extra_rig='player = "skilled"\nseed = 7'))
+    summary = h.run(checks, session, body)
+    h.envelope_held(checks, summary, ["speed", "accel", "person"])
+    return checks.exit_code()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
