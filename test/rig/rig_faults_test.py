@@ -82,7 +82,15 @@ def main():
             checks.check("laser garbage: the service is still running", service.running())
 
         # SIGKILL while playing, then a restart.
+        acknowledged = []
+        if a.tool:
+            # So that the kill has something acknowledged to lose: wait for a durable game first.
+            end = time.monotonic() + 120.0
+            while time.monotonic() < end and not h.committed_games(service.text()):
+                time.sleep(0.5)
+            checks.check("a game is acknowledged before the SIGKILL", bool(h.committed_games(service.text())))
         if checks.check("SIGKILL: the robot moves before", h.wait_moving(can_log, 30.0) is not None):
+            acknowledged = h.committed_games(service.text())
             t_kill = service.kill()
             time.sleep(1.0)
             lost = {int(m.group(1)): s for s, m in rig.lines(r"^drive (\d): master heartbeat lost") if s >= t_kill - 0.1}
@@ -102,6 +110,9 @@ def main():
             checks.check("restart: the robot plays again", h.wait_moving(can2, 40.0) is not None)
         code = service.terminate()
         checks.check("SIGTERM: exit 0", code == 0, "exit %s" % code)
+        if a.tool:
+            h.store_holds(checks, "SIGKILL: nothing acknowledged before the kill is lost", a.tool, rig.ready["store"],
+                          acknowledged + h.committed_games(service.text()))
 
     session = h.Session(a, h.Rig(a.rig, work, extra_rig='player = "skilled"\nseed = 3'))
     summary = h.run(checks, session, body)

@@ -52,6 +52,9 @@ def main():
                      ticks > 0 and overruns <= a.max_overrun_share * ticks, service.health_line())
         code = service.terminate()
         checks.check("SIGTERM: exit 0", code == 0, "exit %s" % code)
+        if a.tool:
+            h.store_holds(checks, "every acknowledged game is in the database, at least %d" % a.games, a.tool,
+                          rig.ready["store"], h.committed_games(service.text()), a.games)
 
     session = h.Session(a, h.Rig(a.rig, a.work, extra_rig='player = "skilled"\nseed = 7'))
     summary = h.run(checks, session, body)

@@ -276,6 +276,7 @@ def arguments(extra=None):
     ap.add_argument("--service", required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--preload", default="")
+    ap.add_argument("--tool", default="", help="robogame-tool: also check the service's database")
     if extra is not None:
         extra(ap)
     return ap.parse_args()
@@ -322,3 +323,28 @@ def envelope_held(checks, summary, kinds):
     return checks.check("the rig's envelope check saw no %s violation" % "/".join(kinds),
                         bool(summary) and all(summary.get(k + "_violations") == "0" for k in kinds),
                         ", ".join(detail[k] for k in kinds))
+
+
+def committed_games(log_text):
+    """Game ids the service logged as durable (`committed game ID`), in order."""
+    return [int(m.group(1)) for m in re.finditer(r"committed game (\d+)", log_text)]
+
+
+def stored_games(tool, store_path):
+    """{id: result} of the games table, read with `robogame-tool db export PATH --table games`; raises
+    Failure when the tool fails."""
+    r = subprocess.run([tool, "db", "export", store_path, "--table", "games"], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise Failure("robogame-tool db export %s: exit %d: %s" % (store_path, r.returncode, r.stderr.strip()))
+    rows = r.stdout.strip().splitlines()[1:]
+    return {int(row.split(",")[0]): row.split(",")[5] for row in rows if row}
+
+
+def store_holds(checks, name, tool, store_path, committed, at_least=0):
+    """Checks that every game the service acknowledged is in the database (and at least `at_least`)."""
+    games = stored_games(tool, store_path)
+    missing = [g for g in committed if g not in games]
+    return checks.check(name, not missing and len(committed) >= at_least,
+                        "%d acknowledged, %d stored (%s), missing %s" %
+                        (len(committed), len(games), ", ".join("%d %s" % kv for kv in sorted(games.items())),
+                         missing))
