@@ -11,7 +11,7 @@ function(robogame_add_rig_test name script timeout)
   add_test(NAME ${name}
            COMMAND ${rig_python} ${CMAKE_CURRENT_SOURCE_DIR}/${script} --rig $<TARGET_FILE:robogame-rig>
                    --service $<TARGET_FILE:robogame> --work ${CMAKE_CURRENT_BINARY_DIR}/${name}
-                   --preload "${ROBOGAME_PTY_PRELOAD}" ${ARGN})
+                   --preload "${ROBOGAME_PTY_PRELOAD}" --tool $<TARGET_FILE:robogame-tool> ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS rig TIMEOUT ${timeout} RUN_SERIAL TRUE)
 endfunction()
 
