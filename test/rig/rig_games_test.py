@@ -46,6 +46,11 @@ def main():
                      "%d started, %d done in %.0f s: %s" % (len(started), len(done), time.monotonic() - t_up,
                                                            [float(m.group(2)) for _, m in done]))
         checks.check("the robot moved", h.moving_since(rig.can_log, t_up), "")
+        if a.tool:
+            # The service ends a game once the cup's level has settled; give it that before stopping it.
+            end = time.monotonic() + 10.0
+            while time.monotonic() < end and len(h.committed_games(service.text())) < len(done):
+                time.sleep(0.2)
         health = service.health()
         ticks, overruns = int(health.get("ticks", "0")), int(health.get("overruns", "0"))
         checks.check("overruns on at most %.1f %% of the ticks" % (100 * a.max_overrun_share),
