@@ -54,10 +54,18 @@ const std::string_view* option(std::span<const std::string_view> args, std::stri
   return nullptr;
 }
 
+// Opens the file read-only and pins one snapshot for the whole command, so that a service writing the file
+// meanwhile (WAL, normal locking) cannot make check, stats, export or report mix two states of it.
 int open_or_fail(const std::string& path, std::unique_ptr<Database>& db) {
-  const Status s = Database::open_read_only(path, db);
+  Status s = Database::open_read_only(path, db);
+  if (s.is_ok()) {
+    s = db->begin_snapshot();
+  }
   if (!s.is_ok()) {
-    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
+    std::fprintf(stderr, "%s: %s%s\n", path.c_str(), s.message.c_str(),
+                 s.code == store::StatusCode::kBusy
+                     ? " (a process holds it exclusively: the service with [store] exclusive_locking = true?)"
+                     : "");
     return 1;
   }
   return 0;

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spdlog/spdlog.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -300,10 +301,39 @@ Status move_aside(const DatabaseParams& params, std::string& moved_to) {
   return Status::ok();
 }
 
+// The writer lock: an exclusive flock on PATH.lock. A lock file of its own rather than a flock on the
+// database: closing any descriptor of the database file would drop the POSIX locks SQLite holds on it.
+// Returns ok with `fd` set (the caller closes it to unlock), kBusy when another process holds it, or
+// kIoError.
+Status lock_writer(const std::string& path, int& fd) {
+  const std::string lock_path = path + ".lock";
+  fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int e = errno;
+    return Status::error(StatusCode::kIoError, "cannot open lock file " + lock_path + ": " +
+                                                   std::strerror(e) + " (errno " + std::to_string(e) + ")");
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd);
+    fd = -1;
+    if (e == EWOULDBLOCK) {
+      return Status::error(StatusCode::kBusy,
+                           path + " is open for writing in another process (" + lock_path + " is locked)");
+    }
+    return Status::error(StatusCode::kIoError, "cannot lock " + lock_path + ": " + std::strerror(e) +
+                                                   " (errno " + std::to_string(e) + ")");
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 Database::~Database() {
   sqlite3_close_v2(db_);
+  if (lock_fd_ >= 0) {
+    ::close(lock_fd_);  // after the connection: the next writer finds everything committed or rolled back
+  }
 }
 
 Status Database::error(const char* what, int rc) {
@@ -509,6 +539,22 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
   if (!params.vfs.empty() && sqlite3_vfs_find(params.vfs.c_str()) == nullptr) {
     return Status::error(StatusCode::kInvalid, "unknown SQLite VFS '" + params.vfs + "'");
   }
+  int lock_fd = -1;
+  if (Status s = lock_writer(params.path, lock_fd); !s.is_ok()) {
+    spdlog::error("store: cannot use {}: {}", params.path, s.message);
+    return s;
+  }
+  // Hands the writer lock to the Database that open() returns, or releases it on failure.
+  const auto finish = [&](std::unique_ptr<Database> db, Status status) {
+    if (status.is_ok() && db != nullptr) {
+      db->lock_fd_ = lock_fd;
+      out = std::move(db);
+    } else {
+      db.reset();
+      ::close(lock_fd);
+    }
+    return status;
+  };
   const auto attempt = [&](std::unique_ptr<Database>& db) -> Status {
     report.created = file_is_empty_or_missing(params.path);
     sqlite3* handle = nullptr;
@@ -531,14 +577,13 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
   std::unique_ptr<Database> db;
   Status first = attempt(db);
   if (first.is_ok()) {
-    out = std::move(db);
-    return first;
+    return finish(std::move(db), first);
   }
   db.reset();
   if (first.code == StatusCode::kUnsupported || first.code == StatusCode::kBusy ||
       first.code == StatusCode::kInvalid) {
     spdlog::error("store: cannot use {}: {}", params.path, first.message);
-    return first;
+    return finish(nullptr, first);
   }
   // One error line for the whole move-aside (the operator's one place to look), written once its outcome
   // is known.
@@ -547,7 +592,7 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
   if (Status s = move_aside(params, moved_to); !s.is_ok()) {
     spdlog::error("store: {} is unusable ({}) and cannot be moved aside ({}); persistence is disabled",
                   params.path, first.message, s.message);
-    return Status::error(s.code, first.message + "; " + s.message);
+    return finish(nullptr, Status::error(s.code, first.message + "; " + s.message));
   }
   report.moved_aside = true;
   report.moved_to = moved_to;
@@ -558,7 +603,7 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
         "store: {} was unusable ({}) and moved aside to {}; the fresh file failed too ({}); "
         "persistence is disabled",
         params.path, first.message, moved_to, fresh.message);
-    return fresh;
+    return finish(nullptr, fresh);
   }
   // Keep what can be verified: rows of the old file whose checksums still match.
   std::unique_ptr<Database> old;
@@ -575,20 +620,32 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
   spdlog::error("store: {} was unusable ({}); moved it aside to {} and started a fresh file; {}", params.path,
                 first.message, moved_to, salvage);
   report.created = true;
-  out = std::move(db);
-  return Status::ok();
+  return finish(std::move(db), Status::ok());
 }
 
 Status Database::reopen(const DatabaseParams& params, std::unique_ptr<Database>& out) {
+  int lock_fd = -1;
+  if (out != nullptr) {
+    std::swap(lock_fd, out->lock_fd_);
+  }
   out.reset();
+  if (lock_fd < 0) {
+    if (Status s = lock_writer(params.path, lock_fd); !s.is_ok()) {
+      return s;
+    }
+  }
   sqlite3* handle = nullptr;
-  if (Status s = open_handle(params, handle); !s.is_ok()) {
+  Status s = open_handle(params, handle);
+  std::unique_ptr<Database> db(handle != nullptr ? new Database(handle) : nullptr);
+  if (s.is_ok()) {
+    s = db->configure(params);
+  }
+  if (!s.is_ok()) {
+    db.reset();
+    ::close(lock_fd);
     return s;
   }
-  std::unique_ptr<Database> db(new Database(handle));
-  if (Status s = db->configure(params); !s.is_ok()) {
-    return s;
-  }
+  db->lock_fd_ = lock_fd;
   out = std::move(db);
   return Status::ok();
 }
@@ -605,6 +662,7 @@ Status Database::open_read_only(const std::string& path, std::unique_ptr<Databas
     return db->error(("open " + path).c_str(), rc);
   }
   sqlite3_extended_result_codes(handle, 1);
+  sqlite3_busy_timeout(handle, DatabaseParams{}.busy_timeout_ms);  // a writer recovering the WAL, briefly
   Statement st(handle, "PRAGMA user_version");
   const int step = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
   if (step != SQLITE_ROW) {
@@ -618,6 +676,28 @@ Status Database::open_read_only(const std::string& path, std::unique_ptr<Databas
   }
   out = std::move(db);
   return Status::ok();
+}
+
+Status Database::begin_snapshot() {
+  if (sqlite3_get_autocommit(db_) == 0) {
+    return Status::ok();  // already inside one
+  }
+  if (Status s = exec("BEGIN", "begin read snapshot"); !s.is_ok()) {
+    return s;
+  }
+  // BEGIN is deferred: the snapshot is taken by the first read.
+  Statement st(db_, "SELECT count(*) FROM sqlite_schema");
+  const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+  if (rc != SQLITE_ROW) {
+    Status s = error("take read snapshot", rc);
+    rollback();
+    return s;
+  }
+  return Status::ok();
+}
+
+void Database::end_snapshot() {
+  rollback();
 }
 
 Status Database::check() {

@@ -33,10 +33,11 @@ struct DatabaseParams {
   int page_size = 512;                  // bytes, for new files only; see docs/storage.md for the choice
   int busy_timeout_ms = 2000;           // wait for another process's lock (robogame-tool reading)
   int wal_autocheckpoint_pages = 1000;  // SQLite's default: checkpoint when the WAL passes this many pages
-  // EXCLUSIVE locking keeps the WAL index in heap memory instead of a memory-mapped -shm file whose dirty
-  // pages the kernel would write back after nearly every commit; the price is that no other process can
-  // open the file while the service has it (robogame-tool then reports it as locked).
-  bool exclusive_locking = true;
+  // false (default): normal locking; the WAL index is the memory-mapped PATH-shm beside the file, and
+  // robogame-tool can read the file while the service writes it. true: EXCLUSIVE locking keeps the WAL index
+  // in heap memory (no -shm file, whose pages the kernel writes back after commits: see docs/storage.md for
+  // the bytes), but no other process can open the file while the service has it.
+  bool exclusive_locking = false;
   RenameFunction rename = nullptr;  // nullptr = ::rename
 };
 
@@ -61,17 +62,31 @@ class Database {
   // schema, and turns games left running into abandoned ones. A corrupt or unreadable file is renamed to
   // PATH.corrupt-YYYYmmddTHHMMSSZ (with its -wal), logged at error level, its verifiable rows are copied into
   // a fresh file, and that fresh file is opened. Returns ok with `out` set; kUnsupported when the file has a
-  // newer schema (left untouched); kIoError when the file is locked by another writer, or when moving aside
-  // or creating the fresh file fails (then `out` is null). Never throws.
+  // newer schema (left untouched); kBusy when another process has the file open for writing (it holds
+  // PATH.lock, see below); kIoError when moving aside or creating the fresh file fails (then `out` is null).
+  // Never throws.
+  //
+  // One writer: a writing Database holds an exclusive flock(2) on PATH.lock (created beside the file, never
+  // written) for its lifetime, so a second service or simulator on the same file is refused instead of
+  // interleaving game ids with the first. Readers (open_read_only) take no such lock.
   static Status open(const DatabaseParams& params, std::unique_ptr<Database>& out, OpenReport& report);
 
   // Reopens a file that open() already accepted, without checks or repairs (after an I/O error at run time).
-  // Returns ok with `out` set, or the error.
+  // The writer lock of the Database in `out` (if any) is handed over, so no other process can slip in
+  // between; `out`'s old connection is closed first. Returns ok with `out` set, or the error (`out` null).
   static Status reopen(const DatabaseParams& params, std::unique_ptr<Database>& out);
 
-  // Opens read-only for inspection (robogame-tool). No check, no repair, no write. Returns ok with `out` set,
-  // or the error (missing file, not a database, newer schema).
+  // Opens read-only for inspection (robogame-tool). No check, no repair, no write; works while a writer has
+  // the file open (WAL with normal locking; not while the writer uses exclusive_locking, then kBusy).
+  // Returns ok with `out` set, or the error (missing file, not a database, newer schema, kBusy).
   static Status open_read_only(const std::string& path, std::unique_ptr<Database>& out);
+
+  // Starts a read transaction: every read until end_snapshot() (or destruction) sees the file as it was at
+  // this moment, every transaction committed before it and none after, while a writer goes on committing.
+  // Returns ok, or the error (kBusy when the writer holds the file exclusively).
+  Status begin_snapshot();
+  // Ends the read transaction of begin_snapshot() (nothing when none is open). Never fails.
+  void end_snapshot();
 
   // Checks the file: quick_check, schema version and tables, every row's checksum and every path blob's
   // framing. Returns ok, or kCorrupt/kIoError with the first problem found.
@@ -125,6 +140,7 @@ class Database {
   Status copy_verified_rows_from(Database& source, std::uint64_t& rows);
 
   sqlite3* db_ = nullptr;
+  int lock_fd_ = -1;  // PATH.lock with an exclusive flock, for a writing Database; -1 for readers
 };
 
 }  // namespace robogame::store

@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
@@ -35,6 +36,9 @@ struct IoVfs::State {
 
   std::atomic<std::uint64_t> writes{0};
   std::atomic<std::uint64_t> bytes_written{0};
+  std::atomic<std::uint64_t> db_bytes_written{0};
+  std::atomic<std::uint64_t> wal_bytes_written{0};
+  std::atomic<std::uint64_t> blocks_dirtied{0};
   std::atomic<std::uint64_t> syncs{0};
   std::atomic<std::uint64_t> truncates{0};
   std::atomic<std::uint64_t> faults_injected{0};
@@ -61,11 +65,21 @@ int failed(int rc) {
   return rc;
 }
 
+enum class FileKind { kDatabase, kWal, kOther };
+
+// What the wrapper keeps per open file beside SQLite's own state.
+struct FileExtra {
+  std::string path;  // empty for files without a name (temporary files): not tracked for power cuts
+  FileKind kind = FileKind::kOther;
+  // Indices of the kernel-page-sized blocks written since the file's last xSync (clean before that).
+  std::vector<std::uint64_t> dirty_blocks;
+};
+
 struct IoFile {
   sqlite3_file base;
   IoVfs::State* state;
   sqlite3_file* real;
-  std::string* path;  // null for files without a name (temporary files): not tracked for power cuts
+  FileExtra* extra;  // owned; null only while xOpen fails
 };
 
 IoFile* as_io(sqlite3_file* f) {
@@ -79,6 +93,41 @@ int take_fault(const FaultSpec& spec, std::uint64_t& seen) {
     return spec.error;
   }
   return 0;
+}
+
+// Under the state mutex: whether an operation of one kind fails now. A cut power fails everything with EIO;
+// an armed FaultSpec fails with its errno (ENOSPC as `enospc_code`, anything else as `io_code`). Returns
+// SQLITE_OK to go ahead, or the code to return with errno set.
+int injected_failure(IoVfs::State& s, const FaultSpec& spec, std::uint64_t& seen, int io_code,
+                     int enospc_code) {
+  if (s.power_off) {
+    errno = EIO;
+    return failed(io_code);
+  }
+  if (const int error = take_fault(spec, seen); error != 0) {
+    s.faults_injected.fetch_add(1, std::memory_order_relaxed);
+    errno = error;
+    return failed(error == ENOSPC ? enospc_code : io_code);
+  }
+  return SQLITE_OK;
+}
+
+// Counts the blocks of [offset, offset + amount) that were clean, as the kernel's write_bytes would
+// (io_vfs.hpp, IoCounters::blocks_dirtied).
+void note_dirty(IoFile& f, sqlite3_int64 offset, int amount) {
+  if (amount <= 0) {
+    return;
+  }
+  const auto first = static_cast<std::uint64_t>(offset) / kKernelPageBytes;
+  const auto last =
+      (static_cast<std::uint64_t>(offset) + static_cast<std::uint64_t>(amount) - 1) / kKernelPageBytes;
+  std::vector<std::uint64_t>& dirty = f.extra->dirty_blocks;
+  for (std::uint64_t block = first; block <= last; ++block) {
+    if (std::find(dirty.begin(), dirty.end(), block) == dirty.end()) {
+      dirty.push_back(block);
+      f.state->blocks_dirtied.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
 }
 
 // Puts every tracked file back to its content at its last sync. Called with the state mutex held.
@@ -119,14 +168,14 @@ void record_undo(IoFile& f, sqlite3_int64 offset, sqlite3_int64 amount) {
     entry.old_bytes.resize(static_cast<std::size_t>(end - offset));
     f.real->pMethods->xRead(f.real, entry.old_bytes.data(), static_cast<int>(end - offset), offset);
   }
-  f.state->undo[*f.path].push_back(std::move(entry));
+  f.state->undo[f.extra->path].push_back(std::move(entry));
 }
 
 int io_close(sqlite3_file* file) {
   IoFile* f = as_io(file);
   const int rc = f->real->pMethods != nullptr ? f->real->pMethods->xClose(f->real) : SQLITE_OK;
-  delete f->path;
-  f->path = nullptr;
+  delete f->extra;
+  f->extra = nullptr;
   return rc;
 }
 
@@ -148,29 +197,29 @@ int io_write(sqlite3_file* file, const void* data, int amount, sqlite3_int64 off
   IoVfs::State& s = *f->state;
   if (s.injects) {
     std::lock_guard lock(s.mutex);
-    if (s.power_off) {
-      errno = EIO;
-      return failed(SQLITE_IOERR_WRITE);
-    }
-    if (s.plan.power_cut_after_writes > 0 && s.plan_writes >= s.plan.power_cut_after_writes) {
+    if (!s.power_off && s.plan.power_cut_after_writes > 0 && s.plan_writes >= s.plan.power_cut_after_writes) {
       s.faults_injected.fetch_add(1, std::memory_order_relaxed);
-      cut_power(s);
-      errno = EIO;
-      return failed(SQLITE_IOERR_WRITE);
+      cut_power(s);  // this write and every later operation fail below
     }
-    if (const int error = take_fault(s.plan.write, s.plan_writes); error != 0) {
-      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
-      errno = error;
-      return failed(error == ENOSPC ? SQLITE_FULL : SQLITE_IOERR_WRITE);
+    if (const int rc = injected_failure(s, s.plan.write, s.plan_writes, SQLITE_IOERR_WRITE, SQLITE_FULL);
+        rc != SQLITE_OK) {
+      return rc;
     }
-    if (s.plan.power_cut_after_writes > 0 && f->path != nullptr) {
+    if (s.plan.power_cut_after_writes > 0 && !f->extra->path.empty()) {
       record_undo(*f, offset, amount);
     }
   }
   const int rc = f->real->pMethods->xWrite(f->real, data, amount, offset);
   if (rc == SQLITE_OK) {
+    const auto bytes = static_cast<std::uint64_t>(amount);
     s.writes.fetch_add(1, std::memory_order_relaxed);
-    s.bytes_written.fetch_add(static_cast<std::uint64_t>(amount), std::memory_order_relaxed);
+    s.bytes_written.fetch_add(bytes, std::memory_order_relaxed);
+    if (f->extra->kind == FileKind::kDatabase) {
+      s.db_bytes_written.fetch_add(bytes, std::memory_order_relaxed);
+    } else if (f->extra->kind == FileKind::kWal) {
+      s.wal_bytes_written.fetch_add(bytes, std::memory_order_relaxed);
+    }
+    note_dirty(*f, offset, amount);
   }
   return failed(rc);
 }
@@ -180,16 +229,12 @@ int io_truncate(sqlite3_file* file, sqlite3_int64 size) {
   IoVfs::State& s = *f->state;
   if (s.injects) {
     std::lock_guard lock(s.mutex);
-    if (s.power_off) {
-      errno = EIO;
-      return failed(SQLITE_IOERR_TRUNCATE);
+    if (const int rc = injected_failure(s, s.plan.truncate, s.plan_truncates, SQLITE_IOERR_TRUNCATE,
+                                        SQLITE_IOERR_TRUNCATE);
+        rc != SQLITE_OK) {
+      return rc;
     }
-    if (const int error = take_fault(s.plan.truncate, s.plan_truncates); error != 0) {
-      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
-      errno = error;
-      return failed(SQLITE_IOERR_TRUNCATE);
-    }
-    if (s.plan.power_cut_after_writes > 0 && f->path != nullptr) {
+    if (s.plan.power_cut_after_writes > 0 && !f->extra->path.empty()) {
       sqlite3_int64 old_size = 0;
       if (f->real->pMethods->xFileSize(f->real, &old_size) == SQLITE_OK && old_size > size) {
         record_undo(*f, size, old_size - size);
@@ -203,26 +248,23 @@ int io_truncate(sqlite3_file* file, sqlite3_int64 size) {
 int io_sync(sqlite3_file* file, int flags) {
   IoFile* f = as_io(file);
   IoVfs::State& s = *f->state;
+  std::unique_lock<std::mutex> lock;
   if (s.injects) {
-    std::lock_guard lock(s.mutex);
-    if (s.power_off) {
-      errno = EIO;
-      return failed(SQLITE_IOERR_FSYNC);
+    lock = std::unique_lock(s.mutex);
+    if (const int rc = injected_failure(s, s.plan.sync, s.plan_syncs, SQLITE_IOERR_FSYNC, SQLITE_IOERR_FSYNC);
+        rc != SQLITE_OK) {
+      return rc;
     }
-    if (const int error = take_fault(s.plan.sync, s.plan_syncs); error != 0) {
-      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
-      errno = error;
-      return failed(SQLITE_IOERR_FSYNC);
-    }
-    const int rc = f->real->pMethods->xSync(f->real, flags);
-    if (rc == SQLITE_OK && f->path != nullptr) {
-      s.undo[*f->path].clear();  // durable from here on
-    }
-    s.syncs.fetch_add(1, std::memory_order_relaxed);
-    return failed(rc);
   }
+  const int rc = f->real->pMethods->xSync(f->real, flags);
   s.syncs.fetch_add(1, std::memory_order_relaxed);
-  return failed(f->real->pMethods->xSync(f->real, flags));
+  if (rc == SQLITE_OK) {
+    f->extra->dirty_blocks.clear();  // written back: the next write dirties them again
+    if (s.injects && !f->extra->path.empty()) {
+      s.undo[f->extra->path].clear();  // durable from here on
+    }
+  }
+  return failed(rc);
 }
 
 int io_file_size(sqlite3_file* file, sqlite3_int64* size) {
@@ -303,7 +345,7 @@ int vfs_open(sqlite3_vfs* vfs, const char* name, sqlite3_file* file, int flags, 
   f->base.pMethods = nullptr;
   f->state = s;
   f->real = reinterpret_cast<sqlite3_file*>(f + 1);
-  f->path = nullptr;
+  f->extra = nullptr;
   if (s->injects) {
     std::lock_guard lock(s->mutex);
     if (s->power_off) {
@@ -315,13 +357,19 @@ int vfs_open(sqlite3_vfs* vfs, const char* name, sqlite3_file* file, int flags, 
   if (rc != SQLITE_OK) {
     return rc;
   }
-  if (name != nullptr) {
-    try {
-      f->path = new std::string(name);
-    } catch (const std::bad_alloc&) {
-      f->real->pMethods->xClose(f->real);
-      return SQLITE_NOMEM;
-    }
+  try {
+    f->extra = new FileExtra();
+    f->extra->path = name != nullptr ? name : "";
+  } catch (const std::bad_alloc&) {
+    delete f->extra;
+    f->extra = nullptr;
+    f->real->pMethods->xClose(f->real);
+    return SQLITE_NOMEM;
+  }
+  if ((flags & SQLITE_OPEN_MAIN_DB) != 0) {
+    f->extra->kind = FileKind::kDatabase;
+  } else if ((flags & SQLITE_OPEN_WAL) != 0) {
+    f->extra->kind = FileKind::kWal;
   }
   f->base.pMethods = &kIoMethods;
   return SQLITE_OK;
@@ -434,6 +482,9 @@ IoCounters IoVfs::counters() const {
   IoCounters c;
   c.writes = state_->writes.load(std::memory_order_relaxed);
   c.bytes_written = state_->bytes_written.load(std::memory_order_relaxed);
+  c.db_bytes_written = state_->db_bytes_written.load(std::memory_order_relaxed);
+  c.wal_bytes_written = state_->wal_bytes_written.load(std::memory_order_relaxed);
+  c.blocks_dirtied = state_->blocks_dirtied.load(std::memory_order_relaxed);
   c.syncs = state_->syncs.load(std::memory_order_relaxed);
   c.truncates = state_->truncates.load(std::memory_order_relaxed);
   c.faults_injected = state_->faults_injected.load(std::memory_order_relaxed);
@@ -443,6 +494,9 @@ IoCounters IoVfs::counters() const {
 void IoVfs::reset_counters() {
   state_->writes = 0;
   state_->bytes_written = 0;
+  state_->db_bytes_written = 0;
+  state_->wal_bytes_written = 0;
+  state_->blocks_dirtied = 0;
   state_->syncs = 0;
   state_->truncates = 0;
   state_->faults_injected = 0;

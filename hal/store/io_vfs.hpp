@@ -13,9 +13,18 @@
 
 namespace robogame::store {
 
+// The page size the kernel accounts writes in (Linux on every target we build for).
+inline constexpr std::uint64_t kKernelPageBytes = 4096;
+
 struct IoCounters {
   std::uint64_t writes = 0;
-  std::uint64_t bytes_written = 0;  // all files: database, WAL, journals (not the -shm memory map)
+  std::uint64_t bytes_written = 0;      // all files: database, WAL, journals (not the -shm memory map)
+  std::uint64_t db_bytes_written = 0;   // of them, the database file (checkpoints)
+  std::uint64_t wal_bytes_written = 0;  // of them, the WAL
+  // kKernelPageBytes blocks that a write found clean (never written, or written back by an xSync since):
+  // what the kernel's write_bytes accounts for these files, since it charges a whole page each time a clean
+  // page becomes dirty. Times kKernelPageBytes, it is the write-back traffic the files cause.
+  std::uint64_t blocks_dirtied = 0;
   std::uint64_t syncs = 0;
   std::uint64_t truncates = 0;
   std::uint64_t faults_injected = 0;

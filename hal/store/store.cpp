@@ -242,8 +242,9 @@ bool Store::run_transaction(const char* what, const std::function<Status(Databas
   std::chrono::milliseconds backoff = params_.retry_backoff;
   for (int attempt = 1; attempt <= params_.commit_attempts; ++attempt) {
     Status s;
-    if (db_ == nullptr) {
-      s = Database::reopen(params_.database, db_);
+    if (db_ == nullptr || reopen_) {
+      reopen_ = false;
+      s = Database::reopen(params_.database, db_);  // keeps the writer lock of the old connection
     }
     if (s.is_ok()) {
       s = body(*db_);
@@ -260,8 +261,9 @@ bool Store::run_transaction(const char* what, const std::function<Status(Databas
     if (s.code == StatusCode::kInvalid) {
       break;
     }
-    // After an I/O error the connection's view of the file is suspect: start again from the file.
-    db_.reset();
+    // After an I/O error the connection's view of the file is suspect: the next try starts again from the
+    // file on a new connection.
+    reopen_ = true;
     if (attempt < params_.commit_attempts) {
       std::this_thread::sleep_for(backoff);
       backoff *= 2;

@@ -148,6 +148,7 @@ class Store {
 
   StoreParams params_;
   std::unique_ptr<Database> db_;
+  bool reopen_ = false;  // the last try failed: replace db_'s connection before the next one
   bool disabled_ = false;
   bool started_ = false;
   SpscQueue<Message, kQueueCapacity> queue_;

@@ -56,9 +56,33 @@ struct FaultCase {
   const char* name;
 };
 
+// Both tests: a store on the fault VFS in a fresh directory, acknowledgements collected in `acks_`.
 class InjectedFault : public ::testing::TestWithParam<FaultCase> {
  protected:
-  void TearDown() override { IoVfs::fault().clear_faults(); }
+  void SetUp() override {
+    IoVfs::fault().clear_faults();
+    auto status = Status::ok();
+    OpenReport report;
+    store_ = Store::open(fault_params(path(), acks_), status, report);
+    ASSERT_TRUE(status.is_ok()) << status.message;
+    store_->start();
+  }
+  void TearDown() override {
+    store_.reset();
+    IoVfs::fault().clear_faults();
+  }
+  std::string path() const { return dir_.file("game.db"); }
+  // Plays `games` small games and waits until the writer has handled them all.
+  void play(int games) {
+    for (int i = 0; i < games; ++i) {
+      testing::play_game(*store_, 1, small_game());
+    }
+    ASSERT_TRUE(store_->wait_idle(std::chrono::seconds(30)));
+  }
+
+  TempDir dir_;
+  Acks acks_;
+  std::unique_ptr<Store> store_;
 };
 
 FaultPlan plan_for(const FaultCase& c, std::uint64_t after, std::uint64_t count) {
@@ -70,72 +94,41 @@ FaultPlan plan_for(const FaultCase& c, std::uint64_t after, std::uint64_t count)
 
 // A single failed operation: the transaction is retried on a reopened connection and commits.
 TEST_P(InjectedFault, OneFailureIsRetriedAndReportedAndLosesNothing) {
-  TempDir dir;
-  Acks acks;
-  IoVfs::fault().clear_faults();
-  auto status = Status::ok();
-  OpenReport report;
-  auto store = Store::open(fault_params(dir.file("game.db"), acks), status, report);
-  ASSERT_TRUE(status.is_ok()) << status.message;
-  store->start();
-  for (int i = 0; i < 3; ++i) {
-    testing::play_game(*store, 1, small_game());
-  }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  play(3);
   const std::uint64_t injected_before = IoVfs::fault().counters().faults_injected;
   IoVfs::fault().set_plan(plan_for(GetParam(), 3, 1));
-  for (int i = 0; i < 3; ++i) {
-    testing::play_game(*store, 1, small_game());
-  }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-  const StoreCounters c = store->counters();
+  play(3);
+  const StoreCounters c = store_->counters();
   EXPECT_EQ(IoVfs::fault().counters().faults_injected - injected_before, 1U);
   EXPECT_EQ(c.commit_failures, 1U);
   EXPECT_EQ(c.events_lost, 0U);
   EXPECT_EQ(c.games_durable, 6U);
-  const std::string error = store->last_error();
+  const std::string error = store_->last_error();
   EXPECT_NE(error.find(GetParam().error == ENOSPC && GetParam().op == Op::kWrite ? "full" : "I/O"),
             std::string::npos)
       << error;
   EXPECT_NE(error.find("errno " + std::to_string(GetParam().error)), std::string::npos) << error;
-  store.reset();
+  store_.reset();
   IoVfs::fault().clear_faults();
-  EXPECT_EQ(testing::expect_acknowledged_present(dir.file("game.db"), acks.snapshot()), 6U);
+  EXPECT_EQ(testing::expect_acknowledged_present(path(), acks_.snapshot()), 6U);
 }
 
 // A lasting fault: events are given up (counted, reported), the producer is never blocked, and once the
 // fault clears the store commits again. What was acknowledged before stays.
 TEST_P(InjectedFault, LastingFailureLosesOnlyUnacknowledgedEventsAndRecovers) {
-  TempDir dir;
-  Acks acks;
-  IoVfs::fault().clear_faults();
-  auto status = Status::ok();
-  OpenReport report;
-  auto store = Store::open(fault_params(dir.file("game.db"), acks), status, report);
-  ASSERT_TRUE(status.is_ok()) << status.message;
-  store->start();
-  for (int i = 0; i < 2; ++i) {
-    testing::play_game(*store, 1, small_game());
-  }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-  const std::set<GameId> before = acks.snapshot();
+  play(2);
+  const std::set<GameId> before = acks_.snapshot();
   ASSERT_EQ(before.size(), 2U);
   IoVfs::fault().set_plan(plan_for(GetParam(), 0, 1'000'000));
-  for (int i = 0; i < 2; ++i) {
-    testing::play_game(*store, 1, small_game());
-  }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-  EXPECT_EQ(acks.snapshot(), before);  // nothing acknowledged while the disk refuses
-  EXPECT_GT(store->counters().events_lost, 0U);
-  EXPECT_FALSE(store->last_error().empty());
+  play(2);
+  EXPECT_EQ(acks_.snapshot(), before);  // nothing acknowledged while the disk refuses
+  EXPECT_GT(store_->counters().events_lost, 0U);
+  EXPECT_FALSE(store_->last_error().empty());
   IoVfs::fault().clear_faults();
-  for (int i = 0; i < 2; ++i) {
-    testing::play_game(*store, 1, small_game());
-  }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-  EXPECT_EQ(acks.snapshot().size(), 4U);
-  store.reset();
-  testing::expect_acknowledged_present(dir.file("game.db"), acks.snapshot());
+  play(2);
+  EXPECT_EQ(acks_.snapshot().size(), 4U);
+  store_.reset();
+  testing::expect_acknowledged_present(path(), acks_.snapshot());
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -79,8 +80,11 @@ inline PathSample make_sample(std::uint32_t i, std::int32_t period_ms) {
   return s;
 }
 
-// Submits one whole game to `store`, waiting (test harness only) whenever the queue is full. Returns the id.
-inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& shape, std::uint64_t seed = 0) {
+// Submits one whole game to `store`, waiting (test harness only) whenever the queue is full, and calls
+// `after_event` (when given) after each event that makes a transaction (every evaluation and the end).
+// Returns the id.
+inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& shape, std::uint64_t seed = 0,
+                        const std::function<void()>& after_event = {}) {
   const GameId id = store.reserve_game_id();
   const auto retry = [](auto&& submit) {
     for (int i = 0; i < 100000; ++i) {
@@ -116,6 +120,9 @@ inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& sha
       samples.push_back(make_sample(next_sample, shape.path_period_ms));
     }
     retry([&] { return store.submit_path(id, samples); });
+    if (after_event) {
+      after_event();
+    }
   }
   game.end_wall_ns = game.start_wall_ns + 300'000'000'000LL;
   game.duration_ns = 295'000'000'000LL;
@@ -123,6 +130,9 @@ inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& sha
   game.evaluation_periods = shape.evaluation_periods;
   game.psi_end = 0.5F + 0.05F * static_cast<float>(shape.evaluation_periods);
   retry([&] { return store.submit_game_end(game); });
+  if (after_event) {
+    after_event();
+  }
   return id;
 }
 

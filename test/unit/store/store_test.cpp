@@ -1,9 +1,13 @@
 #include "hal/store/store.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -286,35 +290,141 @@ TEST(Store, ProducerNeitherAllocatesNorBlocksAndAFullQueueIsCounted) {
   EXPECT_EQ(store->submit_evaluation(1, PsiSample{}, too_many), SubmitResult::kInvalid);
 }
 
-// Measures what one reference game costs the flash: every byte SQLite hands to the file system (database and
-// WAL, checkpoints included) through the counting VFS, and the kernel's write_bytes for the process.
+// WAL with normal locking: a reader's snapshot holds every game acknowledged before it and stays the same
+// while the writer goes on committing; the writer is not held up by it.
+TEST(Store, AReadSnapshotSeesEveryAcknowledgedGameWhileTheWriterGoesOn) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  std::atomic<std::uint64_t> acked{0};
+  StoreParams p = params_for(path);
+  p.on_game_durable = [&acked](GameId) { acked.fetch_add(1); };
+  auto store = open_store(p);
+  store->start();
+  GameShape shape;
+  shape.path_samples = 60;
+  std::vector<GameId> ids;
+  for (int i = 0; i < 3; ++i) {
+    ids.push_back(testing::play_game(*store, 2, shape));
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  std::unique_ptr<Database> reader;
+  ASSERT_TRUE(Database::open_read_only(path, reader).is_ok());
+  ASSERT_TRUE(reader->begin_snapshot().is_ok());
+  const auto count_games = [&] {
+    std::size_t n = 0;
+    EXPECT_TRUE(reader->for_each_game(0, [&](const StoredGame&) { ++n; }).is_ok());
+    return n;
+  };
+  EXPECT_EQ(count_games(), 3U);
+  for (int i = 0; i < 3; ++i) {
+    testing::play_game(*store, 2, shape);
+  }
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(acked.load(), 6U);           // the writer committed while the snapshot was open
+  EXPECT_EQ(count_games(), 3U);          // and the snapshot did not move
+  EXPECT_TRUE(reader->check().is_ok());  // nor does it mix two states of the file
+  reader->end_snapshot();
+  EXPECT_EQ(count_games(), 6U);
+}
+
+// One writer per file: a second one (a second service, a simulator) is refused with kBusy and the file is
+// neither touched nor moved aside.
+TEST(Store, ASecondWriterIsRefusedWhileTheFirstHasTheFile) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  auto store = open_store(params_for(path));
+  store->start();
+  testing::play_game(*store, 1, GameShape{});
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  DatabaseParams second;
+  second.path = path;
+  std::unique_ptr<Database> db;
+  OpenReport report;
+  const Status s = Database::open(second, db, report);
+  EXPECT_EQ(s.code, StatusCode::kBusy) << s.message;
+  EXPECT_NE(s.message.find("open for writing in another process"), std::string::npos) << s.message;
+  EXPECT_EQ(db, nullptr);
+  EXPECT_FALSE(report.moved_aside);
+  store.reset();  // the first writer stops: the file is free again
+  EXPECT_TRUE(Database::open(second, db, report).is_ok());
+}
+
+// With exclusive_locking the service keeps the WAL index in its heap and no reader can get in: the reader is
+// told so (kBusy), it does not wait forever, and nothing is damaged.
+TEST(Store, ExclusiveLockingKeepsReadersOutWithAClearError) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  StoreParams p = params_for(path);
+  p.database.exclusive_locking = true;
+  auto store = open_store(p);
+  store->start();
+  testing::play_game(*store, 1, GameShape{});
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_FALSE(std::filesystem::exists(path + "-shm"));
+  std::unique_ptr<Database> reader;
+  Status s = Database::open_read_only(path, reader);
+  if (s.is_ok()) {
+    s = reader->begin_snapshot();
+  }
+  EXPECT_EQ(s.code, StatusCode::kBusy) << s.message;
+}
+
+// Measures what one reference game costs the flash, in production timing: every event is committed before
+// the next one comes (evaluation periods are 20 s or more apart), and the kernel has written the dirty pages
+// of the memory-mapped -shm back between two commits (it writes back pages dirty for 30 s); an fdatasync of
+// the -shm after each commit stands in for that write-back. Printed: every byte SQLite hands to the file
+// system through the counting VFS (database and WAL, checkpoints included), the 4 KiB blocks those writes
+// found clean (what the kernel charges for them), and the kernel's own write_bytes of the process, which
+// adds the -shm.
 TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
   TempDir dir;
   StoreParams sp = params_for(dir.file("game.db"));
   auto store = open_store(sp);
   store->start();
+  int shm_fd = -1;
+  std::uint64_t commits = 0;
+  const auto after_event = [&] {
+    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+    ++commits;
+    if (shm_fd < 0) {
+      shm_fd = ::open((sp.database.path + "-shm").c_str(), O_RDWR | O_CLOEXEC);
+    }
+    if (shm_fd >= 0) {
+      ::fdatasync(shm_fd);
+    }
+  };
   const GameShape shape;
   for (int i = 0; i < 20; ++i) {  // warm up: the case base grows to its steady size
-    testing::play_game(*store, 1, shape, 1);
+    testing::play_game(*store, 1, shape, 1, after_event);
   }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(60)));
-  const std::uint64_t vfs_before = store->counters().bytes_written;
+  const IoCounters vfs_before = IoVfs::counting().counters();
   const long long kernel_before = proc_write_bytes();
+  const std::uint64_t transactions_before = store->counters().transactions;
   constexpr int kGames = 60;
   for (int i = 0; i < kGames; ++i) {
-    testing::play_game(*store, 1, shape, 1);
+    testing::play_game(*store, 1, shape, 1, after_event);
   }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(120)));
-  const double vfs_per_game = static_cast<double>(store->counters().bytes_written - vfs_before) / kGames;
+  const IoCounters vfs = IoVfs::counting().counters();
   const long long kernel_after = proc_write_bytes();
-  std::printf("bytes per reference game (5 min, 600 path samples, 4 periods x 12 case updates):\n");
-  std::printf("  through SQLite's VFS (db + WAL + checkpoints): %.0f\n", vfs_per_game);
+  const auto per_game = [](std::uint64_t n) { return static_cast<double>(n) / kGames; };
+  const double vfs_per_game = per_game(vfs.bytes_written - vfs_before.bytes_written);
+  std::printf(
+      "bytes per reference game (5 min, 600 path samples, 4 periods x 12 case updates), page size %d:\n",
+      sp.database.page_size);
+  std::printf("  through SQLite's VFS (db + WAL + checkpoints): %.0f (WAL %.0f, database %.0f)\n",
+              vfs_per_game, per_game(vfs.wal_bytes_written - vfs_before.wal_bytes_written),
+              per_game(vfs.db_bytes_written - vfs_before.db_bytes_written));
+  std::printf("  4 KiB blocks those writes found clean:        %.0f bytes\n",
+              per_game((vfs.blocks_dirtied - vfs_before.blocks_dirtied) * kKernelPageBytes));
   if (kernel_before >= 0 && kernel_after >= 0) {
-    std::printf("  kernel write_bytes of the process:            %.0f\n",
+    std::printf("  kernel write_bytes of the process (+ -shm):   %.0f\n",
                 static_cast<double>(kernel_after - kernel_before) / kGames);
   }
   std::printf("  transactions per game: %.1f\n",
-              static_cast<double>(store->counters().transactions) / (kGames + 20));
+              per_game(store->counters().transactions - transactions_before));
+  if (shm_fd >= 0) {
+    ::close(shm_fd);
+  }
   EXPECT_EQ(store->counters().events_lost, 0U);
   EXPECT_LE(vfs_per_game, 64.0 * 1024.0);
 }

@@ -5,10 +5,14 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <string>
+#include <thread>
 
 #include "hal/store/store.hpp"
 #include "test/unit/store/store_fixture.hpp"
@@ -130,6 +134,69 @@ TEST(DbTool, StatsAndReportGiveTheCaregiversNumbers) {
   png.read(magic.data(), magic.size());
   EXPECT_EQ(std::string(magic.data() + 1, 3), "PNG");
   EXPECT_EQ(run_tool("db report " + path).exit_code, 2);
+}
+
+// The service keeps writing while a caregiver runs the tool: every command works on the live file, and each
+// sees at least every game acknowledged before it started.
+TEST(DbTool, ReadsTheFileWhileAStoreWritesItAndSeesEveryAcknowledgedGame) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  std::mutex mutex;
+  std::set<GameId> acked;
+  StoreParams params;
+  params.database.path = path;
+  params.on_game_durable = [&](GameId id) {
+    std::lock_guard lock(mutex);
+    acked.insert(id);
+  };
+  const auto acked_now = [&] {
+    std::lock_guard lock(mutex);
+    return acked;
+  };
+  Status status;
+  OpenReport report;
+  auto store = Store::open(params, status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  store->start();
+  std::atomic<bool> stop{false};
+  std::thread player([&] {
+    testing::GameShape shape;
+    shape.path_samples = 120;
+    while (!stop.load()) {
+      testing::play_game(*store, 1, shape);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  struct StopOnExit {  // also when an assertion returns early
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~StopOnExit() {
+      stop.store(true);
+      thread.join();
+    }
+  } stop_on_exit{stop, player};
+  int overlapping_runs = 0;  // tool runs during which the store committed games
+  for (int round = 0; round < 4; ++round) {
+    while (acked_now().size() < static_cast<std::size_t>(3 * (round + 1))) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    const std::set<GameId> before = acked_now();
+    const ToolRun games = run_tool("db export " + path + " --table games");
+    const ToolRun check = run_tool("db check " + path);
+    const ToolRun stats = run_tool("db stats " + path);
+    const ToolRun report_run = run_tool("db report " + path + " --player 1");
+    overlapping_runs += acked_now().size() > before.size() ? 1 : 0;
+    ASSERT_EQ(games.exit_code, 0) << games.output;
+    EXPECT_EQ(check.exit_code, 0) << check.output;
+    EXPECT_NE(check.output.find("sound"), std::string::npos) << check.output;
+    EXPECT_EQ(stats.exit_code, 0) << stats.output;
+    EXPECT_EQ(report_run.exit_code, 0) << report_run.output;
+    for (GameId id : before) {
+      EXPECT_NE(games.output.find("\n" + std::to_string(id) + ",1,"), std::string::npos)
+          << "acknowledged game " << id << " is missing from the export";
+    }
+  }
+  EXPECT_GT(overlapping_runs, 0);  // the tool really ran against a file being written
 }
 
 }  // namespace
