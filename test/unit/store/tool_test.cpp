@@ -177,7 +177,10 @@ TEST(DbTool, ReadsTheFileWhileAStoreWritesItAndSeesEveryAcknowledgedGame) {
   } stop_on_exit{stop, player};
   int overlapping_runs = 0;  // tool runs during which the store committed games
   for (int round = 0; round < 4; ++round) {
+    // A hang guard, not a speed limit: a store that acknowledges nothing for a minute is broken.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (acked_now().size() < static_cast<std::size_t>(3 * (round + 1))) {
+      ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "the store acknowledged no game for 60 s";
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     const std::set<GameId> before = acked_now();
