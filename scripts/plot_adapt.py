@@ -31,7 +31,9 @@ for run in runs:
     for ax, when in zip(axes, ("before", "after")):
         path = os.path.join(folder, "adapt_%s_%s_cases.csv" % (run, when))
         if os.path.exists(path):
-            q = simplot.plot_cases(ax, simplot.read_csv(path), "%s: base %s the second player" % (run.replace("_", " "), when))
+            # The run's name goes into the figure's title: two subplot titles that long would overlap.
+            q = simplot.plot_cases(ax, simplot.read_csv(path), "base %s the second player" % when)
     if q is not None:
         fig.colorbar(q, ax=axes, label="PSI")
+    fig.suptitle("Figure 7: %s" % run.replace("_", " "))
     simplot.save(fig, folder, "fig7_adapt_%s" % run)

@@ -22,6 +22,14 @@ LoadResult load_config_text(std::string_view toml_text, std::string_view source_
   load_store_section(reader, result.config.store);
   load_game_core_sections(reader, result.config.controller);
   load_perception_section(reader, result.config.controller.perception);
+  // The controller's kinematics (wheel setpoints, limits) use the [robot] geometry.
+  const RobotConfig& robot = result.config.robot;
+  motion::OmniModel& model = result.config.controller.model;
+  model.base_radius_m = robot.base_radius_m;
+  model.wheel_radius_m = robot.wheel_radius_m;
+  model.gear_ratio = robot.gear_ratio;
+  model.encoder_ticks_per_rev = static_cast<double>(robot.encoder_counts_per_rev);
+  model.max_motor_rpm = robot.max_motor_rpm;
   reader.finish();
   result.errors = reader.errors();
   return result;

@@ -15,9 +15,16 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::string error;
-  const auto opts = parse_options(args, error);
+  auto opts = parse_options(args, error);
   if (!opts) {
     std::fprintf(stderr, "robogame-sim: %s\n%s", error.c_str(), usage().c_str());
+    return 2;
+  }
+  std::vector<std::string> config_errors;
+  if (!apply_config_file(*opts, config_errors)) {
+    for (const std::string& e : config_errors) {
+      std::fprintf(stderr, "robogame-sim: %s\n", e.c_str());
+    }
     return 2;
   }
   const std::string& c = opts->command;
@@ -33,6 +40,8 @@ int main(int argc, char** argv) {
     return run_learning_rate(*opts);
   if (c == "field")
     return run_field(*opts);
+  if (c == "all")
+    return run_all(*opts);
   std::fprintf(stderr, "robogame-sim: unknown command '%s'\n%s", c.c_str(), usage().c_str());
   return 2;
 }

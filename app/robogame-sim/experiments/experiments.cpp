@@ -141,12 +141,14 @@ void print_progress(const Options& o, const std::string& label, int games, doubl
 TrainResult play_on(const Options& o, const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                     cbr::CaseBase& cases, int learning_rate, MeanPsiTrace* trace, const std::string& label) {
   double next = 600.0;
-  const TrainResult r =
-      train_case_base(scene, preset, games, seed, learning_rate, cases, [&](const TickView& v) {
+  const TrainResult r = train_case_base(
+      scene, preset, games, seed, learning_rate, cases,
+      [&](const TickView& v) {
         print_progress(o, label, games, next, v);
         if (trace != nullptr)
           trace->tick(v.game);
-      });
+      },
+      o.controller);
   if (r.session.cut_short) {
     std::fprintf(stderr, "robogame-sim: %s: only %d of %d games were completed in %.0f simulated minutes\n",
                  label.c_str(), r.session.games_done, games, kMaxSessionS / 60.0);
@@ -170,8 +172,10 @@ double stddev_psi(const cbr::CaseBase& cases) {
 
 TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                             int learning_rate, cbr::CaseBase& cases,
-                            const std::function<void(const TickView&)>& on_tick) {
+                            const std::function<void(const TickView&)>& on_tick,
+                            const controller::ControllerParams& base) {
   SimGameSettings g;
+  g.base = base;
   g.learning_rate = learning_rate;
   g.seed = seed;
   auto ctrl = make_controller(g, cases);
@@ -300,6 +304,7 @@ int run_trajectories(const Options& o) {
     play_on(o, scene, run.trainer, games, o.seed, *cases, o.learning_rate, nullptr,
             std::string("train ") + run.name);
     SimGameSettings g;
+    g.base = o.controller;
     g.learning_rate = o.learning_rate;
     g.seed = o.seed + 7;
     auto ctrl = make_controller(g, *cases);
@@ -310,7 +315,8 @@ int run_trajectories(const Options& o) {
     plan.max_sim_s = 900.0;
     Session session(scene, world_params(g), plan, *ctrl);
     std::ostringstream csv;
-    csv << "t,robot_x,robot_y,robot_heading,person_x,person_y,person_heading,ball_in_cup,psi,state\n";
+    csv << "t,robot_x,robot_y,robot_heading,person_x,person_y,person_heading,ball_in_cup,psi,state,"
+           "sideways\n";
     double next = 0.0;
     bool started = false;
     const SessionResult r = session.run([&](const TickView& v) {
@@ -323,7 +329,8 @@ int run_trajectories(const Options& o) {
       csv << fmt_num(v.world.time_s()) << ',' << fmt_num(rp.position.x) << ',' << fmt_num(rp.position.y)
           << ',' << fmt_num(rp.heading) << ',' << fmt_num(pp.position.x) << ',' << fmt_num(pp.position.y)
           << ',' << fmt_num(pp.heading) << ',' << (v.world.ball_in_cup() ? 1 : 0) << ','
-          << fmt_num(v.game.psi) << ',' << v.game.state << '\n';
+          << fmt_num(v.game.psi) << ',' << v.game.state << ','
+          << (v.world.player().stepping_sideways() ? 1 : 0) << '\n';
     });
     if (!write(o.out + "/trajectory_" + run.name + ".csv", csv.str()))
       return 1;
@@ -375,7 +382,7 @@ int run_field(const Options& o) {
   if (!prepare_out(o)) {
     return 1;
   }
-  const field::FieldParams params;
+  const field::FieldParams& params = o.controller.field;
   const field::GaussianSet set = field::interpolate(params, o.psi);
   // The person at the origin looking along +x, as in figures 3 and 4.
   constexpr std::size_t nx = 121;
@@ -453,6 +460,7 @@ int run_play(const Options& o) {
               o.learning_rate, scene.name.c_str());
   auto cases = std::make_unique<CaseStore>();
   SimGameSettings g;
+  g.base = o.controller;
   g.learning_rate = o.learning_rate;
   g.seed = o.seed;
   auto ctrl = make_controller(g, *cases);

@@ -21,11 +21,13 @@ struct TrainResult {
 };
 
 // Plays `games` games of `preset` against a controller with learning rate L on `cases` (trained in place),
-// seeded by `seed`; `on_tick` (may be empty) sees every tick. Returns the result; never fails (a session that
-// cannot finish is cut short after four simulated hours and says so in session.cut_short).
+// seeded by `seed`, its other parameters from `base`; `on_tick` (may be empty) sees every tick. Returns the
+// result; never fails (a session that cannot finish is cut short after four simulated hours and says so in
+// session.cut_short).
 TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                             int learning_rate, cbr::CaseBase& cases,
-                            const std::function<void(const TickView&)>& on_tick = {});
+                            const std::function<void(const TickView&)>& on_tick = {},
+                            const controller::ControllerParams& base = controller::ControllerParams{});
 
 // Sample standard deviation of the cases' PSI. Returns 0 for fewer than two cases.
 double stddev_psi(const cbr::CaseBase& cases);

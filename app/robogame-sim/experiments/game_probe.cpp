@@ -1,6 +1,6 @@
 #include "app/robogame-sim/experiments/game_probe.hpp"
 
-#include "app/robogame-sim/sim/laser_model.hpp"
+#include "app/robogame-sim/world/laser_model.hpp"
 
 namespace robogame::sim {
 
@@ -18,7 +18,7 @@ GameSnapshot probe_game(const controller::Controller& controller, const controll
 }
 
 controller::ControllerParams controller_params(const SimGameSettings& settings) {
-  controller::ControllerParams p;
+  controller::ControllerParams p = settings.base;
   p.game.learning_rate = settings.learning_rate;
   p.roam.seed = settings.seed;
   p.perception.laser_mount = LaserParams{}.mount;  // where the simulated laser sits on the robot

@@ -32,9 +32,10 @@ namespace robogame::sim {
 
 // How the simulator sets up the game inside a controller.
 struct SimGameSettings {
-  int learning_rate = 40;    // L, 0..100
-  cbr::PlayerId player = 1;  // the case base's player id for the simulated person
-  std::uint64_t seed = 1;    // the game's own random choices (roaming)
+  controller::ControllerParams base;  // the game core's parameters (--config); the fields below override
+  int learning_rate = 40;             // L, 0..100
+  cbr::PlayerId player = 1;           // the case base's player id for the simulated person
+  std::uint64_t seed = 1;             // the game's own random choices (roaming)
 };
 
 // A controller running the game on `cases` (the caller keeps it alive longer than the controller).

@@ -1,5 +1,7 @@
 #include "app/robogame-sim/experiments/options.hpp"
 
+#include "app/config/config.hpp"
+
 #include <charconv>
 #include <cmath>
 
@@ -42,7 +44,8 @@ std::string usage() {
          "  --games N          games to play (each command has its default)\n"
          "  --db PATH          play: keep the case base and game history in this SQLite file\n"
          "  --psi X            field: PSI in [0, 1]\n"
-         "  --learning-rate L  0..100 (default 40)\n"
+         "  --learning-rate L  0..100 (default 40, or the --config file's)\n"
+         "  --config FILE      the game core's parameters from a robogame.toml (default: built-in)\n"
          "  --scale F          experiment sizes times F, 0 < F <= 1 (reduced runs)\n"
          "  --quiet            no live status lines\n"
          "  --no-figures       data files only\n";
@@ -76,6 +79,9 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     } else if (a == "--scene") {
       if (!value(o.scene))
         return std::nullopt;
+    } else if (a == "--config") {
+      if (!value(o.config))
+        return std::nullopt;
     } else if (a == "--db") {
       if (!value(o.db))
         return std::nullopt;
@@ -102,6 +108,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
         error = "--learning-rate: '" + v + "' is not an integer from 0 to 100";
         return std::nullopt;
       }
+      o.learning_rate_given = true;
     } else if (a == "--psi") {
       if (!value(v))
         return std::nullopt;
@@ -131,6 +138,24 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     }
   }
   return o;
+}
+
+bool apply_config_file(Options& opts, std::vector<std::string>& errors) {
+  if (opts.config.empty()) {
+    return true;
+  }
+  const config::LoadResult r = config::load_config_file(opts.config);
+  for (const config::ConfigError& e : r.errors) {
+    errors.push_back(config::format_error(opts.config, e));
+  }
+  if (!r.ok()) {
+    return false;
+  }
+  opts.controller = r.config.controller;
+  if (!opts.learning_rate_given) {
+    opts.learning_rate = r.config.controller.game.learning_rate;
+  }
+  return true;
 }
 
 }  // namespace robogame::sim

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/robogame-sim/sim/player.hpp"
+#include "firmware/controller/controller.hpp"
 
 namespace robogame::sim {
 
@@ -19,14 +20,24 @@ struct Options {
   std::optional<PlayerPreset> player;  // --player NAME
   std::string db;                      // --db PATH (play)
   double psi = 0.0;                    // --psi X (field)
-  int learning_rate = 40;              // --learning-rate L
-  bool quiet = false;                  // --quiet: no live status lines
-  bool no_figures = false;             // --no-figures: data files only
-  double scale = 1.0;                  // --scale F: experiment sizes times F (tests run reduced experiments)
+  int learning_rate = 40;              // --learning-rate L (else the --config file's game.learning_rate)
+  bool learning_rate_given = false;
+  std::string config;  // --config FILE: the game core's parameters from a robogame.toml
+  // The game core's parameters: the defaults, or those of --config once apply_config_file() has read it.
+  controller::ControllerParams controller;
+  bool quiet = false;       // --quiet: no live status lines
+  bool no_figures = false;  // --no-figures: data files only
+  double scale = 1.0;       // --scale F: experiment sizes times F (tests run reduced experiments)
 };
 
 // Parses argv. Returns the options, or nullopt with a message in error (unknown option, bad value).
 std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error);
+
+// Reads opts.config (when set) with robogame's own loader and takes its game-core sections ([game], [cbr],
+// [motion], [envelope], [roam], [field], [robot]) into opts.controller, and its learning rate unless
+// --learning-rate was given. Returns true when there was nothing to read or the file is valid; otherwise
+// false with one "FILE:LINE: key: problem" line per error in errors.
+bool apply_config_file(Options& opts, std::vector<std::string>& errors);
 
 // The usage text. Returns it.
 std::string usage();

@@ -47,16 +47,11 @@ void PersonBody::step(core::Vec2 desired_velocity, double facing, double dt, con
     pose_.heading = core::wrap_angle(pose_.heading + std::clamp(turn, -max_turn, max_turn));
   }
   const double speed = velocity_.norm();
-  phase_ = std::fmod(phase_ + speed * dt / params_.stride_m * 3.14159265358979323846,
-                     2.0 * 3.14159265358979323846);
+  phase_ = advance_gait_phase(params_.gait, phase_, speed * dt);
 }
 
 std::array<Circle, 2> PersonBody::legs() const {
-  const double speed = velocity_.norm();
-  const double swing = std::min(params_.max_swing_m, params_.swing_per_speed * speed) * std::sin(phase_);
-  const core::Vec2 left = pose_.transform({swing, params_.hip_half_width_m});
-  const core::Vec2 right = pose_.transform({-swing, -params_.hip_half_width_m});
-  return {Circle{left, params_.leg_radius_m}, Circle{right, params_.leg_radius_m}};
+  return leg_circles(params_.gait, pose_, velocity_.norm(), phase_);
 }
 
 }  // namespace robogame::sim

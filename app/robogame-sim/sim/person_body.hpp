@@ -1,23 +1,19 @@
 #pragma once
-// A walking person as the laser sees it at 0.35 m: two legs (circles of about 0.06 m radius) that swing
-// along the walking direction with the gait, side by side when standing. The body follows a desired
-// velocity with a person's acceleration, faces where it is told (its walking direction, or the robot when
-// stepping sideways) and does not walk through walls.
+// The simulated person's body: it follows a desired velocity with a person's acceleration, faces where it
+// is told (its walking direction, or the robot when stepping sideways) and does not walk through walls. The
+// laser sees its two legs, swinging with the gait (app/robogame-sim/world/gait.hpp).
 
 #include <array>
 
-#include "app/robogame-sim/sim/geometry.hpp"
-#include "app/robogame-sim/sim/scene.hpp"
+#include "app/robogame-sim/world/gait.hpp"
+#include "app/robogame-sim/world/geometry.hpp"
+#include "app/robogame-sim/world/scene.hpp"
 #include "firmware/core/pose2.hpp"
 
 namespace robogame::sim {
 
 struct PersonBodyParams {
-  double leg_radius_m = 0.06;
-  double hip_half_width_m = 0.10;  // each leg's centre from the body's centre line
-  double swing_per_speed = 0.18;   // m of fore-aft swing amplitude per m/s of walking speed
-  double max_swing_m = 0.22;
-  double stride_m = 0.6;       // distance walked per half gait cycle (one step)
+  GaitParams gait;             // the legs as the laser sees them
   double accel = 1.5;          // m/s^2
   double turn_rate = 4.0;      // rad/s
   double body_radius_m = 0.2;  // for collisions with the robot and the walls

@@ -178,6 +178,7 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
   const double hand_distance = view.robot_radius + parts_.reach_m;
   PlayerAction a;
   a.facing = view.self.heading;
+  stepping_sideways_ = false;
 
   if (view.holding_ball && phase_ != PlayerPhase::kRetreating && phase_ != PlayerPhase::kChasing) {
     on_ball_taken(view.t);
@@ -272,6 +273,7 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
             const core::Vec2 side{-to_robot.y / n * sideways_sign_, to_robot.x / n * sideways_sign_};
             a.velocity = side * (0.8 * parts_.walking_speed);
             a.facing = to_robot.angle();
+            stepping_sideways_ = true;
           }
           break;
         }

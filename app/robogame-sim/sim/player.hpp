@@ -13,8 +13,8 @@
 #include <string>
 #include <string_view>
 
-#include "app/robogame-sim/sim/random.hpp"
-#include "app/robogame-sim/sim/scene.hpp"
+#include "app/robogame-sim/world/random.hpp"
+#include "app/robogame-sim/world/scene.hpp"
 #include "firmware/core/pose2.hpp"
 
 namespace robogame::sim {
@@ -78,6 +78,8 @@ class PlayerModel {
 
   PlayerPhase phase() const { return phase_; }
   double reach() const { return parts_.reach_m; }
+  // True while the last decision was a sideways step around the robot (the sideways preset, section 5.3).
+  bool stepping_sideways() const { return stepping_sideways_; }
 
  private:
   core::Vec2 delayed_robot(const PlayerView& view);
@@ -96,6 +98,7 @@ class PlayerModel {
   double sideways_until_ = 0.0;
   double sideways_sign_ = 1.0;
   bool sideways_done_ = false;
+  bool stepping_sideways_ = false;
   double next_standoff_change_ = 0.0;
   double standoff_ = 1.0;
   double bearing_offset_ = 0.0;

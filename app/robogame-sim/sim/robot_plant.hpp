@@ -6,8 +6,8 @@
 
 #include <cstdint>
 
-#include "app/robogame-sim/sim/random.hpp"
-#include "app/robogame-sim/sim/scene.hpp"
+#include "app/robogame-sim/world/random.hpp"
+#include "app/robogame-sim/world/scene.hpp"
 #include "firmware/core/pose2.hpp"
 
 namespace robogame::sim {

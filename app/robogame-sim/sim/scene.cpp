@@ -93,24 +93,6 @@ core::Pose2 read_pose(SceneReader& r, const toml::table* t, const std::string& p
 
 }  // namespace
 
-bool Scene::collides(core::Vec2 p, double r) const {
-  for (const Segment& s : segments) {
-    if (point_segment_distance(p, s) < r) {
-      return true;
-    }
-  }
-  for (const Circle& c : circles) {
-    if (core::distance(p, c.centre) < r + c.radius) {
-      return true;
-    }
-  }
-  return false;
-}
-
-bool Scene::inside(core::Vec2 p, double margin) const {
-  return p.x >= margin && p.y >= margin && p.x <= width_m - margin && p.y <= depth_m - margin;
-}
-
 SceneLoadResult parse_scene(std::string_view toml_text, std::string_view source_name) {
   SceneLoadResult result;
   Scene& s = result.scene;

@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "app/robogame-sim/sim/laser_model.hpp"
 #include "app/robogame-sim/sim/person_body.hpp"
 #include "app/robogame-sim/sim/player.hpp"
 #include "app/robogame-sim/sim/robot_plant.hpp"
 #include "app/robogame-sim/sim/scene.hpp"
+#include "app/robogame-sim/world/laser_model.hpp"
 #include "firmware/controller/inputs.hpp"
 #include "firmware/core/laser_scan.hpp"
 

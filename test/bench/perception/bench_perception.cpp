@@ -11,8 +11,9 @@
 #include <memory>
 #include <vector>
 
-#include "app/robogame-sim/world/ray_caster.hpp"
-#include "app/robogame-sim/world/walking_person.hpp"
+#include "app/robogame-sim/world/gait.hpp"
+#include "app/robogame-sim/world/laser_model.hpp"
+#include "app/robogame-sim/world/scene.hpp"
 #include "firmware/perception/tracker.hpp"
 
 namespace {
@@ -20,7 +21,10 @@ namespace {
 using namespace robogame;
 
 std::vector<core::LaserScan> make_scans(int people, int count) {
-  sim::RayCaster caster(sim::LaserModel{}, 11);
+  sim::LaserParams laser;
+  laser.sigma_relative = 0.0;
+  laser.dropout = 0.0;
+  sim::LaserModel caster(laser, 11);
   std::vector<sim::WalkingPerson> walkers(static_cast<std::size_t>(people));
   std::vector<core::LaserScan> scans(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
@@ -41,8 +45,9 @@ std::vector<core::LaserScan> make_scans(int people, int count) {
       walkers[static_cast<std::size_t>(i)].set_state(p, 1.0, 1.0);
       walkers[static_cast<std::size_t>(i)].add_to(scene);
     }
-    caster.scan(scene, {}, core::time_from_ns(static_cast<std::int64_t>((1.0 + t) * 1e9)),
-                scans[static_cast<std::size_t>(k)]);
+    caster.scan_from({}, scene.segments, scene.circles,
+                     core::time_from_ns(static_cast<std::int64_t>((1.0 + t) * 1e9)),
+                     scans[static_cast<std::size_t>(k)]);
   }
   return scans;
 }

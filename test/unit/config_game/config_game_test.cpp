@@ -188,5 +188,20 @@ elbow = { weight = 1.0 }
   EXPECT_GE(c.game.approach_distance_m, c.envelope.min_person_distance_m);
 }
 
+TEST(ConfigGame, TheControllersKinematicsFollowTheRobotSection) {
+  const LoadResult r3 = load_config_text("", "t");
+  const motion::OmniModel robotino3 = motion::robotino3();
+  EXPECT_DOUBLE_EQ(r3.config.controller.model.base_radius_m, robotino3.base_radius_m);
+  EXPECT_DOUBLE_EQ(r3.config.controller.model.gear_ratio, robotino3.gear_ratio);
+  const LoadResult r2 = load_config_text("[robot]\nmodel = \"robotino2\"\nmax_motor_rpm = 2500\n", "t");
+  ASSERT_TRUE(r2.ok());
+  const motion::OmniModel robotino2 = motion::robotino2();
+  EXPECT_DOUBLE_EQ(r2.config.controller.model.base_radius_m, robotino2.base_radius_m);
+  EXPECT_DOUBLE_EQ(r2.config.controller.model.wheel_radius_m, robotino2.wheel_radius_m);
+  EXPECT_DOUBLE_EQ(r2.config.controller.model.gear_ratio, robotino2.gear_ratio);
+  EXPECT_DOUBLE_EQ(r2.config.controller.model.encoder_ticks_per_rev, robotino2.encoder_ticks_per_rev);
+  EXPECT_DOUBLE_EQ(r2.config.controller.model.max_motor_rpm, 2500.0);
+}
+
 }  // namespace
 }  // namespace robogame::config

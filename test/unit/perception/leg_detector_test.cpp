@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "app/robogame-sim/world/ray_caster.hpp"
+#include "app/robogame-sim/world/laser_model.hpp"
+#include "app/robogame-sim/world/scene.hpp"
 #include "firmware/perception/assignment.hpp"
 #include "firmware/perception/kalman.hpp"
 #include "firmware/perception/leg_detector.hpp"
@@ -18,11 +19,13 @@ struct Detection {
 
 // Casts a noise-free URG-04LX scan of `scene` from the origin and runs the detector on it.
 void detect(const sim::Scene& scene, Detection& d, const Params& params = {}) {
-  sim::LaserModel model;
-  model.range_noise_sigma = 0.0;
-  sim::RayCaster caster(model, 7);
+  sim::LaserParams laser;
+  laser.sigma_near = 0.0;
+  laser.sigma_relative = 0.0;
+  laser.dropout = 0.0;
+  sim::LaserModel caster(laser, 7);
   core::LaserScan scan;
-  ASSERT_TRUE(caster.scan(scene, {}, core::time_from_ns(1), scan));
+  caster.scan_from({}, scene.segments, scene.circles, core::time_from_ns(1), scan);
   BeamTrigTable trig;
   ASSERT_TRUE(trig.prepare(scan));
   extract_points(scan, trig, params.segmentation, d.points);

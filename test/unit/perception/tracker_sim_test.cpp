@@ -7,8 +7,9 @@
 #include <memory>
 #include <vector>
 
-#include "app/robogame-sim/world/ray_caster.hpp"
-#include "app/robogame-sim/world/walking_person.hpp"
+#include "app/robogame-sim/world/gait.hpp"
+#include "app/robogame-sim/world/laser_model.hpp"
+#include "app/robogame-sim/world/scene.hpp"
 #include "firmware/perception/tracker.hpp"
 #include "test/support/alloc_counter.hpp"
 
@@ -45,7 +46,9 @@ void add_clutter(sim::Scene& scene) {
 
 struct Walker {
   std::function<core::Vec2(double)> path;  // position at time t (world frame)
-  sim::WalkingPerson body;
+  // The gait these tests were tuned with: the full 0.22 m swing from 0.8 m/s on (the simulator's person
+  // swings 0.18 m per m/s; with it TracksOnePersonWalkingAcross loses the walker, see docs/simulator.md).
+  sim::WalkingPerson body{sim::GaitParams{.swing_per_speed = 0.275}};
 };
 
 struct ScanResult {
@@ -61,10 +64,11 @@ std::vector<ScanResult> run(
     const std::function<void(sim::Scene&)>& extra,
     const std::function<core::Pose2(double)>& laser_at = [](double) { return core::Pose2{}; },
     double noise = 0.01) {
-  sim::LaserModel model;
-  model.range_noise_sigma = noise;
-  model.dropout_probability = 0.01;
-  sim::RayCaster caster(model, 42);
+  sim::LaserParams laser;
+  laser.sigma_near = noise;  // the same sigma at every range
+  laser.sigma_relative = 0.0;
+  laser.dropout = 0.01;
+  sim::LaserModel caster(laser, 42);
   auto scan = std::make_unique<core::LaserScan>();
   std::vector<ScanResult> results;
   for (double t = 0.0; t < duration; t += kScanPeriod) {
@@ -81,10 +85,10 @@ std::vector<ScanResult> run(
       r.truth.push_back(p);
       r.truth_heading.push_back(ahead.angle());
     }
-    const core::Pose2 laser = laser_at(t);
-    EXPECT_TRUE(
-        caster.scan(scene, laser, core::time_from_ns(static_cast<std::int64_t>(1e9 + t * 1e9)), *scan));
-    EXPECT_EQ(tracker.process(*scan, laser), ScanStatus::kOk);
+    const core::Pose2 laser_pose = laser_at(t);
+    caster.scan_from(laser_pose, scene.segments, scene.circles,
+                     core::time_from_ns(static_cast<std::int64_t>(1e9 + t * 1e9)), *scan);
+    EXPECT_EQ(tracker.process(*scan, laser_pose), ScanStatus::kOk);
     r.people.assign(tracker.people().begin(), tracker.people().end());
     results.push_back(std::move(r));
   }
@@ -342,9 +346,11 @@ TEST(TrackerSim, DISABLED_FigureEightAtOneMetrePerSecondWithOcclusions) {
 }
 
 TEST(TrackerSim, ProcessingAScanAllocatesNothing) {
-  // Scans are cast first (the ray caster allocates); only the tracker runs inside the scope.
-  sim::LaserModel model;
-  sim::RayCaster caster(model, 3);
+  // Scans are cast first (the scenes allocate); only the tracker runs inside the scope.
+  sim::LaserParams laser;
+  laser.sigma_relative = 0.0;
+  laser.dropout = 0.0;
+  sim::LaserModel caster(laser, 3);
   std::vector<core::LaserScan> scans(80);
   std::vector<Walker> walkers(5);
   for (std::size_t i = 0; i < walkers.size(); ++i) {
@@ -360,8 +366,8 @@ TEST(TrackerSim, ProcessingAScanAllocatesNothing) {
       w.body.set_state(w.path(t), 0.0, 0.9);
       w.body.add_to(scene);
     }
-    ASSERT_TRUE(
-        caster.scan(scene, {}, core::time_from_ns(static_cast<std::int64_t>((1.0 + t) * 1e9)), scans[k]));
+    caster.scan_from({}, scene.segments, scene.circles,
+                     core::time_from_ns(static_cast<std::int64_t>((1.0 + t) * 1e9)), scans[k]);
   }
   auto tracker = std::make_unique<PersonTracker>();
   for (std::size_t k = 0; k < 10; ++k) {

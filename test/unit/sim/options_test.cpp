@@ -4,6 +4,12 @@
 
 #include "app/robogame-sim/experiments/options.hpp"
 
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "app/robogame-sim/experiments/game_probe.hpp"
+
 namespace robogame::sim {
 namespace {
 
@@ -64,6 +70,55 @@ TEST(SimOptions, PresetsRoundTripAndScheduleFollowsSection44) {
   EXPECT_TRUE(parts_for_game(PlayerPreset::kSideways, 0, 1).sideways);
   EXPECT_GT(unskilled_parts().periods_needed, 3.0);  // about four periods
   EXPECT_LT(skilled_parts().periods_needed, 1.0);    // within one
+}
+
+// --config takes the game core's parameters from a robogame.toml: the simulated games then run with them
+// (the world's evaluation period too), --learning-rate still wins, and a bad file is refused line by line.
+TEST(SimOptions, ConfigFileSetsTheGameCoreAndBadFilesSayWhy) {
+  const std::string dir = ::testing::TempDir();
+  const std::string good = dir + "/sim_options_good.toml";
+  std::ofstream(good) << "[game]\nlearning_rate = 60\nevaluation_period_s = 15\n[field]\ngain = 2.5\n";
+  std::string error;
+  auto o = parse_options({"play", "--config", good}, error);
+  ASSERT_TRUE(o) << error;
+  EXPECT_EQ(o->config, good);
+  std::vector<std::string> errors;
+  ASSERT_TRUE(apply_config_file(*o, errors));
+  EXPECT_TRUE(errors.empty());
+  EXPECT_EQ(o->learning_rate, 60);
+  EXPECT_DOUBLE_EQ(o->controller.field.gain, 2.5);
+  SimGameSettings g;
+  g.base = o->controller;
+  g.learning_rate = o->learning_rate;
+  EXPECT_DOUBLE_EQ(evaluation_period_s(g), 15.0);
+  EXPECT_DOUBLE_EQ(controller_params(g).field.gain, 2.5);
+  EXPECT_EQ(controller_params(g).game.learning_rate, 60);
+
+  auto with_rate = parse_options({"play", "--config", good, "--learning-rate", "20"}, error);
+  ASSERT_TRUE(with_rate);
+  ASSERT_TRUE(apply_config_file(*with_rate, errors));
+  EXPECT_EQ(with_rate->learning_rate, 20);
+
+  const std::string bad = dir + "/sim_options_bad.toml";
+  std::ofstream(bad) << "[game]\nlearning_rate = 140\n[field.psi0]\nattractor = { weight = 1.0 }\n";
+  auto b = parse_options({"train", "--config", bad}, error);
+  ASSERT_TRUE(b);
+  errors.clear();
+  EXPECT_FALSE(apply_config_file(*b, errors));
+  ASSERT_EQ(errors.size(), 2U);
+  EXPECT_EQ(errors[0], bad + ":2: game.learning_rate: 140 is out of range: allowed 0 to 100");
+  EXPECT_NE(errors[1].find("field.psi0.attractor.weight"), std::string::npos);
+
+  auto missing = parse_options({"play", "--config", dir + "/no_such_file.toml"}, error);
+  ASSERT_TRUE(missing);
+  errors.clear();
+  EXPECT_FALSE(apply_config_file(*missing, errors));
+  EXPECT_EQ(errors.size(), 1U);
+  // Without --config nothing is read and the defaults stay.
+  auto none = parse_options({"play"}, error);
+  ASSERT_TRUE(none);
+  EXPECT_TRUE(apply_config_file(*none, errors));
+  EXPECT_EQ(none->learning_rate, 40);
 }
 
 }  // namespace

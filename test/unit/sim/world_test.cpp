@@ -5,12 +5,12 @@
 
 #include <cmath>
 
-#include "app/robogame-sim/sim/geometry.hpp"
-#include "app/robogame-sim/sim/laser_model.hpp"
 #include "app/robogame-sim/sim/person_body.hpp"
 #include "app/robogame-sim/sim/robot_plant.hpp"
 #include "app/robogame-sim/sim/scene.hpp"
 #include "app/robogame-sim/sim/world.hpp"
+#include "app/robogame-sim/world/geometry.hpp"
+#include "app/robogame-sim/world/laser_model.hpp"
 #include "firmware/perception/tracker.hpp"
 
 namespace robogame::sim {

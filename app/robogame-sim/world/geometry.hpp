@@ -1,6 +1,7 @@
 #pragma once
-// What the laser can hit, as a slice of the room at the laser's height (0.35 m): wall pieces and box sides as
-// segments, pillars, table legs and the person's legs as circles. Ray casting against them.
+// What a laser can hit, as a slice of the world at the laser's height: wall pieces and box sides as
+// segments, pillars, table legs and people's legs as circles. Ray casting against them, one ray at a time
+// (the laser model casts whole scans faster with the same tests, see laser_model.hpp).
 
 #include <limits>
 #include <span>

@@ -1,4 +1,4 @@
-#include "app/robogame-sim/sim/geometry.hpp"
+#include "app/robogame-sim/world/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,1 @@
+robogame_add_test(sim_world_geometry_test SOURCES laser_model_test.cpp LIBS robogame_sim_world)
