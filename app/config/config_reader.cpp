@@ -98,6 +98,11 @@ void ConfigSection::error(std::string_view key, std::string message) {
   reader_->add_error(full_key(key), std::move(message), table_ != nullptr ? table_->get(key) : nullptr);
 }
 
+core::Duration ConfigSection::seconds(std::string_view key, core::Duration fallback, double min_s,
+                                      double max_s) {
+  return core::from_seconds(number(key, core::to_seconds(fallback), min_s, max_s));
+}
+
 double ConfigSection::number(std::string_view key, double fallback, double min, double max) {
   const toml::node* node = lookup(key);
   if (node == nullptr) {

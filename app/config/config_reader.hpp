@@ -11,6 +11,8 @@
 
 #include <toml++/toml.h>
 
+#include "firmware/core/time.hpp"
+
 namespace robogame::config {
 
 struct ConfigError {
@@ -39,6 +41,8 @@ class ConfigSection {
   // (type or range) and returns `fallback`. A missing key returns `fallback` without an error.
   double number(std::string_view key, double fallback, double min, double max);
   std::int64_t integer(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max);
+  // A duration written in seconds (the key's name says so, e.g. "reply_timeout_s"), range in seconds.
+  core::Duration seconds(std::string_view key, core::Duration fallback, double min_s, double max_s);
   bool boolean(std::string_view key, bool fallback);
   std::string string(std::string_view key, std::string_view fallback);
   // A string that must be one of `allowed`.

@@ -3,15 +3,6 @@
 #include "app/config/config.hpp"
 
 namespace robogame::config {
-namespace {
-
-core::Duration seconds_key(ConfigSection& s, std::string_view key, core::Duration fallback, double min,
-                           double max) {
-  return core::from_seconds(s.number(key, core::to_seconds(fallback), min, max));
-}
-
-}  // namespace
-
 void load_can_section(ConfigReader& reader, hal::can::CanParams& out) {
   ConfigSection s = reader.section("can");
   out.interface = s.string("interface", out.interface);
@@ -40,16 +31,16 @@ void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out) {
       s.error("master_node_id", "the same node id as node_id_" + std::to_string(i + 1));
     }
   }
-  out.boot_timeout = seconds_key(s, "boot_timeout_s", out.boot_timeout, 0.1, 60.0);
-  out.sdo_timeout = seconds_key(s, "sdo_timeout_s", out.sdo_timeout, 0.005, 5.0);
+  out.boot_timeout = s.seconds("boot_timeout_s", out.boot_timeout, 0.1, 60.0);
+  out.sdo_timeout = s.seconds("sdo_timeout_s", out.sdo_timeout, 0.005, 5.0);
   out.sdo_attempts = static_cast<unsigned>(s.integer("sdo_attempts", out.sdo_attempts, 1, 10));
-  out.enable_timeout = seconds_key(s, "enable_timeout_s", out.enable_timeout, 0.05, 30.0);
-  out.retry_delay = seconds_key(s, "retry_delay_s", out.retry_delay, 0.0, 60.0);
-  out.recovery_hold = seconds_key(s, "recovery_hold_s", out.recovery_hold, 0.0, 60.0);
+  out.enable_timeout = s.seconds("enable_timeout_s", out.enable_timeout, 0.05, 30.0);
+  out.retry_delay = s.seconds("retry_delay_s", out.retry_delay, 0.0, 60.0);
+  out.recovery_hold = s.seconds("recovery_hold_s", out.recovery_hold, 0.0, 60.0);
   out.drive_heartbeat_ms =
       static_cast<std::uint16_t>(s.integer("drive_heartbeat_ms", out.drive_heartbeat_ms, 1, 1000));
-  out.heartbeat_timeout = seconds_key(s, "heartbeat_timeout_s", out.heartbeat_timeout, 0.005, 5.0);
-  out.tpdo_timeout = seconds_key(s, "tpdo_timeout_s", out.tpdo_timeout, 0.005, 5.0);
+  out.heartbeat_timeout = s.seconds("heartbeat_timeout_s", out.heartbeat_timeout, 0.005, 5.0);
+  out.tpdo_timeout = s.seconds("tpdo_timeout_s", out.tpdo_timeout, 0.005, 5.0);
   out.master_heartbeat_ms =
       static_cast<std::uint16_t>(s.integer("master_heartbeat_ms", out.master_heartbeat_ms, 1, 1000));
   out.drive_consumer_ms =
@@ -102,11 +93,11 @@ void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out) {
   out.debounce.debounce = std::chrono::milliseconds(s.integer(
       "debounce_ms", std::chrono::duration_cast<std::chrono::milliseconds>(out.debounce.debounce).count(), 1,
       1000));
-  out.debounce.flap_window = seconds_key(s, "flap_window_s", out.debounce.flap_window, 0.1, 60.0);
+  out.debounce.flap_window = s.seconds("flap_window_s", out.debounce.flap_window, 0.1, 60.0);
   out.debounce.flap_bursts = static_cast<unsigned>(s.integer("flap_bursts", out.debounce.flap_bursts, 2, 64));
   out.debounce.flap_edges = static_cast<unsigned>(s.integer("flap_edges", out.debounce.flap_edges, 2, 64));
   out.debounce.stuck_active_after =
-      seconds_key(s, "stuck_active_s", out.debounce.stuck_active_after, 0.0, 86400.0);
+      s.seconds("stuck_active_s", out.debounce.stuck_active_after, 0.0, 86400.0);
   out.max_events_per_poll =
       static_cast<unsigned>(s.integer("max_events_per_poll", out.max_events_per_poll, 1, 4096));
 }

@@ -1,28 +1,19 @@
 #include "app/config/config.hpp"
 
 namespace robogame::config {
-namespace {
-
-core::Duration seconds(ConfigSection& s, std::string_view key, core::Duration fallback, double min,
-                       double max) {
-  return core::from_seconds(s.number(key, core::to_seconds(fallback), min, max));
-}
-
-}  // namespace
-
 void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out) {
   ConfigSection s = reader.section("laser");
   out.device = s.string("device", out.device);
   out.baud = static_cast<int>(s.integer("baud", out.baud, 1200, 1'000'000));
   out.cluster = static_cast<std::uint8_t>(s.integer("cluster", out.cluster, 1, 99));
   out.scan_interval = static_cast<std::uint8_t>(s.integer("scan_interval", out.scan_interval, 0, 9));
-  out.reply_timeout = seconds(s, "reply_timeout_s", out.reply_timeout, 0.05, 5.0);
-  out.drain_quiet = seconds(s, "drain_quiet_s", out.drain_quiet, 0.01, 1.0);
-  out.drain_max = seconds(s, "drain_max_s", out.drain_max, 0.1, 10.0);
-  out.scan_timeout = seconds(s, "scan_timeout_s", out.scan_timeout, 0.15, 5.0);
-  out.stale_after = seconds(s, "stale_after_s", out.stale_after, 0.1, 2.0);
-  out.backoff_initial = seconds(s, "backoff_initial_s", out.backoff_initial, 0.01, 5.0);
-  out.backoff_max = seconds(s, "backoff_max_s", out.backoff_max, 0.01, 30.0);
+  out.reply_timeout = s.seconds("reply_timeout_s", out.reply_timeout, 0.05, 5.0);
+  out.drain_quiet = s.seconds("drain_quiet_s", out.drain_quiet, 0.01, 1.0);
+  out.drain_max = s.seconds("drain_max_s", out.drain_max, 0.1, 10.0);
+  out.scan_timeout = s.seconds("scan_timeout_s", out.scan_timeout, 0.15, 5.0);
+  out.stale_after = s.seconds("stale_after_s", out.stale_after, 0.1, 2.0);
+  out.backoff_initial = s.seconds("backoff_initial_s", out.backoff_initial, 0.01, 5.0);
+  out.backoff_max = s.seconds("backoff_max_s", out.backoff_max, 0.01, 30.0);
   out.max_consecutive_errors =
       static_cast<int>(s.integer("max_consecutive_errors", out.max_consecutive_errors, 0, 1000));
   out.max_repeated_timestamps =

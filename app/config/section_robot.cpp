@@ -30,12 +30,9 @@ void load_robot_section(ConfigReader& reader, RobotConfig& out) {
 
 void load_safety_section(ConfigReader& reader, controller::ControllerParams& out) {
   ConfigSection s = reader.section("safety");
-  out.laser_timeout =
-      core::from_seconds(s.number("laser_timeout_s", core::to_seconds(out.laser_timeout), 0.05, 2.0));
-  out.drives_timeout =
-      core::from_seconds(s.number("drives_timeout_s", core::to_seconds(out.drives_timeout), 0.01, 1.0));
-  out.cup_timeout =
-      core::from_seconds(s.number("cup_timeout_s", core::to_seconds(out.cup_timeout), 0.05, 10.0));
+  out.laser_timeout = s.seconds("laser_timeout_s", out.laser_timeout, 0.05, 2.0);
+  out.drives_timeout = s.seconds("drives_timeout_s", out.drives_timeout, 0.01, 1.0);
+  out.cup_timeout = s.seconds("cup_timeout_s", out.cup_timeout, 0.05, 10.0);
 }
 
 }  // namespace robogame::config
