@@ -1,23 +1,17 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "app/config/config.hpp"
+#include "test/support/config_errors.hpp"
 
 namespace robogame::config {
 namespace {
 
-bool has_error(const LoadResult& r, std::string_view key, std::string_view fragment) {
-  return std::any_of(r.errors.begin(), r.errors.end(), [&](const ConfigError& e) {
-    return e.key == key && e.message.find(fragment) != std::string::npos;
-  });
-}
+using test::expect_no_errors;
+using test::has_error;
 
 TEST(Config, ShippedFileIsValid) {
   const LoadResult r = load_config_file(ROBOGAME_SHIPPED_CONFIG);
-  for (const auto& e : r.errors) {
-    ADD_FAILURE() << format_error("robogame.toml", e);
-  }
+  expect_no_errors(r, "robogame.toml");
   EXPECT_DOUBLE_EQ(r.config.loop.rate_hz, 50.0);
   EXPECT_EQ(r.config.robot.model, "robotino3");
 }
@@ -117,9 +111,7 @@ TEST(Config, PerceptionSectionIsReadAndChecked) {
       "[perception.tracker.kalman]\nsigma_acceleration = 3\n"
       "[perception.static_map]\nenabled = false\n",
       "t");
-  for (const auto& e : r.errors) {
-    ADD_FAILURE() << format_error("t", e);
-  }
+  expect_no_errors(r, "t");
   const perception::Params& p = r.config.controller.perception;
   EXPECT_DOUBLE_EQ(p.laser_mount.position.x, 0.12);
   EXPECT_NEAR(p.laser_mount.heading, core::kPi / 2, 1e-12);

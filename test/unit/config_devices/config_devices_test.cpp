@@ -1,18 +1,14 @@
 // The [can], [drives] and [cup] sections of the configuration.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "app/config/config.hpp"
+#include "test/support/config_errors.hpp"
 
 namespace robogame::config {
 namespace {
 
-bool has_error(const LoadResult& r, std::string_view key, std::string_view fragment) {
-  return std::any_of(r.errors.begin(), r.errors.end(), [&](const ConfigError& e) {
-    return e.key == key && e.message.find(fragment) != std::string::npos;
-  });
-}
+using test::expect_no_errors;
+using test::has_error;
 
 TEST(ConfigDevices, DefaultsAreTheModulesOwn) {
   const LoadResult r = load_config_text("", "empty");
@@ -44,9 +40,7 @@ bias = "pull-down"
 debounce_ms = 35
 )",
                                         "devices");
-  for (const auto& e : r.errors) {
-    ADD_FAILURE() << format_error("devices", e);
-  }
+  expect_no_errors(r, "devices");
   EXPECT_EQ(r.config.can.interface, "unix:/run/robogame-rig/can0");
   EXPECT_EQ(r.config.can.log_path, "/tmp/can.log");
   EXPECT_EQ(r.config.drives.node_ids, (std::array<std::uint8_t, 3>{4, 5, 6}));

@@ -2,19 +2,16 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "app/config/config.hpp"
+#include "test/support/config_errors.hpp"
 
 namespace robogame::config {
 namespace {
 
-bool has_error(const LoadResult& r, std::string_view key, std::string_view fragment) {
-  return std::any_of(r.errors.begin(), r.errors.end(), [&](const ConfigError& e) {
-    return e.key == key && e.message.find(fragment) != std::string::npos;
-  });
-}
+using test::expect_no_errors;
+using test::has_error;
 
 void expect_same_set(const field::GaussianSet& got, const field::GaussianSet& want) {
   for (std::size_t k = 0; k < field::kGaussians; ++k) {
@@ -30,9 +27,7 @@ void expect_same_set(const field::GaussianSet& got, const field::GaussianSet& wa
 // cannot drift apart.
 TEST(ConfigGame, ShippedFileStatesTheCodeDefaults) {
   const LoadResult r = load_config_file(ROBOGAME_SHIPPED_CONFIG);
-  for (const auto& e : r.errors) {
-    ADD_FAILURE() << format_error("robogame.toml", e);
-  }
+  expect_no_errors(r, "robogame.toml");
   const controller::ControllerParams d;
   const controller::ControllerParams& c = r.config.controller;
   EXPECT_DOUBLE_EQ(c.game.avoid_duration_s, d.game.avoid_duration_s);
@@ -116,9 +111,7 @@ gain = 2.0
 attractor = { weight = -1.2, mean_x_m = 1.8, mean_y_m = 0.1, sigma_along_m = 1.1, sigma_across_m = 1.3 }
 )",
                                         "t");
-  for (const auto& e : r.errors) {
-    ADD_FAILURE() << format_error("t", e);
-  }
+  expect_no_errors(r, "t");
   const controller::ControllerParams& c = r.config.controller;
   EXPECT_EQ(c.game.learning_rate, 60);
   EXPECT_DOUBLE_EQ(c.game.evaluation_period_s, 15.0);
