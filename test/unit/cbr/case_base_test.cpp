@@ -19,6 +19,29 @@ Observation obs(float x, float y, float h, PlayerId p = 1) {
   return Observation{p, x, y, h};
 }
 
+// The nearest case of the observation's player within the retrieval ellipse, by a scan of every case: the
+// answer the index must give. Returns nullptr when no case is near enough.
+const Case* nearest_by_scan(const CaseBase& base, const Observation& o) {
+  const double rp = base.params().position_radius_m;
+  const double rh = base.params().heading_radius_rad;
+  double best = 1.0;
+  const Case* expect = nullptr;
+  for (const Case& c : base.cases()) {
+    if (c.player != o.player) {
+      continue;
+    }
+    const double dx = c.x - o.x;
+    const double dy = c.y - o.y;
+    const double dh = core::angle_difference(o.heading, c.heading);
+    const double d2 = (dx * dx + dy * dy) / (rp * rp) + dh * dh / (rh * rh);
+    if (d2 <= best && (expect == nullptr || d2 < best)) {
+      best = d2;
+      expect = &c;
+    }
+  }
+  return expect;
+}
+
 TEST(UpdateRule, MatchesTheFormula) {
   EXPECT_FLOAT_EQ(updated_psi(0.5F, Outcome::kPositive, 40), 0.7F);
   EXPECT_FLOAT_EQ(updated_psi(0.5F, Outcome::kNegative, 40), 0.3F);
@@ -100,26 +123,10 @@ TEST(CaseBase, IndexAgreesWithBruteForce) {
     c.psi = 0.5F;
     ASSERT_EQ(base->load(c), LoadStatus::kOk);
   }
-  const double rp = base->params().position_radius_m;
-  const double rh = base->params().heading_radius_rad;
   int found = 0;
   for (int q = 0; q < 3000; ++q) {
     const Observation o = obs(pos(rng), pos(rng), ang(rng), static_cast<PlayerId>(player(rng)));
-    double best = 1.0;
-    const Case* expect = nullptr;
-    for (const Case& c : base->cases()) {
-      if (c.player != o.player) {
-        continue;
-      }
-      const double dx = c.x - o.x;
-      const double dy = c.y - o.y;
-      const double dh = core::angle_difference(o.heading, c.heading);
-      const double d2 = (dx * dx + dy * dy) / (rp * rp) + dh * dh / (rh * rh);
-      if (d2 <= best && (expect == nullptr || d2 < best)) {
-        best = d2;
-        expect = &c;
-      }
-    }
+    const Case* expect = nearest_by_scan(*base, o);
     const Case* got = base->nearest(o);
     ASSERT_EQ(got, expect) << "query " << q;
     found += got != nullptr ? 1 : 0;
@@ -140,26 +147,6 @@ TEST(CaseBase, IndexStaysExactThroughEvictionsAndCrowdedBlocks) {
   std::uniform_int_distribution<int> player(1, 3);
   const std::array<std::array<float, 2>, 4> spots = {
       {{0.0F, 0.0F}, {0.79F, 0.81F}, {-2.0F, 1.6F}, {5.0F, -5.0F}}};
-  const double rp = base->params().position_radius_m;
-  const double rh = base->params().heading_radius_rad;
-  auto brute = [&](const Observation& o) {
-    double best = 1.0;
-    const Case* expect = nullptr;
-    for (const Case& c : base->cases()) {
-      if (c.player != o.player) {
-        continue;
-      }
-      const double dx = c.x - o.x;
-      const double dy = c.y - o.y;
-      const double dh = core::angle_difference(o.heading, c.heading);
-      const double d2 = (dx * dx + dy * dy) / (rp * rp) + dh * dh / (rh * rh);
-      if (d2 <= best && (expect == nullptr || d2 < best)) {
-        best = d2;
-        expect = &c;
-      }
-    }
-    return expect;
-  };
   int matched = 0;
   for (int step = 0; step < 6000; ++step) {
     if (step % 40 == 0) {
@@ -168,7 +155,7 @@ TEST(CaseBase, IndexStaysExactThroughEvictionsAndCrowdedBlocks) {
     const auto& centre = spots[static_cast<std::size_t>(spot(rng))];
     const Observation o =
         obs(centre[0] + jitter(rng), centre[1] + jitter(rng), ang(rng), static_cast<PlayerId>(player(rng)));
-    const Case* expect = brute(o);
+    const Case* expect = nearest_by_scan(*base, o);
     ASSERT_EQ(base->nearest(o), expect) << "step " << step;
     const Match m = base->observe(o, 0.5F, kT0);
     if (!m.ok) {
