@@ -80,6 +80,32 @@ std::string line_error(int line, const std::string& what) {
   return "line " + std::to_string(line) + ": " + what;
 }
 
+// Reads a comma-separated file row by row, skipping blank and '#' lines, and hands each row's fields to
+// `on_row(line_number, fields, error)`, which returns false (with `error` set) to stop. Returns false when
+// the file cannot be opened (error says why) or a row was refused.
+template <typename OnRow>
+bool read_csv_rows(const std::string& path, std::string& error, OnRow on_row) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) {
+    error = "cannot open '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  std::string line;
+  std::vector<std::string> fields;
+  int n = 0;
+  bool ok = true;
+  while (ok && read_line(f, line)) {
+    ++n;
+    if (is_comment_or_blank(line)) {
+      continue;
+    }
+    split(line, ',', fields);
+    ok = on_row(n, fields, error);
+  }
+  std::fclose(f);
+  return ok;
+}
+
 }  // namespace
 
 RecordingReader::~RecordingReader() {
@@ -232,41 +258,26 @@ bool RecordingReader::parse_dat(const std::string& line, RecordedScan& out, std:
 }
 
 bool OdometryTable::load(const std::string& path, std::string& error) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (f == nullptr) {
-    error = "cannot open '" + path + "': " + std::strerror(errno);
-    return false;
-  }
   t_.clear();
   pose_.clear();
-  std::string line;
-  std::vector<std::string> fields;
-  int n = 0;
-  bool ok = true;
-  while (ok && read_line(f, line)) {
-    ++n;
-    if (is_comment_or_blank(line)) {
-      continue;
-    }
-    split(line, ',', fields);
+  return read_csv_rows(path, error, [&](int n, const std::vector<std::string>& fields, std::string& err) {
     double t = 0.0;
     double x = 0.0;
     double y = 0.0;
     double h = 0.0;
     if (fields.size() != 4 || !to_double(fields[0], t) || !to_double(fields[1], x) ||
         !to_double(fields[2], y) || !to_double(fields[3], h) || !std::isfinite(t + x + y + h)) {
-      error = path + ": " + line_error(n, "expected t,x,y,heading (four finite numbers)");
-      ok = false;
-    } else if (!t_.empty() && t < t_.back()) {
-      error = path + ": " + line_error(n, "time goes backwards");
-      ok = false;
-    } else {
-      t_.push_back(t);
-      pose_.emplace_back(x, y, h);
+      err = path + ": " + line_error(n, "expected t,x,y,heading (four finite numbers)");
+      return false;
     }
-  }
-  std::fclose(f);
-  return ok;
+    if (!t_.empty() && t < t_.back()) {
+      err = path + ": " + line_error(n, "time goes backwards");
+      return false;
+    }
+    t_.push_back(t);
+    pose_.emplace_back(x, y, h);
+    return true;
+  });
 }
 
 std::optional<core::Pose2> OdometryTable::at(double t) const {
@@ -290,38 +301,22 @@ std::optional<core::Pose2> OdometryTable::at(double t) const {
 }
 
 bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (f == nullptr) {
-    error = "cannot open '" + path + "': " + std::strerror(errno);
-    return false;
-  }
   rows.clear();
-  std::string line;
-  std::vector<std::string> fields;
-  int n = 0;
-  bool ok = true;
-  while (ok && read_line(f, line)) {
-    ++n;
-    if (is_comment_or_blank(line)) {
-      continue;
-    }
-    split(line, ',', fields);
+  return read_csv_rows(path, error, [&](int n, const std::vector<std::string>& fields, std::string& err) {
     PositionRow r;
     double id = 0.0;
     if (fields.size() < 4 || !to_double(fields[0], r.t) || !to_double(fields[1], id) ||
         !to_double(fields[2], r.x) || !to_double(fields[3], r.y) || !std::isfinite(r.t + id + r.x + r.y)) {
       if (n == 1 && fields.size() >= 4 && !to_double(fields[0], r.t)) {
-        continue;  // a header line without '#'
+        return true;  // a header line without '#'
       }
-      error = path + ": " + line_error(n, "expected t,id,x,y,... with numbers");
-      ok = false;
-    } else {
-      r.id = std::lround(id);
-      rows.push_back(r);
+      err = path + ": " + line_error(n, "expected t,id,x,y,... with numbers");
+      return false;
     }
-  }
-  std::fclose(f);
-  return ok;
+    r.id = std::lround(id);
+    rows.push_back(r);
+    return true;
+  });
 }
 
 }  // namespace robogame::recordings

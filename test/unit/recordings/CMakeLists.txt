@@ -1,0 +1,1 @@
+robogame_add_test(recordings_test SOURCES tables_test.cpp LIBS robogame_recordings)
