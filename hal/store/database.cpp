@@ -295,6 +295,7 @@ Status move_aside(const DatabaseParams& params, std::string& moved_to) {
     }
   }
   ::unlink((params.path + "-shm").c_str());
+  ::unlink(IoVfs::wal_index_path(params.path).c_str());  // a stale index must not meet the fresh file
   if (const int e = sync_directory(directory_of(params.path)); e != 0) {
     spdlog::warn("store: fsync of directory {} failed: {}", directory_of(params.path), std::strerror(e));
   }
@@ -328,6 +329,11 @@ Status lock_writer(const std::string& path, int& fd) {
 }
 
 }  // namespace
+
+void register_vfs() {
+  IoVfs::counting();
+  IoVfs::fault();
+}
 
 Database::~Database() {
   sqlite3_close_v2(db_);
@@ -536,6 +542,7 @@ Status open_handle(const DatabaseParams& params, sqlite3*& db) {
 Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& out, OpenReport& report) {
   out.reset();
   report = OpenReport{};
+  register_vfs();
   if (!params.vfs.empty() && sqlite3_vfs_find(params.vfs.c_str()) == nullptr) {
     return Status::error(StatusCode::kInvalid, "unknown SQLite VFS '" + params.vfs + "'");
   }
@@ -655,8 +662,10 @@ Status Database::open_read_only(const std::string& path, std::unique_ptr<Databas
   if (!file_exists(path)) {
     return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
   }
+  register_vfs();
   sqlite3* handle = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &handle, SQLITE_OPEN_READONLY, nullptr);
+  // Through the VFS the writer uses, so that both share its WAL index (io_vfs.hpp).
+  const int rc = sqlite3_open_v2(path.c_str(), &handle, SQLITE_OPEN_READONLY, IoVfs::counting().name());
   std::unique_ptr<Database> db(new Database(handle));
   if (rc != SQLITE_OK) {
     return db->error(("open " + path).c_str(), rc);

@@ -27,16 +27,22 @@ constexpr int kSchemaVersion = 1;
 // rename(2)-compatible hook: tests inject rename faults through it. Returns 0 or -1 with errno set.
 using RenameFunction = int (*)(const char* from, const char* to);
 
+// Registers the wrapping VFS instances (io_vfs.hpp) with SQLite, once; open() and open_read_only() call
+// it. Returns nothing; never fails.
+void register_vfs();
+
 struct DatabaseParams {
   std::string path = "/var/lib/robogame/robogame.db";  // in the unit's StateDirectory; -wal beside it
-  std::string vfs = "robogame-count";   // SQLite VFS name; "" = SQLite's default. See io_vfs.hpp
+  // SQLite VFS name (io_vfs.hpp): "robogame-count", or "robogame-fault" in tests; both keep the WAL index
+  // on tmpfs, which readers (open_read_only) share. "" = SQLite's own, with PATH-shm as the index: only for
+  // a file that no other connection of this code has open (it would be refused: busy).
+  std::string vfs = "robogame-count";
   int page_size = 512;                  // bytes, for new files only; see docs/storage.md for the choice
   int busy_timeout_ms = 2000;           // wait for another process's lock (robogame-tool reading)
   int wal_autocheckpoint_pages = 1000;  // SQLite's default: checkpoint when the WAL passes this many pages
-  // false (default): normal locking; the WAL index is the memory-mapped PATH-shm beside the file, and
+  // false (default): normal locking; the WAL index is shared memory on tmpfs (io_vfs.hpp), and
   // robogame-tool can read the file while the service writes it. true: EXCLUSIVE locking keeps the WAL index
-  // in heap memory (no -shm file, whose pages the kernel writes back after commits: see docs/storage.md for
-  // the bytes), but no other process can open the file while the service has it.
+  // in heap memory, and no other process can open the file while the service has it.
   bool exclusive_locking = false;
   RenameFunction rename = nullptr;  // nullptr = ::rename
 };

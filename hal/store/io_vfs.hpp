@@ -8,13 +8,26 @@
 // the content it had at its last successful xSync (everything not synced is dropped) and every later
 // operation fails, as if the power had gone and the process were still trying. Directory entries are not
 // modelled: a created or deleted file stays created or deleted.
+//
+// Both instances keep SQLite's WAL index (normally PATH-shm, memory-mapped beside the database, whose
+// dirty pages the kernel writes back to the flash after each commit) in a file on tmpfs instead:
+// wal_index_path(). Every process that opens the database through either instance (the service,
+// robogame-tool) derives the same name and shares the index, with SQLite's locking protocol on it. PATH-shm
+// itself stays empty; it is only locked, so that a program using SQLite's own VFS cannot write the file
+// behind that index (docs/storage.md, "The WAL index on tmpfs").
 
 #include <cstdint>
+#include <string>
 
 namespace robogame::store {
 
 // The page size the kernel accounts writes in (Linux on every target we build for).
 inline constexpr std::uint64_t kKernelPageBytes = 4096;
+
+// Where the WAL indexes live: tmpfs on every Linux system, writable by every user, emptied at boot. Not a
+// setting on purpose: two processes with different ideas of it would each use an index of their own for
+// one file, which is how a WAL gets corrupted.
+inline constexpr const char* kWalIndexDirectory = "/dev/shm";
 
 struct IoCounters {
   std::uint64_t writes = 0;
@@ -66,6 +79,11 @@ class IoVfs {
   void clear_faults() { set_plan(FaultPlan{}); }
   // Returns true once an armed power cut has happened (until the next set_plan).
   bool power_was_cut() const;
+
+  // The WAL index of the database at `database_path`: kWalIndexDirectory/NAME-HASH-shm, NAME the file's
+  // name, HASH a 64-bit FNV-1a of its absolute path (symbolic links resolved, as SQLite names it). Returns
+  // the path; never fails.
+  static std::string wal_index_path(const std::string& database_path);
 
   // errno of the last failed file operation on the calling thread through either instance (injected or
   // real), 0 when none since clear_last_errno(). SQLite itself keeps it only for some error codes.

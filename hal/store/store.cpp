@@ -14,12 +14,6 @@ std::size_t chunks_for(std::size_t n, std::size_t per_chunk) {
   return (n + per_chunk - 1) / per_chunk;
 }
 
-// Registers the wrapping VFS instances (io_vfs.hpp) before SQLite is asked for one by name.
-void register_vfs() {
-  IoVfs::counting();
-  IoVfs::fault();
-}
-
 }  // namespace
 
 Store::Store(StoreParams params) : params_(std::move(params)) {

@@ -18,6 +18,7 @@
 #include "hal/store/path_codec.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "test/unit/store/store_fixture.hpp"
+#include "test/unit/store/verify.hpp"
 
 namespace robogame::store {
 namespace {
@@ -349,6 +350,56 @@ TEST(Store, ASecondWriterIsRefusedWhileTheFirstHasTheFile) {
   EXPECT_TRUE(Database::open(second, db, report).is_ok());
 }
 
+// The WAL index lives on tmpfs, shared by the writer and a reader; PATH-shm beside the file is never
+// written, and it is gone with the last connection.
+TEST(Store, TheWalIndexIsOnTmpfsAndTheFileBesideTheDatabaseStaysEmpty) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  const std::string index = IoVfs::wal_index_path(path);
+  EXPECT_EQ(index.rfind(std::string(kWalIndexDirectory) + "/game.db-", 0), 0U) << index;
+  EXPECT_EQ(IoVfs::wal_index_path(dir.path() + "/./game.db"), index);  // one name per file, however spelt
+  {
+    auto store = open_store(params_for(path));
+    store->start();
+    testing::play_game(*store, 1, GameShape{});
+    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+    std::unique_ptr<Database> reader;
+    ASSERT_TRUE(Database::open_read_only(path, reader).is_ok());
+    ASSERT_TRUE(reader->begin_snapshot().is_ok());
+    ASSERT_TRUE(std::filesystem::exists(index));
+    EXPECT_GE(std::filesystem::file_size(index), 32768U);
+    ASSERT_TRUE(std::filesystem::exists(path + "-shm"));
+    EXPECT_EQ(std::filesystem::file_size(path + "-shm"), 0U);
+  }
+  EXPECT_FALSE(std::filesystem::exists(index));
+}
+
+// A program that opens the live file with SQLite's own VFS (the sqlite3 shell) would use PATH-shm as its
+// index, apart from ours: it is kept from writing or checkpointing, so it cannot damage the file.
+TEST(Store, AProgramWithSqlitesOwnVfsCannotWriteTheLiveFile) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  auto store = open_store(params_for(path));
+  store->start();
+  testing::play_game(*store, 1, GameShape{});
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+  // It cannot even rebuild its index: SQLite retries for about 10 s, then says busy or "locking protocol".
+  const int write_rc = sqlite3_exec(raw, "DELETE FROM games", nullptr, nullptr, nullptr) & 0xFF;
+  EXPECT_TRUE(write_rc == SQLITE_BUSY || write_rc == SQLITE_PROTOCOL) << sqlite3_errmsg(raw);
+  const int checkpoint_rc =
+      sqlite3_wal_checkpoint_v2(raw, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+  EXPECT_EQ(checkpoint_rc & 0xFF, SQLITE_BUSY) << sqlite3_errmsg(raw);
+  sqlite3_close(raw);
+  // The writer goes on, and the file holds everything.
+  const GameId id = testing::play_game(*store, 1, GameShape{});
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(store->counters().games_durable, 2U);
+  store.reset();
+  EXPECT_EQ(testing::expect_acknowledged_present(path, {id - 1, id}), 2U);
+}
+
 // With exclusive_locking the service keeps the WAL index in its heap and no reader can get in: the reader is
 // told so (kBusy), it does not wait forever, and nothing is damaged.
 TEST(Store, ExclusiveLockingKeepsReadersOutWithAClearError) {
@@ -370,29 +421,16 @@ TEST(Store, ExclusiveLockingKeepsReadersOutWithAClearError) {
 }
 
 // Measures what one reference game costs the flash, in production timing: every event is committed before
-// the next one comes (evaluation periods are 20 s or more apart), and the kernel has written the dirty pages
-// of the memory-mapped -shm back between two commits (it writes back pages dirty for 30 s); an fdatasync of
-// the -shm after each commit stands in for that write-back. Printed: every byte SQLite hands to the file
-// system through the counting VFS (database and WAL, checkpoints included), the 4 KiB blocks those writes
-// found clean (what the kernel charges for them), and the kernel's own write_bytes of the process, which
-// adds the -shm.
+// the next one comes (evaluation periods are 20 s or more apart). Printed: every byte SQLite hands to the
+// file system through the counting VFS (database and WAL, checkpoints included), the 4 KiB blocks those
+// writes found clean (what the kernel charges for them), and the kernel's own write_bytes of the process.
+// The WAL index is on tmpfs, which the kernel never writes back, so the last two agree.
 TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
   TempDir dir;
   StoreParams sp = params_for(dir.file("game.db"));
   auto store = open_store(sp);
   store->start();
-  int shm_fd = -1;
-  std::uint64_t commits = 0;
-  const auto after_event = [&] {
-    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-    ++commits;
-    if (shm_fd < 0) {
-      shm_fd = ::open((sp.database.path + "-shm").c_str(), O_RDWR | O_CLOEXEC);
-    }
-    if (shm_fd >= 0) {
-      ::fdatasync(shm_fd);
-    }
-  };
+  const auto after_event = [&] { ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30))); };
   const GameShape shape;
   for (int i = 0; i < 20; ++i) {  // warm up: the case base grows to its steady size
     testing::play_game(*store, 1, shape, 1, after_event);
@@ -414,17 +452,14 @@ TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
   std::printf("  through SQLite's VFS (db + WAL + checkpoints): %.0f (WAL %.0f, database %.0f)\n",
               vfs_per_game, per_game(vfs.wal_bytes_written - vfs_before.wal_bytes_written),
               per_game(vfs.db_bytes_written - vfs_before.db_bytes_written));
-  std::printf("  4 KiB blocks those writes found clean:        %.0f bytes\n",
+  std::printf("  4 KiB blocks those writes found clean:        %.0f\n",
               per_game((vfs.blocks_dirtied - vfs_before.blocks_dirtied) * kKernelPageBytes));
   if (kernel_before >= 0 && kernel_after >= 0) {
-    std::printf("  kernel write_bytes of the process (+ -shm):   %.0f\n",
+    std::printf("  kernel write_bytes of the process:            %.0f\n",
                 static_cast<double>(kernel_after - kernel_before) / kGames);
   }
   std::printf("  transactions per game: %.1f\n",
               per_game(store->counters().transactions - transactions_before));
-  if (shm_fd >= 0) {
-    ::close(shm_fd);
-  }
   EXPECT_EQ(store->counters().events_lost, 0U);
   EXPECT_LE(vfs_per_game, 64.0 * 1024.0);
 }

@@ -11,7 +11,7 @@
 
 namespace robogame::store::testing {
 
-// Opens `path` as the service would at start-up (default VFS). Returns the number of stored finished games;
+// Opens `path` as the service would at start-up. Returns the number of stored finished games;
 // records a test failure when the file had to be moved aside or an acknowledged game is missing. The paths
 // of the games in `read_paths` (default: all of `acked`) are read back too (check() has verified every
 // stored path's checksum and framing already).
@@ -19,7 +19,6 @@ inline std::size_t expect_acknowledged_present(const std::string& path, const st
                                                const std::set<GameId>* read_paths = nullptr) {
   DatabaseParams params;
   params.path = path;
-  params.vfs = "";
   std::unique_ptr<Database> db;
   OpenReport report;
   const Status s = Database::open(params, db, report);
