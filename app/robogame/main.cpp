@@ -7,7 +7,6 @@
 #include <sys/mman.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,6 +19,7 @@
 #include "app/config/config.hpp"
 #include "app/game_store/game_recorder.hpp"
 #include "app/logging/logging.hpp"
+#include "app/process/stop_signals.hpp"
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/control_server.hpp"
 #include "app/robogame/robot_devices.hpp"
@@ -31,15 +31,9 @@
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitRuntime = 1;
-constexpr int kExitUsage = 2;
-
-std::atomic<bool> g_stop{false};
-
-void on_signal(int /*signal*/) {
-  g_stop.store(true);
-}
+using robogame::process::kExitOk;
+using robogame::process::kExitRuntime;
+using robogame::process::kExitUsage;
 
 // SCHED_FIFO for the (single) loop thread and every page locked in memory. A refusal is a warning: the
 // service runs as well, only with more jitter. Returns nothing; never fails.
@@ -181,12 +175,8 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: the timer's read() returns EINTR so the loop sees the stop flag
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // No SA_RESTART: the timer's read() returns EINTR so the loop sees the stop flag.
+  const std::atomic<bool>& stop = process::install_stop_signals();
 
   hal::ServiceNotifier notifier;
   if (!notifier.open_from_environment(error)) {
@@ -249,7 +239,7 @@ int main(int argc, char** argv) {
   if (opt.duration_s) {
     duration = core::from_seconds(*opt.duration_s);
   }
-  const int code = loop.run(g_stop, duration, error);
+  const int code = loop.run(stop, duration, error);
   notifier.notify_stopping();
   if (!opt.builtin_world) {
     // Stop and disable the drives: a few periods of zero setpoints, then disable operation and shutdown.

@@ -4,25 +4,19 @@
 // Exit codes: 0 clean stop (SIGINT/SIGTERM or the `quit` command); 1 a device or file could not be created;
 // 2 a usage or configuration error.
 
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <string_view>
 
+#include "app/process/stop_signals.hpp"
 #include "app/robogame-rig/rig/rig.hpp"
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitRuntime = 1;
-constexpr int kExitUsage = 2;
-
-std::atomic<bool> g_stop{false};
-
-void on_signal(int /*signal*/) {
-  g_stop.store(true);
-}
+using robogame::process::kExitOk;
+using robogame::process::kExitRuntime;
+using robogame::process::kExitUsage;
 
 void print_usage(std::FILE* out) {
   std::fprintf(out,
@@ -73,20 +67,14 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  std::signal(SIGPIPE, SIG_IGN);
-
+  const std::atomic<bool>& stop = process::install_stop_signals();
   rig::Rig rig(loaded.params);
   std::string error;
   if (!rig.start(error)) {
     std::fprintf(stderr, "robogame-rig: %s\n", error.c_str());
     return kExitRuntime;
   }
-  rig.run(g_stop);
+  rig.run(stop);
   if (!rig.finish(error)) {
     std::fprintf(stderr, "robogame-rig: latency log: %s\n", error.c_str());
     return kExitRuntime;
