@@ -38,6 +38,13 @@ struct RobotConfig {
   double max_motor_rpm = 3000.0;               // ours: the drives' rated speed, a hard ceiling for setpoints
 };
 
+// How every device is reopened when it cannot be opened or went away (drives, cup switch, laser): after a
+// wait that doubles from reopen_initial up to reopen_max, back to reopen_initial once it works again.
+struct DevicesConfig {
+  core::Duration reopen_initial = core::from_seconds(0.1);
+  core::Duration reopen_max = core::from_seconds(1.0);
+};
+
 // The operator's local control socket (robogame-tool ctl).
 struct ControlConfig {
   std::string socket = "/run/robogame/control.sock";  // empty = no control socket
@@ -53,7 +60,8 @@ struct Config {
   hal::can::CanParams can;
   hal::drive::DriveParams drives;  // max_motor_rpm comes from [robot]
   hal::gpio::CupSwitchParams cup;
-  hal::urg::UrgParams laser;
+  hal::urg::UrgParams laser;  // its backoff_initial/backoff_max are [devices] reopen_initial/reopen_max
+  DevicesConfig devices;
   ControlConfig control;
   store::StoreParams store;  // [store]; on_game_durable is set by the code that owns the store, not the file
 };
@@ -80,6 +88,7 @@ void load_can_section(ConfigReader& reader, hal::can::CanParams& out);
 void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out);
 void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out);
 void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out);
+void load_devices_section(ConfigReader& reader, DevicesConfig& out);
 void load_control_section(ConfigReader& reader, ControlConfig& out);
 void load_store_section(ConfigReader& reader, store::StoreParams& out);
 // The game core's tables: [game], [cbr], [motion], [envelope], [roam], [field] (section_game.cpp), then the

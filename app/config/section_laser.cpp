@@ -1,3 +1,5 @@
+#include <string>
+
 #include "app/config/config.hpp"
 
 namespace robogame::config {
@@ -12,14 +14,30 @@ void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out) {
   out.drain_max = s.seconds("drain_max_s", out.drain_max, 0.1, 10.0);
   out.scan_timeout = s.seconds("scan_timeout_s", out.scan_timeout, 0.15, 5.0);
   out.stale_after = s.seconds("stale_after_s", out.stale_after, 0.1, 2.0);
-  out.backoff_initial = s.seconds("backoff_initial_s", out.backoff_initial, 0.01, 5.0);
-  out.backoff_max = s.seconds("backoff_max_s", out.backoff_max, 0.01, 30.0);
+  // The laser's reopen back-off is the one of every device ([devices] reopen_initial_s, reopen_max_s).
+  struct Moved {
+    const char* old_key;
+    const char* new_key;
+  };
+  for (const Moved m :
+       {Moved{"backoff_initial_s", "reopen_initial_s"}, Moved{"backoff_max_s", "reopen_max_s"}}) {
+    if (s.has(m.old_key)) {
+      (void)s.number(m.old_key, 0.0, -1e300, 1e300);  // read, so it is not reported as unknown as well
+      s.error(m.old_key, std::string("moved: one reopen back-off for every device, [devices] ") + m.new_key);
+    }
+  }
   out.max_consecutive_errors =
       static_cast<int>(s.integer("max_consecutive_errors", out.max_consecutive_errors, 0, 1000));
   out.max_repeated_timestamps =
       static_cast<int>(s.integer("max_repeated_timestamps", out.max_repeated_timestamps, 1, 1000));
-  if (out.backoff_max < out.backoff_initial) {
-    s.error("backoff_max_s", "must not be below backoff_initial_s");
+}
+
+void load_devices_section(ConfigReader& reader, DevicesConfig& out) {
+  ConfigSection s = reader.section("devices");
+  out.reopen_initial = s.seconds("reopen_initial_s", out.reopen_initial, 0.01, 5.0);
+  out.reopen_max = s.seconds("reopen_max_s", out.reopen_max, 0.01, 30.0);
+  if (out.reopen_max < out.reopen_initial) {
+    s.error("reopen_max_s", "must not be below reopen_initial_s");
   }
 }
 

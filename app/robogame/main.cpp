@@ -207,6 +207,8 @@ int main(int argc, char** argv) {
   device_params.cup = cfg.cup;
   device_params.laser = cfg.laser;
   device_params.model = cfg.controller.model;
+  device_params.reopen_min = cfg.devices.reopen_initial;
+  device_params.reopen_max = cfg.devices.reopen_max;
   app::RobotDevices robot(device_params);
   app::Devices* devices = &world;
   if (!opt.builtin_world) {

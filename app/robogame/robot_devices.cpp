@@ -26,6 +26,13 @@ bool peer_hung_up(int fd) {
   return ::poll(&p, 1, 0) == 1 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0;
 }
 
+// The laser's parameters with the reopen back-off of every device.
+hal::urg::UrgParams with_reopen_backoff(hal::urg::UrgParams laser, const RobotDevicesParams& p) {
+  laser.backoff_initial = p.reopen_min;
+  laser.backoff_max = p.reopen_max;
+  return laser;
+}
+
 }  // namespace
 
 const char* device_state_name(DeviceState state) {
@@ -41,7 +48,7 @@ const char* device_state_name(DeviceState state) {
 }
 
 RobotDevices::RobotDevices(const RobotDevicesParams& params)
-    : params_(params), laser_(params.laser), odometry_(params.model) {
+    : params_(params), laser_(with_reopen_backoff(params.laser, params)), odometry_(params.model) {
   opener_.set_job(DeviceOpener::kDrives, [this](core::TimePoint now) { open_drives_job(now); });
   opener_.set_job(DeviceOpener::kCup, [this](core::TimePoint now) { open_cup_job(now); });
   // The laser's port is closed while this runs: poll() then only tries to open it (libserialport

@@ -7,7 +7,8 @@
 //
 // A device that cannot be opened (or whose transport the peer closed) is reported missing: its status is
 // not ok, so the core stops the robot, and the adapter is opened again with a doubling back-off between
-// reopen_min and reopen_max (the laser: its driver's own back-off). Opening allocates (the transport, the
+// reopen_min and reopen_max, the same for every device (the laser's driver runs it in its own state
+// machine, given these two values). Opening allocates (the transport, the
 // bus state machine, libserialport's port, the CAN log's thread): after start-up that work runs on a
 // helper thread (DeviceOpener), which also destroys a dropped bus, so read() and write() neither allocate
 // nor free on any tick, the recovery path included.
@@ -32,11 +33,13 @@ struct RobotDevicesParams {
   hal::can::CanParams can;
   hal::drive::DriveParams drives;
   hal::gpio::CupSwitchParams cup;
-  // The laser reopens itself with its own doubling back-off ([laser] backoff_initial_s .. backoff_max_s).
+  // The laser's driver reopens its port itself; its backoff_initial/backoff_max are replaced by reopen_min
+  // and reopen_max.
   hal::urg::UrgParams laser;
   motion::OmniModel model;  // wheel rpm -> body twist for the odometry
-  core::Duration reopen_min = core::from_seconds(0.5);
-  core::Duration reopen_max = core::from_seconds(8.0);
+  // One reopen policy for every device ([devices] reopen_initial_s, reopen_max_s).
+  core::Duration reopen_min = core::from_seconds(0.1);
+  core::Duration reopen_max = core::from_seconds(1.0);
   // SIGTERM: zero setpoints for at most this long (until the wheels stand) before disabling the drives.
   core::Duration stop_ramp = core::from_seconds(0.5);
 };

@@ -87,15 +87,33 @@ namespace {
 
 TEST(Config, LaserSectionIsRead) {
   const LoadResult r = load_config_text(
-      "[laser]\ndevice = \"/dev/serial/by-id/urg\"\ncluster = 3\nscan_timeout_s = 0.5\nbackoff_max_s = 2.0\n",
+      "[laser]\ndevice = \"/dev/serial/by-id/urg\"\ncluster = 3\nscan_timeout_s = "
+      "0.5\n[devices]\nreopen_max_s = 2.0\n",
       "t");
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.config.laser.device, "/dev/serial/by-id/urg");
   EXPECT_EQ(r.config.laser.cluster, 3);
   EXPECT_EQ(r.config.laser.scan_timeout, core::from_seconds(0.5));
-  EXPECT_EQ(r.config.laser.backoff_max, core::from_seconds(2.0));
   EXPECT_FALSE(load_config_text("[laser]\ncluster = 0\n", "t").ok());
-  EXPECT_FALSE(load_config_text("[laser]\nbackoff_initial_s = 2.0\nbackoff_max_s = 1.0\n", "t").ok());
+}
+
+TEST(Config, EveryDeviceReopensOnTheOneBackoffOfTheDevicesSection) {
+  const LoadResult r = load_config_text("[devices]\nreopen_initial_s = 0.2\nreopen_max_s = 2.0\n", "t");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.config.devices.reopen_initial, core::from_seconds(0.2));
+  EXPECT_EQ(r.config.devices.reopen_max, core::from_seconds(2.0));
+  // The laser driver reopens its port on the same back-off as the drives and the cup.
+  EXPECT_EQ(r.config.laser.backoff_initial, core::from_seconds(0.2));
+  EXPECT_EQ(r.config.laser.backoff_max, core::from_seconds(2.0));
+  const LoadResult d = load_config_text("", "t");
+  EXPECT_EQ(d.config.laser.backoff_initial, d.config.devices.reopen_initial);
+  EXPECT_EQ(d.config.laser.backoff_max, d.config.devices.reopen_max);
+  EXPECT_FALSE(load_config_text("[devices]\nreopen_initial_s = 2.0\nreopen_max_s = 1.0\n", "t").ok());
+  // The laser's own keys of an older file are refused with where they went, one error each.
+  const LoadResult old = load_config_text("[laser]\nbackoff_max_s = 2.0\n", "t");
+  ASSERT_EQ(old.errors.size(), 1U);
+  EXPECT_EQ(old.errors[0].key, "laser.backoff_max_s");
+  EXPECT_NE(old.errors[0].message.find("[devices] reopen_max_s"), std::string::npos) << old.errors[0].message;
 }
 
 }  // namespace
