@@ -10,11 +10,17 @@
      on yet);
   2. the service's tick period as the drives see it (intervals between drive 1's setpoint frames), as a
      histogram, and the service's own health line (work time quantiles, overruns, lateness);
-  3. the service's resident memory: VmRSS and VmHWM from /proc/PID/status, sampled every second.
+  3. the service's resident memory: VmRSS and VmHWM from /proc/PID/status, sampled every second, with the
+     case base as the service loaded it at start-up: --cases N first makes a database of N synthetic cases
+     (`robogame-tool db-fill`, --tool) for the service's [store] path, and the service's log must say that
+     it loaded N cases.
 
-usage: rig_bench.py --rig BIN --service BIN --work DIR [--preload LD_PRELOAD] [--scans N]"""
+usage: rig_bench.py --rig BIN --service BIN --work DIR [--preload LD_PRELOAD] [--scans N]
+                    [--cases N --tool ROBOGAME_TOOL]"""
 import bisect
 import os
+import re
+import subprocess
 import sys
 import time
 
@@ -45,15 +51,34 @@ def memory(pid):
 
 def main():
     a = h.arguments(lambda ap: (ap.add_argument("--scans", type=int, default=1100),
-                                ap.add_argument("--pty-margin-ms", type=float, default=1.0)))
+                                ap.add_argument("--pty-margin-ms", type=float, default=1.0),
+                                ap.add_argument("--cases", type=int, default=0)))
     work = h.fresh_dir(a.work)
     latency_log = os.path.join(work, "latency.log")
-    rig = h.Rig(a.rig, work, extra_rig='latency_log = "%s"\nstatus_interval_s = 10\nlaser_period_s = 0.1007' % latency_log)
+    store = os.path.join(os.path.abspath(work), "robogame.db")
+    if a.cases > 0:
+        if not a.tool:
+            print("--cases needs --tool (robogame-tool, for db-fill)")
+            return 2
+        r = subprocess.run([a.tool, "db-fill", store, "--cases", str(a.cases)], capture_output=True, text=True)
+        print(r.stdout.strip() or r.stderr.strip(), flush=True)
+        if r.returncode != 0:
+            return 1
+    rig = h.Rig(a.rig, work, extra_rig='latency_log = "%s"\nstatus_interval_s = 10\nlaser_period_s = 0.1007' % latency_log,
+                extra_service='store_path = "%s"' % store)
     rig.start()
     service = h.Service(a.service, rig.ready["service_config"], a.preload, os.path.join(work, "service.log"))
     service.start()
     if not service.wait_devices({"laser": "ok", "drives": "ok", "cup": "ok"}, 40.0):
         print("devices did not come up:", service.devices())
+        service.terminate()
+        rig.stop()
+        return 1
+    loaded = re.search(r"store: \S+: (\d+) cases loaded", service.text())
+    loaded = int(loaded.group(1)) if loaded else None
+    print("service: %s cases loaded at start-up (database made with %d)" % (loaded, a.cases), flush=True)
+    if loaded != a.cases:
+        print("the service did not load the cases it was given")
         service.terminate()
         rig.stop()
         return 1
@@ -122,8 +147,8 @@ def main():
         hi = "inf" if edges[k + 1] > 1e8 else "%g" % edges[k + 1]
         print("  [%5g, %4s) ms  %6d  %s" % (edges[k], hi, c, "#" * min(60, c * 60 // max(1, len(intervals)))))
     print("service health at the end:", health)
-    print("service memory: VmRSS %s kB at the end, peak sampled VmRSS %s kB, VmHWM %s kB (target <= 16384 kB)" %
-          (last_mem.get("VmRSS"), peak.get("VmRSS"), peak.get("VmHWM")))
+    print("service memory with %s cases loaded: VmRSS %s kB at the end, peak sampled VmRSS %s kB, VmHWM %s kB "
+          "(target <= 16384 kB)" % (loaded, last_mem.get("VmRSS"), peak.get("VmRSS"), peak.get("VmHWM")))
     return 0
 
 
