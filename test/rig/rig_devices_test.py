@@ -43,15 +43,9 @@ def first_stop_tick_is_whole(checks, name, can_log, since):
 
 
 def main():
-    a = h.arguments()
-    work = h.fresh_dir(a.work)
-    checks = h.Checks()
-
-    def body(session):
-        rig = session.rig
-        service = session.start_service(rig.ready["service_config"], "service1.log")
-        checks.check("drives and cup come up", service.wait_devices({"drives": "ok", "cup": "ok"}, 40.0),
-                     str(service.devices()))
+    def body(session, a):
+        rig, checks = session.rig, session.checks
+        service = session.bring_up({"drives": "ok", "cup": "ok"}, "drives and cup")
         enabled = {int(m.group(1)) for _, m in rig.lines(r"^drive (\d): operation enabled")}
         checks.check("the rig sees all three drives enabled", enabled == {1, 2, 3}, str(sorted(enabled)))
 
@@ -98,12 +92,8 @@ def main():
                      "after %s s" % {n: round(s - t_kill, 3) for n, s in lost.items()})
 
         # Restart: a new service run (its own CAN log) brings the drives back.
-        can2 = os.path.join(work, "can2.log.candump")
-        config2 = h.service_config_with_can_log(rig.ready["service_config"], os.path.join(work, "service2.toml"),
-                                                can2)
-        service = session.start_service(config2, "service2.log")
-        checks.check("restart: drives and cup come up again", service.wait_devices({"drives": "ok", "cup": "ok"}, 40.0),
-                     str(service.devices()))
+        service = session.bring_up({"drives": "ok", "cup": "ok"}, "drives and cup")
+        can2 = session.can_log
         runs = rig.lines(r"^service: CAN master connected \(run (\d+)\)")
         checks.check("restart: the rig saw a second service run", len(runs) == 2, str(len(runs)))
 
@@ -121,8 +111,7 @@ def main():
         left = {int(m.group(1)) for s, m in rig.lines(r"^drive (\d): ready to switch on") if s >= t_term}
         checks.check("SIGTERM: the rig sees every drive in ready to switch on", left == {1, 2, 3}, str(sorted(left)))
 
-    h.run(checks, h.Session(a, h.Rig(a.rig, work)), body)
-    return checks.exit_code()
+    return h.test_main(body)
 
 
 if __name__ == "__main__":

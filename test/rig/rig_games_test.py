@@ -6,11 +6,14 @@ Asserts: the laser, drives and cup come up; at least --games games are played to
 the ball from the cup and hands it back, seen by the rig); the robot moved (non-zero setpoints in the
 service's candump log); the service's loop overran on at most --max-overrun-share of its ticks (the
 documented tolerance for this shared build machine, docs/rig.md); the rig's own envelope check saw no speed,
-acceleration or person-distance violation; SIGTERM ends the service with exit 0.
-Not yet asserted: the games in the service's database (the service has no store glue yet, docs/rig.md).
+acceleration or person-distance violation; SIGTERM ends the service with exit 0; with --tool, every game
+the service acknowledged (`committed game ID`) is in its database, at least --games. The rig simulates the
+laser where config/rig.toml's [robot] defaults put it (0.12 m in front of the centre) and the service gets
+that mount in its [perception] section.
 
 usage: rig_games_test.py --rig BIN --service BIN --work DIR [--preload LD_PRELOAD] [--games N]"""
 import os
+import re
 import sys
 import time
 
@@ -20,19 +23,18 @@ import rig_harness as h  # noqa: E402
 
 
 def main():
-    a = h.arguments(lambda ap: (ap.add_argument("--games", type=int, default=3),
-                                ap.add_argument("--play-timeout", type=float, default=200.0),
-                                ap.add_argument("--max-overrun-share", type=float, default=0.02)))
-    h.fresh_dir(a.work)
-    checks = h.Checks()
+    def extra(ap):
+        ap.add_argument("--games", type=int, default=3)
+        ap.add_argument("--play-timeout", type=float, default=200.0)
+        ap.add_argument("--max-overrun-share", type=float, default=0.02)
 
-    def body(session):
-        rig = session.rig
-        service = session.start_service(rig.ready["service_config"], "service.log")
-        up = service.wait_devices({"laser": "ok", "drives": "ok", "cup": "ok"}, 40.0)
-        checks.check("laser, drives and cup come up", up, str(service.devices()))
-        if not up:
-            raise h.Failure("devices did not come up")
+    def body(session, a):
+        rig, checks = session.rig, session.checks
+        service = session.bring_up({"laser": "ok", "drives": "ok", "cup": "ok"}, "laser, drives and cup")
+        with open(rig.ready["service_config"]) as f:
+            mount = re.findall(r"(?m)^laser_(x_m|y_m|heading_deg) = (\S+)$", f.read())
+        checks.check("the service's perception has the rig's laser mount, in front of the centre",
+                     dict(mount).get("x_m") not in (None, "0") and float(dict(mount)["x_m"]) > 0, str(mount))
         t_up = time.monotonic()
         end = t_up + a.play_timeout
         done = []
@@ -61,10 +63,8 @@ def main():
             h.store_holds(checks, "every acknowledged game is in the database, at least %d" % a.games, a.tool,
                           rig.ready["store"], h.committed_games(service.text()), a.games)
 
-    session = h.Session(a, h.Rig(a.rig, a.work, extra_rig='player = "skilled"\nseed = 7'))
-    summary = h.run(checks, session, body)
-    h.envelope_held(checks, summary, ["speed", "accel", "person"])
-    return checks.exit_code()
+    return h.test_main(body, extra_rig='player = "skilled"\nseed = 7', extra_args=extra,
+                       envelope=["speed", "accel", "person"])
 
 
 if __name__ == "__main__":

@@ -64,6 +64,7 @@ def rpdo1(path, since=None):
 class Rig:
     def __init__(self, rig_bin, work, extra_rig="", extra_service=""):
         self.bin = rig_bin
+        work = os.path.abspath(work)  # the rig wants absolute paths: the service runs from elsewhere
         self.work = work
         self.dir = os.path.join(work, "dev")
         self.log_path = os.path.join(work, "rig.log")
@@ -174,6 +175,10 @@ class Service:
     def devices(self):
         return self._latest("devices")
 
+    def devices_lines(self):
+        """How many devices lines the service has logged so far."""
+        return self.text().count(" devices: ")
+
     def health_line(self):
         lines = [l for l in self.text().splitlines() if " health: " in l]
         return lines[-1].split(" health: ", 1)[1] if lines else ""
@@ -181,12 +186,14 @@ class Service:
     def health(self):
         return self._latest("health")
 
-    def wait_devices(self, want, timeout):
-        """Waits until the latest devices line has every key=value of `want`. Returns True when it did."""
+    def wait_devices(self, want, timeout, newer_than=0):
+        """Waits until the latest devices line, one of those after the first `newer_than` (devices_lines()
+        before a fault: so that a line from before it does not count), has every key=value of `want`.
+        Returns True when it did."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
-            d = self.devices()
-            if all(d.get(k) == v for k, v in want.items()):
+            d = self.devices() if self.devices_lines() > newer_than else {}
+            if d and all(d.get(k) == v for k, v in want.items()):
                 return True
             if self.proc.poll() is not None:
                 return False
@@ -285,15 +292,37 @@ def arguments(extra=None):
 class Session:
     """The rig and the current service run of one test; `service` is replaced on a restart."""
 
-    def __init__(self, args, rig):
+    def __init__(self, args, rig, checks=None):
         self.args = args
         self.rig = rig
+        self.checks = checks
         self.service = None
+        self.runs = 0
 
     def start_service(self, config, log_name):
         self.service = Service(self.args.service, config, self.args.preload, os.path.join(self.args.work, log_name))
         self.service.start()
+        self.runs += 1
         return self.service
+
+    def bring_up(self, want, what, timeout=40.0):
+        """Starts the service on the rig's configuration (the first run) or, after one, a restart with its own
+        CAN log (a restarted service truncates its log file, so each run gets its own: WORK/canN.log.candump,
+        serviceN.toml, serviceN.log). Checks that the devices in `want` reach their states within `timeout`
+        (`what` names them in the check); raises Failure when they do not. Returns the service."""
+        n = self.runs + 1
+        config = self.rig.ready["service_config"]
+        self.can_log = self.rig.can_log
+        if n > 1:
+            self.can_log = os.path.join(self.args.work, "can%d.log.candump" % n)
+            config = service_config_with_can_log(config, os.path.join(self.args.work, "service%d.toml" % n),
+                                                 self.can_log)
+        service = self.start_service(config, "service%d.log" % n)
+        up = service.wait_devices(want, timeout)
+        self.checks.check(("restart: " if n > 1 else "") + what + " come up", up, str(service.devices()))
+        if not up:
+            raise Failure("devices did not come up")
+        return service
 
 
 def run(checks, session, body):
@@ -312,6 +341,21 @@ def run(checks, session, body):
     summary = session.rig.summary()
     print("rig summary:", " ".join("%s=%s" % kv for kv in summary.items()), flush=True)
     return summary
+
+
+def test_main(body, extra_rig="", extra_args=None, envelope=None):
+    """The frame of every rig test: the command line (arguments(extra_args)), a fresh work folder, the
+    checks, the rig (with `extra_rig` lines in its [rig] section); runs body(session, args) inside run();
+    then, when `envelope` lists kinds (speed, accel, person), checks the rig's envelope summary for them.
+    Returns the process exit code (1 when any check failed)."""
+    a = arguments(extra_args)
+    fresh_dir(a.work)
+    checks = Checks()
+    session = Session(a, Rig(a.rig, a.work, extra_rig=extra_rig), checks)
+    summary = run(checks, session, lambda s: body(s, a))
+    if envelope:
+        envelope_held(checks, summary, envelope)
+    return checks.exit_code()
 
 
 def envelope_held(checks, summary, kinds):

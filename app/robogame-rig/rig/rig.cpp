@@ -14,6 +14,7 @@
 #include <fstream>
 
 #include "firmware/controller/controller.hpp"
+#include "firmware/core/angles.hpp"
 #include "hal/clock/monotonic_clock.hpp"
 
 namespace robogame::rig {
@@ -38,8 +39,8 @@ bool write_file(const std::string& path, const std::string& text, std::string& e
 }
 
 // The world as the rig simulates it: the simulator's defaults, except that the robot base follows the
-// drives' measured velocity at once (the emulated drives already ramp and lag like motors) and the laser
-// sits where the service's controller assumes it (its default mount: the service has no key for it).
+// drives' measured velocity at once (the emulated drives already ramp and lag like motors), and the robot's
+// body and laser mount are the rig's [robot] ones, which it also writes into the service's configuration.
 sim::WorldParams world_params(const RigParams& p) {
   sim::WorldParams w;
   w.tick_s = p.tick_s;
@@ -47,7 +48,9 @@ sim::WorldParams world_params(const RigParams& p) {
   w.robot.angular_accel = 1000.0;
   w.robot.max_linear_speed = 10.0;
   w.robot.max_angular_speed = 50.0;
-  w.laser.mount = controller::ControllerParams{}.perception.laser_mount;
+  w.robot.radius_m = p.robot.radius_m;
+  w.laser.mount =
+      core::Pose2{p.robot.laser_x_m, p.robot.laser_y_m, core::deg_to_rad(p.robot.laser_heading_deg)};
   const controller::ControllerParams c;
   w.evaluation_period_s = c.game.evaluation_period_s;
   w.avoid_s = c.game.avoid_duration_s;
@@ -56,7 +59,8 @@ sim::WorldParams world_params(const RigParams& p) {
 
 }  // namespace
 
-Rig::Rig(const RigParams& params) : params_(params), model_(motion::robotino3()), envelope_(params.envelope) {
+Rig::Rig(const RigParams& params)
+    : params_(params), model_(params.robot.kinematics), envelope_(params.envelope) {
   scan_steps_.assign(UrgEmulator::kSteps, 0);
 }
 
@@ -166,10 +170,12 @@ bool Rig::start(std::string& error) {
   started_ = now;
   log(now,
       "rig: up: service config %s, can unix:%s, cup fifo:%s, laser %s (pty %s), control %s; scene %s, player "
-      "%s, seed %llu",
+      "%s, seed %llu; robot %s, laser at (%.3f, %.3f) m, %.1f deg",
       params_.service_config.c_str(), params_.can_socket().c_str(), params_.cup_fifo().c_str(),
       params_.laser_link().c_str(), laser_->slave_path().c_str(), params_.control_fifo().c_str(),
-      world_->scene().name.c_str(), params_.player.c_str(), static_cast<unsigned long long>(params_.seed));
+      world_->scene().name.c_str(), params_.player.c_str(), static_cast<unsigned long long>(params_.seed),
+      params_.robot.model.c_str(), params_.robot.laser_x_m, params_.robot.laser_y_m,
+      params_.robot.laser_heading_deg);
   return true;
 }
 

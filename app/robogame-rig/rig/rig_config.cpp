@@ -1,5 +1,7 @@
 #include "app/robogame-rig/rig/rig_config.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <sstream>
 
 namespace robogame::rig {
@@ -13,6 +15,22 @@ void load_envelope(config::ConfigSection s, EnvelopeParams& e) {
   e.min_person_distance_m = s.number("min_person_distance_m", e.min_person_distance_m, 0.0, 5.0);
   e.distance_tolerance_m = s.number("distance_tolerance_m", e.distance_tolerance_m, 0.0, 1.0);
   e.approach_speed_mps = s.number("approach_speed_mps", e.approach_speed_mps, 0.0, 1.0);
+}
+
+void load_robot(config::ConfigSection s, RigRobotParams& r) {
+  r.model = s.choice("model", r.model, {"robotino3", "robotino2"});
+  r.kinematics = r.model == "robotino2" ? motion::robotino2() : motion::robotino3();
+  r.radius_m = s.number("radius_m", r.radius_m, 0.1, 1.0);
+  r.laser_x_m = s.number("laser_x_m", r.laser_x_m, -1.0, 1.0);
+  r.laser_y_m = s.number("laser_y_m", r.laser_y_m, -1.0, 1.0);
+  r.laser_heading_deg = s.number("laser_heading_deg", r.laser_heading_deg, -180.0, 180.0);
+}
+
+// The shortest text that reads back as the same double: the service gets exactly the rig's geometry.
+std::string exact(double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc{} ? std::string(buf, end) : std::string("nan");
 }
 
 // TOML basic strings: backslash and quote escaped (paths from the rig's own file).
@@ -67,6 +85,7 @@ RigConfigResult parse_rig_config(std::string_view toml_text, std::string_view so
     p.store_path = s.string("store_path", p.store_path);
     p.control_socket = s.string("control_socket", p.control_socket);
   }
+  load_robot(reader.section("robot"), p.robot);
   load_envelope(reader.section("envelope"), p.envelope);
   reader.finish();
   result.errors = reader.errors();
@@ -98,9 +117,17 @@ RigConfigResult load_rig_config(const std::string& path) {
 
 std::string service_config_text(const RigParams& p) {
   std::ostringstream o;
+  const motion::OmniModel& k = p.robot.kinematics;
   o << "# Written by robogame-rig: the service's devices are the rig's emulated ones under " << p.dir << ".\n"
     << "[loop]\nrate_hz = " << p.service_rate_hz << "\nhealth_interval_s = " << p.service_health_interval_s
-    << "\n\n[robot]\nmodel = \"robotino3\"\n\n"
+    << "\n\n# The robot the rig simulates.\n[robot]\nmodel = " << quoted(p.robot.model)
+    << "\nbase_radius_m = " << exact(k.base_radius_m) << "\nwheel_radius_m = " << exact(k.wheel_radius_m)
+    << "\ngear_ratio = " << exact(k.gear_ratio)
+    << "\nencoder_counts_per_rev = " << std::lround(k.encoder_ticks_per_rev)
+    << "\n\n[envelope]\nrobot_radius_m = " << exact(p.robot.radius_m)
+    << "\n\n[perception]\nlaser_x_m = " << exact(p.robot.laser_x_m)
+    << "\nlaser_y_m = " << exact(p.robot.laser_y_m)
+    << "\nlaser_heading_deg = " << exact(p.robot.laser_heading_deg) << "\n\n"
     << "[can]\ninterface = " << quoted("unix:" + p.can_socket()) << "\nlog = " << quoted(p.can_log) << "\n\n"
     << "[cup]\nsource = " << quoted("fifo:" + p.cup_fifo()) << "\nrig_initial_active = true\n\n"
     << "[laser]\ndevice = " << quoted(p.laser_link()) << "\n\n"

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/config/config_reader.hpp"
+#include "firmware/motion/kinematics.hpp"
 
 namespace robogame::rig {
 
@@ -21,6 +22,19 @@ struct EnvelopeParams {
   double min_person_distance_m = 0.45;  // centre to centre; the robot must not move towards the person inside
   double distance_tolerance_m = 0.05;   // a violation needs d < min - tolerance ...
   double approach_speed_mps = 0.05;     // ... while the robot moves towards the person faster than this
+};
+
+// The robot the rig simulates; the service's configuration gets the same geometry and laser mount, so the
+// service's kinematics and perception see the world as the rig builds it.
+struct RigRobotParams {
+  std::string model = "robotino3";  // base preset: the rig's kinematics and the service's [robot] model
+  motion::OmniModel kinematics = motion::robotino3();  // from the preset (wheel speeds <-> body velocity)
+  double radius_m = 0.23;  // the body's radius: the world's collisions, service's robot_radius_m
+  // The laser's pose on the base (x forward, y left, heading counter-clockwise): where the world casts its
+  // scans from, and the service's [perception] laser_x_m, laser_y_m, laser_heading_deg.
+  double laser_x_m = 0.12;
+  double laser_y_m = 0.0;
+  double laser_heading_deg = 0.0;
 };
 
 struct RigParams {
@@ -43,6 +57,7 @@ struct RigParams {
   std::string store_path;      // the service's [store] path; empty = DIR/robogame.db
   std::string control_socket;  // the service's [control] socket; empty = DIR/control.sock
 
+  RigRobotParams robot;
   EnvelopeParams envelope;
 
   // Resolved paths of the devices under dir.
@@ -65,8 +80,8 @@ RigConfigResult parse_rig_config(std::string_view toml_text, std::string_view so
 RigConfigResult load_rig_config(const std::string& path);
 
 // The service's configuration text for this rig: its devices are the rig's (can unix socket, cup FIFO,
-// laser pty link), with the rig's rate, health interval, CAN log, store path and control socket. Returns the
-// text; never fails.
+// laser pty link), with the rig's rate, health interval, CAN log, store path and control socket, and the
+// robot the rig simulates (base geometry, body radius, laser mount). Returns the text; never fails.
 std::string service_config_text(const RigParams& params);
 
 }  // namespace robogame::rig

@@ -2,6 +2,7 @@
 
 #include "app/config/config.hpp"
 #include "app/robogame-rig/rig/rig_config.hpp"
+#include "firmware/core/angles.hpp"
 
 namespace robogame::rig {
 namespace {
@@ -70,6 +71,34 @@ TEST(RigConfig, ServiceConfigurationPointsAtTheRigsDevicesAndIsValidForTheServic
   EXPECT_TRUE(service.config.cup.rig_initial_active);
   EXPECT_DOUBLE_EQ(service.config.loop.rate_hz, 40.0);
   EXPECT_EQ(service.config.store.database.path, "/tmp/rig x/robogame.db");
+}
+
+TEST(RigConfig, TheServiceSeesTheWorldFromWhereTheRigsLaserIs) {
+  // The shipped file mounts the laser in front of the centre; the service's perception must use that mount.
+  const RigConfigResult shipped = load_rig_config(ROBOGAME_SHIPPED_RIG_CONFIG);
+  ASSERT_TRUE(shipped.ok());
+  EXPECT_GT(shipped.params.robot.laser_x_m, 0.0);
+  const RigConfigResult r = parse_rig_config(
+      "[rig]\ndir = \"/tmp/rig\"\n[robot]\nmodel = \"robotino2\"\nradius_m = 0.2\nlaser_x_m = 0.13\n"
+      "laser_y_m = -0.02\nlaser_heading_deg = 7.5\n",
+      "x");
+  ASSERT_TRUE(r.ok()) << config::format_error("x", r.errors.front());
+  const config::LoadResult service = config::load_config_text(service_config_text(r.params), "service.toml");
+  ASSERT_TRUE(service.ok()) << config::format_error("service.toml", service.errors.front());
+  const core::Pose2& mount = service.config.controller.perception.laser_mount;
+  EXPECT_DOUBLE_EQ(mount.position.x, 0.13);
+  EXPECT_DOUBLE_EQ(mount.position.y, -0.02);
+  EXPECT_NEAR(mount.heading, 7.5 * core::kPi / 180.0, 1e-12);
+  // The kinematics the rig turns wheel speeds into motion with are the service's.
+  const motion::OmniModel& model = service.config.controller.model;
+  EXPECT_EQ(service.config.robot.model, "robotino2");
+  EXPECT_DOUBLE_EQ(model.base_radius_m, r.params.robot.kinematics.base_radius_m);
+  EXPECT_DOUBLE_EQ(model.wheel_radius_m, r.params.robot.kinematics.wheel_radius_m);
+  EXPECT_DOUBLE_EQ(model.gear_ratio, r.params.robot.kinematics.gear_ratio);
+  EXPECT_DOUBLE_EQ(model.encoder_ticks_per_rev, r.params.robot.kinematics.encoder_ticks_per_rev);
+  EXPECT_DOUBLE_EQ(service.config.controller.envelope.robot_radius_m, 0.2);
+  EXPECT_TRUE(has_error(parse_rig_config("[rig]\ndir = \"/tmp/rig\"\n[robot]\nlaser_x_m = 3\n", "x"),
+                        "robot.laser_x_m", ""));
 }
 
 }  // namespace
