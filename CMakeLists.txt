@@ -103,9 +103,11 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
 else()
   set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
 endif()
-# Written out rather than computed by dpkg-shlibdeps, which does not work for every cross set-up.
+# Written out rather than computed by dpkg-shlibdeps, which does not work for every cross set-up;
+# scripts/check-package checks that every library the binaries need is here. The C and C++ runtimes'
+# minimum versions are the newest symbol versions the binaries use (GLIBC_2.35, GLIBCXX_3.4.29, GCC_4.5.0).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libserialport0, libspdlog1.10, libfmt9, libgpiod2, libtomlplusplus3, libsqlite3-0, libsystemd0, systemd")
+    "libc6 (>= 2.35), libstdc++6 (>= 11), libgcc-s1 (>= 4.5), libserialport0, libspdlog1.10, libfmt9, libgpiod2, libtomlplusplus3, libsqlite3-0, libsystemd0, systemd")
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA

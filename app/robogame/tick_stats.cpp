@@ -7,7 +7,9 @@ namespace robogame::app {
 void TickStats::record(core::Duration work, core::Duration lateness, std::uint64_t missed_deadlines) {
   ++ticks_;
   const auto us = static_cast<std::uint64_t>(std::max<std::int64_t>(0, work.count() / 1000));
-  const std::size_t bucket = std::min<std::size_t>(kBuckets - 1, us == 0 ? 0 : std::bit_width(us));
+  // bit_width returns the argument's type (64 bits); a bucket index fits any size_t, also on armhf.
+  const auto bits = static_cast<std::size_t>(std::bit_width(us));
+  const std::size_t bucket = std::min<std::size_t>(kBuckets - 1, bits);
   ++histogram_[bucket];
   if (work > max_work_) {
     max_work_ = work;
