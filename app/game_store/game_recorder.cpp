@@ -44,6 +44,7 @@ std::unique_ptr<GameRecorder> GameRecorder::open(const GameRecorderParams& param
   const std::size_t cases = std::max<std::size_t>(params.store.max_cases_per_evaluation, 1);
   r->changes_.resize(cases);
   r->updates_.resize(cases);
+  r->removed_.resize(cases);
   return r;
 }
 
@@ -99,13 +100,22 @@ void GameRecorder::record(const controller::Inputs& in, const controller::Output
   if (!store_) {
     return;  // closed
   }
-  for (const game::GameEvent& e : out.events) {
+  const auto game_ends_after = [&out](std::size_t i) {
+    for (std::size_t j = i + 1; j < out.events.size(); ++j) {
+      if (out.events[j].kind == game::EventKind::kGameEnded) {
+        return true;
+      }
+    }
+    return false;
+  };
+  for (std::size_t i = 0; i < out.events.size(); ++i) {
+    const game::GameEvent& e = out.events[i];
     switch (e.kind) {
       case game::EventKind::kGameStarted:
         on_game_started(e);
         break;
       case game::EventKind::kPeriodEnded:
-        on_period_ended(e, controller.case_base());
+        on_period_ended(e, controller.case_base(), in_game_ && game_ends_after(i));
         break;
       case game::EventKind::kGameEnded:
         on_game_ended(e, e.result);
@@ -137,37 +147,52 @@ void GameRecorder::on_game_started(const game::GameEvent& e) {
   count(store_->submit_game_start(game_));
 }
 
-std::size_t GameRecorder::drain_changes(cbr::CaseBase& cases, core::TimePoint t) {
-  // Every pending change up to the buffer: the rest stays pending in the case base for the next period.
-  // Removals (evictions) are not stored: the store keeps the cases it has (docs/storage.md).
-  std::size_t n = 0;
-  while (n < updates_.size()) {
-    const std::size_t got =
-        cases.export_changes(std::span<cbr::CaseChange>(changes_.data(), updates_.size() - n));
+DrainedChanges drain_case_changes(cbr::CaseBase& cases, std::span<cbr::CaseChange> scratch,
+                                  std::span<store::CaseUpdate> updates, std::span<cbr::CaseId> removed,
+                                  std::int64_t wall_ns) {
+  DrainedChanges d;
+  for (;;) {
+    // Each change goes to one of the two: ask for no more than both still have room for.
+    const std::size_t room =
+        std::min({scratch.size(), updates.size() - d.updates, removed.size() - d.removed});
+    const std::size_t got = room > 0 ? cases.export_changes(scratch.first(room)) : 0;
     if (got == 0) {
-      break;
+      return d;
     }
-    for (std::size_t i = 0; i < got; ++i) {
-      if (changes_[i].kind == cbr::CaseChange::Kind::kUpsert) {
-        updates_[n++] = store::CaseUpdate{changes_[i].value, wall_ns(t)};
+    for (const cbr::CaseChange& change : scratch.first(got)) {
+      if (change.kind == cbr::CaseChange::Kind::kUpsert) {
+        updates[d.updates++] = store::CaseUpdate{change.value, wall_ns};
+      } else {
+        removed[d.removed++] = change.value.id;
       }
     }
   }
-  if (cases.pending_changes() > 0) {
-    ++counters_.cases_deferred;
-  }
-  counters_.case_updates += n;
-  return n;
 }
 
-void GameRecorder::on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases) {
-  const std::size_t n = drain_changes(cases, e.time);
+DrainedChanges GameRecorder::drain_changes(cbr::CaseBase& cases, core::TimePoint t) {
+  const DrainedChanges d = drain_case_changes(cases, changes_, updates_, removed_, wall_ns(t));
+  if (cases.pending_changes() > 0) {
+    ++counters_.cases_deferred;  // the rest goes with the next period
+  }
+  counters_.case_updates += d.updates;
+  return d;
+}
+
+void GameRecorder::on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases, bool game_ends_now) {
+  const DrainedChanges d = drain_changes(cases, e.time);
   const store::GameId id = in_game_ ? game_.id : e.game_id;
   const store::PsiSample psi{e.period > 0 ? e.period - 1 : 0, in_game_ ? game_ms(e.time) : 0, e.psi};
   periods_ = std::max(periods_, e.period);
   last_psi_ = e.psi;
   ++counters_.evaluations;
-  count(store_->submit_evaluation(id, psi, std::span<const store::CaseUpdate>(updates_.data(), n)));
+  if (game_ends_now) {
+    period_held_ = true;  // on_game_ended() submits it with the result, in this tick
+    held_psi_ = psi;
+    held_ = d;
+    return;
+  }
+  count(store_->submit_evaluation(id, psi, std::span<const store::CaseUpdate>(updates_.data(), d.updates),
+                                  std::span<const cbr::CaseId>(removed_.data(), d.removed)));
 }
 
 void GameRecorder::on_game_ended(const game::GameEvent& e, game::Result result) {
@@ -182,6 +207,13 @@ void GameRecorder::on_game_ended(const game::GameEvent& e, game::Result result) 
   game_.psi_end = e.psi;
   in_game_ = false;
   ++counters_.games_ended;
+  if (period_held_) {
+    period_held_ = false;
+    count(store_->submit_game_end(game_, held_psi_,
+                                  std::span<const store::CaseUpdate>(updates_.data(), held_.updates),
+                                  std::span<const cbr::CaseId>(removed_.data(), held_.removed)));
+    return;
+  }
   count(store_->submit_game_end(game_));
 }
 
@@ -227,9 +259,10 @@ bool GameRecorder::close(core::TimePoint now, cbr::CaseBase& cases) {
     on_game_ended(end, game::Result::kAbandoned);
   }
   // Cases made since the last period end (a game cut short) are kept too, in a transaction of their own.
-  if (const std::size_t n = drain_changes(cases, now); n > 0) {
+  if (const DrainedChanges d = drain_changes(cases, now); d.updates + d.removed > 0) {
     count(store_->submit_evaluation(0, store::PsiSample{},
-                                    std::span<const store::CaseUpdate>(updates_.data(), n)));
+                                    std::span<const store::CaseUpdate>(updates_.data(), d.updates),
+                                    std::span<const cbr::CaseId>(removed_.data(), d.removed)));
   }
   bool drained = true;
   if (!disabled_) {

@@ -44,6 +44,19 @@ struct GameRecorderCounters {
   std::uint64_t cases_deferred = 0;  // periods that left changes in the case base for the next one
 };
 
+// What drain_case_changes() moved out of a case base.
+struct DrainedChanges {
+  std::size_t updates = 0;  // written to the front of `updates`
+  std::size_t removed = 0;  // written to the front of `removed`
+};
+
+// Moves the case base's pending changes (export_changes) into `updates` (upserts, stamped `wall_ns`) and
+// `removed` (ids of evicted cases), as many as both fit; the rest stays pending for the next call.
+// `scratch` is the export buffer. Never allocates. Returns the counts; never fails.
+DrainedChanges drain_case_changes(cbr::CaseBase& cases, std::span<cbr::CaseChange> scratch,
+                                  std::span<store::CaseUpdate> updates, std::span<cbr::CaseId> removed,
+                                  std::int64_t wall_ns);
+
 class GameRecorder {
  public:
   using DurableCallback = std::function<void(store::GameId)>;
@@ -89,8 +102,9 @@ class GameRecorder {
   std::int32_t game_ms(core::TimePoint t) const;
   void count(store::SubmitResult r);
   void on_game_started(const game::GameEvent& e);
-  std::size_t drain_changes(cbr::CaseBase& cases, core::TimePoint t);
-  void on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases);
+  DrainedChanges drain_changes(cbr::CaseBase& cases, core::TimePoint t);
+  // `game_ends_now`: the game's end comes in the same tick; the period then goes into its transaction.
+  void on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases, bool game_ends_now);
   void on_game_ended(const game::GameEvent& e, game::Result result);
   void sample_path(const controller::Inputs& in, const controller::Outputs& out,
                    const controller::Controller& controller);
@@ -108,10 +122,15 @@ class GameRecorder {
   core::TimePoint next_path_{};
   std::uint32_t periods_ = 0;
   float last_psi_ = 0.5F;
+  // The last period, drained and waiting for the game end of the same tick.
+  bool period_held_ = false;
+  store::PsiSample held_psi_{};
+  DrainedChanges held_{};
 
   // Buffers sized at open: the loop side never allocates.
   std::vector<cbr::CaseChange> changes_;
   std::vector<store::CaseUpdate> updates_;
+  std::vector<cbr::CaseId> removed_;
   std::array<store::PathSample, store::Store::kPathSamplesPerMessage> path_{};
   std::size_t path_count_ = 0;
 

@@ -876,6 +876,24 @@ int insert_cases(sqlite3* db, std::span<const CaseUpdate> cases) {
   return SQLITE_DONE;
 }
 
+// Deletes the cases with these ids, whoever's they are (case ids are unique within a case base, which holds
+// every player's cases), in one pass over the table: the key is (player, id), so a statement per id would
+// scan it once per id.
+int delete_cases(sqlite3* db, std::span<const cbr::CaseId> ids) {
+  if (ids.empty()) {
+    return SQLITE_DONE;
+  }
+  std::string list = "[";
+  for (const cbr::CaseId id : ids) {
+    list += std::to_string(id);
+    list += ',';
+  }
+  list.back() = ']';
+  Statement st(db, "DELETE FROM cases WHERE id IN (SELECT value FROM json_each(?))");
+  st.bind(1, list.c_str());
+  return st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+}
+
 int insert_psi(sqlite3* db, GameId game, const PsiSample& s) {
   Statement st(db, "INSERT OR REPLACE INTO psi_history(game, period, t_ms, psi, crc) VALUES(?, ?, ?, ?, ?)");
   st.bind(1, static_cast<std::int64_t>(game));
@@ -909,8 +927,26 @@ Status Database::upsert_player(const PlayerRecord& player) {
   return commit("commit player");
 }
 
+Status Database::write_period(GameId game, const PsiSample* psi, std::span<const CaseUpdate> cases,
+                              std::span<const cbr::CaseId> removed) {
+  // Removals first, as the case base exports them: an id is never reused, so the order only matters for
+  // clarity.
+  if (const int rc = delete_cases(db_, removed); rc != SQLITE_DONE) {
+    return error("remove evicted cases", rc);
+  }
+  if (const int rc = insert_cases(db_, cases); rc != SQLITE_DONE) {
+    return error("store case updates", rc);
+  }
+  if (game != 0 && psi != nullptr) {
+    if (const int rc = insert_psi(db_, game, *psi); rc != SQLITE_DONE) {
+      return error("store PSI sample", rc);
+    }
+  }
+  return Status::ok();
+}
+
 Status Database::commit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases,
-                                   const StoredGame* started) {
+                                   const StoredGame* started, std::span<const cbr::CaseId> removed) {
   if (started != nullptr && started->id == 0) {
     return Status::error(StatusCode::kInvalid, "game id 0 is reserved");
   }
@@ -926,22 +962,16 @@ Status Database::commit_evaluation(GameId game, const PsiSample& psi, std::span<
       return s;
     }
   }
-  if (const int rc = insert_cases(db_, cases); rc != SQLITE_DONE) {
-    Status s = error("store case updates", rc);
+  if (Status s = write_period(game, &psi, cases, removed); !s.is_ok()) {
     rollback();
     return s;
-  }
-  if (game != 0) {
-    if (const int rc = insert_psi(db_, game, psi); rc != SQLITE_DONE) {
-      Status s = error("store PSI sample", rc);
-      rollback();
-      return s;
-    }
   }
   return commit("commit evaluation");
 }
 
-Status Database::commit_game_end(const StoredGame& game, std::span<const PathSample> path) {
+Status Database::commit_game_end(const StoredGame& game, std::span<const PathSample> path,
+                                 const PsiSample* last_psi, std::span<const CaseUpdate> last_cases,
+                                 std::span<const cbr::CaseId> removed) {
   if (game.id == 0 || game.result == GameResult::kRunning) {
     return Status::error(StatusCode::kInvalid, "a finished game needs an id and a result");
   }
@@ -949,6 +979,12 @@ Status Database::commit_game_end(const StoredGame& game, std::span<const PathSam
   encode_path(path, blob);
   if (Status s = begin("begin game end"); !s.is_ok()) {
     return s;
+  }
+  if (last_psi != nullptr) {
+    if (Status s = write_period(game.id, last_psi, last_cases, removed); !s.is_ok()) {
+      rollback();
+      return s;
+    }
   }
   if (const int rc = insert_game(db_, game); rc != SQLITE_DONE) {
     Status s = error("store game result", rc);

@@ -37,9 +37,11 @@ struct DatabaseParams {
   // on tmpfs, which readers (open_read_only) share. "" = SQLite's own, with PATH-shm as the index: only for
   // a file that no other connection of this code has open (it would be refused: busy).
   std::string vfs = "robogame-count";
-  int page_size = 512;                  // bytes, for new files only; see docs/storage.md for the choice
-  int busy_timeout_ms = 2000;           // wait for another process's lock (robogame-tool reading)
-  int wal_autocheckpoint_pages = 1000;  // SQLite's default: checkpoint when the WAL passes this many pages
+  int page_size = 512;         // bytes, for new files only; see docs/storage.md for the choice
+  int busy_timeout_ms = 2000;  // wait for another process's lock (robogame-tool reading)
+  // Checkpoint when the WAL passes this many pages (SQLite's default is 1000). 4000 pages (2 MB of WAL,
+  // about 40 games) write the database's changed pages less often: docs/storage.md, "Measured".
+  int wal_autocheckpoint_pages = 4000;
   // false (default): normal locking; the WAL index is shared memory on tmpfs (io_vfs.hpp), and
   // robogame-tool can read the file while the service writes it. true: EXCLUSIVE locking keeps the WAL index
   // in heap memory, and no other process can open the file while the service has it.
@@ -101,14 +103,20 @@ class Database {
   // ---- writes: each is one transaction (BEGIN IMMEDIATE ... COMMIT); on failure it is rolled back ----
   // Inserts or replaces a player. Returns ok or the error.
   Status upsert_player(const PlayerRecord& player);
-  // Stores the case updates and the PSI sample of one evaluation period of `game` (0: cases only). When
-  // `started` is given, the game's row is inserted in state running in the same transaction (the start of a
-  // game costs no commit of its own). Returns ok, kInvalid for a started game with id 0, or the error.
+  // Stores one evaluation period of `game` (0: cases only): the case updates, the deletion of the cases the
+  // base evicted (`removed`, by id; unknown ids are ignored) and the PSI sample, so that the file holds the
+  // case base as it stands after the period. When `started` is given, the game's row is inserted in state
+  // running in the same transaction (the start of a game costs no commit of its own). Returns ok, kInvalid
+  // for a started game with id 0, or the error.
   Status commit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases,
-                           const StoredGame* started = nullptr);
-  // Stores the finished game (inserting it if its start was lost) and its path. Returns ok, kInvalid for a
-  // running result or id 0, or the error.
-  Status commit_game_end(const StoredGame& game, std::span<const PathSample> path);
+                           const StoredGame* started = nullptr, std::span<const cbr::CaseId> removed = {});
+  // Stores the finished game (inserting it if its start was lost) and its path; with `last_psi`, also the
+  // game's last evaluation period (its PSI sample, `last_cases` and `removed` as in commit_evaluation), which
+  // ends in the same tick: one commit instead of two. Returns ok, kInvalid for a running result or id 0, or
+  // the error.
+  Status commit_game_end(const StoredGame& game, std::span<const PathSample> path,
+                         const PsiSample* last_psi = nullptr, std::span<const CaseUpdate> last_cases = {},
+                         std::span<const cbr::CaseId> removed = {});
 
   // ---- reads ----
   // Largest game id in the file (0 when none). Returns ok or the error.
@@ -144,6 +152,10 @@ class Database {
   Status commit(const char* what);
   void rollback();
   Status copy_verified_rows_from(Database& source, std::uint64_t& rows);
+  // Inside a transaction: the case updates, the removals and (game != 0) the PSI sample of one period.
+  // Returns ok or the error; the caller rolls back.
+  Status write_period(GameId game, const PsiSample* psi, std::span<const CaseUpdate> cases,
+                      std::span<const cbr::CaseId> removed);
 
   sqlite3* db_ = nullptr;
   int lock_fd_ = -1;  // PATH.lock with an exclusive flock, for a writing Database; -1 for readers

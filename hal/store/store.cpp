@@ -42,6 +42,7 @@ std::unique_ptr<Store> Store::open(StoreParams params, Status& status, OpenRepor
   }
   store->next_game_id_.store(max_id + 1, std::memory_order_relaxed);
   store->pending_cases_.reserve(store->params_.max_cases_per_evaluation);
+  store->pending_removed_.reserve(store->params_.max_cases_per_evaluation);
   store->pending_path_.reserve(store->params_.max_path_samples_per_game);
   if (report.games_marked_abandoned > 0) {
     spdlog::info("store: {} game(s) interrupted by a stop were marked abandoned",
@@ -121,11 +122,12 @@ SubmitResult Store::submit_game_start(const StoredGame& game) {
   return r;
 }
 
-SubmitResult Store::submit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases) {
-  const SubmitResult r = admit(chunks_for(cases.size(), kCasesPerMessage) + 1);
-  if (r != SubmitResult::kQueued) {
-    return r;
-  }
+std::size_t Store::period_messages(std::span<const CaseUpdate> cases, std::span<const cbr::CaseId> removed) {
+  return chunks_for(cases.size(), kCasesPerMessage) + chunks_for(removed.size(), kRemovalsPerMessage);
+}
+
+void Store::push_period(GameId game, std::span<const CaseUpdate> cases,
+                        std::span<const cbr::CaseId> removed) {
   Message message{CaseChunk{}};
   auto& chunk = std::get<CaseChunk>(message);
   chunk.game = game;
@@ -134,6 +136,23 @@ SubmitResult Store::submit_evaluation(GameId game, const PsiSample& psi, std::sp
     std::copy_n(cases.begin() + static_cast<std::ptrdiff_t>(i), chunk.count, chunk.cases);
     queue_.push(message);
   }
+  message = Message{RemovalChunk{}};
+  auto& ids = std::get<RemovalChunk>(message);
+  ids.game = game;
+  for (std::size_t i = 0; i < removed.size(); i += kRemovalsPerMessage) {
+    ids.count = static_cast<std::uint32_t>(std::min(kRemovalsPerMessage, removed.size() - i));
+    std::copy_n(removed.begin() + static_cast<std::ptrdiff_t>(i), ids.count, ids.ids);
+    queue_.push(message);
+  }
+}
+
+SubmitResult Store::submit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases,
+                                      std::span<const cbr::CaseId> removed) {
+  const SubmitResult r = admit(period_messages(cases, removed) + 1);
+  if (r != SubmitResult::kQueued) {
+    return r;
+  }
+  push_period(game, cases, removed);
   queue_.push(Message{EvaluationEnd{game, psi}});
   notify_writer();
   return r;
@@ -165,7 +184,22 @@ SubmitResult Store::submit_game_end(const StoredGame& game) {
   }
   const SubmitResult r = admit(1);
   if (r == SubmitResult::kQueued) {
-    queue_.push(Message{GameEnd{game}});
+    queue_.push(Message{GameEnd{game, false, PsiSample{}}});
+    notify_writer();
+  }
+  return r;
+}
+
+SubmitResult Store::submit_game_end(const StoredGame& game, const PsiSample& last_psi,
+                                    std::span<const CaseUpdate> last_cases,
+                                    std::span<const cbr::CaseId> removed) {
+  if (game.id == 0 || game.result == GameResult::kRunning) {
+    return SubmitResult::kInvalid;
+  }
+  const SubmitResult r = admit(period_messages(last_cases, removed) + 1);
+  if (r == SubmitResult::kQueued) {
+    push_period(game.id, last_cases, removed);
+    queue_.push(Message{GameEnd{game, true, last_psi}});
     notify_writer();
   }
   return r;
@@ -268,6 +302,33 @@ bool Store::run_transaction(const char* what, const std::function<Status(Databas
   return false;
 }
 
+void Store::drop_pending_period() {
+  cases_dropped_.fetch_add(pending_cases_.size() + pending_removed_.size(), std::memory_order_relaxed);
+  pending_cases_.clear();
+  pending_removed_.clear();
+}
+
+void Store::own_pending_period(GameId game) {
+  if (game != pending_cases_game_) {
+    drop_pending_period();  // another game's period whose end never came (refused): counted
+    pending_cases_game_ = game;
+  }
+}
+
+namespace {
+
+// Appends up to what fits below `limit` to `pending`; counts the rest as dropped.
+template <typename T>
+void take_up_to(std::vector<T>& pending, const T* items, std::size_t count, std::size_t limit,
+                std::atomic<std::uint64_t>& dropped) {
+  const std::size_t room = limit - std::min(limit, pending.size());
+  const std::size_t take = std::min(room, count);
+  pending.insert(pending.end(), items, items + take);
+  dropped.fetch_add(count - take, std::memory_order_relaxed);
+}
+
+}  // namespace
+
 void Store::handle(const Message& message) {
   if (const auto* player = std::get_if<PlayerRecord>(&message)) {
     run_transaction("store player", [&](Database& db) { return db.upsert_player(*player); });
@@ -279,32 +340,27 @@ void Store::handle(const Message& message) {
     pending_path_game_ = start->game.id;
     pending_start_ = start->game;
   } else if (const auto* cases = std::get_if<CaseChunk>(&message)) {
-    if (cases->game != pending_cases_game_) {
-      cases_dropped_.fetch_add(pending_cases_.size(), std::memory_order_relaxed);
-      pending_cases_.clear();
-      pending_cases_game_ = cases->game;
-    }
-    const std::size_t room =
-        params_.max_cases_per_evaluation - std::min(params_.max_cases_per_evaluation, pending_cases_.size());
-    const std::size_t take = std::min<std::size_t>(room, cases->count);
-    pending_cases_.insert(pending_cases_.end(), cases->cases, cases->cases + take);
-    cases_dropped_.fetch_add(cases->count - take, std::memory_order_relaxed);
+    own_pending_period(cases->game);
+    take_up_to(pending_cases_, cases->cases, cases->count, params_.max_cases_per_evaluation, cases_dropped_);
+  } else if (const auto* removals = std::get_if<RemovalChunk>(&message)) {
+    own_pending_period(removals->game);
+    take_up_to(pending_removed_, removals->ids, removals->count, params_.max_cases_per_evaluation,
+               cases_dropped_);
   } else if (const auto* evaluation = std::get_if<EvaluationEnd>(&message)) {
-    if (pending_cases_game_ != evaluation->game) {
-      cases_dropped_.fetch_add(pending_cases_.size(), std::memory_order_relaxed);
-      pending_cases_.clear();
-    }
+    own_pending_period(evaluation->game);
     const StoredGame* started =
         pending_start_.has_value() && pending_start_->id == evaluation->game ? &*pending_start_ : nullptr;
     if (!run_transaction("store evaluation period", [&](Database& db) {
-          return db.commit_evaluation(evaluation->game, evaluation->psi, pending_cases_, started);
+          return db.commit_evaluation(evaluation->game, evaluation->psi, pending_cases_, started,
+                                      pending_removed_);
         })) {
-      cases_dropped_.fetch_add(pending_cases_.size(), std::memory_order_relaxed);
+      drop_pending_period();
     }
     if (started != nullptr) {
       pending_start_.reset();
     }
     pending_cases_.clear();
+    pending_removed_.clear();
     pending_cases_game_ = 0;
   } else if (const auto* path = std::get_if<PathChunk>(&message)) {
     if (path->game != pending_path_game_) {
@@ -312,22 +368,31 @@ void Store::handle(const Message& message) {
       pending_path_.clear();
       pending_path_game_ = path->game;
     }
-    const std::size_t room =
-        params_.max_path_samples_per_game - std::min(params_.max_path_samples_per_game, pending_path_.size());
-    const std::size_t take = std::min<std::size_t>(room, path->count);
-    pending_path_.insert(pending_path_.end(), path->samples, path->samples + take);
-    path_samples_dropped_.fetch_add(path->count - take, std::memory_order_relaxed);
+    take_up_to(pending_path_, path->samples, path->count, params_.max_path_samples_per_game,
+               path_samples_dropped_);
   } else if (const auto* end = std::get_if<GameEnd>(&message)) {
     const std::span<const PathSample> samples = pending_path_game_ == end->game.id
                                                     ? std::span<const PathSample>(pending_path_)
                                                     : std::span<const PathSample>();
-    if (run_transaction("store game result",
-                        [&](Database& db) { return db.commit_game_end(end->game, samples); })) {
+    if (end->with_period) {
+      own_pending_period(end->game.id);
+    }
+    const PsiSample* last_psi = end->with_period ? &end->psi : nullptr;
+    if (run_transaction("store game result", [&](Database& db) {
+          return db.commit_game_end(end->game, samples, last_psi, pending_cases_, pending_removed_);
+        })) {
       games_durable_.fetch_add(1, std::memory_order_relaxed);
       last_durable_game_.store(end->game.id, std::memory_order_relaxed);
       if (params_.on_game_durable) {
         params_.on_game_durable(end->game.id);
       }
+    } else if (end->with_period) {
+      drop_pending_period();
+    }
+    if (end->with_period) {
+      pending_cases_.clear();
+      pending_removed_.clear();
+      pending_cases_game_ = 0;
     }
     pending_path_.clear();
     pending_path_game_ = 0;

@@ -15,9 +15,9 @@
 //   store->start();                                 // starts the writer thread
 //   GameId id = store->reserve_game_id();
 //   store->submit_game_start({.id = id, ...});
-//   store->submit_evaluation(id, psi, updates);     // once per evaluation period
+//   store->submit_evaluation(id, psi, updates, removed);  // once per evaluation period
 //   store->submit_path(id, samples);                // as often as convenient, batched by the writer
-//   store->submit_game_end({.id = id, .result = ...});
+//   store->submit_game_end({.id = id, .result = ...}, last_psi, updates, removed);  // with the last period
 //   ...  ~Store() commits what is queued, then stops.
 
 #include <atomic>
@@ -45,7 +45,8 @@ struct StoreParams {
   int commit_attempts = 3;                       // tries per event before it is given up (>= 1)
   std::chrono::milliseconds retry_backoff{50};   // wait after a failed try, doubled each time
   std::size_t max_path_samples_per_game = 7200;  // 1 h at 2 Hz; more samples are dropped and counted
-  std::size_t max_cases_per_evaluation = 2048;   // more updates in one period are dropped and counted
+  std::size_t max_cases_per_evaluation =
+      2048;  // more updates (or removals) in one period are dropped and counted
   // Called on the writer thread once a game's result is durable. Must not block for long.
   std::function<void(GameId)> on_game_durable;
 };
@@ -70,8 +71,10 @@ enum class SubmitResult { kQueued, kQueueFull, kDisabled, kInvalid };
 
 class Store {
  public:
-  static constexpr std::size_t kQueueCapacity = 256;  // messages; an evaluation of k cases takes k/16 + 1
+  // Messages; an evaluation of k updates and r removals takes k/16 + r/128 + 1 (rounded up).
+  static constexpr std::size_t kQueueCapacity = 256;
   static constexpr std::size_t kCasesPerMessage = 16;
+  static constexpr std::size_t kRemovalsPerMessage = 128;
   static constexpr std::size_t kPathSamplesPerMessage = 32;
 
   // Opens the database (Database::open: checks, migrations, move-aside of a corrupt file). Returns a store in
@@ -97,13 +100,21 @@ class Store {
   // Announces a game. Its row (state running) is written with its first evaluation period, so a crash
   // after that leaves it abandoned, and a crash before it leaves no trace of it (nothing was learnt yet).
   SubmitResult submit_game_start(const StoredGame& game);
-  // One transaction for the period: every case update and the PSI sample. kInvalid when `cases` exceeds
-  // what the queue could ever hold.
-  SubmitResult submit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases);
+  // One transaction for the period: every case update, the deletion of the cases the base evicted
+  // (`removed`: the kRemove changes of cbr::CaseBase::export_changes) and the PSI sample; after it the file
+  // holds the case base as exported. kInvalid when the changes exceed what the queue could ever hold.
+  SubmitResult submit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases,
+                                 std::span<const cbr::CaseId> removed = {});
   // Path samples, held by the writer until the game ends. kInvalid for more than the queue could ever hold.
   SubmitResult submit_path(GameId game, std::span<const PathSample> samples);
   // One transaction: the result row and the path. Acknowledged once durable.
   SubmitResult submit_game_end(const StoredGame& game);
+  // The game's last evaluation period (as submit_evaluation) and its end in one transaction: they come in
+  // the same tick, and one commit less per game spares the flash (docs/storage.md, "Measured"). All of it
+  // is queued or none. Acknowledged once durable.
+  SubmitResult submit_game_end(const StoredGame& game, const PsiSample& last_psi,
+                               std::span<const CaseUpdate> last_cases,
+                               std::span<const cbr::CaseId> removed = {});
 
   // ---- any thread ----
   StoreCounters counters() const;
@@ -119,6 +130,11 @@ class Store {
     std::uint32_t count = 0;
     CaseUpdate cases[kCasesPerMessage];
   };
+  struct RemovalChunk {
+    GameId game = 0;
+    std::uint32_t count = 0;
+    cbr::CaseId ids[kRemovalsPerMessage];
+  };
   struct EvaluationEnd {
     GameId game = 0;
     PsiSample psi;
@@ -133,12 +149,21 @@ class Store {
   };
   struct GameEnd {
     StoredGame game;
+    bool with_period = false;  // the pending case changes and `psi` are the game's last period
+    PsiSample psi;
   };
-  using Message =
-      std::variant<std::monostate, PlayerRecord, GameStart, CaseChunk, EvaluationEnd, PathChunk, GameEnd>;
+  using Message = std::variant<std::monostate, PlayerRecord, GameStart, CaseChunk, RemovalChunk,
+                               EvaluationEnd, PathChunk, GameEnd>;
 
   explicit Store(StoreParams params);
   SubmitResult admit(std::size_t messages);
+  // Messages that one period's changes take.
+  static std::size_t period_messages(std::span<const CaseUpdate> cases, std::span<const cbr::CaseId> removed);
+  // Queues one period's changes (after admit()).
+  void push_period(GameId game, std::span<const CaseUpdate> cases, std::span<const cbr::CaseId> removed);
+  // Writer side: makes the pending period changes belong to `game`, dropping (and counting) another game's.
+  void own_pending_period(GameId game);
+  void drop_pending_period();
   void notify_writer();
   void writer_main();
   void handle(const Message& message);
@@ -161,6 +186,7 @@ class Store {
   // Writer-side buffers (allocated at open, reused).
   GameId pending_cases_game_ = 0;
   std::vector<CaseUpdate> pending_cases_;
+  std::vector<cbr::CaseId> pending_removed_;
   std::optional<StoredGame> pending_start_;  // announced, not yet written
   GameId pending_path_game_ = 0;
   std::vector<PathSample> pending_path_;

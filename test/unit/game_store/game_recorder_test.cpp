@@ -283,5 +283,119 @@ TEST(GameRecorder, RecordingAGameAllocatesNothing) {
   EXPECT_EQ(service.committed(), (std::vector<store::GameId>{1}));
 }
 
+// Sorted by id, every field: what the case base holds, or what the file holds.
+std::vector<cbr::Case> by_id(std::vector<cbr::Case> cases) {
+  std::sort(cases.begin(), cases.end(), [](const cbr::Case& a, const cbr::Case& b) { return a.id < b.id; });
+  return cases;
+}
+
+void expect_same_cases(const std::vector<cbr::Case>& got, const std::vector<cbr::Case>& want,
+                       const std::string& when) {
+  ASSERT_EQ(got.size(), want.size()) << when;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].id, want[i].id) << when;
+    EXPECT_EQ(got[i].player, want[i].player) << when;
+    EXPECT_EQ(got[i].x, want[i].x) << when;  // bit-exact
+    EXPECT_EQ(got[i].y, want[i].y) << when;
+    EXPECT_EQ(got[i].heading, want[i].heading) << when;
+    EXPECT_EQ(got[i].psi, want[i].psi) << when;
+    EXPECT_EQ(got[i].visits, want[i].visits) << when;
+    EXPECT_EQ(got[i].updated_ns, want[i].updated_ns) << when;
+  }
+}
+
+std::vector<cbr::Case> cases_in_file(const std::string& path) {
+  std::vector<cbr::Case> out;
+  std::unique_ptr<store::Database> db;
+  const store::Status st = store::Database::open_read_only(path, db);
+  EXPECT_TRUE(st.is_ok()) << st.message;
+  if (st.is_ok()) {
+    EXPECT_TRUE(db->for_each_case([&](const store::CaseUpdate& u) { out.push_back(u.value); }).is_ok());
+  }
+  return by_id(out);
+}
+
+// A base far smaller than what the player explores evicts cases all the time. The removals go into the
+// period's transaction (the recorder's drain, then the store), so after every acknowledged commit the
+// file holds exactly the core's base, and a restart loads that base, case by case.
+TEST(GameRecorder, EvictedCasesLeaveTheFileSoItHoldsExactlyTheCoresBase) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  constexpr std::size_t kCapacity = 24;
+  auto base = std::make_unique<cbr::CaseBaseStorage<kCapacity>>();
+  store::StoreParams params;
+  params.database.path = path;
+  store::Status status;
+  store::OpenReport report;
+  auto st = store::Store::open(params, status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  st->start();
+  std::vector<cbr::CaseChange> scratch(64);
+  std::vector<store::CaseUpdate> updates(64);
+  std::vector<cbr::CaseId> removed(64);
+  std::uint64_t removals_stored = 0;
+  std::uint32_t step = 0;
+  core::TimePoint now = core::time_from_ns(1'000'000'000);
+  for (int g = 0; g < 12; ++g) {
+    const store::GameId id = st->reserve_game_id();
+    store::StoredGame game;
+    game.id = id;
+    game.player = 1 + static_cast<cbr::PlayerId>(g % 2);
+    ASSERT_EQ(st->submit_game_start(game), store::SubmitResult::kQueued);
+    for (std::uint32_t period = 0; period < 3; ++period) {
+      base->begin_period();
+      for (int k = 0; k < 9; ++k, ++step) {
+        // Positions on a wide grid (cells 1 m apart), so most observations need a case of their own.
+        const cbr::Observation obs{game.player, 0.5F + static_cast<float>(step * 7 % 11),
+                                   -3.0F + static_cast<float>(step * 5 % 7), 0.0F};
+        ASSERT_TRUE(base->observe(obs, 0.5F, now).ok);
+        now += core::from_seconds(0.5);
+      }
+      base->end_period(period % 2 == 0 ? cbr::Outcome::kPositive : cbr::Outcome::kNegative, 40, now);
+      const DrainedChanges d =
+          drain_case_changes(*base, scratch, updates, removed, 1'700'000'000'000'000'000);
+      EXPECT_EQ(base->pending_changes(), 0U);
+      removals_stored += d.removed;
+      const store::PsiSample psi{period, static_cast<std::int32_t>(period * 1000), 0.5F};
+      const std::span<const store::CaseUpdate> u(updates.data(), d.updates);
+      const std::span<const cbr::CaseId> r(removed.data(), d.removed);
+      if (period == 2) {
+        game.result = store::GameResult::kPositive;
+        game.evaluation_periods = 3;
+        ASSERT_EQ(st->submit_game_end(game, psi, u, r), store::SubmitResult::kQueued);
+      } else {
+        ASSERT_EQ(st->submit_evaluation(id, psi, u, r), store::SubmitResult::kQueued);
+      }
+      ASSERT_TRUE(st->wait_idle(std::chrono::seconds(30)));
+      const std::vector<cbr::Case> core(base->cases().begin(), base->cases().end());
+      expect_same_cases(cases_in_file(path), by_id(core),
+                        "game " + std::to_string(g) + " period " + std::to_string(period));
+    }
+  }
+  EXPECT_GT(base->counters().evicted, 50U);
+  EXPECT_EQ(base->counters().removals_dropped, 0U);
+  EXPECT_GT(removals_stored, 50U);
+  EXPECT_EQ(st->counters().games_durable, 12U);
+  EXPECT_EQ(st->counters().cases_dropped, 0U);
+  EXPECT_EQ(st->counters().events_lost, 0U);
+  const std::vector<cbr::Case> core = by_id({base->cases().begin(), base->cases().end()});
+  st.reset();
+
+  // Restart: the file's cases fit the arena exactly, and load into an empty base as they were.
+  st = store::Store::open(params, status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  std::vector<cbr::Case> arena(kCapacity);
+  std::size_t count = 0;
+  std::size_t total = 0;
+  ASSERT_TRUE(st->load_cases(0, arena, count, total).is_ok());
+  EXPECT_EQ(total, core.size());
+  EXPECT_EQ(count, total);
+  auto reloaded = std::make_unique<cbr::CaseBaseStorage<kCapacity>>();
+  for (std::size_t i = 0; i < count; ++i) {
+    EXPECT_EQ(reloaded->load(arena[i]), cbr::LoadStatus::kOk);
+  }
+  expect_same_cases(by_id({reloaded->cases().begin(), reloaded->cases().end()}), core, "after the restart");
+}
+
 }  // namespace
 }  // namespace robogame::app

@@ -50,6 +50,9 @@ struct GameShape {
   std::uint32_t case_base_size = 250;
   std::uint32_t path_samples = 600;
   std::int32_t path_period_ms = 500;
+  // The last period goes with the game end, in one transaction (as the service does: both come in the
+  // same tick); false: a transaction of its own.
+  bool last_period_with_end = true;
 };
 
 inline CaseUpdate make_case(cbr::PlayerId player, cbr::CaseId id, std::uint64_t game, std::uint32_t period) {
@@ -81,8 +84,8 @@ inline PathSample make_sample(std::uint32_t i, std::int32_t period_ms) {
 }
 
 // Submits one whole game to `store`, waiting (test harness only) whenever the queue is full, and calls
-// `after_event` (when given) after each event that makes a transaction (every evaluation and the end).
-// Returns the id.
+// `after_event` (when given) after each event that makes a transaction (every evaluation and the end;
+// with last_period_with_end, the last evaluation and the end are one). Returns the id.
 inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& shape, std::uint64_t seed = 0,
                         const std::function<void()>& after_event = {}) {
   const GameId id = store.reserve_game_id();
@@ -100,6 +103,13 @@ inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& sha
   game.start_wall_ns = 1'700'000'000'000'000'000LL + static_cast<std::int64_t>(id) * 400'000'000'000LL;
   game.psi_start = 0.5F;
   retry([&] { return store.submit_game_start(game); });
+  const auto finish = [&] {
+    game.end_wall_ns = game.start_wall_ns + 300'000'000'000LL;
+    game.duration_ns = 295'000'000'000LL;
+    game.result = id % 3 == 0 ? GameResult::kNegative : GameResult::kPositive;
+    game.evaluation_periods = shape.evaluation_periods;
+    game.psi_end = 0.5F + 0.05F * static_cast<float>(shape.evaluation_periods);
+  };
   std::vector<CaseUpdate> updates;
   std::vector<PathSample> samples;
   std::uint32_t next_sample = 0;
@@ -112,23 +122,28 @@ inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& sha
     }
     const PsiSample psi{period, static_cast<std::int32_t>((period + 1) * 60'000),
                         0.5F + 0.05F * static_cast<float>(period)};
-    retry([&] { return store.submit_evaluation(id, psi, updates); });
     // The path arrives in pieces during the game.
     const std::uint32_t until = shape.path_samples * (period + 1) / shape.evaluation_periods;
     samples.clear();
     for (; next_sample < until; ++next_sample) {
       samples.push_back(make_sample(next_sample, shape.path_period_ms));
     }
+    if (period + 1 == shape.evaluation_periods && shape.last_period_with_end) {
+      retry([&] { return store.submit_path(id, samples); });
+      finish();
+      retry([&] { return store.submit_game_end(game, psi, updates); });
+      if (after_event) {
+        after_event();
+      }
+      return id;
+    }
+    retry([&] { return store.submit_evaluation(id, psi, updates); });
     retry([&] { return store.submit_path(id, samples); });
     if (after_event) {
       after_event();
     }
   }
-  game.end_wall_ns = game.start_wall_ns + 300'000'000'000LL;
-  game.duration_ns = 295'000'000'000LL;
-  game.result = id % 3 == 0 ? GameResult::kNegative : GameResult::kPositive;
-  game.evaluation_periods = shape.evaluation_periods;
-  game.psi_end = 0.5F + 0.05F * static_cast<float>(shape.evaluation_periods);
+  finish();
   retry([&] { return store.submit_game_end(game); });
   if (after_event) {
     after_event();

@@ -139,8 +139,8 @@ TEST(Store, StoresEveryRecordKindAndReadsItBack) {
     EXPECT_EQ(c.last_durable_game, first + 1);
     EXPECT_EQ(c.queue_full, 0U);
     EXPECT_EQ(c.events_lost, 0U);
-    // 2 games x (4 periods, the first with the start, + end) + the player.
-    EXPECT_EQ(c.transactions, 11U);
+    // 2 games x (3 periods, the first with the start, + the last period with the end) + the player.
+    EXPECT_EQ(c.transactions, 9U);
   }
   EXPECT_EQ(acked, (std::vector<GameId>{first, first + 1}));
 
