@@ -19,6 +19,8 @@ void load_store_section(ConfigReader& reader, store::StoreParams& out) {
       static_cast<int>(s.integer("busy_timeout_ms", out.database.busy_timeout_ms, 0, 60000));
   out.database.wal_autocheckpoint_pages = static_cast<int>(
       s.integer("wal_autocheckpoint_pages", out.database.wal_autocheckpoint_pages, 10, 100000));
+  out.database.case_log_fold_rows =
+      static_cast<int>(s.integer("case_log_fold_rows", out.database.case_log_fold_rows, 1, 100000));
   out.database.exclusive_locking = s.boolean("exclusive_locking", out.database.exclusive_locking);
   out.commit_attempts = static_cast<int>(s.integer("commit_attempts", out.commit_attempts, 1, 20));
   out.retry_backoff =

@@ -6,13 +6,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <optional>
 #include <string_view>
+#include <unordered_map>
 
 #include "hal/store/crc32c.hpp"
 #include "hal/store/io_vfs.hpp"
@@ -87,10 +90,13 @@ constexpr const char* kMigrations[] = {
     " psi REAL NOT NULL, crc INTEGER NOT NULL, PRIMARY KEY(game, period)) WITHOUT ROWID;"
     "CREATE TABLE paths(game INTEGER PRIMARY KEY, samples INTEGER NOT NULL, data BLOB NOT NULL,"
     " crc INTEGER NOT NULL);",
+    // 1 -> 2: the case log (docs/storage.md, "The case log"): one row per period with its case updates and
+    // removals, folded into `cases` now and then.
+    "CREATE TABLE case_log(seq INTEGER PRIMARY KEY, data BLOB NOT NULL, crc INTEGER NOT NULL);",
 };
 static_assert(std::size(kMigrations) == kSchemaVersion, "one migration per schema version");
 
-constexpr const char* kTables[] = {"players", "cases", "games", "psi_history", "paths"};
+constexpr const char* kTables[] = {"players", "cases", "games", "psi_history", "paths", "case_log"};
 
 // A prepared statement that finalizes itself.
 class Statement {
@@ -233,6 +239,135 @@ bool read_path_row(const Statement& st, GameId& game, std::int64_t& samples,
   return static_cast<std::uint32_t>(st.i64(3)) == crc_of_path(game, samples, blob);
 }
 constexpr const char* kSelectPaths = "SELECT game, samples, data, crc FROM paths";
+
+// ---- The case log's blob: u32 updates, u32 removals, then per update id, player, x, y, heading, psi (bit
+// patterns), visits (u32 each), updated_ns, wall_ns (i64 each), then per removal the id (u32); little-endian.
+constexpr std::size_t kLogHeaderBytes = 8;
+constexpr std::size_t kLogUpdateBytes = 7 * 4 + 2 * 8;
+constexpr std::size_t kLogRemovalBytes = 4;
+
+void put_u32(std::vector<std::byte>& out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) {
+    out.push_back(static_cast<std::byte>((v >> (8 * i)) & 0xFFU));
+  }
+}
+void put_u64(std::vector<std::byte>& out, std::uint64_t v) {
+  put_u32(out, static_cast<std::uint32_t>(v & 0xFFFFFFFFU));
+  put_u32(out, static_cast<std::uint32_t>(v >> 32));
+}
+std::uint32_t get_u32(const std::byte* p) {
+  std::uint32_t v = 0;
+  for (int i = 3; i >= 0; --i) {
+    v = (v << 8) | static_cast<std::uint32_t>(p[i]);
+  }
+  return v;
+}
+std::uint64_t get_u64(const std::byte* p) {
+  return static_cast<std::uint64_t>(get_u32(p)) | (static_cast<std::uint64_t>(get_u32(p + 4)) << 32);
+}
+
+void encode_case_log(std::span<const CaseUpdate> cases, std::span<const cbr::CaseId> removed,
+                     std::vector<std::byte>& out) {
+  out.clear();
+  out.reserve(kLogHeaderBytes + cases.size() * kLogUpdateBytes + removed.size() * kLogRemovalBytes);
+  put_u32(out, static_cast<std::uint32_t>(cases.size()));
+  put_u32(out, static_cast<std::uint32_t>(removed.size()));
+  for (const CaseUpdate& u : cases) {
+    const cbr::Case& c = u.value;
+    put_u32(out, c.id);
+    put_u32(out, c.player);
+    for (const float f : {c.x, c.y, c.heading, c.psi}) {
+      put_u32(out, std::bit_cast<std::uint32_t>(f));
+    }
+    put_u32(out, c.visits);
+    put_u64(out, static_cast<std::uint64_t>(c.updated_ns));
+    put_u64(out, static_cast<std::uint64_t>(u.wall_ns));
+  }
+  for (const cbr::CaseId id : removed) {
+    put_u32(out, id);
+  }
+}
+
+// Decodes a case log blob. Returns false (outputs empty) when its framing is wrong.
+bool decode_case_log(std::span<const std::byte> blob, std::vector<CaseUpdate>& cases,
+                     std::vector<cbr::CaseId>& removed) {
+  cases.clear();
+  removed.clear();
+  if (blob.size() < kLogHeaderBytes) {
+    return false;
+  }
+  const std::uint64_t n = get_u32(blob.data());
+  const std::uint64_t r = get_u32(blob.data() + 4);
+  if (blob.size() != kLogHeaderBytes + n * kLogUpdateBytes + r * kLogRemovalBytes) {
+    return false;
+  }
+  const std::byte* p = blob.data() + kLogHeaderBytes;
+  for (std::uint64_t i = 0; i < n; ++i, p += kLogUpdateBytes) {
+    CaseUpdate u;
+    u.value.id = get_u32(p);
+    u.value.player = get_u32(p + 4);
+    u.value.x = std::bit_cast<float>(get_u32(p + 8));
+    u.value.y = std::bit_cast<float>(get_u32(p + 12));
+    u.value.heading = std::bit_cast<float>(get_u32(p + 16));
+    u.value.psi = std::bit_cast<float>(get_u32(p + 20));
+    u.value.visits = get_u32(p + 24);
+    u.value.updated_ns = static_cast<std::int64_t>(get_u64(p + 28));
+    u.wall_ns = static_cast<std::int64_t>(get_u64(p + 36));
+    cases.push_back(u);
+  }
+  for (std::uint64_t i = 0; i < r; ++i, p += kLogRemovalBytes) {
+    removed.push_back(get_u32(p));
+  }
+  return true;
+}
+
+std::uint32_t crc_of_log(std::int64_t seq, std::span<const std::byte> blob) {
+  return RowChecksum().add_i64(seq).add_bytes(blob).value();
+}
+bool read_log_row(const Statement& st, std::int64_t& seq, std::span<const std::byte>& blob) {
+  seq = st.i64(0);
+  blob = st.blob(1);
+  return static_cast<std::uint32_t>(st.i64(2)) == crc_of_log(seq, blob);
+}
+constexpr const char* kSelectCaseLog = "SELECT seq, data, crc FROM case_log ORDER BY seq";
+
+// The cases as the file holds them: the cases table with every case log row applied in order, by id (ids
+// are unique within a case base, which holds every player's cases).
+class CaseState {
+ public:
+  void upsert(const CaseUpdate& u) { by_id_[u.value.id] = u; }
+  void remove(cbr::CaseId id) { by_id_.erase(id); }
+  // Applies one log row. Returns false for a malformed blob.
+  bool apply(std::span<const std::byte> blob) {
+    if (!decode_case_log(blob, cases_, removed_)) {
+      return false;
+    }
+    for (const cbr::CaseId id : removed_) {
+      remove(id);
+    }
+    for (const CaseUpdate& u : cases_) {
+      upsert(u);
+    }
+    return true;
+  }
+  // Every case, ordered by (player, id).
+  std::vector<CaseUpdate> sorted() const {
+    std::vector<CaseUpdate> out;
+    out.reserve(by_id_.size());
+    for (const auto& [id, u] : by_id_) {
+      out.push_back(u);
+    }
+    std::sort(out.begin(), out.end(), [](const CaseUpdate& a, const CaseUpdate& b) {
+      return a.value.player != b.value.player ? a.value.player < b.value.player : a.value.id < b.value.id;
+    });
+    return out;
+  }
+
+ private:
+  std::unordered_map<cbr::CaseId, CaseUpdate> by_id_;
+  std::vector<CaseUpdate> cases_;
+  std::vector<cbr::CaseId> removed_;
+};
 
 std::string utc_stamp() {
   const std::time_t now = std::time(nullptr);
@@ -399,6 +534,7 @@ void Database::rollback() {
 }
 
 Status Database::configure(const DatabaseParams& params) {
+  case_log_fold_rows_ = std::max(params.case_log_fold_rows, 1);
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, params.busy_timeout_ms);
   // Must precede the first access in WAL mode so that no -shm file is ever mapped.
@@ -808,6 +944,21 @@ Status Database::check() {
       !s.is_ok()) {
     return s;
   }
+  if (Status s = scan(kSelectCaseLog, "case_log",
+                      [](const Statement& st, std::string& what) {
+                        std::int64_t seq = 0;
+                        std::span<const std::byte> blob;
+                        std::vector<CaseUpdate> cases;
+                        std::vector<cbr::CaseId> removed;
+                        const bool ok = read_log_row(st, seq, blob) && decode_case_log(blob, cases, removed);
+                        if (!ok) {
+                          what = "seq " + std::to_string(seq);
+                        }
+                        return ok;
+                      });
+      !s.is_ok()) {
+    return s;
+  }
   return scan(kSelectPaths, "paths", [](const Statement& st, std::string& what) {
     GameId game = 0;
     std::int64_t samples = 0;
@@ -894,6 +1045,31 @@ int delete_cases(sqlite3* db, std::span<const cbr::CaseId> ids) {
   return st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
 }
 
+// Appends one row to the case log with the next sequence number.
+int append_case_log(sqlite3* db, std::span<const std::byte> blob) {
+  std::int64_t seq = 1;
+  {
+    Statement st(db, "SELECT coalesce(max(seq), 0) + 1 FROM case_log");
+    const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+    if (rc != SQLITE_ROW) {
+      return rc;
+    }
+    seq = st.i64(0);
+  }
+  Statement st(db, "INSERT INTO case_log(seq, data, crc) VALUES(?, ?, ?)");
+  st.bind(1, seq);
+  st.bind_blob(2, blob);
+  st.bind(3, static_cast<std::int64_t>(crc_of_log(seq, blob)));
+  return st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+}
+
+int count_rows(sqlite3* db, const char* sql, std::int64_t& n) {
+  Statement st(db, sql);
+  const int rc = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
+  n = rc == SQLITE_ROW ? st.i64(0) : 0;
+  return rc == SQLITE_ROW ? SQLITE_DONE : rc;
+}
+
 int insert_psi(sqlite3* db, GameId game, const PsiSample& s) {
   Statement st(db, "INSERT OR REPLACE INTO psi_history(game, period, t_ms, psi, crc) VALUES(?, ?, ?, ?, ?)");
   st.bind(1, static_cast<std::int64_t>(game));
@@ -929,18 +1105,79 @@ Status Database::upsert_player(const PlayerRecord& player) {
 
 Status Database::write_period(GameId game, const PsiSample* psi, std::span<const CaseUpdate> cases,
                               std::span<const cbr::CaseId> removed) {
-  // Removals first, as the case base exports them: an id is never reused, so the order only matters for
-  // clarity.
-  if (const int rc = delete_cases(db_, removed); rc != SQLITE_DONE) {
-    return error("remove evicted cases", rc);
-  }
-  if (const int rc = insert_cases(db_, cases); rc != SQLITE_DONE) {
-    return error("store case updates", rc);
+  if (!cases.empty() || !removed.empty()) {
+    std::vector<std::byte> blob;
+    encode_case_log(cases, removed, blob);
+    if (const int rc = append_case_log(db_, blob); rc != SQLITE_DONE) {
+      return error("store case changes", rc);
+    }
+    std::int64_t rows = 0;
+    if (const int rc = count_rows(db_, "SELECT count(*) FROM case_log", rows); rc != SQLITE_DONE) {
+      return error("count case log rows", rc);
+    }
+    if (rows >= case_log_fold_rows_) {
+      if (Status s = fold_case_log(); !s.is_ok()) {
+        return s;
+      }
+    }
   }
   if (game != 0 && psi != nullptr) {
     if (const int rc = insert_psi(db_, game, *psi); rc != SQLITE_DONE) {
       return error("store PSI sample", rc);
     }
+  }
+  return Status::ok();
+}
+
+Status Database::fold_case_log() {
+  // The latest change of every id in the log, in log order: an upsert, or a removal (nullopt).
+  std::unordered_map<cbr::CaseId, std::optional<CaseUpdate>> latest;
+  {
+    Statement st(db_, kSelectCaseLog);
+    if (st.prepare_rc() != SQLITE_OK) {
+      return error("read case log", st.prepare_rc());
+    }
+    std::vector<CaseUpdate> cases;
+    std::vector<cbr::CaseId> removed;
+    int rc = SQLITE_ROW;
+    while ((rc = st.step()) == SQLITE_ROW) {
+      std::int64_t seq = 0;
+      std::span<const std::byte> blob;
+      if (!read_log_row(st, seq, blob) || !decode_case_log(blob, cases, removed)) {
+        return Status::error(StatusCode::kCorrupt, "case_log row " + std::to_string(seq) + " is damaged");
+      }
+      for (const cbr::CaseId id : removed) {
+        latest[id] = std::nullopt;
+      }
+      for (const CaseUpdate& u : cases) {
+        latest[u.value.id] = u;
+      }
+    }
+    if (rc != SQLITE_DONE) {
+      return error("read case log", rc);
+    }
+  }
+  std::vector<cbr::CaseId> gone;
+  std::vector<CaseUpdate> now;
+  for (const auto& [id, change] : latest) {
+    if (change.has_value()) {
+      now.push_back(*change);
+    } else {
+      gone.push_back(id);
+    }
+  }
+  // In key order, so that the updates walk the b-tree's pages once each.
+  std::sort(now.begin(), now.end(), [](const CaseUpdate& a, const CaseUpdate& b) {
+    return a.value.player != b.value.player ? a.value.player < b.value.player : a.value.id < b.value.id;
+  });
+  if (const int rc = delete_cases(db_, gone); rc != SQLITE_DONE) {
+    return error("fold case log: remove evicted cases", rc);
+  }
+  if (const int rc = insert_cases(db_, now); rc != SQLITE_DONE) {
+    return error("fold case log: store case updates", rc);
+  }
+  if (Status s = exec("DELETE FROM case_log", "fold case log: empty it"); !s.is_ok()) {
+    return s;
   }
   return Status::ok();
 }
@@ -1058,6 +1295,23 @@ Status Database::copy_verified_rows_from(Database& source, std::uint64_t& rows) 
     });
   }
   if (s.is_ok()) {
+    std::vector<CaseUpdate> cases;
+    std::vector<cbr::CaseId> removed;
+    s = each(kSelectCaseLog, [&](const Statement& st) {
+      std::int64_t seq = 0;
+      std::span<const std::byte> blob;
+      if (!read_log_row(st, seq, blob) || !decode_case_log(blob, cases, removed)) {
+        return SQLITE_OK;
+      }
+      ++rows;
+      Statement insert(db_, "INSERT INTO case_log(seq, data, crc) VALUES(?, ?, ?)");
+      insert.bind(1, seq);
+      insert.bind_blob(2, blob);
+      insert.bind(3, static_cast<std::int64_t>(crc_of_log(seq, blob)));
+      return insert.prepare_rc() == SQLITE_OK ? insert.step() : insert.prepare_rc();
+    });
+  }
+  if (s.is_ok()) {
     std::vector<PathSample> decoded;
     s = each(kSelectPaths, [&](const Statement& st) {
       GameId game = 0;
@@ -1105,22 +1359,47 @@ Status Database::load_cases(cbr::PlayerId player, std::span<cbr::Case> out, std:
 }
 
 Status Database::for_each_case(const std::function<void(const CaseUpdate&)>& visit) {
-  const std::string sql = std::string(kSelectCases) + " ORDER BY player, id";
-  Statement st(db_, sql.c_str());
-  if (st.prepare_rc() != SQLITE_OK) {
-    return error("read cases", st.prepare_rc());
-  }
-  int rc = SQLITE_ROW;
-  while ((rc = st.step()) == SQLITE_ROW) {
-    CaseUpdate u;
-    if (!read_case(st, u)) {
-      return Status::error(StatusCode::kCorrupt, "cases row (player " + std::to_string(u.value.player) +
-                                                     ", id " + std::to_string(u.value.id) +
-                                                     "): checksum mismatch");
+  CaseState state;
+  {
+    Statement st(db_, kSelectCases);
+    if (st.prepare_rc() != SQLITE_OK) {
+      return error("read cases", st.prepare_rc());
     }
+    int rc = SQLITE_ROW;
+    while ((rc = st.step()) == SQLITE_ROW) {
+      CaseUpdate u;
+      if (!read_case(st, u)) {
+        return Status::error(StatusCode::kCorrupt, "cases row (player " + std::to_string(u.value.player) +
+                                                       ", id " + std::to_string(u.value.id) +
+                                                       "): checksum mismatch");
+      }
+      state.upsert(u);
+    }
+    if (rc != SQLITE_DONE) {
+      return error("read cases", rc);
+    }
+  }
+  {
+    Statement st(db_, kSelectCaseLog);
+    if (st.prepare_rc() != SQLITE_OK) {
+      return error("read case log", st.prepare_rc());
+    }
+    int rc = SQLITE_ROW;
+    while ((rc = st.step()) == SQLITE_ROW) {
+      std::int64_t seq = 0;
+      std::span<const std::byte> blob;
+      if (!read_log_row(st, seq, blob) || !state.apply(blob)) {
+        return Status::error(StatusCode::kCorrupt, "case_log row " + std::to_string(seq) + " is damaged");
+      }
+    }
+    if (rc != SQLITE_DONE) {
+      return error("read case log", rc);
+    }
+  }
+  for (const CaseUpdate& u : state.sorted()) {
     visit(u);
   }
-  return rc == SQLITE_DONE ? Status::ok() : error("read cases", rc);
+  return Status::ok();
 }
 
 Status Database::for_each_game(cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit) {

@@ -22,7 +22,7 @@
 namespace robogame::store {
 
 // The schema version this build writes (PRAGMA user_version).
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 
 // rename(2)-compatible hook: tests inject rename faults through it. Returns 0 or -1 with errno set.
 using RenameFunction = int (*)(const char* from, const char* to);
@@ -42,6 +42,10 @@ struct DatabaseParams {
   // Checkpoint when the WAL passes this many pages (SQLite's default is 1000). 4000 pages (2 MB of WAL,
   // about 40 games) write the database's changed pages less often: docs/storage.md, "Measured".
   int wal_autocheckpoint_pages = 4000;
+  // Case changes are appended to the case log, one row per period, and folded into the cases table once
+  // the log holds this many rows (in the transaction that reaches it): a period's updates then cost the
+  // log's last page or two instead of one page per updated case. See docs/storage.md, "The case log".
+  int case_log_fold_rows = 64;
   // false (default): normal locking; the WAL index is shared memory on tmpfs (io_vfs.hpp), and
   // robogame-tool can read the file while the service writes it. true: EXCLUSIVE locking keeps the WAL index
   // in heap memory, and no other process can open the file while the service has it.
@@ -156,6 +160,11 @@ class Database {
   // Returns ok or the error; the caller rolls back.
   Status write_period(GameId game, const PsiSample* psi, std::span<const CaseUpdate> cases,
                       std::span<const cbr::CaseId> removed);
+  // Inside a transaction: applies every case log row to the cases table and empties the log. Returns ok or
+  // the error; the caller rolls back.
+  Status fold_case_log();
+
+  int case_log_fold_rows_ = DatabaseParams{}.case_log_fold_rows;
 
   sqlite3* db_ = nullptr;
   int lock_fd_ = -1;  // PATH.lock with an exclusive flock, for a writing Database; -1 for readers

@@ -126,24 +126,22 @@ std::size_t Store::period_messages(std::span<const CaseUpdate> cases, std::span<
   return chunks_for(cases.size(), kCasesPerMessage) + chunks_for(removed.size(), kRemovalsPerMessage);
 }
 
+template <typename Chunk, typename Item, std::size_t N>
+void Store::push_chunks(GameId game, std::span<const Item> items, Item (Chunk::*field)[N]) {
+  Message message{Chunk{}};
+  auto& chunk = std::get<Chunk>(message);
+  chunk.game = game;
+  for (std::size_t i = 0; i < items.size(); i += N) {
+    chunk.count = static_cast<std::uint32_t>(std::min(N, items.size() - i));
+    std::copy_n(items.begin() + static_cast<std::ptrdiff_t>(i), chunk.count, chunk.*field);
+    queue_.push(message);
+  }
+}
+
 void Store::push_period(GameId game, std::span<const CaseUpdate> cases,
                         std::span<const cbr::CaseId> removed) {
-  Message message{CaseChunk{}};
-  auto& chunk = std::get<CaseChunk>(message);
-  chunk.game = game;
-  for (std::size_t i = 0; i < cases.size(); i += kCasesPerMessage) {
-    chunk.count = static_cast<std::uint32_t>(std::min(kCasesPerMessage, cases.size() - i));
-    std::copy_n(cases.begin() + static_cast<std::ptrdiff_t>(i), chunk.count, chunk.cases);
-    queue_.push(message);
-  }
-  message = Message{RemovalChunk{}};
-  auto& ids = std::get<RemovalChunk>(message);
-  ids.game = game;
-  for (std::size_t i = 0; i < removed.size(); i += kRemovalsPerMessage) {
-    ids.count = static_cast<std::uint32_t>(std::min(kRemovalsPerMessage, removed.size() - i));
-    std::copy_n(removed.begin() + static_cast<std::ptrdiff_t>(i), ids.count, ids.ids);
-    queue_.push(message);
-  }
+  push_chunks(game, cases, &CaseChunk::cases);
+  push_chunks(game, removed, &RemovalChunk::ids);
 }
 
 SubmitResult Store::submit_evaluation(GameId game, const PsiSample& psi, std::span<const CaseUpdate> cases,
@@ -166,14 +164,7 @@ SubmitResult Store::submit_path(GameId game, std::span<const PathSample> samples
   if (r != SubmitResult::kQueued) {
     return r;
   }
-  Message message{PathChunk{}};
-  auto& chunk = std::get<PathChunk>(message);
-  chunk.game = game;
-  for (std::size_t i = 0; i < samples.size(); i += kPathSamplesPerMessage) {
-    chunk.count = static_cast<std::uint32_t>(std::min(kPathSamplesPerMessage, samples.size() - i));
-    std::copy_n(samples.begin() + static_cast<std::ptrdiff_t>(i), chunk.count, chunk.samples);
-    queue_.push(message);
-  }
+  push_chunks(game, samples, &PathChunk::samples);
   notify_writer();
   return r;
 }

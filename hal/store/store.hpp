@@ -159,6 +159,9 @@ class Store {
   SubmitResult admit(std::size_t messages);
   // Messages that one period's changes take.
   static std::size_t period_messages(std::span<const CaseUpdate> cases, std::span<const cbr::CaseId> removed);
+  // Queues `items` in messages of type Chunk, N to a message (its `game`, `count` and array `field`).
+  template <typename Chunk, typename Item, std::size_t N>
+  void push_chunks(GameId game, std::span<const Item> items, Item (Chunk::*field)[N]);
   // Queues one period's changes (after admit()).
   void push_period(GameId game, std::span<const CaseUpdate> cases, std::span<const cbr::CaseId> removed);
   // Writer side: makes the pending period changes belong to `game`, dropping (and counting) another game's.

@@ -325,6 +325,7 @@ TEST(GameRecorder, EvictedCasesLeaveTheFileSoItHoldsExactlyTheCoresBase) {
   auto base = std::make_unique<cbr::CaseBaseStorage<kCapacity>>();
   store::StoreParams params;
   params.database.path = path;
+  params.database.case_log_fold_rows = 5;  // folds every few periods: both halves of the file are checked
   store::Status status;
   store::OpenReport report;
   auto st = store::Store::open(params, status, report);

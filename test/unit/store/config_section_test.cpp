@@ -28,6 +28,7 @@ TEST(StoreSection, DefaultsWhenAbsent) {
 TEST(StoreSection, ReadsEveryKey) {
   const LoadResult r = load_config_text(
       "[store]\npath = \"/tmp/x.db\"\npage_size = 1024\nbusy_timeout_ms = 10\nwal_autocheckpoint_pages = 50\n"
+      "case_log_fold_rows = 9\n"
       "exclusive_locking = true\ncommit_attempts = 5\nretry_backoff_ms = 7\nmax_path_samples_per_game = "
       "100\n"
       "max_cases_per_evaluation = 64\n",
@@ -38,6 +39,7 @@ TEST(StoreSection, ReadsEveryKey) {
   EXPECT_EQ(p.database.page_size, 1024);
   EXPECT_EQ(p.database.busy_timeout_ms, 10);
   EXPECT_EQ(p.database.wal_autocheckpoint_pages, 50);
+  EXPECT_EQ(p.database.case_log_fold_rows, 9);
   EXPECT_TRUE(p.database.exclusive_locking);
   EXPECT_EQ(p.commit_attempts, 5);
   EXPECT_EQ(p.retry_backoff.count(), 7);

@@ -153,7 +153,7 @@ TEST(PowerCut, EveryAcknowledgedGameSurvivesACutAfterAnyNumberOfWrites) {
       OpenReport report;
       auto store = Store::open(fault_params(dir.file("game.db"), acks), status, report);
       store->start();
-      for (int i = 0; i < 6 && !IoVfs::fault().power_was_cut(); ++i) {
+      for (int i = 0; i < 20 && !IoVfs::fault().power_was_cut(); ++i) {  // until the cut, mostly
         testing::play_game(*store, 2, small_game());
         store->wait_idle(std::chrono::seconds(30));
       }

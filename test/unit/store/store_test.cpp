@@ -41,6 +41,15 @@ std::unique_ptr<Store> open_store(const StoreParams& p) {
   return store;
 }
 
+// A started store on `path` that has committed one reference game of player 1.
+std::unique_ptr<Store> store_with_one_game(const std::string& path) {
+  auto store = open_store(params_for(path));
+  store->start();
+  testing::play_game(*store, 1, GameShape{});
+  EXPECT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  return store;
+}
+
 // Bytes this process has caused to be written to storage (Linux task I/O accounting), or -1.
 long long proc_write_bytes() {
   std::ifstream io("/proc/self/io");
@@ -261,6 +270,51 @@ TEST(Store, SchemaVersionIsSetAndANewerFileIsLeftUntouched) {
   EXPECT_TRUE(std::filesystem::exists(path));
 }
 
+// A file of schema version 1 (no case log: every case change went into the cases table) is migrated at
+// start-up and keeps its cases; new changes then go through the case log.
+TEST(Store, AVersion1FileIsMigratedAndKeepsItsCases) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  StoreParams p = params_for(path);
+  p.database.case_log_fold_rows = 1;  // every change straight into the cases table, as version 1 had them
+  std::vector<CaseUpdate> before;
+  {
+    auto store = open_store(p);
+    store->start();
+    testing::play_game(*store, 4, GameShape{});
+    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  }
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "DROP TABLE case_log; PRAGMA user_version=1", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  Status status;
+  OpenReport report;
+  auto store = Store::open(params_for(path), status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  EXPECT_EQ(report.schema_version_found, 1);
+  EXPECT_FALSE(report.moved_aside);
+  std::array<cbr::Case, 64> arena{};
+  std::size_t count = 0;
+  std::size_t total = 0;
+  ASSERT_TRUE(store->load_cases(4, arena, count, total).is_ok());
+  EXPECT_GT(count, 10U);
+  store->start();
+  testing::play_game(*store, 4, GameShape{});
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(store->counters().games_durable, 1U);
+  store.reset();
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::open_read_only(path, db).is_ok());
+  EXPECT_TRUE(db->check().is_ok());
+  std::size_t games = 0;
+  ASSERT_TRUE(db->for_each_game(4, [&](const StoredGame&) { ++games; }).is_ok());
+  EXPECT_EQ(games, 2U);
+}
+
 TEST(Store, ProducerNeitherAllocatesNorBlocksAndAFullQueueIsCounted) {
   TempDir dir;
   auto store = open_store(params_for(dir.file("game.db")));
@@ -333,10 +387,7 @@ TEST(Store, AReadSnapshotSeesEveryAcknowledgedGameWhileTheWriterGoesOn) {
 TEST(Store, ASecondWriterIsRefusedWhileTheFirstHasTheFile) {
   TempDir dir;
   const std::string path = dir.file("game.db");
-  auto store = open_store(params_for(path));
-  store->start();
-  testing::play_game(*store, 1, GameShape{});
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  auto store = store_with_one_game(path);
   DatabaseParams second;
   second.path = path;
   std::unique_ptr<Database> db;
@@ -359,10 +410,7 @@ TEST(Store, TheWalIndexIsOnTmpfsAndTheFileBesideTheDatabaseStaysEmpty) {
   EXPECT_EQ(index.rfind(std::string(kWalIndexDirectory) + "/game.db-", 0), 0U) << index;
   EXPECT_EQ(IoVfs::wal_index_path(dir.path() + "/./game.db"), index);  // one name per file, however spelt
   {
-    auto store = open_store(params_for(path));
-    store->start();
-    testing::play_game(*store, 1, GameShape{});
-    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+    auto store = store_with_one_game(path);
     std::unique_ptr<Database> reader;
     ASSERT_TRUE(Database::open_read_only(path, reader).is_ok());
     ASSERT_TRUE(reader->begin_snapshot().is_ok());
@@ -379,10 +427,7 @@ TEST(Store, TheWalIndexIsOnTmpfsAndTheFileBesideTheDatabaseStaysEmpty) {
 TEST(Store, AProgramWithSqlitesOwnVfsCannotWriteTheLiveFile) {
   TempDir dir;
   const std::string path = dir.file("game.db");
-  auto store = open_store(params_for(path));
-  store->start();
-  testing::play_game(*store, 1, GameShape{});
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  auto store = store_with_one_game(path);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
   // It cannot even rebuild its index: SQLite retries for about 10 s, then says busy or "locking protocol".
@@ -424,7 +469,8 @@ TEST(Store, ExclusiveLockingKeepsReadersOutWithAClearError) {
 // the next one comes (evaluation periods are 20 s or more apart). Printed: every byte SQLite hands to the
 // file system through the counting VFS (database and WAL, checkpoints included), the 4 KiB blocks those
 // writes found clean (what the kernel charges for them), and the kernel's own write_bytes of the process.
-// The WAL index is on tmpfs, which the kernel never writes back, so the last two agree.
+// The WAL index is on tmpfs, which the kernel never writes back, so the last two agree. Asserted: the first
+// two within the aim of 64 KiB.
 TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
   TempDir dir;
   StoreParams sp = params_for(dir.file("game.db"));
@@ -438,7 +484,8 @@ TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
   const IoCounters vfs_before = IoVfs::counting().counters();
   const long long kernel_before = proc_write_bytes();
   const std::uint64_t transactions_before = store->counters().transactions;
-  constexpr int kGames = 60;
+  constexpr int kGames =
+      240;  // several checkpoints (every 4000 WAL pages, about 90 games) and case log folds
   for (int i = 0; i < kGames; ++i) {
     testing::play_game(*store, 1, shape, 1, after_event);
   }
@@ -447,8 +494,9 @@ TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
   const auto per_game = [](std::uint64_t n) { return static_cast<double>(n) / kGames; };
   const double vfs_per_game = per_game(vfs.bytes_written - vfs_before.bytes_written);
   std::printf(
-      "bytes per reference game (5 min, 600 path samples, 4 periods x 12 case updates), page size %d:\n",
-      sp.database.page_size);
+      "bytes per reference game (5 min, 600 path samples, 4 periods x 12 case updates), page size %d, "
+      "checkpoint every %d pages, case log folded at %d rows:\n",
+      sp.database.page_size, sp.database.wal_autocheckpoint_pages, sp.database.case_log_fold_rows);
   std::printf("  through SQLite's VFS (db + WAL + checkpoints): %.0f (WAL %.0f, database %.0f)\n",
               vfs_per_game, per_game(vfs.wal_bytes_written - vfs_before.wal_bytes_written),
               per_game(vfs.db_bytes_written - vfs_before.db_bytes_written));
@@ -462,6 +510,8 @@ TEST(Store, BytesWrittenPerReferenceGameStayUnder64KiB) {
               per_game(store->counters().transactions - transactions_before));
   EXPECT_EQ(store->counters().events_lost, 0U);
   EXPECT_LE(vfs_per_game, 64.0 * 1024.0);
+  // What the kernel charges (the counted model; the kernel's own figure above agrees on a disk file system).
+  EXPECT_LE(per_game((vfs.blocks_dirtied - vfs_before.blocks_dirtied) * kKernelPageBytes), 64.0 * 1024.0);
 }
 
 }  // namespace
