@@ -9,13 +9,15 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <optional>
+#include <map>
 #include <string_view>
-#include <unordered_map>
+#include <utility>
 
 #include "hal/store/crc32c.hpp"
 #include "hal/store/io_vfs.hpp"
@@ -331,13 +333,17 @@ bool read_log_row(const Statement& st, std::int64_t& seq, std::span<const std::b
 }
 constexpr const char* kSelectCaseLog = "SELECT seq, data, crc FROM case_log ORDER BY seq";
 
-// The cases as the file holds them: the cases table with every case log row applied in order, by id (ids
-// are unique within a case base, which holds every player's cases).
+// A case base being assembled: cases by (player, id), the table's key. A removal names only the id (the case
+// base exports it so; ids are unique within a base, which holds every player's cases) and removes that id
+// for every player; `removed_ids()` keeps every id removed, for the fold's deletions.
 class CaseState {
  public:
-  void upsert(const CaseUpdate& u) { by_id_[u.value.id] = u; }
-  void remove(cbr::CaseId id) { by_id_.erase(id); }
-  // Applies one log row. Returns false for a malformed blob.
+  void upsert(const CaseUpdate& u) { by_key_[{u.value.id, u.value.player}] = u; }
+  void remove(cbr::CaseId id) {
+    by_key_.erase(by_key_.lower_bound({id, 0}), by_key_.upper_bound({id, UINT32_MAX}));
+    removed_ids_.push_back(id);
+  }
+  // Applies one log row: its removals, then its updates. Returns false for a malformed blob.
   bool apply(std::span<const std::byte> blob) {
     if (!decode_case_log(blob, cases_, removed_)) {
       return false;
@@ -353,8 +359,8 @@ class CaseState {
   // Every case, ordered by (player, id).
   std::vector<CaseUpdate> sorted() const {
     std::vector<CaseUpdate> out;
-    out.reserve(by_id_.size());
-    for (const auto& [id, u] : by_id_) {
+    out.reserve(by_key_.size());
+    for (const auto& [key, u] : by_key_) {
       out.push_back(u);
     }
     std::sort(out.begin(), out.end(), [](const CaseUpdate& a, const CaseUpdate& b) {
@@ -362,12 +368,31 @@ class CaseState {
     });
     return out;
   }
+  const std::vector<cbr::CaseId>& removed_ids() const { return removed_ids_; }
 
  private:
-  std::unordered_map<cbr::CaseId, CaseUpdate> by_id_;
+  std::map<std::pair<cbr::CaseId, cbr::PlayerId>, CaseUpdate> by_key_;
+  std::vector<cbr::CaseId> removed_ids_;
   std::vector<CaseUpdate> cases_;
   std::vector<cbr::CaseId> removed_;
 };
+
+// Applies every case log row, in order, to `state`. Returns SQLITE_DONE, SQLite's code, or SQLITE_CORRUPT
+// with `bad_seq` for a row whose checksum or framing is wrong.
+int apply_case_log(sqlite3* db, CaseState& state, std::int64_t& bad_seq) {
+  Statement st(db, kSelectCaseLog);
+  if (st.prepare_rc() != SQLITE_OK) {
+    return st.prepare_rc();
+  }
+  int rc = SQLITE_ROW;
+  while ((rc = st.step()) == SQLITE_ROW) {
+    std::span<const std::byte> blob;
+    if (!read_log_row(st, bad_seq, blob) || !state.apply(blob)) {
+      return SQLITE_CORRUPT;
+    }
+  }
+  return rc;
+}
 
 std::string utc_stamp() {
   const std::time_t now = std::time(nullptr);
@@ -1130,50 +1155,19 @@ Status Database::write_period(GameId game, const PsiSample* psi, std::span<const
 }
 
 Status Database::fold_case_log() {
-  // The latest change of every id in the log, in log order: an upsert, or a removal (nullopt).
-  std::unordered_map<cbr::CaseId, std::optional<CaseUpdate>> latest;
-  {
-    Statement st(db_, kSelectCaseLog);
-    if (st.prepare_rc() != SQLITE_OK) {
-      return error("read case log", st.prepare_rc());
-    }
-    std::vector<CaseUpdate> cases;
-    std::vector<cbr::CaseId> removed;
-    int rc = SQLITE_ROW;
-    while ((rc = st.step()) == SQLITE_ROW) {
-      std::int64_t seq = 0;
-      std::span<const std::byte> blob;
-      if (!read_log_row(st, seq, blob) || !decode_case_log(blob, cases, removed)) {
-        return Status::error(StatusCode::kCorrupt, "case_log row " + std::to_string(seq) + " is damaged");
-      }
-      for (const cbr::CaseId id : removed) {
-        latest[id] = std::nullopt;
-      }
-      for (const CaseUpdate& u : cases) {
-        latest[u.value.id] = u;
-      }
-    }
-    if (rc != SQLITE_DONE) {
-      return error("read case log", rc);
-    }
+  CaseState log;
+  std::int64_t seq = 0;
+  if (const int rc = apply_case_log(db_, log, seq); rc == SQLITE_CORRUPT) {
+    return Status::error(StatusCode::kCorrupt, "case_log row " + std::to_string(seq) + " is damaged");
+  } else if (rc != SQLITE_DONE) {
+    return error("read case log", rc);
   }
-  std::vector<cbr::CaseId> gone;
-  std::vector<CaseUpdate> now;
-  for (const auto& [id, change] : latest) {
-    if (change.has_value()) {
-      now.push_back(*change);
-    } else {
-      gone.push_back(id);
-    }
-  }
-  // In key order, so that the updates walk the b-tree's pages once each.
-  std::sort(now.begin(), now.end(), [](const CaseUpdate& a, const CaseUpdate& b) {
-    return a.value.player != b.value.player ? a.value.player < b.value.player : a.value.id < b.value.id;
-  });
-  if (const int rc = delete_cases(db_, gone); rc != SQLITE_DONE) {
+  // Deletions first (a case updated after its removal is in `sorted()` again), then the updates in key
+  // order, so that they walk the b-tree's pages once each.
+  if (const int rc = delete_cases(db_, log.removed_ids()); rc != SQLITE_DONE) {
     return error("fold case log: remove evicted cases", rc);
   }
-  if (const int rc = insert_cases(db_, now); rc != SQLITE_DONE) {
+  if (const int rc = insert_cases(db_, log.sorted()); rc != SQLITE_DONE) {
     return error("fold case log: store case updates", rc);
   }
   if (Status s = exec("DELETE FROM case_log", "fold case log: empty it"); !s.is_ok()) {
@@ -1379,22 +1373,11 @@ Status Database::for_each_case(const std::function<void(const CaseUpdate&)>& vis
       return error("read cases", rc);
     }
   }
-  {
-    Statement st(db_, kSelectCaseLog);
-    if (st.prepare_rc() != SQLITE_OK) {
-      return error("read case log", st.prepare_rc());
-    }
-    int rc = SQLITE_ROW;
-    while ((rc = st.step()) == SQLITE_ROW) {
-      std::int64_t seq = 0;
-      std::span<const std::byte> blob;
-      if (!read_log_row(st, seq, blob) || !state.apply(blob)) {
-        return Status::error(StatusCode::kCorrupt, "case_log row " + std::to_string(seq) + " is damaged");
-      }
-    }
-    if (rc != SQLITE_DONE) {
-      return error("read case log", rc);
-    }
+  std::int64_t seq = 0;
+  if (const int rc = apply_case_log(db_, state, seq); rc == SQLITE_CORRUPT) {
+    return Status::error(StatusCode::kCorrupt, "case_log row " + std::to_string(seq) + " is damaged");
+  } else if (rc != SQLITE_DONE) {
+    return error("read case log", rc);
   }
   for (const CaseUpdate& u : state.sorted()) {
     visit(u);

@@ -17,9 +17,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -42,6 +45,18 @@ void send_line(int fd, const char* line, int length) {
 
 // The child: opens the store as the service does, writes "R\n" once Store::open returned (ready), then plays
 // games until it is killed, writing "G <id>\n" from the durability callback. Never returns.
+// The shape and player of the games a child with this seed plays.
+testing::GameShape child_shape(std::uint64_t seed) {
+  testing::GameShape shape;
+  shape.path_samples = 20 + static_cast<std::uint32_t>(seed % 60);
+  shape.evaluation_periods = 1 + static_cast<std::uint32_t>((seed / 2) % 4);
+  shape.removals_per_period = 2;
+  return shape;
+}
+cbr::PlayerId child_player(std::uint64_t seed) {
+  return static_cast<cbr::PlayerId>(1 + seed % 3);
+}
+
 [[noreturn]] void run_child(const std::string& db, std::uint64_t seed, int ack_fd) {
   spdlog::set_level(spdlog::level::warn);  // the interrupted-game notice at every start is expected here
   StoreParams params;
@@ -66,11 +81,9 @@ void send_line(int fd, const char* line, int length) {
   }
   send_line(ack_fd, "R\n", 2);
   store->start();
-  testing::GameShape shape;
-  shape.path_samples = 20 + static_cast<std::uint32_t>(seed % 60);
-  shape.evaluation_periods = 1 + static_cast<std::uint32_t>((seed / 2) % 4);
+  const testing::GameShape shape = child_shape(seed);
   for (;;) {
-    testing::play_game(*store, static_cast<cbr::PlayerId>(1 + seed % 3), shape, seed);
+    testing::play_game(*store, child_player(seed), shape, seed);
   }
 }
 
@@ -152,6 +165,60 @@ void sleep_us(std::int64_t us) {
   }
 }
 
+// The cycles so far: the seed of each and the first game id its child used (the stored games' largest id
+// + 1 when it started: ids of games that left no row are used again by the next child).
+struct CycleGames {
+  GameId first_id = 0;
+  std::uint64_t seed = 0;
+};
+
+// Replays every period the file says was committed (its PSI rows: a period's PSI sample, case updates and
+// removals are one transaction) from an empty base, and expects the file's cases to be exactly that base:
+// a kill at any instant leaves the base of the last committed period, never a part of one.
+void expect_case_base_of_committed_periods(const std::string& path, const std::vector<CycleGames>& cycles) {
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::open_read_only(path, db).is_ok());
+  std::map<std::pair<cbr::CaseId, cbr::PlayerId>, CaseUpdate> expected;  // by (id, player)
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db->handle(), "SELECT game, period FROM psi_history ORDER BY game, period", -1,
+                               &st, nullptr),
+            SQLITE_OK);
+  std::vector<CaseUpdate> updates;
+  std::vector<cbr::CaseId> removed;
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    const auto game = static_cast<GameId>(sqlite3_column_int64(st, 0));
+    const auto period = static_cast<std::uint32_t>(sqlite3_column_int64(st, 1));
+    auto cycle = std::upper_bound(cycles.begin(), cycles.end(), game,
+                                  [](GameId g, const CycleGames& c) { return g < c.first_id; });
+    ASSERT_NE(cycle, cycles.begin()) << "game " << game;
+    const std::uint64_t seed = std::prev(cycle)->seed;
+    const cbr::PlayerId player = child_player(seed);
+    testing::period_changes(player, child_shape(seed), seed, game, period, updates, removed);
+    for (const cbr::CaseId id : removed) {
+      // A removal names the id only, and removes it for every player (the store's rule: in a real case
+      // base ids are unique; these children reuse them across players).
+      expected.erase(expected.lower_bound({id, 0}), expected.upper_bound({id, UINT32_MAX}));
+    }
+    for (const CaseUpdate& u : updates) {
+      expected[std::pair{u.value.id, u.value.player}] = u;
+    }
+  }
+  sqlite3_finalize(st);
+  std::size_t matching = 0;
+  std::size_t found = 0;
+  ASSERT_TRUE(db->for_each_case([&](const CaseUpdate& u) {
+                  ++found;
+                  const auto it = expected.find(std::pair{u.value.id, u.value.player});
+                  if (it != expected.end() && it->second.value.visits == u.value.visits &&
+                      it->second.value.updated_ns == u.value.updated_ns &&
+                      it->second.value.psi == u.value.psi && it->second.wall_ns == u.wall_ns) {
+                    ++matching;
+                  }
+                }).is_ok());
+  EXPECT_EQ(found, expected.size());
+  EXPECT_EQ(matching, expected.size()) << "cases that differ from the base of the committed periods";
+}
+
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -170,6 +237,8 @@ TEST(CrashLoop, KillNineAtRandomMomentsLosesNoAcknowledgedGame) {
   std::mt19937_64 rng(20261213);
   std::set<GameId> acked;
   std::size_t stored = 0;
+  std::vector<CycleGames> cycles;
+  GameId max_stored_id = 0;
   int killed_running = 0;
   int startup_kills = 0;
   double verify_seconds = 0.0;
@@ -180,7 +249,9 @@ TEST(CrashLoop, KillNineAtRandomMomentsLosesNoAcknowledgedGame) {
   for (int cycle = 0; cycle < kCycles; ++cycle) {
     SCOPED_TRACE("cycle " + std::to_string(cycle));
     const auto spawned = Clock::now();
-    Child child = spawn(db, rng());
+    const std::uint64_t seed = rng();
+    cycles.push_back({max_stored_id + 1, seed});
+    Child child = spawn(db, seed);
     ASSERT_GT(child.pid, 0);
     ChildOutput out;
     if (rng() % 5 == 0) {
@@ -221,7 +292,8 @@ TEST(CrashLoop, KillNineAtRandomMomentsLosesNoAcknowledgedGame) {
         << "the child ended by itself (status " << status << ")";
     acked.insert(out.acked.begin(), out.acked.end());
     const auto verify_start = Clock::now();
-    stored = testing::expect_acknowledged_present(db, acked, &out.acked);
+    stored = testing::expect_acknowledged_present(db, acked, &out.acked, &max_stored_id);
+    expect_case_base_of_committed_periods(db, cycles);
     verify_seconds += seconds_since(verify_start);
     if (::testing::Test::HasFailure()) {
       break;

@@ -53,6 +53,8 @@ struct GameShape {
   // The last period goes with the game end, in one transaction (as the service does: both come in the
   // same tick); false: a transaction of its own.
   bool last_period_with_end = true;
+  // Cases of the player's base that each period deletes (as evictions do), before its updates.
+  std::uint32_t removals_per_period = 0;
 };
 
 inline CaseUpdate make_case(cbr::PlayerId player, cbr::CaseId id, std::uint64_t game, std::uint32_t period) {
@@ -83,6 +85,24 @@ inline PathSample make_sample(std::uint32_t i, std::int32_t period_ms) {
   return s;
 }
 
+// The case changes of one period of game `id` (player, shape and seed as given to play_game): the
+// updates and the removed ids. Deterministic, so that a check can replay every committed period.
+inline void period_changes(cbr::PlayerId player, const GameShape& shape, std::uint64_t seed, std::uint64_t id,
+                           std::uint32_t period, std::vector<CaseUpdate>& updates,
+                           std::vector<cbr::CaseId>& removed) {
+  updates.clear();
+  removed.clear();
+  for (std::uint32_t k = 0; k < shape.cases_per_period; ++k) {
+    const auto case_id =
+        static_cast<cbr::CaseId>(1 + (seed * 7919 + id * 131 + period * 17 + k * 23) % shape.case_base_size);
+    updates.push_back(make_case(player, case_id, id, period));
+  }
+  for (std::uint32_t k = 0; k < shape.removals_per_period; ++k) {
+    removed.push_back(
+        static_cast<cbr::CaseId>(1 + (seed * 613 + id * 37 + period * 11 + k * 101) % shape.case_base_size));
+  }
+}
+
 // Submits one whole game to `store`, waiting (test harness only) whenever the queue is full, and calls
 // `after_event` (when given) after each event that makes a transaction (every evaluation and the end;
 // with last_period_with_end, the last evaluation and the end are one). Returns the id.
@@ -111,15 +131,11 @@ inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& sha
     game.psi_end = 0.5F + 0.05F * static_cast<float>(shape.evaluation_periods);
   };
   std::vector<CaseUpdate> updates;
+  std::vector<cbr::CaseId> removed;
   std::vector<PathSample> samples;
   std::uint32_t next_sample = 0;
   for (std::uint32_t period = 0; period < shape.evaluation_periods; ++period) {
-    updates.clear();
-    for (std::uint32_t k = 0; k < shape.cases_per_period; ++k) {
-      const auto case_id = static_cast<cbr::CaseId>(1 + (seed * 7919 + id * 131 + period * 17 + k * 23) %
-                                                            shape.case_base_size);
-      updates.push_back(make_case(player, case_id, id, period));
-    }
+    period_changes(player, shape, seed, id, period, updates, removed);
     const PsiSample psi{period, static_cast<std::int32_t>((period + 1) * 60'000),
                         0.5F + 0.05F * static_cast<float>(period)};
     // The path arrives in pieces during the game.
@@ -131,13 +147,13 @@ inline GameId play_game(Store& store, cbr::PlayerId player, const GameShape& sha
     if (period + 1 == shape.evaluation_periods && shape.last_period_with_end) {
       retry([&] { return store.submit_path(id, samples); });
       finish();
-      retry([&] { return store.submit_game_end(game, psi, updates); });
+      retry([&] { return store.submit_game_end(game, psi, updates, removed); });
       if (after_event) {
         after_event();
       }
       return id;
     }
-    retry([&] { return store.submit_evaluation(id, psi, updates); });
+    retry([&] { return store.submit_evaluation(id, psi, updates, removed); });
     retry([&] { return store.submit_path(id, samples); });
     if (after_event) {
       after_event();

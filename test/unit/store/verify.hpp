@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -14,9 +15,11 @@ namespace robogame::store::testing {
 // Opens `path` as the service would at start-up. Returns the number of stored finished games;
 // records a test failure when the file had to be moved aside or an acknowledged game is missing. The paths
 // of the games in `read_paths` (default: all of `acked`) are read back too (check() has verified every
-// stored path's checksum and framing already).
+// stored path's checksum and framing already). `max_id`, when given, gets the largest stored game id (any
+// result).
 inline std::size_t expect_acknowledged_present(const std::string& path, const std::set<GameId>& acked,
-                                               const std::set<GameId>* read_paths = nullptr) {
+                                               const std::set<GameId>* read_paths = nullptr,
+                                               GameId* max_id = nullptr) {
   DatabaseParams params;
   params.path = path;
   std::unique_ptr<Database> db;
@@ -30,6 +33,9 @@ inline std::size_t expect_acknowledged_present(const std::string& path, const st
   // open() has run quick_check and verified every row's checksum already.
   std::set<GameId> finished;
   const Status r = db->for_each_game(0, [&](const StoredGame& g) {
+    if (max_id != nullptr) {
+      *max_id = std::max(*max_id, g.id);
+    }
     if (g.result != GameResult::kRunning && g.result != GameResult::kAbandoned) {
       finished.insert(g.id);
     }
