@@ -139,6 +139,24 @@ class Statement {
   int rc_ = SQLITE_OK;
 };
 
+// Steps through the rows of `st` and hands each to `row(st, what)`, which returns false, naming the row in
+// `what`, when its checksum does not match. `fail(what, rc)` turns a SQLite code into a Status. Returns ok,
+// kCorrupt "TABLE row WHAT: checksum mismatch", or fail's error.
+template <typename Row, typename Fail>
+Status verified_rows(Statement& st, const char* table, Row&& row, Fail&& fail) {
+  if (st.prepare_rc() != SQLITE_OK) {
+    return fail(table, st.prepare_rc());
+  }
+  int rc = SQLITE_ROW;
+  while ((rc = st.step()) == SQLITE_ROW) {
+    std::string what;
+    if (!row(st, what)) {
+      return Status::error(StatusCode::kCorrupt, std::string(table) + " row " + what + ": checksum mismatch");
+    }
+  }
+  return rc == SQLITE_DONE ? Status::ok() : fail(table, rc);
+}
+
 std::uint32_t crc_of(const PlayerRecord& p) {
   return RowChecksum()
       .add_u64(p.id)
@@ -532,6 +550,10 @@ Status Database::error(const char* what, int rc) {
   return Status::error(code, std::move(message));
 }
 
+std::function<Status(const char*, int)> Database::fail_with_sqlite_error() {
+  return [this](const char* what, int rc) { return error(what, rc); };
+}
+
 Status Database::exec(const char* sql, const char* what) {
   const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, nullptr);
   return rc == SQLITE_OK ? Status::ok() : error(what, rc);
@@ -906,18 +928,7 @@ Status Database::check() {
   // Row checksums: SQLite verifies structure, not values.
   const auto scan = [&](const char* sql, const char* table, auto&& verify) -> Status {
     Statement st(db_, sql);
-    if (st.prepare_rc() != SQLITE_OK) {
-      return error(table, st.prepare_rc());
-    }
-    int rc = SQLITE_ROW;
-    while ((rc = st.step()) == SQLITE_ROW) {
-      std::string what;
-      if (!verify(st, what)) {
-        return Status::error(StatusCode::kCorrupt,
-                             std::string(table) + " row " + what + ": checksum mismatch");
-      }
-    }
-    return rc == SQLITE_DONE ? Status::ok() : error(table, rc);
+    return verified_rows(st, table, verify, fail_with_sqlite_error());
   };
   if (Status s = scan(kSelectPlayers, "players",
                       [](const Statement& st, std::string& what) {
@@ -1354,24 +1365,21 @@ Status Database::load_cases(cbr::PlayerId player, std::span<cbr::Case> out, std:
 
 Status Database::for_each_case(const std::function<void(const CaseUpdate&)>& visit) {
   CaseState state;
-  {
-    Statement st(db_, kSelectCases);
-    if (st.prepare_rc() != SQLITE_OK) {
-      return error("read cases", st.prepare_rc());
-    }
-    int rc = SQLITE_ROW;
-    while ((rc = st.step()) == SQLITE_ROW) {
-      CaseUpdate u;
-      if (!read_case(st, u)) {
-        return Status::error(StatusCode::kCorrupt, "cases row (player " + std::to_string(u.value.player) +
-                                                       ", id " + std::to_string(u.value.id) +
-                                                       "): checksum mismatch");
-      }
-      state.upsert(u);
-    }
-    if (rc != SQLITE_DONE) {
-      return error("read cases", rc);
-    }
+  Statement st(db_, kSelectCases);
+  if (Status s = verified_rows(
+          st, "cases",
+          [&](const Statement& row, std::string& what) {
+            CaseUpdate u;
+            if (!read_case(row, u)) {
+              what = "(player " + std::to_string(u.value.player) + ", id " + std::to_string(u.value.id) + ")";
+              return false;
+            }
+            state.upsert(u);
+            return true;
+          },
+          fail_with_sqlite_error());
+      !s.is_ok()) {
+    return s;
   }
   std::int64_t seq = 0;
   if (const int rc = apply_case_log(db_, state, seq); rc == SQLITE_CORRUPT) {
@@ -1392,33 +1400,35 @@ Status Database::for_each_game(cbr::PlayerId player, const std::function<void(co
     return error("read games", st.prepare_rc());
   }
   st.bind(1, static_cast<std::int64_t>(player));
-  int rc = SQLITE_ROW;
-  while ((rc = st.step()) == SQLITE_ROW) {
-    StoredGame g;
-    if (!read_game(st, g)) {
-      return Status::error(StatusCode::kCorrupt, "games row " + std::to_string(g.id) + ": checksum mismatch");
-    }
-    visit(g);
-  }
-  return rc == SQLITE_DONE ? Status::ok() : error("read games", rc);
+  return verified_rows(
+      st, "games",
+      [&](const Statement& row, std::string& what) {
+        StoredGame g;
+        if (!read_game(row, g)) {
+          what = std::to_string(g.id);
+          return false;
+        }
+        visit(g);
+        return true;
+      },
+      fail_with_sqlite_error());
 }
 
 Status Database::players(std::vector<PlayerRecord>& out) {
   out.clear();
   Statement st(db_, kSelectPlayers);
-  if (st.prepare_rc() != SQLITE_OK) {
-    return error("read players", st.prepare_rc());
-  }
-  int rc = SQLITE_ROW;
-  while ((rc = st.step()) == SQLITE_ROW) {
-    PlayerRecord p;
-    if (!read_player(st, p)) {
-      return Status::error(StatusCode::kCorrupt,
-                           "players row " + std::to_string(p.id) + ": checksum mismatch");
-    }
-    out.push_back(p);
-  }
-  return rc == SQLITE_DONE ? Status::ok() : error("read players", rc);
+  return verified_rows(
+      st, "players",
+      [&](const Statement& row, std::string& what) {
+        PlayerRecord p;
+        if (!read_player(row, p)) {
+          what = std::to_string(p.id);
+          return false;
+        }
+        out.push_back(p);
+        return true;
+      },
+      fail_with_sqlite_error());
 }
 
 Status Database::psi_history(GameId game, std::vector<PsiSample>& out) {
@@ -1429,17 +1439,19 @@ Status Database::psi_history(GameId game, std::vector<PsiSample>& out) {
     return error("read PSI history", st.prepare_rc());
   }
   st.bind(1, static_cast<std::int64_t>(game));
-  int rc = SQLITE_ROW;
-  while ((rc = st.step()) == SQLITE_ROW) {
-    GameId g = 0;
-    PsiSample s;
-    if (!read_psi(st, g, s)) {
-      return Status::error(StatusCode::kCorrupt,
-                           "psi_history row of game " + std::to_string(game) + ": checksum mismatch");
-    }
-    out.push_back(s);
-  }
-  return rc == SQLITE_DONE ? Status::ok() : error("read PSI history", rc);
+  return verified_rows(
+      st, "psi_history",
+      [&](const Statement& row, std::string& what) {
+        GameId g = 0;
+        PsiSample s;
+        if (!read_psi(row, g, s)) {
+          what = "of game " + std::to_string(game) + " period " + std::to_string(s.period);
+          return false;
+        }
+        out.push_back(s);
+        return true;
+      },
+      fail_with_sqlite_error());
 }
 
 Status Database::path(GameId game, std::vector<PathSample>& out) {

@@ -152,6 +152,8 @@ class Database {
   Status migrate(OpenReport& report);
   Status mark_running_abandoned(std::uint64_t& n);
   Status error(const char* what, int rc);
+  // error() as a function, for the row readers. Returns it; never fails.
+  std::function<Status(const char*, int)> fail_with_sqlite_error();
   Status begin(const char* what);
   Status commit(const char* what);
   void rollback();
