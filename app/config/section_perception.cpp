@@ -50,6 +50,25 @@ void load_kalman(ConfigSection s, perception::KalmanParams& out) {
   out.initial_speed_sigma = s.number("initial_speed_sigma", out.initial_speed_sigma, 0.01, 10.0);
   out.velocity_damping_per_miss =
       s.number("velocity_damping_per_miss", out.velocity_damping_per_miss, 0.0, 1.0);
+  out.turn_rate_smoothing = s.number("turn_rate_smoothing", out.turn_rate_smoothing, 0.0, 1.0);
+  out.max_turn_rate = s.number("max_turn_rate", out.max_turn_rate, 0.0, 20.0);
+  out.turn_rate_min_speed = s.number("turn_rate_min_speed", out.turn_rate_min_speed, 0.0, 5.0);
+}
+
+void load_gait(ConfigSection s, perception::GaitModelParams& out) {
+  out.enabled = s.boolean("enabled", out.enabled);
+  out.step_length = s.number("step_length", out.step_length, 0.1, 2.0);
+  out.half_width = s.number("half_width", out.half_width, 0.0, 0.5);
+  out.max_half_width = s.number("max_half_width", out.max_half_width, 0.0, 1.0);
+  out.identity_margin = s.number("identity_margin", out.identity_margin, 0.0, 2.0);
+  out.initial_swing_sigma = s.number("initial_swing_sigma", out.initial_swing_sigma, 0.001, 1.0);
+  out.sigma_swing = s.number("sigma_swing", out.sigma_swing, 0.001, 1.0);
+  out.sigma_swing_acceleration =
+      s.number("sigma_swing_acceleration", out.sigma_swing_acceleration, 0.0, 100.0);
+  out.width_smoothing = s.number("width_smoothing", out.width_smoothing, 0.0, 1.0);
+  out.min_pairs = count(s, "min_pairs", out.min_pairs, 1, 1000);
+  out.sigma_measurement_single =
+      s.number("sigma_measurement_single", out.sigma_measurement_single, 0.001, 2.0);
 }
 
 void load_tracker(ConfigSection s, perception::TrackerParams& out) {
@@ -80,6 +99,7 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
     s.error("confirm_max_age", "must not be below confirm_hits (no track could ever be confirmed)");
   }
   load_kalman(s.section("kalman"), out.kalman);
+  load_gait(s.section("gait"), out.gait);
 }
 
 void load_static_map(ConfigSection s, perception::StaticMapParams& out) {

@@ -25,14 +25,28 @@ class ConstantVelocityKalman {
     P_(2, 2) = P_(3, 3) = speed_sigma * speed_sigma;
   }
 
-  // Advances by dt seconds under white-noise acceleration of sigma `sigma_acc` (m/s^2). A dt <= 0 is a
+  // Advances by dt seconds under white-noise acceleration of sigma `sigma_acc` (m/s^2), the velocity
+  // turning at `turn_rate` rad/s meanwhile (0: straight, the constant-velocity model). A dt <= 0 is a
   // no-op.
-  void predict(double dt, double sigma_acc) {
+  void predict(double dt, double sigma_acc, double turn_rate = 0.0) {
     if (!(dt > 0.0)) {
       return;
     }
     Covariance F = Covariance::Identity();
-    F(0, 2) = F(1, 3) = dt;
+    const double wt = turn_rate * dt;
+    if (std::abs(wt) < 1e-6) {
+      F(0, 2) = F(1, 3) = dt;
+    } else {
+      // Velocity rotated by w t during the step; position = its integral.
+      const double c = std::cos(wt);
+      const double s = std::sin(wt);
+      F(0, 2) = F(1, 3) = s / turn_rate;
+      F(0, 3) = -(1.0 - c) / turn_rate;
+      F(1, 2) = (1.0 - c) / turn_rate;
+      F(2, 2) = F(3, 3) = c;
+      F(2, 3) = -s;
+      F(3, 2) = s;
+    }
     const double q = sigma_acc * sigma_acc;
     const double dt2 = dt * dt;
     Covariance Q = Covariance::Zero();

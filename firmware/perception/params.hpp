@@ -65,8 +65,37 @@ struct KalmanParams {
   double sigma_measurement_single = 0.18;   // m, one leg seen: the centre is somewhere around it
   double initial_speed_sigma = 0.8;         // m/s, velocity uncertainty of a new track
   double velocity_damping_per_miss = 0.85;  // coast with a slowing velocity so occluded tracks do not run off
+  // Turning people: the velocity's rate of turn, measured scan to scan and smoothed with this share of
+  // each new value (0 = off: a straight constant-velocity model), turns the prediction. A person walking
+  // round a pillar at 1 m/s turns at about 3 rad/s; a straight model lags by a scan or more there. 0.5 is
+  // recommended (docs/perception.md) but not yet the default, like the noise values above.
+  double turn_rate_smoothing = 0.0;
+  double max_turn_rate = 4.0;        // rad/s, larger measured rates are clipped
+  double turn_rate_min_speed = 0.3;  // m/s: slower, the velocity's direction is noise and the rate decays
 
   bool operator==(const KalmanParams&) const = default;
+};
+
+// The legs as part of each track (LegPairModel): when only one leg is seen (the other behind it, behind a
+// pillar or merged with it), the centre is that leg minus its offset predicted with the gait, instead of the
+// leg itself with a large sigma. See docs/perception.md.
+struct GaitModelParams {
+  bool enabled = false;      // recommended on (figure-eight test); off by default until SimExperiments allows
+  double step_length = 0.6;  // m walked per step (half a gait cycle); people: 0.5-0.75 m
+  double half_width = 0.10;  // m, each leg's initial distance from the body's centre line
+  double max_half_width = 0.20;  // m, the estimate is kept within this (two people's legs are wider)
+  // The one seen leg is taken for A or B only when it is nearer one predicted place than the other by this
+  // share of the legs' half distance; otherwise it is used as the centre with the plain single-leg sigma.
+  double identity_margin = 0.5;
+  double initial_swing_sigma = 0.15;      // m, fore-aft swing uncertainty before the first pair
+  double sigma_swing = 0.03;              // m, fore-aft half distance of two seen legs
+  double sigma_swing_acceleration = 3.0;  // m/s^2, how far the swing may depart from a harmonic motion
+  double width_smoothing = 0.2;  // share of a new pair's lateral half distance taken into the estimate
+  int min_pairs = 3;             // pairs seen before one leg is completed with the model
+  // m, sigma of the centre from one leg and the model (the swing's own variance is added to it).
+  double sigma_measurement_single = 0.05;
+
+  bool operator==(const GaitModelParams&) const = default;
 };
 
 struct TrackerParams {
@@ -95,6 +124,7 @@ struct TrackerParams {
   double heading_min_speed = 0.15;  // m/s: below it the heading is held
   double max_scan_interval = 1.0;   // s: a longer gap between scans resets all tracks
   KalmanParams kalman;
+  GaitModelParams gait;
 
   bool operator==(const TrackerParams&) const = default;
 };

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/core/angles.hpp"
+
 namespace robogame::perception {
 
 namespace {
@@ -129,7 +131,7 @@ ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2
   }
 
   predict_tracks(dt);
-  associate_and_update(scan.stamp);
+  associate_and_update(scan.stamp, dt);
   delete_and_confirm();
   merge_close_tracks();
   birth_tracks(scan.stamp);
@@ -139,16 +141,40 @@ ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2
   return ScanStatus::kOk;
 }
 
+void PersonTracker::update_turn_rate(Track& t, double dt) const {
+  const KalmanParams& kp = params_.tracker.kalman;
+  const core::Vec2 v = t.filter.velocity();
+  if (v.norm() < kp.turn_rate_min_speed || !(dt > 0.0)) {
+    t.turn_rate *= 1.0 - kp.turn_rate_smoothing;
+    t.velocity_angle_valid = false;
+    return;
+  }
+  const double angle = v.angle();
+  if (t.velocity_angle_valid) {
+    const double rate =
+        std::clamp(core::angle_difference(angle, t.velocity_angle) / dt, -kp.max_turn_rate, kp.max_turn_rate);
+    t.turn_rate += kp.turn_rate_smoothing * (rate - t.turn_rate);
+  }
+  t.velocity_angle = angle;
+  t.velocity_angle_valid = true;
+}
+
+double PersonTracker::body_heading(const Track& t) const {
+  const core::Vec2 v = t.filter.velocity();
+  return v.norm() > params_.tracker.heading_min_speed ? v.angle() : t.heading;
+}
+
 void PersonTracker::predict_tracks(double dt) {
   for (Track& t : tracks_) {
     if (t.active) {
-      t.filter.predict(dt, params_.tracker.kalman.sigma_acceleration);
+      t.filter.predict(dt, params_.tracker.kalman.sigma_acceleration, t.turn_rate);
+      t.leg_pair.predict(dt, t.filter.velocity().norm(), params_.tracker.gait);
       ++t.age;
     }
   }
 }
 
-void PersonTracker::associate_and_update(core::TimePoint stamp) {
+void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
   const TrackerParams& tp = params_.tracker;
   // Rows: two leg slots per active track. Columns: the legs, then one "no leg" column per row.
   std::array<std::size_t, kMaxTracks> active{};
@@ -215,6 +241,8 @@ void PersonTracker::associate_and_update(core::TimePoint stamp) {
       ++t.misses;
       t.legs_seen = 0;
       t.filter.damp_velocity(kp.velocity_damping_per_miss);
+      t.turn_rate *= 1.0 - kp.turn_rate_smoothing;
+      t.velocity_angle_valid = false;
       continue;
     }
     bool any_static = false;
@@ -223,13 +251,28 @@ void PersonTracker::associate_and_update(core::TimePoint stamp) {
       leg_owner_[l] = static_cast<int>(active[a]);
       any_static = any_static || leg_static_[l];
     }
+    const GaitModelParams& gp = tp.gait;
+    const double heading = body_heading(t);
     if (n_got == 2) {
-      const core::Vec2 centre =
-          (legs_odom_[static_cast<std::size_t>(got[0])] + legs_odom_[static_cast<std::size_t>(got[1])]) * 0.5;
-      t.filter.update(centre, kp.sigma_measurement_pair);
+      const core::Vec2 leg1 = legs_odom_[static_cast<std::size_t>(got[0])];
+      const core::Vec2 leg2 = legs_odom_[static_cast<std::size_t>(got[1])];
+      t.filter.update((leg1 + leg2) * 0.5, kp.sigma_measurement_pair);
+      (void)t.leg_pair.update_pair(leg1, leg2, heading, gp);
     } else {
-      t.filter.update(legs_odom_[static_cast<std::size_t>(got[0])], kp.sigma_measurement_single);
+      // One leg and the other's predicted place give the centre to within the swing's uncertainty; when
+      // it is not clear which leg was seen, the leg itself with the larger single-leg sigma.
+      const core::Vec2 leg = legs_odom_[static_cast<std::size_t>(got[0])];
+      core::Vec2 centre;
+      if (gp.enabled && t.leg_pair.usable(gp) &&
+          t.leg_pair.centre_from_leg(leg, predicted, heading, gp.identity_margin, centre)) {
+        const double sigma = std::sqrt(gp.sigma_measurement_single * gp.sigma_measurement_single +
+                                       t.leg_pair.swing_variance());
+        t.filter.update(centre, std::min(sigma, kp.sigma_measurement_single));
+      } else {
+        t.filter.update(leg, kp.sigma_measurement_single);
+      }
     }
+    update_turn_rate(t, dt);
     t.misses = 0;
     t.legs_seen = n_got;
     ++t.hits;
@@ -334,6 +377,7 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
     *slot = Track{};
     slot->active = true;
     slot->filter.reset(p, tp.kalman.sigma_measurement_pair, tp.kalman.initial_speed_sigma);
+    slot->leg_pair.reset(tp.gait);
     slot->birth_position = p;
     slot->last_position = p;
     slot->hits = 1;

@@ -17,6 +17,7 @@
 #include "firmware/perception/assignment.hpp"
 #include "firmware/perception/kalman.hpp"
 #include "firmware/perception/leg_detector.hpp"
+#include "firmware/perception/leg_pair.hpp"
 #include "firmware/perception/params.hpp"
 #include "firmware/perception/person.hpp"
 #include "firmware/perception/static_map.hpp"
@@ -78,6 +79,7 @@ class PersonTracker {
     bool confirmed = false;
     std::uint32_t id = 0;  // given at confirmation; 0 while tentative
     ConstantVelocityKalman filter;
+    LegPairModel leg_pair;  // where the two legs are around the centre
     core::Vec2 birth_position;
     core::Vec2 last_position;
     double path_length = 0.0;  // length of the filtered path since birth
@@ -87,13 +89,16 @@ class PersonTracker {
     int misses = 0;
     int legs_seen = 0;
     double heading = 0.0;
+    double turn_rate = 0.0;       // rad/s, smoothed
+    double velocity_angle = 0.0;  // of the filter's velocity after the previous update
+    bool velocity_angle_valid = false;
     bool heading_from_motion = false;
     core::TimePoint stamp{};
     core::TimePoint born{};
   };
 
   void predict_tracks(double dt);
-  void associate_and_update(core::TimePoint stamp);
+  void associate_and_update(core::TimePoint stamp, double dt);
   void delete_and_confirm();
   void merge_close_tracks();
   void birth_tracks(core::TimePoint stamp);
@@ -101,6 +106,8 @@ class PersonTracker {
   void update_player(core::TimePoint stamp);
   void publish();
   int miss_limit(const Track& t) const;
+  double body_heading(const Track& t) const;
+  void update_turn_rate(Track& t, double dt) const;
   bool leg_is_static(std::size_t leg) const;
 
   Params params_;

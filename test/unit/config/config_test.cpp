@@ -126,7 +126,8 @@ TEST(Config, PerceptionSectionIsReadAndChecked) {
   const LoadResult r = load_config_text(
       "[perception]\nlaser_x_m = 0.12\nlaser_heading_deg = 90\n"
       "[perception.tracker]\nconfirm_hits = 5\n"
-      "[perception.tracker.kalman]\nsigma_acceleration = 3\n"
+      "[perception.tracker.kalman]\nsigma_acceleration = 3\nturn_rate_smoothing = 0.5\n"
+      "[perception.tracker.gait]\nenabled = true\nstep_length = 0.7\n"
       "[perception.static_map]\nenabled = false\n",
       "t");
   expect_no_errors(r, "t");
@@ -135,6 +136,9 @@ TEST(Config, PerceptionSectionIsReadAndChecked) {
   EXPECT_NEAR(p.laser_mount.heading, core::kPi / 2, 1e-12);
   EXPECT_EQ(p.tracker.confirm_hits, 5);
   EXPECT_DOUBLE_EQ(p.tracker.kalman.sigma_acceleration, 3.0);
+  EXPECT_DOUBLE_EQ(p.tracker.kalman.turn_rate_smoothing, 0.5);
+  EXPECT_TRUE(p.tracker.gait.enabled);
+  EXPECT_DOUBLE_EQ(p.tracker.gait.step_length, 0.7);
   EXPECT_FALSE(p.static_map.enabled);
   EXPECT_DOUBLE_EQ(p.tracker.gate_base, perception::TrackerParams{}.gate_base);  // untouched: default
 
@@ -146,6 +150,8 @@ TEST(Config, PerceptionSectionIsReadAndChecked) {
                         "perception.static_map.max_score", "static_score"));
   EXPECT_TRUE(has_error(load_config_text("[perception.legs]\niav_mean_min = 2.9\n", "t"),
                         "perception.legs.iav_mean_min", "iav_mean_max"));
+  EXPECT_TRUE(has_error(load_config_text("[perception.tracker.gait]\nstep_length = 0\n", "t"),
+                        "perception.tracker.gait.step_length", ""));
   EXPECT_TRUE(has_error(load_config_text("[perception.tracker.kalman]\nsigma_acc = 3\n", "t"),
                         "perception.tracker.kalman.sigma_acc", ""));
 }

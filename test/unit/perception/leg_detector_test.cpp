@@ -2,11 +2,14 @@
 
 #include <cmath>
 
+#include "app/robogame-sim/world/gait.hpp"
 #include "app/robogame-sim/world/laser_model.hpp"
 #include "app/robogame-sim/world/scene.hpp"
+#include "firmware/core/angles.hpp"
 #include "firmware/perception/assignment.hpp"
 #include "firmware/perception/kalman.hpp"
 #include "firmware/perception/leg_detector.hpp"
+#include "firmware/perception/leg_pair.hpp"
 
 namespace robogame::perception {
 namespace {
@@ -134,6 +137,70 @@ TEST(Kalman, ConvergesToAConstantVelocity) {
   EXPECT_NEAR(kf.velocity().y, -0.5, 0.05);
   EXPECT_LT(kf.position_sigma_max(), 0.05);
   EXPECT_TRUE(std::isinf(kf.update({NAN, 0.0}, 0.05)));
+}
+
+TEST(Kalman, ATurnRateBendsThePredictionOntoACircle) {
+  ConstantVelocityKalman kf;
+  kf.reset({0.0, 0.0}, 0.01, 1.0);
+  for (int i = 1; i <= 50; ++i) {  // walking along +x at 1 m/s
+    kf.predict(0.1, 0.5);
+    kf.update({0.1 * i, 0.0}, 0.01);
+  }
+  const core::Vec2 start = kf.position();
+  const double omega = 2.0;  // rad/s: a circle of radius 0.5 m, counter-clockwise
+  for (int i = 0; i < 10; ++i) {
+    kf.predict(0.1, 0.5, omega);
+  }
+  const double r = 1.0 / omega;
+  EXPECT_NEAR(kf.position().x - start.x, r * std::sin(2.0), 0.03);
+  EXPECT_NEAR(kf.position().y - start.y, r * (1.0 - std::cos(2.0)), 0.03);
+  EXPECT_NEAR(core::angle_difference(kf.velocity().angle(), 2.0), 0.0, 0.03);
+  EXPECT_NEAR(kf.velocity().norm(), 1.0, 0.03);
+}
+
+// A person walking straight at 1 m/s with the simulator's gait: after a few scans with both legs, one
+// seen leg and the model give the centre much better than the leg itself.
+TEST(LegPair, OneLegAndThePredictedOtherGiveTheCentre) {
+  const sim::GaitParams gait;  // the simulated world's gait: 0.6 m per step
+  GaitModelParams p;
+  p.enabled = true;
+  LegPairModel model;
+  model.reset(p);
+  double phase = 0.0;
+  double worst_model = 0.0;
+  double worst_leg = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 0.1 * k;
+    const core::Pose2 body{{t, 0.5}, 0.0};
+    if (k > 0) {
+      phase = sim::advance_gait_phase(gait, phase, 0.1);
+      model.predict(0.1, 1.0, p);
+    }
+    const auto legs = sim::leg_circles(gait, body, 1.0, phase);
+    if (k < 20) {
+      (void)model.update_pair(legs[0].centre, legs[1].centre, 0.0, p);
+      continue;
+    }
+    ASSERT_TRUE(model.usable(p));
+    // Only the right leg is seen from now on; the prediction of the centre is the truth plus 0.05 m.
+    core::Vec2 centre;
+    if (model.centre_from_leg(legs[1].centre, body.position + core::Vec2{0.05, 0.0}, 0.0, 0.5, centre)) {
+      worst_model = std::max(worst_model, core::distance(centre, body.position));
+    } else {
+      ADD_FAILURE() << "no clear choice of leg at t=" << t;
+    }
+    worst_leg = std::max(worst_leg, core::distance(legs[1].centre, body.position));
+  }
+  EXPECT_LT(worst_model, 0.05);
+  EXPECT_GT(worst_leg, 0.15);
+  // Two legs at the same place give no clear choice.
+  core::Vec2 unused;
+  LegPairModel together;
+  together.reset(p);
+  for (int k = 0; k < 3; ++k) {
+    (void)together.update_pair({1.0, 0.0}, {1.0, 0.0}, 0.0, p);
+  }
+  EXPECT_FALSE(together.centre_from_leg({1.0, 0.0}, {1.0, 0.0}, 0.0, 0.5, unused));
 }
 
 }  // namespace
