@@ -47,6 +47,11 @@ core::Twist2 Roamer::step(const core::Pose2& odometry, std::span<const core::Vec
         best_angle = a;
       }
     }
+    if (best_free < params_.clearance_m) {
+      // Boxed in within the laser's view (a corner): turn round, always the same way (a target straight
+      // behind would flip the turn's sign from tick to tick); what lies behind is seen once turned.
+      best_angle = core::kPi - 0.3;
+    }
     new_leg(now, odometry.heading + best_angle);
   }
   const double err = core::angle_difference(target_heading_, odometry.heading);

@@ -477,16 +477,15 @@ int run_play(const Options& o) {
   plan.games = games;
   plan.seed = o.seed;
   plan.max_sim_s = kMaxSessionS;
-  plan.linger_s = recorder ? 1.0 : 0.0;
   Session session(scene, world_params(g), plan, *ctrl);
   std::ostringstream csv;
   csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game\n";
   std::ostringstream games_csv;
-  games_csv << "game,taken_s,returned_s,duration_s,mean_psi_after,cases_after\n";
+  games_csv << "game,id,result,periods,started_s,ended_s,duration_s,mean_psi_after,cases_after\n";
   double next_status = 1.0;
   double next_sample = 0.0;
-  double taken_at = 0.0;
-  int returned = 0;
+  double started_at = 0.0;
+  int ended = 0;
   core::TimePoint last_now{};
   const SessionResult r = session.run([&](const TickView& v) {
     if (recorder) {
@@ -494,15 +493,20 @@ int run_play(const Options& o) {
       last_now = v.in.now;
     }
     const double t = v.world.time_s();
-    if (v.events.ball_taken)
-      taken_at = t;
-    if (v.events.ball_returned) {
-      ++returned;
-      games_csv << returned << ',' << fmt_num(taken_at) << ',' << fmt_num(t) << ',' << fmt_num(t - taken_at)
-                << ',' << fmt_num(cases->mean_psi()) << ',' << cases->size() << '\n';
-      if (!o.quiet) {
-        std::printf("game %d of %d: ball back after %.0f s; database: %zu cases, mean PSI %.2f\n", returned,
-                    games, t - taken_at, cases->size(), cases->mean_psi());
+    for (const game::GameEvent& e : v.out.events) {
+      if (e.kind == game::EventKind::kGameStarted) {
+        started_at = t;
+      } else if (e.kind == game::EventKind::kGameEnded) {
+        // The controller's result, after it applied the game's last period to the case base.
+        ++ended;
+        games_csv << ended << ',' << e.game_id << ',' << game::to_string(e.result) << ',' << e.count << ','
+                  << fmt_num(started_at) << ',' << fmt_num(t) << ',' << fmt_num(t - started_at) << ','
+                  << fmt_num(cases->mean_psi()) << ',' << cases->size() << '\n';
+        if (!o.quiet) {
+          std::printf("game %d of %d: %s after %.0f s and %u period(s); database: %zu cases, mean PSI %.2f\n",
+                      ended, games, game::to_string(e.result), t - started_at, e.count, cases->size(),
+                      cases->mean_psi());
+        }
       }
     }
     if (t >= next_sample) {
@@ -531,6 +535,7 @@ int run_play(const Options& o) {
       .integer("seed", static_cast<long long>(o.seed))
       .integer("games_planned", games)
       .integer("games_done", r.games_done)
+      .integer("games_positive", r.games_positive)
       .integer("learning_rate", o.learning_rate)
       .number("mean_psi", cases->mean_psi())
       .integer("cases", static_cast<long long>(cases->size()))
@@ -541,8 +546,10 @@ int run_play(const Options& o) {
       !write(o.out + "/play_cases.csv", cases_csv(*cases))) {
     return 1;
   }
-  std::printf("summary: %d of %d games completed in %.0f simulated s; database: %zu cases, mean PSI %.2f\n",
-              r.games_done, games, r.sim_s, cases->size(), cases->mean_psi());
+  std::printf(
+      "summary: %d of %d games played in %.0f simulated s (%d with the ball back); database: %zu cases, mean "
+      "PSI %.2f\n",
+      r.games_done, games, r.sim_s, r.games_positive, cases->size(), cases->mean_psi());
   print_speed(r);
   figures(o, "plot_play.py");
   std::printf("figures and data in %s\n", o.out.c_str());

@@ -6,6 +6,10 @@
 namespace robogame::sim {
 namespace {
 
+// A robot standing this near for this long draws a wandering player to it.
+constexpr double kCuriousRange = 3.0;
+constexpr double kCuriousAfterS = 6.0;
+
 double lerp(double a, double b, double s) {
   return a + (b - a) * s;
 }
@@ -132,7 +136,17 @@ void PlayerModel::on_ball_taken(double t) {
   pause_until_ = 0.0;
 }
 
+void PlayerModel::on_game_given_up(double t) {
+  putting_back_ = true;
+  if (phase_ != PlayerPhase::kRetreating) {
+    phase_ = PlayerPhase::kChasing;
+    phase_since_ = t;
+  }
+  pause_until_ = 0.0;
+}
+
 void PlayerModel::on_ball_returned(double t) {
+  putting_back_ = false;
   phase_ = PlayerPhase::kLeaving;
   phase_since_ = t;
   have_waypoint_ = false;
@@ -155,6 +169,18 @@ core::Vec2 PlayerModel::random_point(const Scene& scene) {
     }
   }
   return {scene.width_m / 2, scene.depth_m / 2};
+}
+
+core::Vec2 PlayerModel::clear_point(const PlayerView& view, const Scene& scene, core::Vec2 centre,
+                                    double bearing, double distance) const {
+  for (const double turn :
+       {0.0, 0.3, -0.3, 0.6, -0.6, 0.9, -0.9, 1.2, -1.2, 1.6, -1.6, 2.0, -2.0, 2.6, -2.6}) {
+    const core::Vec2 p = centre + core::unit_vector(bearing + turn) * distance;
+    if (scene.inside(p, view.keep_clear_m) && !scene.collides(p, view.keep_clear_m)) {
+      return p;
+    }
+  }
+  return centre + core::unit_vector(bearing) * distance;
 }
 
 PlayerAction PlayerModel::walk_to(const PlayerView& view, core::Vec2 target, double speed,
@@ -201,17 +227,40 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
         }
       }
       a = walk_to(view, waypoint_, phase_ == PlayerPhase::kLeaving ? 0.7 : 0.4, 0.2);
-      // A player who is not busy with the robot accepts the invitation when it comes close.
-      if (phase_ == PlayerPhase::kWandering && robot_distance < 1.6 && view.t - phase_since_ > 2.0) {
+      // A player who is not busy with the robot accepts the invitation when the robot comes close and
+      // faces them (the robot approaches; the player does not run after a roaming robot). A robot that
+      // stands waiting nearby for a while (perhaps for someone else, or a post it took for a person) makes
+      // the player curious: they go round to its front, where it offers the ball if it is offering.
+      const bool waiting_nearby = view.robot_still && robot_distance < kCuriousRange;
+      if (!waiting_nearby) {
+        robot_still_since_ = -1.0;
+      } else if (robot_still_since_ < 0.0) {
+        robot_still_since_ = view.t;
+      }
+      const bool curious = waiting_nearby && view.t - robot_still_since_ > kCuriousAfterS;
+      if (phase_ == PlayerPhase::kWandering && view.t - phase_since_ > 2.0 &&
+          ((view.robot_offers && robot_distance < 1.6) || curious)) {
         phase_ = PlayerPhase::kTaking;
         phase_since_ = view.t;
+        offered_last_ = view.t;
+        robot_still_since_ = -1.0;
       }
       break;
     }
     case PlayerPhase::kTaking: {
-      a = walk_to(view, view.robot.position, 0.5, hand_distance * 0.8);
+      // To the robot's front, where the cup is offered.
+      const core::Vec2 front =
+          view.robot.position + core::unit_vector(view.robot.heading) * (hand_distance * 0.8);
+      a = walk_to(view, front, 0.5, 0.05);
+      if (robot_distance <= hand_distance) {
+        a.facing = (view.robot.position - view.self.position).angle();
+      }
       a.offer_hand = robot_distance <= hand_distance;
-      if (robot_distance > 3.5) {
+      if (view.robot_offers) {
+        offered_last_ = view.t;
+      }
+      // The robot turned away or left: it was not an invitation after all.
+      if (robot_distance > 3.5 || view.t - offered_last_ > 2.0) {
         phase_ = PlayerPhase::kWandering;
         phase_since_ = view.t;
         have_waypoint_ = false;
@@ -235,6 +284,12 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
     }
     case PlayerPhase::kChasing: {
       const double able_at = taken_at_ + view.avoid_s + parts_.periods_needed * view.evaluation_period_s;
+      if (putting_back_) {
+        // The robot gave up: no more play, the ball goes back.
+        a = walk_to(view, robot_seen, parts_.walking_speed, hand_distance * 0.7);
+        a.offer_hand = robot_distance <= hand_distance;
+        break;
+      }
       const bool able = view.t >= able_at;
       if (view.t >= next_pause_check_) {
         next_pause_check_ = view.t + 1.0;
@@ -254,9 +309,10 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
           standoff_ = hand_distance + rng_.uniform(0.3, 1.4);
           bearing_offset_ = rng_.uniform(-1.2, 1.2);
         }
+        // People do not stand pressed against a wall or a table: the spot is kept clear of them.
         const core::Vec2 from_robot = view.self.position - robot_seen;
-        const double bearing = from_robot.angle() + bearing_offset_;
-        const core::Vec2 target = robot_seen + core::unit_vector(bearing) * standoff_;
+        const core::Vec2 target =
+            clear_point(view, scene, robot_seen, from_robot.angle() + bearing_offset_, standoff_);
         a = walk_to(view, target, parts_.walking_speed, 0.1);
         a.facing = (robot_seen - view.self.position).angle();
         break;

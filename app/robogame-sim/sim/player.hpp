@@ -50,6 +50,9 @@ struct PlayerView {
   bool holding_ball = false;
   double evaluation_period_s = 20.0;  // the game's evaluation period (the scripted skill part counts these)
   double avoid_s = 3.0;               // the robot's first escape after the ball is taken
+  double keep_clear_m = 0.45;         // body centre to walls and furniture where the player chooses to stand
+  bool robot_offers = false;          // the robot faces the player and does not turn away (it invites)
+  bool robot_still = false;           // the robot stands (it waits, for someone or for nothing)
 };
 
 // What the player does on one tick.
@@ -75,6 +78,8 @@ class PlayerModel {
   PlayerAction decide(const PlayerView& view, const Scene& scene, double dt);
   void on_ball_taken(double t);
   void on_ball_returned(double t);
+  // The robot gave the game up while the player holds the ball: the player goes straight to put it back.
+  void on_game_given_up(double t);
 
   PlayerPhase phase() const { return phase_; }
   double reach() const { return parts_.reach_m; }
@@ -84,6 +89,10 @@ class PlayerModel {
  private:
   core::Vec2 delayed_robot(const PlayerView& view);
   core::Vec2 random_point(const Scene& scene);
+  // A point `distance` from `centre` at `bearing` or the nearest bearing to it whose surroundings are clear
+  // by view.keep_clear_m; the wanted point when no bearing is clear.
+  core::Vec2 clear_point(const PlayerView& view, const Scene& scene, core::Vec2 centre, double bearing,
+                         double distance) const;
   PlayerAction walk_to(const PlayerView& view, core::Vec2 target, double speed, double stop_distance) const;
 
   SkillParts parts_;
@@ -93,12 +102,15 @@ class PlayerModel {
   bool have_waypoint_ = false;
   double taken_at_ = 0.0;
   double phase_since_ = 0.0;
+  double offered_last_ = 0.0;  // when the robot last offered the ball while the player went to take it
+  double robot_still_since_ = -1.0;  // since when the robot has stood within reach of curiosity
   double pause_until_ = 0.0;
   double next_pause_check_ = 0.0;
   double sideways_until_ = 0.0;
   double sideways_sign_ = 1.0;
   bool sideways_done_ = false;
   bool stepping_sideways_ = false;
+  bool putting_back_ = false;
   double next_standoff_change_ = 0.0;
   double standoff_ = 1.0;
   double bearing_offset_ = 0.0;

@@ -52,13 +52,17 @@ bool RobotPlant::step(const core::Twist2& command, double dt, const Scene& scene
   twist_.vy += step_v.y;
   twist_.omega = approach(twist_.omega, target.omega, params_.angular_accel * dt);
 
+  // A move is refused when it would overlap a wall, an obstacle or the person and bring the robot nearer
+  // to it than it is: a robot that touches something can still back off (it would otherwise be held for
+  // ever, each small first step of its acceleration ramp still overlapping).
+  const double clearance_now = scene.clearance(pose_.position);
   const core::Pose2 next = integrate(pose_, twist_, dt);
+  const double clearance_next = scene.clearance(next.position);
+  const double to_person = core::distance(next.position, person_disc.centre);
+  const bool hits_person = person_disc.radius > 0.0 && to_person < params_.radius_m + person_disc.radius &&
+                           to_person < core::distance(pose_.position, person_disc.centre);
   bool free = true;
-  const bool hits_person =
-      person_disc.radius > 0.0 &&
-      core::distance(next.position, person_disc.centre) < params_.radius_m + person_disc.radius &&
-      core::distance(next.position, person_disc.centre) < core::distance(pose_.position, person_disc.centre);
-  if (scene.collides(next.position, params_.radius_m) || hits_person) {
+  if ((clearance_next < params_.radius_m && clearance_next < clearance_now) || hits_person) {
     ++counters_.bumps;
     twist_.vx = 0.0;
     twist_.vy = 0.0;

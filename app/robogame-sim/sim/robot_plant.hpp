@@ -1,8 +1,8 @@
 #pragma once
 // The simulated Robotino base: an omni-drive body that follows the commanded body velocity through the
-// drives' acceleration ramps and speed limit, stops at walls and obstacles (a bump is counted), and reports
-// wheel odometry with noise (slip and scale error on the measured velocity, integrated like the real
-// odometry, so it drifts from the truth).
+// drives' acceleration ramps and speed limit, stops at walls, obstacles and the person (a bump is
+// counted), and reports wheel odometry with noise (slip and scale error on the measured velocity,
+// integrated like the real odometry, so it drifts from the truth).
 
 #include <cstdint>
 
@@ -32,8 +32,9 @@ class RobotPlant {
   RobotPlant(const RobotPlantParams& params, const core::Pose2& start, std::uint64_t seed);
 
   // Moves the robot for dt seconds towards the commanded body velocity. A move into a wall, an obstacle or
-  // the disc `person_disc` (centre, radius; radius <= 0 for none) is refused and the velocity zeroed.
-  // Returns true when the robot moved freely; never fails.
+  // the disc `person_disc` (centre, radius; radius <= 0 for none) that brings it nearer is refused and the
+  // velocity zeroed (a robot in contact may move away). Returns true when the robot moved freely; never
+  // fails.
   bool step(const core::Twist2& command, double dt, const Scene& scene, const Circle& person_disc);
 
   const core::Pose2& pose() const { return pose_; }          // truth, world frame

@@ -47,6 +47,22 @@ double World::person_distance() const {
   return core::distance(robot_.pose().position, person_.pose().position);
 }
 
+bool World::robot_offers_ball() const {
+  const core::Pose2 rel = person_in_robot_frame();
+  const double bearing = std::atan2(rel.position.y, rel.position.x);
+  return std::abs(bearing) <= params_.offer_bearing_rad &&
+         std::abs(robot_.twist().omega) <= params_.offer_max_turn_rate &&
+         robot_.twist().linear().norm() <= params_.offer_max_speed;
+}
+
+void World::robot_ended_game() {
+  if (ball_in_cup_) {
+    return;
+  }
+  game_given_up_ = true;
+  player_.on_game_given_up(time_s());
+}
+
 WorldEvents World::step(const core::Twist2& command) {
   WorldEvents ev;
   const double dt = params_.tick_s;
@@ -61,6 +77,9 @@ WorldEvents World::step(const core::Twist2& command) {
   view.holding_ball = !ball_in_cup_;
   view.evaluation_period_s = params_.evaluation_period_s;
   view.avoid_s = params_.avoid_s;
+  view.keep_clear_m = params_.person.body_radius_m + params_.wall_margin_m;
+  view.robot_offers = ball_in_cup_ && robot_offers_ball();
+  view.robot_still = robot_.twist().linear().norm() < 0.05 && std::abs(robot_.twist().omega) < 0.1;
   const PlayerAction action = player_.decide(view, scene_, dt);
 
   robot_.step(command, dt, scene_, person_.disc());
@@ -79,7 +98,7 @@ WorldEvents World::step(const core::Twist2& command) {
 
   // The hand-over: reaching within reach for the dwell time moves the ball.
   const bool within = person_distance() <= params_.robot.radius_m + player_.reach();
-  if (action.offer_hand && within) {
+  if (action.offer_hand && within && (!ball_in_cup_ || robot_offers_ball())) {
     reach_time_ += dt;
   } else {
     reach_time_ = 0.0;
@@ -93,6 +112,8 @@ WorldEvents World::step(const core::Twist2& command) {
     } else {
       ball_in_cup_ = true;
       ev.ball_returned = true;
+      ev.put_back = game_given_up_;
+      game_given_up_ = false;
       player_.on_ball_returned(t);
     }
   }

@@ -4,9 +4,11 @@
 // world then offers what the robot's devices would deliver (a scan every laser period, odometry, the cup
 // switch) as controller Inputs.
 //
-// The ball: while it sits in the cup and the person reaches for it within reach of the robot for
-// hand_over_dwell_s, the person takes it (the cup switch opens); while the person holds it and reaches for
-// the cup within reach for the same time, it is back in the cup (the switch closes).
+// The ball: while it sits in the cup, the robot offers it (faces the person and does not turn away) and the
+// person reaches for it within reach of the robot for hand_over_dwell_s, the person takes it (the cup
+// switch opens); while the person holds it and reaches for the cup within reach for the same time, it is
+// back in the cup (the switch closes). When the robot gives a game up (it lost the player), the session
+// tells the world (robot_ended_game) and the player puts the ball back: that return ends no game.
 
 #include <cstdint>
 #include <vector>
@@ -24,6 +26,17 @@ namespace robogame::sim {
 struct WorldParams {
   double tick_s = 0.02;  // the controller's loop period (50 Hz)
   double hand_over_dwell_s = 0.4;
+  // The robot offers the ball (paper: it invites by approaching the player from the front and waiting):
+  // only while the person is within offer_bearing_rad of the robot's front, the robot turns slower than
+  // offer_max_turn_rate and moves slower than offer_max_speed can the ball be taken. A roaming robot that
+  // drives past or turns away from someone in its path does not offer it (the controller would not start
+  // a game then).
+  double offer_bearing_rad = 0.6;
+  double offer_max_turn_rate = 0.5;  // rad/s
+  double offer_max_speed = 0.2;      // m/s
+  // How far beyond its body the player keeps from walls and furniture where it chooses to stand (a body
+  // pressed against a wall hides its legs from the leg detector, and people do not stand like that).
+  double wall_margin_m = 0.25;
   double evaluation_period_s = 20.0;  // told to the player model (its scripted skill part counts periods)
   double avoid_s = 3.0;
   RobotPlantParams robot;
@@ -33,7 +46,8 @@ struct WorldParams {
 
 struct WorldEvents {
   bool ball_taken = false;     // on this tick
-  bool ball_returned = false;  // on this tick
+  bool ball_returned = false;  // on this tick (a hand-back or a put-back)
+  bool put_back = false;       // the return was a put-back after the robot gave the game up
   bool new_scan = false;
 };
 
@@ -68,6 +82,11 @@ class World {
   void obstacles(std::vector<Circle>& circles) const;
   // Puts the ball in the cup or in the person's hands (experiments starting mid-game). Never fails.
   void set_ball_in_cup(bool in_cup) { ball_in_cup_ = in_cup; }
+  // The robot gave the game up while the person holds the ball: the person goes to put it back, and that
+  // return is reported as a put-back. Does nothing while the ball is in the cup. Never fails.
+  void robot_ended_game();
+  // Whether the robot offers the ball to the person now (see WorldParams::offer_bearing_rad).
+  bool robot_offers_ball() const;
   void place(const core::Pose2& robot, const core::Pose2& person);
 
  private:
@@ -85,6 +104,7 @@ class World {
   core::TimePoint scan_stamp_{};
   bool ball_in_cup_ = true;
   double reach_time_ = 0.0;
+  bool game_given_up_ = false;
 };
 
 }  // namespace robogame::sim

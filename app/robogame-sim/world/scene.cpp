@@ -1,5 +1,7 @@
 #include "app/robogame-sim/world/scene.hpp"
 
+#include <algorithm>
+
 namespace robogame::sim {
 
 bool Scene::collides(core::Vec2 p, double r) const {
@@ -14,6 +16,17 @@ bool Scene::collides(core::Vec2 p, double r) const {
     }
   }
   return false;
+}
+
+double Scene::clearance(core::Vec2 p) const {
+  double c = 1e9;
+  for (const Segment& s : segments) {
+    c = std::min(c, point_segment_distance(p, s));
+  }
+  for (const Circle& k : circles) {
+    c = std::min(c, core::distance(p, k.centre) - k.radius);
+  }
+  return c;
 }
 
 bool Scene::inside(core::Vec2 p, double margin) const {

@@ -22,6 +22,9 @@ struct Scene {
 
   // Whether a disc of radius r at p overlaps a wall or an obstacle. Returns true on overlap.
   bool collides(core::Vec2 p, double r) const;
+  // Distance from p to the nearest wall or obstacle surface (negative inside a circle). Returns it, or a
+  // large number in an empty scene.
+  double clearance(core::Vec2 p) const;
   // Whether p lies inside the room's rectangle with a margin. Returns true inside.
   bool inside(core::Vec2 p, double margin) const;
   // Removes every segment and circle. Never fails.

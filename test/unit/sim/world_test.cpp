@@ -210,6 +210,66 @@ TEST(SimWorld, BallIsTakenWithinReachAndReturnedAtTheCup) {
   EXPECT_GE((returned_tick - taken_tick) * wp.tick_s, 1.5);
 }
 
+// The robot offers the ball only by facing the person and waiting (the paper's Approach): a robot that
+// spins or drives about is never relieved of it; from one that stands, the ball is taken in front of it
+// (a player finds a robot standing with its back to them and goes round to its front).
+TEST(SimWorld, TheBallIsTakenOnlyFromARobotThatOffersIt) {
+  struct Case {
+    const char* name;
+    double heading;
+    core::Twist2 command;
+    bool taken;
+  };
+  const Case cases[] = {{"facing, still", 0.0, {}, true},
+                        {"back turned, still", 3.14159, {}, true},
+                        {"spinning", 0.0, {0.0, 0.0, 1.0}, false},
+                        {"driving a circle", 0.0, {0.3, 0.0, 0.3}, false}};
+  for (const Case& c : cases) {
+    Scene room = default_scene();
+    room.robot_start = {3.0, 3.0, c.heading};
+    room.person_start = {3.55, 3.0, 3.14159};
+    WorldParams wp;
+    World world(room, wp, skilled_parts(), 5);
+    bool taken = false;
+    for (int i = 0; i < 2000 && !taken; ++i) {
+      taken = world.step(c.command).ball_taken;  // the player walks up to the robot and reaches for it
+    }
+    EXPECT_EQ(taken, c.taken) << c.name;
+    if (taken) {
+      const core::Pose2 rel = world.person_in_robot_frame();
+      EXPECT_LE(std::abs(std::atan2(rel.position.y, rel.position.x)), wp.offer_bearing_rad) << c.name;
+    }
+  }
+}
+
+// When the robot gives a game up, the player puts the ball back, and that return says so.
+TEST(SimWorld, APlayerToldTheRobotGaveUpPutsTheBallBack) {
+  Scene room = default_scene();
+  room.robot_start = {3.0, 3.0, 0.0};
+  room.person_start = {3.55, 3.0, 3.14159};
+  WorldParams wp;
+  SkillParts parts = skilled_parts();
+  parts.periods_needed = 100.0;  // would never hand it back in play
+  World world(room, wp, parts, 5);
+  world.robot_ended_game();  // ball in the cup: nothing to put back
+  bool taken = false;
+  for (int i = 0; i < 1000 && !taken; ++i) {
+    taken = world.step({}).ball_taken;
+  }
+  ASSERT_TRUE(taken);
+  for (int i = 0; i < 250; ++i) {
+    ASSERT_FALSE(world.step({}).ball_returned);
+  }
+  world.robot_ended_game();
+  WorldEvents back;
+  for (int i = 0; i < 1500 && !back.ball_returned; ++i) {
+    back = world.step({});
+  }
+  ASSERT_TRUE(back.ball_returned);
+  EXPECT_TRUE(back.put_back);
+  EXPECT_TRUE(world.ball_in_cup());
+}
+
 TEST(SimWorld, TheBallStaysWithAPlayerWhoIsNotYetAble) {
   Scene room = default_scene();
   room.robot_start = {3.0, 3.0, 0.0};

@@ -104,9 +104,8 @@ TEST(SimDb, TwoRunsOnOneFileKeepEveryCommittedGameAndTheCaseBase) {
   ASSERT_EQ(first.exit_code, 0) << first.out;
   EXPECT_EQ(cases_loaded(first.out), 0) << first.out;
   const std::vector<unsigned long long> first_ids = committed_ids(first.out);
-  // The controller's games (the world may count a hand-over the game took as unexpected): at least one,
-  // numbered from 1.
-  ASSERT_FALSE(first_ids.empty()) << first.out;
+  // The controller's two games, numbered from 1.
+  ASSERT_EQ(first_ids.size(), 2U) << first.out;
   EXPECT_TRUE(consecutive_from(first_ids, 1)) << first.out;
   const ProcessRun cases_after_first = run(tool + " --table cases");
   ASSERT_EQ(cases_after_first.exit_code, 0);
@@ -117,7 +116,7 @@ TEST(SimDb, TwoRunsOnOneFileKeepEveryCommittedGameAndTheCaseBase) {
   ASSERT_EQ(second.exit_code, 0) << second.out;
   EXPECT_EQ(cases_loaded(second.out), static_cast<long>(stored_cases)) << second.out;
   const std::vector<unsigned long long> second_ids = committed_ids(second.out);
-  ASSERT_FALSE(second_ids.empty()) << second.out;
+  ASSERT_EQ(second_ids.size(), 2U) << second.out;
   EXPECT_TRUE(consecutive_from(second_ids, first_ids.back() + 1)) << second.out;
 
   const ProcessRun games = run(tool + " --table games");
@@ -127,6 +126,42 @@ TEST(SimDb, TwoRunsOnOneFileKeepEveryCommittedGameAndTheCaseBase) {
   const std::vector<unsigned long long> exported = first_column(games.out);
   EXPECT_EQ(std::set<unsigned long long>(exported.begin(), exported.end()), printed) << games.out;
   EXPECT_EQ(exported.size(), printed.size());
+  fs::remove_all(dir);
+}
+
+std::string read_file(const fs::path& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  std::string text;
+  if (f == nullptr) {
+    return text;
+  }
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), f)) > 0) {
+    text.append(buffer.data(), n);
+  }
+  std::fclose(f);
+  return text;
+}
+
+// A session ends when the controller has applied the last game's result, with or without a store: the
+// same seed leaves the same case base either way (it used to stop at the last hand-over without --db,
+// before the controller had applied that game's last period).
+TEST(SimDb, SameSeedGivesTheSameCaseBaseWithAndWithoutTheStore) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("robogame_sim_same_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string sim = std::string(ROBOGAME_SIM) + " play --quiet --no-figures --games 3 --seed 4";
+  const ProcessRun without = run(sim + " --out " + (dir / "without").string());
+  ASSERT_EQ(without.exit_code, 0) << without.out;
+  const ProcessRun with =
+      run(sim + " --db " + (dir / "games.db").string() + " --out " + (dir / "with").string());
+  ASSERT_EQ(with.exit_code, 0) << with.out;
+  EXPECT_EQ(committed_ids(with.out).size(), 3U) << with.out;
+  const std::string cases_without = read_file(dir / "without" / "play_cases.csv");
+  ASSERT_GT(lines(cases_without).size(), 1U);
+  EXPECT_EQ(read_file(dir / "with" / "play_cases.csv"), cases_without);
+  EXPECT_EQ(read_file(dir / "with" / "play_games.csv"), read_file(dir / "without" / "play_games.csv"));
   fs::remove_all(dir);
 }
 
