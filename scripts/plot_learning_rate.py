@@ -13,7 +13,14 @@ folder = simplot.folder_from_argv()
 table = simplot.read_csv(os.path.join(folder, "learning_rate.csv"))
 ls = [int(r["L"]) for r in table]
 fig, (a1, a2) = simplot.plt.subplots(1, 2, figsize=(11, 4))
-a1.plot(ls, [float(r["sigma"]) for r in table], "o-", label="ours")
+sig = [float(r["sigma"]) for r in table]
+if "sigma_min" in table[0]:
+    lo = [s - float(r["sigma_min"]) for s, r in zip(sig, table)]
+    hi = [float(r["sigma_max"]) - s for s, r in zip(sig, table)]
+    a1.errorbar(ls, sig, yerr=[lo, hi], fmt="o-", capsize=3,
+                label="ours (mean of %s runs, min-max)" % table[0]["runs"])
+else:
+    a1.plot(ls, sig, "o-", label="ours")
 a1.plot(sorted(PAPER), [PAPER[k][1] for k in sorted(PAPER)], "s--", label="paper")
 a1.set_xlabel("learning rate L")
 a1.set_ylabel("sigma of the cases' PSI")

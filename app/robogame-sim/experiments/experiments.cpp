@@ -28,6 +28,8 @@ using CaseStore = cbr::DefaultCaseBase;
 constexpr int kTrainGames = 40;
 constexpr int kAdaptGames = 40;
 constexpr int kScheduleGames = 50;  // section 4.4: 10 + 40
+// Runs per learning rate: one closed-loop run orders neighbouring rates by chance (docs/experiments.md).
+constexpr int kLearningRateSeeds = 5;
 constexpr double kMaxSessionS = 4.0 * 3600.0;
 
 int scaled(const Options& o, int games) {
@@ -208,7 +210,7 @@ int run_train(const Options& o) {
   std::printf("robogame-sim train: seed %llu, player %s, %d games, L = %d, scene %s\n",
               static_cast<unsigned long long>(o.seed), name.c_str(), games, o.learning_rate,
               scene.name.c_str());
-  auto cases = std::make_unique<CaseStore>();
+  auto cases = std::make_unique<CaseStore>(o.controller.cbr);
   MeanPsiTrace trace;
   const TrainResult r =
       play_on(o, scene, preset, games, o.seed, *cases, o.learning_rate, &trace, "train " + name);
@@ -254,7 +256,7 @@ int run_adapt(const Options& o) {
   };
   for (const Run run : {Run{"unskilled_then_skilled", PlayerPreset::kUnskilled, PlayerPreset::kSkilled},
                         Run{"skilled_then_unskilled", PlayerPreset::kSkilled, PlayerPreset::kUnskilled}}) {
-    auto cases = std::make_unique<CaseStore>();
+    auto cases = std::make_unique<CaseStore>(o.controller.cbr);
     MeanPsiTrace trace;
     const TrainResult a = play_on(o, scene, run.first, games, o.seed, *cases, o.learning_rate, &trace,
                                   std::string(run.name) + " (training)");
@@ -300,7 +302,7 @@ int run_trajectories(const Options& o) {
   // trained by an unskilled player, played by an unskilled one.
   for (const Run run : {Run{"skilled_db", PlayerPreset::kSkilled, PlayerPreset::kSideways},
                         Run{"unskilled_db", PlayerPreset::kUnskilled, PlayerPreset::kUnskilled}}) {
-    auto cases = std::make_unique<CaseStore>();
+    auto cases = std::make_unique<CaseStore>(o.controller.cbr);
     play_on(o, scene, run.trainer, games, o.seed, *cases, o.learning_rate, nullptr,
             std::string("train ") + run.name);
     SimGameSettings g;
@@ -348,27 +350,55 @@ int run_learning_rate(const Options& o) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kScheduleGames));
+  const int seeds = o.seeds.value_or(kLearningRateSeeds);
   std::printf(
-      "robogame-sim learning-rate: seed %llu, %d scripted games per L (10 needing 4 periods, then 1)\n",
-      static_cast<unsigned long long>(o.seed), games);
+      "robogame-sim learning-rate: seeds %llu..%llu, %d scripted games per run (a fifth needing 4 periods, "
+      "then 1)\n",
+      static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.seed + seeds - 1), games);
   std::ostringstream table;
-  table << "L,n,sigma\n";
+  table << "L,n,sigma,sigma_min,sigma_max,runs\n";
+  std::ostringstream runs;
+  runs << "L,seed,n,sigma,mean_psi,games,games_positive,periods_negative\n";
   double sim_s = 0.0;
   double cpu_s = 0.0;
   for (const int L : {0, 20, 40, 60, 80, 100}) {
-    auto cases = std::make_unique<CaseStore>();
-    const TrainResult r = play_on(o, scene, PlayerPreset::kSchedule, games, o.seed, *cases, L, nullptr,
-                                  "L = " + std::to_string(L));
-    const double sigma = psi_sigma(*cases);
-    table << L << ',' << r.cases << ',' << fmt_num(sigma) << '\n';
-    if (!write(o.out + "/learning_rate_L" + std::to_string(L) + "_cases.csv", cases_csv(*cases)))
-      return 1;
-    std::printf("L = %3d: n = %4zu, sigma = %.3f, mean PSI %.3f (%d games)\n", L, r.cases, sigma, r.mean_psi,
-                r.session.games_done);
-    sim_s += r.session.sim_s;
-    cpu_s += r.session.cpu_s;
+    double n_sum = 0.0;
+    double sigma_sum = 0.0;
+    double sigma_min = 1.0;
+    double sigma_max = 0.0;
+    for (int k = 0; k < seeds; ++k) {
+      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
+      auto cases = std::make_unique<CaseStore>(o.controller.cbr);
+      const TrainResult r = play_on(o, scene, PlayerPreset::kSchedule, games, seed, *cases, L, nullptr,
+                                    "L = " + std::to_string(L) + ", seed " + std::to_string(seed));
+      const double sigma = psi_sigma(*cases);
+      std::uint32_t negative = 0;
+      for (const ControllerGame& g : r.session.controller_games) {
+        negative += g.periods > 0 ? g.periods - 1 : 0;  // all but the last: it ended the game
+      }
+      runs << L << ',' << seed << ',' << r.cases << ',' << fmt_num(sigma) << ',' << fmt_num(r.mean_psi) << ','
+           << r.session.games_done << ',' << r.session.games_positive << ',' << negative << '\n';
+      n_sum += static_cast<double>(r.cases);
+      sigma_sum += sigma;
+      sigma_min = std::min(sigma_min, sigma);
+      sigma_max = std::max(sigma_max, sigma);
+      // The first seed's cases for figures 11 and 12.
+      if (k == 0 &&
+          !write(o.out + "/learning_rate_L" + std::to_string(L) + "_cases.csv", cases_csv(*cases))) {
+        return 1;
+      }
+      sim_s += r.session.sim_s;
+      cpu_s += r.session.cpu_s;
+    }
+    const double n_mean = n_sum / seeds;
+    const double sigma_mean = sigma_sum / seeds;
+    table << L << ',' << std::lround(n_mean) << ',' << fmt_num(sigma_mean) << ',' << fmt_num(sigma_min) << ','
+          << fmt_num(sigma_max) << ',' << seeds << '\n';
+    std::printf("L = %3d: n = %4.0f, sigma = %.3f (%.3f .. %.3f over %d runs)\n", L, n_mean, sigma_mean,
+                sigma_min, sigma_max, seeds);
   }
-  if (!write(o.out + "/learning_rate.csv", table.str()))
+  if (!write(o.out + "/learning_rate.csv", table.str()) ||
+      !write(o.out + "/learning_rate_runs.csv", runs.str()))
     return 1;
   std::printf("speed: %.0f simulated s in %.2f s of CPU time: %.0fx real time on one core\n", sim_s, cpu_s,
               cpu_s > 0 ? sim_s / cpu_s : 0.0);
@@ -458,7 +488,7 @@ int run_play(const Options& o) {
   std::printf("robogame-sim play: seed %llu, %s player, %d games, L = %d, scene %s\n",
               static_cast<unsigned long long>(o.seed), std::string(preset_name(preset)).c_str(), games,
               o.learning_rate, scene.name.c_str());
-  auto cases = std::make_unique<CaseStore>();
+  auto cases = std::make_unique<CaseStore>(o.controller.cbr);
   SimGameSettings g;
   g.base = o.controller;
   g.learning_rate = o.learning_rate;

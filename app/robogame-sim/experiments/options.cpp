@@ -42,6 +42,7 @@ std::string usage() {
          "  --scene FILE       scene file (default: the built-in lab, as config/scenes/lab.toml)\n"
          "  --player NAME      unskilled, skilled, improving, declining, sideways, schedule\n"
          "  --games N          games to play (each command has its default)\n"
+         "  --seeds N          learning-rate: runs per L from --seed on, averaged (default 5)\n"
          "  --db PATH          play: keep the case base and game history in this SQLite file\n"
          "  --psi X            field: PSI in [0, 1]\n"
          "  --learning-rate L  0..100 (default 40, or the --config file's)\n"
@@ -101,6 +102,15 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
         return std::nullopt;
       }
       o.games = g;
+    } else if (a == "--seeds") {
+      if (!value(v))
+        return std::nullopt;
+      int n = 0;
+      if (!to_int(v, n) || n < 1 || n > 1000) {
+        error = "--seeds: '" + v + "' is not an integer from 1 to 1000";
+        return std::nullopt;
+      }
+      o.seeds = n;
     } else if (a == "--learning-rate") {
       if (!value(v))
         return std::nullopt;

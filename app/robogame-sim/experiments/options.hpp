@@ -17,6 +17,7 @@ struct Options {
   std::uint64_t seed = 1;              // --seed N
   std::string scene;                   // --scene FILE (empty: config/scenes/lab.toml's built-in twin)
   std::optional<int> games;            // --games N (each experiment has its own default)
+  std::optional<int> seeds;            // --seeds N (learning-rate: runs per L, seeds seed .. seed + N - 1)
   std::optional<PlayerPreset> player;  // --player NAME
   std::string db;                      // --db PATH (play)
   double psi = 0.0;                    // --psi X (field)

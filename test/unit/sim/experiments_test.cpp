@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <memory>
+#include <string>
 
 #include "app/robogame-sim/experiments/experiments.hpp"
 #include "firmware/cbr/case_base.hpp"
@@ -29,26 +31,43 @@ TEST(SimExperiments, UnskilledBaseHasLowerMeanPsiThanSkilledBase) {
   EXPECT_LT(u.mean_psi, s.mean_psi);
 }
 
-// Section 4.4 / 5.4: with the scripted schedule (first games need 4 periods, then 1), sigma is 0 at L = 0
-// and grows with L.
+// Section 4.4 / 5.4: with the scripted schedule (the first game needs 4 periods, the rest 1), sigma is 0
+// at L = 0 and grows with L. Summed over two seeds so that no single closed-loop trajectory decides it,
+// and checked where it does not depend on the trajectory at all: at L = 0 every case stays at 0.5, at
+// L = 100 every case is 0, 0.5 or 1 (each update sets it to the outcome; a new case takes the current PSI).
 TEST(SimExperiments, SigmaIsZeroWithoutLearningAndGrowsWithLearningRate) {
+  const int rates[3] = {0, 20, 100};
+  const std::uint64_t seeds[2] = {11, 12};
   double sigma[3] = {};
-  const int rates[3] = {0, 40, 100};
   for (int i = 0; i < 3; ++i) {
-    auto cases = std::make_unique<Cases>();
-    const TrainResult r = train_case_base(default_scene(), PlayerPreset::kSchedule, 4, 11, rates[i], *cases);
-    ASSERT_EQ(r.session.games_done, 4) << "L = " << rates[i];
-    ASSERT_GT(r.cases, 5U);
-    sigma[i] = r.sigma;
-    if (rates[i] == 0) {
+    std::uint32_t negative_periods = 0;
+    for (const std::uint64_t seed : seeds) {
+      auto cases = std::make_unique<Cases>();
+      const TrainResult r =
+          train_case_base(default_scene(), PlayerPreset::kSchedule, 5, seed, rates[i], *cases);
+      ASSERT_EQ(r.session.games_done, 5) << "L = " << rates[i] << ", seed " << seed;
+      ASSERT_GT(r.cases, 5U);
+      for (const ControllerGame& g : r.session.controller_games) {
+        negative_periods += g.periods > 0 ? g.periods - 1 : 0;
+      }
+      sigma[i] += r.sigma;
       for (const cbr::Case& c : cases->cases()) {
-        EXPECT_FLOAT_EQ(c.psi, 0.5F);
+        if (rates[i] == 0) {
+          EXPECT_FLOAT_EQ(c.psi, 0.5F);
+        } else if (rates[i] == 100) {
+          EXPECT_TRUE(c.psi == 0.0F || c.psi == 0.5F || c.psi == 1.0F) << c.psi;
+        }
       }
     }
+    // The schedule's first game failed periods before it succeeded (else there is nothing to spread).
+    EXPECT_GE(negative_periods, 2U) << "L = " << rates[i];
   }
-  EXPECT_EQ(sigma[0], 0.0);
-  EXPECT_GT(sigma[1], 0.05);
-  EXPECT_GT(sigma[2], sigma[1]);
+  const std::string sums = "sigma summed over the seeds: L = 0: " + std::to_string(sigma[0]) +
+                           ", L = 20: " + std::to_string(sigma[1]) + ", L = 100: " + std::to_string(sigma[2]);
+  std::printf("%s\n", sums.c_str());
+  EXPECT_EQ(sigma[0], 0.0) << sums;
+  EXPECT_GT(sigma[1], 0.05) << sums;
+  EXPECT_GT(sigma[2], sigma[1] + 0.1) << sums;
 }
 
 // The whole pipeline is deterministic for a seed.
