@@ -97,6 +97,9 @@ void load_envelope_section(ConfigReader& reader, motion::EnvelopeParams& out) {
       s.number("person_exclusion_radius_m", out.person_exclusion_radius_m, 0.0, 1.0);
   out.laser_half_fov_rad = s.number("laser_half_fov_rad", out.laser_half_fov_rad, 0.2, std::numbers::pi);
   out.unseen_speed = s.number("unseen_speed", out.unseen_speed, 0.0, 2.0);
+  out.memory.enabled = s.boolean("memory_enabled", out.memory.enabled);
+  out.memory.radius_m = s.number("memory_radius_m", out.memory.radius_m, 0.3, 5.0);
+  out.memory.max_age_s = s.number("memory_max_age_s", out.memory.max_age_s, 0.5, 600.0);
   if (out.min_person_distance_m <= out.robot_radius_m) {
     s.error("min_person_distance_m",
             "must be larger than robot_radius_m (it is measured from the robot's centre to the person's)");

@@ -70,6 +70,8 @@ void Controller::update_obstacles(const Inputs& in, const perception::PersonEsti
   // Kept in the robot frame of this scan with the odometry of this moment, so that they stay put in the
   // world while the robot moves until the next scan. A scan whose geometry the table refuses has no
   // usable points (the tracker refuses it too).
+  blind_memory_.on_new_scan(params_.envelope.memory, params_.envelope.laser_half_fov_rad,
+                            obstacles_scan_.span(), obstacles_scan_odometry_, in.odometry, in.now);
   obstacles_scan_odometry_ = in.odometry;
   if (!obstacle_trig_.prepare(*in.new_scan)) {
     obstacles_scan_.clear();
@@ -89,6 +91,7 @@ void Controller::move_obstacles_to(const core::Pose2& odometry) {
     (void)obstacles_robot_.push_back(
         {rel.position.x + c * p.x - s * p.y, rel.position.y + s * p.x + c * p.y});  // same capacity
   }
+  (void)blind_memory_.append_in_robot_frame(odometry, obstacles_robot_);  // room for a full memory
 }
 
 void Controller::step(const Inputs& in, Outputs& out) {

@@ -87,7 +87,9 @@ class Controller {
   core::BeamTrigTable obstacle_trig_;
   core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_scan_;
   core::Pose2 obstacles_scan_odometry_;
-  core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_robot_;
+  // Points of earlier scans now behind the robot, appended to obstacles_robot_ for the envelope.
+  motion::BlindMemory blind_memory_;
+  core::FixedVector<core::Vec2, core::kMaxBeams + motion::BlindMemory::kCapacity> obstacles_robot_;
   core::Twist2 previous_command_;
   core::TimePoint last_now_{};
   bool started_ = false;

@@ -11,6 +11,7 @@
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/laser_scan.hpp"
 #include "firmware/core/pose2.hpp"
+#include "firmware/motion/blind_memory.hpp"
 
 namespace robogame::motion {
 
@@ -26,6 +27,7 @@ struct EnvelopeParams {
   double person_exclusion_radius_m = 0.35;  // laser points this close to the person are the person
   double laser_half_fov_rad = 2.0;          // motion beyond this angle from ahead is blind (URG: 2.09)
   double unseen_speed = 0.3;                // m/s cap for motion in blind directions
+  BlindMemoryParams memory;                 // obstacles kept after they leave the laser's view
 };
 
 // Envelope flags (bit set) telling why a command was reduced.
@@ -40,7 +42,7 @@ enum EnvelopeFlag : std::uint32_t {
 
 struct EnvelopeContext {
   std::optional<core::Vec2> person;       // the person's centre, robot frame
-  std::span<const core::Vec2> obstacles;  // laser points, robot frame, person removed
+  std::span<const core::Vec2> obstacles;  // laser points (and remembered ones), robot frame, person removed
   double max_linear_speed = 0.6;          // the motion limit, for the speed cap near the person
 };
 

@@ -69,6 +69,9 @@ TEST(ConfigGame, ShippedFileStatesTheCodeDefaults) {
   EXPECT_DOUBLE_EQ(c.envelope.person_exclusion_radius_m, d.envelope.person_exclusion_radius_m);
   EXPECT_DOUBLE_EQ(c.envelope.laser_half_fov_rad, d.envelope.laser_half_fov_rad);
   EXPECT_DOUBLE_EQ(c.envelope.unseen_speed, d.envelope.unseen_speed);
+  EXPECT_EQ(c.envelope.memory.enabled, d.envelope.memory.enabled);
+  EXPECT_DOUBLE_EQ(c.envelope.memory.radius_m, d.envelope.memory.radius_m);
+  EXPECT_DOUBLE_EQ(c.envelope.memory.max_age_s, d.envelope.memory.max_age_s);
 
   EXPECT_DOUBLE_EQ(c.roam.speed, d.roam.speed);
   EXPECT_DOUBLE_EQ(c.roam.turn_gain, d.roam.turn_gain);
