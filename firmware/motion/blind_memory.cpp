@@ -48,6 +48,8 @@ void BlindMemory::on_new_scan(const BlindMemoryParams& params, double half_fov_r
 
 bool BlindMemory::append_in_robot_frame(const core::Pose2& odometry,
                                         core::IFixedVector<core::Vec2>& out) const {
+  // One rotation for all points (Pose2::inverse_transform would take a sine and cosine per point, every
+  // tick).
   const double c = std::cos(odometry.heading);
   const double s = std::sin(odometry.heading);
   for (const Remembered& r : points_) {

@@ -5,6 +5,7 @@
 // Fixed capacity, no allocation.
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "firmware/core/fixed_vector.hpp"

@@ -79,12 +79,6 @@ TEST(Config, IntegerWhereNumberExpectedIsAccepted) {
   EXPECT_DOUBLE_EQ(r.config.loop.rate_hz, 100.0);
 }
 
-}  // namespace
-}  // namespace robogame::config
-
-namespace robogame::config {
-namespace {
-
 TEST(Config, LaserSectionIsRead) {
   const LoadResult r = load_config_text(
       "[laser]\ndevice = \"/dev/serial/by-id/urg\"\ncluster = 3\nscan_timeout_s = "
@@ -115,12 +109,6 @@ TEST(Config, EveryDeviceReopensOnTheOneBackoffOfTheDevicesSection) {
   EXPECT_EQ(old.errors[0].key, "laser.backoff_max_s");
   EXPECT_NE(old.errors[0].message.find("[devices] reopen_max_s"), std::string::npos) << old.errors[0].message;
 }
-
-}  // namespace
-}  // namespace robogame::config
-
-namespace robogame::config {
-namespace {
 
 TEST(Config, PerceptionSectionIsReadAndChecked) {
   const LoadResult r = load_config_text(
