@@ -56,20 +56,19 @@ struct LegParams {
 
 struct KalmanParams {
   // m/s^2, white-noise acceleration of a walking person (facts.md: 0.5-1 for straight walking). A person
-  // turning at walking speed (0.3 m radius at 1 m/s) accelerates sideways by 3 m/s^2; 5 with the pair at
-  // 0.05 m and the single leg at 0.20 m follows such turns better and lowers the false positives on real
-  // data (docs/perception.md, tuning table) but changes the game simulation's outcome (SimExperiments),
-  // so it is not the default yet.
-  double sigma_acceleration = 1.5;
-  double sigma_measurement_pair = 0.08;     // m, centre between two legs (legs swing about 0.15 m around it)
-  double sigma_measurement_single = 0.18;   // m, one leg seen: the centre is somewhere around it
+  // turning at walking speed (0.3 m radius at 1 m/s) accelerates sideways by 3 m/s^2: 5 with the pair at
+  // 0.05 m and the single leg at 0.20 m follows such turns and has fewer false positives on the real
+  // recordings than 1.5 / 0.08 / 0.18, for 0.013 m more MOTP there (docs/perception.md, tuning tables).
+  double sigma_acceleration = 5.0;
+  double sigma_measurement_pair = 0.05;     // m, centre between two legs (legs swing about 0.15 m around it)
+  double sigma_measurement_single = 0.20;   // m, one leg seen: the centre is somewhere around it
   double initial_speed_sigma = 0.8;         // m/s, velocity uncertainty of a new track
   double velocity_damping_per_miss = 0.85;  // coast with a slowing velocity so occluded tracks do not run off
   // Turning people: the velocity's rate of turn, measured scan to scan and smoothed with this share of
   // each new value (0 = off: a straight constant-velocity model), turns the prediction. A person walking
-  // round a pillar at 1 m/s turns at about 3 rad/s; a straight model lags by a scan or more there. 0.5 is
-  // recommended (docs/perception.md) but not yet the default, like the noise values above.
-  double turn_rate_smoothing = 0.0;
+  // round a pillar at 1 m/s turns at about 3 rad/s; a straight model lags by a scan or more there and loses
+  // the legs out of the gate (the figure-eight test).
+  double turn_rate_smoothing = 0.5;
   double max_turn_rate = 4.0;        // rad/s, larger measured rates are clipped
   double turn_rate_min_speed = 0.3;  // m/s: slower, the velocity's direction is noise and the rate decays
 
@@ -80,9 +79,9 @@ struct KalmanParams {
 // pillar or merged with it), the centre is that leg minus its offset predicted with the gait, instead of the
 // leg itself with a large sigma. See docs/perception.md.
 struct GaitModelParams {
-  bool enabled = false;      // recommended on (figure-eight test); off by default until SimExperiments allows
-  double step_length = 0.6;  // m walked per step (half a gait cycle); people: 0.5-0.75 m
-  double half_width = 0.10;  // m, each leg's initial distance from the body's centre line
+  bool enabled = true;           // off: one seen leg is used as the centre with the single-leg sigma
+  double step_length = 0.6;      // m walked per step (half a gait cycle); people: 0.5-0.75 m
+  double half_width = 0.10;      // m, each leg's initial distance from the body's centre line
   double max_half_width = 0.20;  // m, the estimate is kept within this (two people's legs are wider)
   // The one seen leg is taken for A or B only when it is nearer one predicted place than the other by this
   // share of the legs' half distance; otherwise it is used as the centre with the plain single-leg sigma.
@@ -137,9 +136,8 @@ struct StaticMapParams {
   double max_static_fraction = 0.5;  // legs with more static returns than this do not birth or confirm
   // Static legs feed only the player, and only while it moves slower than this (m/s): a player who
   // stands long in one place may have been learnt as static, but a walking player passing a post must
-  // not be captured by it (0.3 does that: test WalkingPlayerPassingAPostIsNotCapturedByIt). The default
-  // (no limit) keeps the behaviour the game simulation's experiments were tuned with (docs/perception.md).
-  double player_static_max_speed = 1000.0;
+  // not be captured by it (0.3 does that: test WalkingPlayerPassingAPostIsNotCapturedByIt; 1000 = no limit).
+  double player_static_max_speed = 0.3;
 
   bool operator==(const StaticMapParams&) const = default;
 };

@@ -114,8 +114,8 @@ TEST(Config, PerceptionSectionIsReadAndChecked) {
   const LoadResult r = load_config_text(
       "[perception]\nlaser_x_m = 0.12\nlaser_heading_deg = 90\n"
       "[perception.tracker]\nconfirm_hits = 5\n"
-      "[perception.tracker.kalman]\nsigma_acceleration = 3\nturn_rate_smoothing = 0.5\n"
-      "[perception.tracker.gait]\nenabled = true\nstep_length = 0.7\n"
+      "[perception.tracker.kalman]\nsigma_acceleration = 3\nturn_rate_smoothing = 0.25\n"
+      "[perception.tracker.gait]\nenabled = false\nstep_length = 0.7\n"
       "[perception.static_map]\nenabled = false\n",
       "t");
   expect_no_errors(r, "t");
@@ -124,8 +124,8 @@ TEST(Config, PerceptionSectionIsReadAndChecked) {
   EXPECT_NEAR(p.laser_mount.heading, core::kPi / 2, 1e-12);
   EXPECT_EQ(p.tracker.confirm_hits, 5);
   EXPECT_DOUBLE_EQ(p.tracker.kalman.sigma_acceleration, 3.0);
-  EXPECT_DOUBLE_EQ(p.tracker.kalman.turn_rate_smoothing, 0.5);
-  EXPECT_TRUE(p.tracker.gait.enabled);
+  EXPECT_DOUBLE_EQ(p.tracker.kalman.turn_rate_smoothing, 0.25);
+  EXPECT_FALSE(p.tracker.gait.enabled);
   EXPECT_DOUBLE_EQ(p.tracker.gait.step_length, 0.7);
   EXPECT_FALSE(p.static_map.enabled);
   EXPECT_DOUBLE_EQ(p.tracker.gate_base, perception::TrackerParams{}.gate_base);  // untouched: default

@@ -204,22 +204,6 @@ TEST(TrackerSim, CompensatesRobotMotionFromOdometry) {
   EXPECT_GT(matched, 20);
 }
 
-// The settings docs/perception.md recommends for turning people: the legs as part of each track (one seen
-// leg plus the other's place predicted with the gait gives the centre), a turn rate in the prediction, the
-// Kalman noise of a turning walker and static legs kept off a walking player. Not the defaults yet: with
-// them SimExperiments.SigmaIsZeroWithoutLearningAndGrowsWithLearningRate finds sigma 0 at L = 100 (every
-// stored case then takes part in a positive period; docs/perception.md, Open problems).
-Params turning_settings() {
-  Params p;
-  p.tracker.gait.enabled = true;
-  p.tracker.kalman.turn_rate_smoothing = 0.5;
-  p.tracker.kalman.sigma_acceleration = 5.0;
-  p.tracker.kalman.sigma_measurement_pair = 0.05;
-  p.tracker.kalman.sigma_measurement_single = 0.20;
-  p.static_map.player_static_max_speed = 0.3;
-  return p;
-}
-
 // Counts, for each walker, how often the track id matched to it changes.
 int identity_switches(const std::vector<ScanResult>& results, std::size_t walker, double from) {
   std::uint32_t last = 0;
@@ -241,8 +225,8 @@ int identity_switches(const std::vector<ScanResult>& results, std::size_t walker
 }
 
 // The paths cross with the centres 0.09 m apart at t = 2.5 s: the two tracks must not be merged into one.
-void expect_crossing_keeps_identities(const Params& params) {
-  auto tracker = std::make_unique<PersonTracker>(params);
+TEST(TrackerSim, TwoPeopleCrossingKeepTheirIdentities) {
+  auto tracker = std::make_unique<PersonTracker>();
   std::vector<Walker> walkers(2);
   walkers[0].path = line_walk({2.0, -2.5}, {2.0, 2.5}, 1.0);
   walkers[1].path = line_walk({3.2, 2.5}, {1.0, -2.5}, 1.1);
@@ -258,10 +242,6 @@ void expect_crossing_keeps_identities(const Params& params) {
     }
   }
   EXPECT_GT(both, 25);
-}
-
-TEST(TrackerSim, TwoPeopleCrossingKeepTheirIdentities) {
-  expect_crossing_keeps_identities(Params{});
 }
 
 TEST(TrackerSim, PlayerIsKeptWhileSomeoneWalksBetween) {
@@ -289,9 +269,7 @@ TEST(TrackerSim, PlayerIsKeptWhileSomeoneWalksBetween) {
 }
 
 TEST(TrackerSim, WalkingPlayerPassingAPostIsNotCapturedByIt) {
-  Params params;
-  params.static_map.player_static_max_speed = 0.3;  // not the default yet (docs/perception.md)
-  auto tracker = std::make_unique<PersonTracker>(params);
+  auto tracker = std::make_unique<PersonTracker>();
   std::vector<Walker> walkers(1);
   walkers[0].path = line_walk({1.5, -2.0}, {1.5, 2.5}, 1.0);  // passes 0.1 m from the post's surface
   const auto post = [](sim::Scene& scene) { scene.circles.push_back({{1.78, 0.6}, 0.12}); };
@@ -302,14 +280,11 @@ TEST(TrackerSim, WalkingPlayerPassingAPostIsNotCapturedByIt) {
       << "player at " << tracker->player()->position.x << "," << tracker->player()->position.y;
 }
 
-TEST(TrackerSim, TwoPeopleCrossingKeepTheirIdentitiesWithTheTurningSettings) {
-  expect_crossing_keeps_identities(turning_settings());
-}
-
-// The acceptance test of issue 4, with the turning settings above (with the defaults: position RMS 0.30 m,
-// heading RMS 47 deg, an identity switch at the second pillar).
+// The acceptance test of issue 4, with the defaults. Without the turn rate and the legs model (the straight
+// constant-velocity filter of 1.5 / 0.08 / 0.18): position RMS 0.30 m, heading RMS 47 deg and an identity
+// switch at the second pillar (docs/perception.md).
 TEST(TrackerSim, FigureEightAtOneMetrePerSecondWithOcclusions) {
-  auto tracker = std::make_unique<PersonTracker>(turning_settings());
+  auto tracker = std::make_unique<PersonTracker>();
   // Gerono lemniscate centred 2.2 m ahead, 2.4 m by 1.2 m, walked at 1 m/s by arc length.
   constexpr double kA = 1.2;
   std::vector<double> arc_t;
