@@ -11,8 +11,10 @@
 namespace robogame::test {
 
 // Returns true when the load reported an error on exactly `key` whose message contains `fragment`
-// (an empty fragment matches any message on that key).
-inline bool has_error(const config::LoadResult& result, std::string_view key, std::string_view fragment) {
+// (an empty fragment matches any message on that key). `Result` is any load result with a list of
+// config::ConfigError named `errors` (the service's LoadResult, the rig's RigConfigResult).
+template <typename Result>
+bool has_error(const Result& result, std::string_view key, std::string_view fragment = {}) {
   return std::any_of(result.errors.begin(), result.errors.end(), [&](const config::ConfigError& e) {
     return e.key == key && e.message.find(fragment) != std::string::npos;
   });

@@ -3,18 +3,12 @@
 #include "app/config/config.hpp"
 #include "app/robogame-rig/rig/rig_config.hpp"
 #include "firmware/core/angles.hpp"
+#include "test/support/config_errors.hpp"
 
 namespace robogame::rig {
 namespace {
 
-bool has_error(const RigConfigResult& r, const std::string& key, const std::string& part) {
-  for (const config::ConfigError& e : r.errors) {
-    if (e.key == key && e.message.find(part) != std::string::npos) {
-      return true;
-    }
-  }
-  return false;
-}
+using test::has_error;
 
 TEST(RigConfig, ShippedFileIsValidAndPathsFollowTheDirectory) {
   const RigConfigResult r = load_rig_config(ROBOGAME_SHIPPED_RIG_CONFIG);

@@ -3,18 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "app/config/config.hpp"
+#include "test/support/config_errors.hpp"
 
 namespace robogame::config {
 namespace {
 
-bool has_error(const LoadResult& r, const std::string& key) {
-  for (const ConfigError& e : r.errors) {
-    if (e.key == key) {
-      return true;
-    }
-  }
-  return false;
-}
+using test::has_error;
 
 TEST(StoreSection, DefaultsWhenAbsent) {
   const LoadResult r = load_config_text("", "test");
