@@ -109,7 +109,13 @@ void load_static_map(ConfigSection s, perception::StaticMapParams& out) {
   out.static_score = count(s, "static_score", out.static_score, 1, 255);
   out.max_score = count(s, "max_score", out.max_score, 1, 255);  // a cell's score is one byte
   out.max_static_fraction = s.number("max_static_fraction", out.max_static_fraction, 0.0, 1.0);
-  out.player_static_max_speed = s.number("player_static_max_speed", out.player_static_max_speed, 0.0, 1000.0);
+  out.standing_static_max_speed =
+      s.number("standing_static_max_speed", out.standing_static_max_speed, 0.0, 1000.0);
+  if (s.has("player_static_max_speed")) {
+    (void)s.number("player_static_max_speed", 0.0, -1e300, 1e300);  // read: not reported as unknown too
+    s.error("player_static_max_speed",
+            "renamed standing_static_max_speed: it holds for every confirmed person, not only the player");
+  }
   if (out.max_score < out.static_score) {
     s.error("max_score", "must not be below static_score (no cell could ever become static)");
   }

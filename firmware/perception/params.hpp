@@ -134,10 +134,10 @@ struct StaticMapParams {
   int static_score = 15;             // a cell hit in this many more scans than it was missed is "static"
   int max_score = 60;                // cap, so a removed chair is forgotten after about max_score scans
   double max_static_fraction = 0.5;  // legs with more static returns than this do not birth or confirm
-  // Static legs feed only the player, and only while it moves slower than this (m/s): a player who
-  // stands long in one place may have been learnt as static, but a walking player passing a post must
-  // not be captured by it (0.3 does that: test WalkingPlayerPassingAPostIsNotCapturedByIt; 1000 = no limit).
-  double player_static_max_speed = 0.3;
+  // Static legs feed only confirmed people, and only while they move slower than this (m/s): a person who
+  // stands long in one place may have been learnt as static, but a walking person passing a post must not
+  // be captured by it (test WalkingPlayerPassingAPostIsNotCapturedByIt; 1000 = no limit).
+  double standing_static_max_speed = 0.3;
 
   bool operator==(const StaticMapParams&) const = default;
 };

@@ -195,12 +195,12 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
     const core::Vec2 predicted = t.filter.position();
     const double gate = std::min(tp.gate_max, tp.gate_base + 3.0 * t.filter.position_sigma_max());
     for (std::size_t l = 0; l < n_legs; ++l) {
-      // Static returns feed only the standing player (who may stand still for long while playing): a
-      // tentative track fed by them is how a chair would get confirmed, a confirmed one how it would
-      // stay, and a walking player passing a post would stop at the post.
-      const bool player_standing = t.confirmed && t.id == player_id_ &&
-                                   t.filter.velocity().norm() < params_.static_map.player_static_max_speed;
-      if (leg_static_[l] && !player_standing) {
+      // Static returns feed only confirmed people who stand (the player may stand still for long while
+      // playing, others talk or watch): a tentative track fed by them is how a chair would get confirmed,
+      // and a walking person passing a post would stop at the post.
+      const bool standing_person =
+          t.confirmed && t.filter.velocity().norm() < params_.static_map.standing_static_max_speed;
+      if (leg_static_[l] && !standing_person) {
         continue;
       }
       const double d = core::distance(predicted, legs_odom_[l]);
@@ -412,8 +412,8 @@ void PersonTracker::update_static_map() {
   if (!params_.static_map.enabled) {
     return;
   }
-  // Returns of the player and of walking confirmed people stay out of the model, so that a player who
-  // stands still is not learnt as furniture; everything else (clutter tracks included) goes in.
+  // Returns of confirmed people stay out of the model, so that a person who stands still is not learnt as
+  // furniture; everything else (tentative tracks on clutter included) goes in.
   std::size_t next_leg = 0;
   std::array<std::pair<std::uint16_t, std::uint16_t>, kMaxLegs> excluded{};
   for (std::size_t l = 0; l < legs_.size(); ++l) {
@@ -422,8 +422,7 @@ void PersonTracker::update_static_map() {
       continue;
     }
     const Track& t = tracks_[static_cast<std::size_t>(owner)];
-    if (t.confirmed &&
-        (t.id == player_id_ || t.filter.velocity().norm() > params_.tracker.heading_min_speed)) {
+    if (t.confirmed) {
       excluded[next_leg++] = {legs_[l].first, legs_[l].last};
     }
   }

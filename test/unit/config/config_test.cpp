@@ -130,6 +130,11 @@ TEST(Config, PerceptionSectionIsReadAndChecked) {
   EXPECT_FALSE(p.static_map.enabled);
   EXPECT_DOUBLE_EQ(p.tracker.gate_base, perception::TrackerParams{}.gate_base);  // untouched: default
 
+  const LoadResult renamed =
+      load_config_text("[perception.static_map]\nplayer_static_max_speed = 0.3\n", "t");
+  ASSERT_EQ(renamed.errors.size(), 1U);  // named once, with its new name, not also as unknown
+  EXPECT_TRUE(
+      has_error(renamed, "perception.static_map.player_static_max_speed", "standing_static_max_speed"));
   EXPECT_TRUE(has_error(load_config_text("[perception.tracker]\nconfirm_min_straightness = 1.5\n", "t"),
                         "perception.tracker.confirm_min_straightness", ""));
   EXPECT_TRUE(has_error(load_config_text("[perception.tracker]\ngate_base = 1.0\ngate_max = 0.5\n", "t"),

@@ -46,9 +46,7 @@ void add_clutter(sim::Scene& scene) {
 
 struct Walker {
   std::function<core::Vec2(double)> path;  // position at time t (world frame)
-  // The gait these tests were tuned with: the full 0.22 m swing from 0.8 m/s on (the simulator's person
-  // swings 0.18 m per m/s; with it TracksOnePersonWalkingAcross loses the walker, see docs/simulator.md).
-  sim::WalkingPerson body{sim::GaitParams{.swing_per_speed = 0.275}};
+  sim::WalkingPerson body;  // the simulated world's gait: 0.18 m of swing per m/s, up to 0.22 m
 };
 
 struct ScanResult {
@@ -124,7 +122,9 @@ TEST(TrackerSim, TracksOnePersonWalkingAcross) {
   int matched = 0;
   std::uint32_t id = 0;
   for (const ScanResult& r : results) {
-    if (r.t < 1.5 || r.t > 4.5) {
+    // Walking across the beams one leg often hides the other, so the birth from a pair of legs waits for
+    // the swing to part them: confirmed at 1.8 s.
+    if (r.t < 2.0 || r.t > 4.5) {
       continue;
     }
     const PersonEstimate* e = nearest(r.people, r.truth[0], 0.3);
@@ -153,6 +153,22 @@ TEST(TrackerSim, HoldsHeadingWhileThePersonStandsAndKeepsTheTrack) {
   EXPECT_FALSE(e->heading_from_motion);
   EXPECT_NEAR(core::angle_difference(e->heading, core::kPi / 2), 0.0, 0.4);
   EXPECT_LT(e->velocity.norm(), 0.15);
+}
+
+// Someone other than the player who stands long (watching the game) stays tracked: their returns are kept
+// out of the static model like the player's, and once learnt static they still feed their own track.
+TEST(TrackerSim, ABystanderStandingLongStaysTracked) {
+  auto tracker = std::make_unique<PersonTracker>();
+  std::vector<Walker> walkers(2);
+  walkers[0].path = line_walk({1.8, -1.8}, {1.8, 0.0}, 0.8);  // the player walks up and stands
+  walkers[1].path = line_walk({4.0, -2.0}, {4.0, 0.5}, 1.0);  // a bystander 4 m away walks, then stands 12 s
+  const auto results = run(walkers, 14.5, *tracker, [](sim::Scene&) {});
+  const ScanResult& last = results.back();
+  ASSERT_NE(tracker->player(), nullptr);
+  EXPECT_LT(core::distance(tracker->player()->position, last.truth[0]), 0.3);
+  const PersonEstimate* bystander = nearest(last.people, last.truth[1], 0.3);
+  ASSERT_NE(bystander, nullptr) << "a confirmed person standing for 12 s must stay tracked";
+  EXPECT_FALSE(bystander->is_player);
 }
 
 TEST(TrackerSim, ClutterNeverBecomesAPerson) {
