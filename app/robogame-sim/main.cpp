@@ -6,6 +6,7 @@
 
 #include "app/robogame-sim/experiments/experiments.hpp"
 #include "app/robogame-sim/experiments/options.hpp"
+#include "app/robogame-sim/recorder/recording.hpp"
 
 int main(int argc, char** argv) {
   using namespace robogame::sim;
@@ -40,6 +41,8 @@ int main(int argc, char** argv) {
     return run_learning_rate(*opts);
   if (c == "field")
     return run_field(*opts);
+  if (c == "record")
+    return run_record(opts->out, opts->scenario, opts->seed, opts->duration_s);
   if (c == "all")
     return run_all(*opts);
   std::fprintf(stderr, "robogame-sim: unknown command '%s'\n%s", c.c_str(), usage().c_str());

@@ -36,6 +36,7 @@ std::string usage() {
          "  learning-rate  4.4: 50 scripted games for L = 0, 20, ..., 100\n"
          "  field          figures 3 and 4: the potential field at --psi X\n"
          "  all            every experiment above into one folder\n"
+         "  record         a labelled laser recording (scans.csv, gt.csv, odometry.csv) into --out\n"
          "options:\n"
          "  --out DIR          where data files and figures go (default sim-out)\n"
          "  --seed N           random seed (default 1); every run is the same for a seed\n"
@@ -48,6 +49,8 @@ std::string usage() {
          "  --learning-rate L  0..100 (default 40, or the --config file's)\n"
          "  --config FILE      the game core's parameters from a robogame.toml (default: built-in)\n"
          "  --scale F          experiment sizes times F, 0 < F <= 1 (reduced runs)\n"
+         "  --scenario NAME    record: lab (default), approach, driving, empty\n"
+         "  --duration S       record: seconds recorded (default 60)\n"
          "  --quiet            no live status lines\n"
          "  --no-figures       data files only\n";
 }
@@ -131,6 +134,16 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
         return std::nullopt;
       if (!to_double(v, o.scale) || o.scale <= 0.0 || o.scale > 1.0) {
         error = "--scale: '" + v + "' is not a number in (0, 1]";
+        return std::nullopt;
+      }
+    } else if (a == "--scenario") {
+      if (!value(o.scenario))
+        return std::nullopt;
+    } else if (a == "--duration") {
+      if (!value(v))
+        return std::nullopt;
+      if (!to_double(v, o.duration_s) || o.duration_s <= 0.0 || o.duration_s > 3600.0) {
+        error = "--duration: '" + v + "' is not a number of seconds in (0, 3600]";
         return std::nullopt;
       }
     } else if (a == "--player") {

@@ -26,9 +26,11 @@ struct Options {
   std::string config;  // --config FILE: the game core's parameters from a robogame.toml
   // The game core's parameters: the defaults, or those of --config once apply_config_file() has read it.
   controller::ControllerParams controller;
-  bool quiet = false;       // --quiet: no live status lines
-  bool no_figures = false;  // --no-figures: data files only
-  double scale = 1.0;       // --scale F: experiment sizes times F (tests run reduced experiments)
+  bool quiet = false;            // --quiet: no live status lines
+  bool no_figures = false;       // --no-figures: data files only
+  double scale = 1.0;            // --scale F: experiment sizes times F (tests run reduced experiments)
+  std::string scenario = "lab";  // --scenario NAME (record)
+  double duration_s = 60.0;      // --duration S (record)
 };
 
 // Parses argv. Returns the options, or nullopt with a message in error (unknown option, bad value).

@@ -1,0 +1,61 @@
+#pragma once
+// `robogame-sim record`: a scenario (scenario.hpp) seen by the simulated URG-04LX, written as a labelled
+// recording in the layouts robogame-tool reads (../shared/data/laser/README.md):
+//  - scans.csv: the laser CSV layout, one scan per 0.1 s, t from 0 (no return = inf);
+//  - gt.csv: t,id,x,y, every person's body centre in the laser frame whose centre lies within the laser's
+//    angles and range (occluded or not), t = the scan's t;
+//  - odometry.csv (driving robot only): t,x,y,heading, the laser's pose in the frame of its pose at t = 0
+//    (exact: the simulated robot does not slip), which `robogame-tool track --odometry` reads with the
+//    laser at the base's origin (the tool's default mount).
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+
+#include "app/robogame-sim/recorder/scenario.hpp"
+#include "firmware/core/laser_scan.hpp"
+#include "firmware/core/pose2.hpp"
+
+namespace robogame::sim {
+
+struct RecordingSpec {
+  ScenarioKind scenario = ScenarioKind::kLab;
+  std::uint64_t seed = 1;
+  double duration_s = 60.0;
+};
+
+// One person's label: body centre in the laser frame.
+struct LabelRow {
+  int id = 0;
+  core::Vec2 position;
+};
+
+struct RecordedFrame {
+  double t = 0.0;  // seconds from the first scan
+  const core::LaserScan& scan;
+  core::Pose2 odometry;  // the laser's pose in the frame of its first pose
+  std::span<const LabelRow> labels;
+};
+
+struct RecordingSummary {
+  std::size_t scans = 0;
+  std::size_t labels = 0;
+  std::size_t people = 0;  // distinct label ids
+};
+
+// Runs the scenario and hands every scan with its labels to on_frame. Returns the counts; never fails.
+RecordingSummary run_recording(const RecordingSpec& spec,
+                               const std::function<void(const RecordedFrame&)>& on_frame);
+
+// Writes scans.csv, gt.csv and (driving robot) odometry.csv into dir (created when missing). Returns false
+// with error naming the file when a file cannot be written.
+bool write_recording(const RecordingSpec& spec, const std::string& dir, RecordingSummary& summary,
+                     std::string& error);
+
+// The command: `record --out DIR [--scenario NAME] [--seed N] [--duration S]`, one summary line on stdout.
+// Returns the exit code (0, 1 on a write failure, 2 on an unknown scenario or a bad duration).
+int run_record(const std::string& out_dir, const std::string& scenario, std::uint64_t seed,
+               double duration_s);
+
+}  // namespace robogame::sim

@@ -1,0 +1,459 @@
+#include "app/robogame-sim/recorder/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/robogame-sim/world/laser_model.hpp"
+#include "firmware/core/angles.hpp"
+
+namespace robogame::sim {
+
+namespace {
+
+constexpr double kBodyRadius = 0.25;       // m: what a walker keeps from walls and furniture
+constexpr double kPersonGap = 0.7;         // m between body centres of people not walking together
+constexpr double kRobotGap = 0.65;         // m from the robot's centre (its 0.3 m body and the laser ahead)
+constexpr double kPairHalfSpacing = 0.33;  // m: a pair walks with its centres 0.66 m apart
+constexpr double kAcceleration = 0.8;      // m/s^2
+constexpr double kDeceleration = 1.5;      // m/s^2
+constexpr double kTurnRateSingle = 2.5;    // rad/s
+constexpr double kTurnRatePair = 1.0;      // rad/s: the outer one of a pair must keep up
+constexpr double kArrival = 0.2;           // m from a waypoint counts as there
+constexpr double kGiveUpAfter = 4.0;       // s without 0.3 m of progress
+constexpr double kRobotSpeed = 0.2;        // m/s on the driving robot's circle
+constexpr double kRobotCircleRadius = 0.9;
+// Steering keeps the full gaps; a move is refused only inside this fraction of them (so a walker at a gap
+// can still turn in place, and a pair, steered as one disc, can swing its two bodies round).
+constexpr double kHardFraction = 0.75;
+constexpr double kApproachRange = 6.0;  // m: approachers start and leave beyond the laser's 5.6 m
+
+constexpr std::array<double, 1> kSingleOffsets{0.0};
+constexpr std::array<double, 2> kPairOffsets{kPairHalfSpacing, -kPairHalfSpacing};
+
+double box_distance(core::Vec2 p, core::Vec2 min, core::Vec2 max) {
+  const double dx = std::max({min.x - p.x, 0.0, p.x - max.x});
+  const double dy = std::max({min.y - p.y, 0.0, p.y - max.y});
+  if (dx > 0.0 || dy > 0.0) {
+    return std::hypot(dx, dy);
+  }
+  return -std::min({p.x - min.x, max.x - p.x, p.y - min.y, max.y - p.y});  // inside: negative
+}
+
+// Whether moving from a distance `now` to `next` keeps a limit: beyond it, or at least no closer.
+bool keeps(double next, double now, double limit) {
+  return next >= limit || next >= now - 1e-9;
+}
+
+}  // namespace
+
+std::optional<ScenarioKind> scenario_from_name(std::string_view name) {
+  for (const ScenarioKind k : kAllScenarios) {
+    if (scenario_name(k) == name) {
+      return k;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string_view scenario_name(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::kLab:
+      return "lab";
+    case ScenarioKind::kApproach:
+      return "approach";
+    case ScenarioKind::kDriving:
+      return "driving";
+    case ScenarioKind::kEmpty:
+      return "empty";
+  }
+  return "lab";
+}
+
+ScenarioWorld::ScenarioWorld(ScenarioKind kind, std::uint64_t seed) : kind_(kind), rng_(seed) {
+  if (kind_ == ScenarioKind::kApproach) {
+    build_approach_room();
+    return;
+  }
+  build_lab();
+  if (kind_ == ScenarioKind::kEmpty) {
+    return;
+  }
+  add_wanderer(true);
+  add_wanderer(false);
+  if (rng_.chance(0.5)) {
+    add_wanderer(false);
+  }
+}
+
+void ScenarioWorld::add_walls() {
+  const double w = scene_.width_m;
+  const double d = scene_.depth_m;
+  scene_.segments.push_back({{0, 0}, {w, 0}});
+  scene_.segments.push_back({{w, 0}, {w, d}});
+  scene_.segments.push_back({{w, d}, {0, d}});
+  scene_.segments.push_back({{0, d}, {0, 0}});
+}
+
+void ScenarioWorld::add_chair(core::Vec2 centre) {
+  constexpr double kHalfSeat = 0.21;
+  for (const core::Vec2 corner : {core::Vec2{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+    scene_.circles.push_back({centre + corner * (kHalfSeat - 0.02), 0.02});
+  }
+  footprints_.push_back(
+      {centre - core::Vec2{kHalfSeat, kHalfSeat}, centre + core::Vec2{kHalfSeat, kHalfSeat}});
+}
+
+void ScenarioWorld::add_table(core::Vec2 centre, double length, double width) {
+  const core::Vec2 half{length / 2.0, width / 2.0};
+  const core::Vec2 inset{half.x - 0.05, half.y - 0.05};
+  for (const core::Vec2 corner : {core::Vec2{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+    scene_.circles.push_back({centre + core::Vec2{corner.x * inset.x, corner.y * inset.y}, 0.03});
+  }
+  footprints_.push_back({centre - half, centre + half});
+}
+
+void ScenarioWorld::add_pillar(core::Vec2 centre, double radius) {
+  scene_.circles.push_back({centre, radius});
+  pillars_.push_back({centre, radius});
+}
+
+void ScenarioWorld::add_cupboard(core::Vec2 min, core::Vec2 max) {
+  scene_.segments.push_back({min, {max.x, min.y}});
+  scene_.segments.push_back({{max.x, min.y}, max});
+  scene_.segments.push_back({max, {min.x, max.y}});
+  scene_.segments.push_back({{min.x, max.y}, min});
+  footprints_.push_back({min, max});
+}
+
+void ScenarioWorld::build_lab() {
+  scene_.name = "recording-lab";
+  scene_.width_m = 8.0;
+  scene_.depth_m = 7.0;
+  add_walls();
+  add_table({4.2, 1.6}, 1.2, 0.8);
+  for (const core::Vec2 c :
+       {core::Vec2{3.9, 0.75}, {4.5, 0.75}, {3.9, 2.45}, {4.5, 2.45}, {2.4, 5.6}, {6.3, 4.6}}) {
+    add_chair(c);
+  }
+  add_pillar({3.2, 4.4}, 0.15);
+  add_pillar({5.6, 3.0}, 0.20);
+  add_cupboard({6.9, 6.0}, {8.0, 7.0});
+  if (kind_ == ScenarioKind::kDriving) {
+    circle_centre_ = {2.1, 3.5};
+    robot_ = {circle_centre_ + core::Vec2{0.0, -kRobotCircleRadius}, 0.0};
+  } else {
+    robot_ = {0.8, 3.5, 0.0};
+  }
+}
+
+void ScenarioWorld::build_approach_room() {
+  scene_.name = "recording-approach";
+  scene_.width_m = 8.0;
+  scene_.depth_m = 9.0;
+  add_walls();
+  add_chair({3.0, 8.4});
+  add_chair({5.0, 0.6});
+  add_pillar({6.8, 7.6}, 0.15);
+  robot_ = {0.6, 4.5, 0.0};
+  next_spawn_ = 0.0;
+}
+
+core::Pose2 ScenarioWorld::laser_pose() const {
+  return robot_.compose(LaserParams{}.mount);
+}
+
+std::span<const double> ScenarioWorld::offsets(const Walker& w) const {
+  if (w.pair) {
+    return kPairOffsets;
+  }
+  return kSingleOffsets;
+}
+
+double ScenarioWorld::clearance(core::Vec2 p) const {
+  double c = std::min({p.x, scene_.width_m - p.x, p.y, scene_.depth_m - p.y});
+  for (const Footprint& f : footprints_) {
+    c = std::min(c, box_distance(p, f.min, f.max));
+  }
+  for (const Circle& k : pillars_) {
+    c = std::min(c, core::distance(p, k.centre) - k.radius);
+  }
+  return c;
+}
+
+double ScenarioWorld::reach(const Walker& w) const {
+  return w.pair ? kPairHalfSpacing : 0.0;
+}
+
+bool ScenarioWorld::may_head_to(const Walker& w, core::Vec2 centre) const {
+  const core::Vec2 from = w.pose.position;
+  const double r = reach(w);
+  if (!keeps(clearance(centre), clearance(from), kBodyRadius + r) ||
+      !keeps(core::distance(centre, robot_.position), core::distance(from, robot_.position), kRobotGap + r)) {
+    return false;
+  }
+  for (const Walker& other : walkers_) {
+    if (&other != &w && other.present &&
+        !keeps(core::distance(centre, other.pose.position), core::distance(from, other.pose.position),
+               kPersonGap + r + reach(other))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ScenarioWorld::may_stand_at(const Walker& w, const core::Pose2& pose) const {
+  // Walls and furniture against the walker's centre as one disc (a pair cannot straddle a chair, and can
+  // always swing round in place); the robot and other people against each body.
+  if (!keeps(clearance(pose.position), clearance(w.pose.position),
+             kHardFraction * (kBodyRadius + reach(w)))) {
+    return false;
+  }
+  for (const double o : offsets(w)) {
+    const core::Vec2 body = pose.transform({0.0, o});
+    const core::Vec2 now = w.pose.transform({0.0, o});
+    if (!keeps(core::distance(body, robot_.position), core::distance(now, robot_.position),
+               kHardFraction * kRobotGap)) {
+      return false;
+    }
+    for (const Walker& other : walkers_) {
+      if (&other == &w || !other.present) {
+        continue;
+      }
+      for (const double oo : offsets(other)) {
+        const core::Vec2 q = other.pose.transform({0.0, oo});
+        if (!keeps(core::distance(body, q), core::distance(now, q), kHardFraction * kPersonGap)) {
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+std::optional<core::Vec2> ScenarioWorld::random_waypoint(const Walker& w) {
+  const double margin = 0.45 + (w.pair ? kPairHalfSpacing : 0.0);
+  const core::Vec2 laser = laser_pose().position;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const core::Vec2 p{rng_.uniform(margin, scene_.width_m - margin),
+                       rng_.uniform(margin, scene_.depth_m - margin)};
+    const double from_laser = core::distance(p, laser);
+    if (clearance(p) < margin || from_laser < 1.2 || from_laser > 5.0 ||
+        core::distance(p, w.pose.position) < 1.5) {
+      continue;
+    }
+    // Nobody waits on the driving robot's circle.
+    if (robot_drives() && std::abs(core::distance(p, circle_centre_) - kRobotCircleRadius) < margin + 0.3) {
+      continue;
+    }
+    return p;
+  }
+  return std::nullopt;
+}
+
+void ScenarioWorld::refill_plan(Walker& w) {
+  if (kind_ == ScenarioKind::kApproach) {
+    w.present = false;  // back beyond the laser's range: gone
+    return;
+  }
+  if (!w.pair && rng_.chance(0.3)) {
+    // Walk away first, then head-on at the laser, and stand in front of it.
+    const core::Pose2 laser = laser_pose();
+    const double bearing = laser.heading + rng_.uniform(-0.7, 0.7);
+    const core::Vec2 far = laser.position + core::unit_vector(bearing) * rng_.uniform(3.8, 4.8);
+    const core::Vec2 near = laser.position + core::unit_vector(bearing) * rng_.uniform(1.0, 1.4);
+    if (clearance(far) >= 0.45 && clearance(near) >= 0.45) {
+      w.plan = {{far, 0.0}, {near, rng_.uniform(1.0, 3.0)}};
+      w.preferred_speed = rng_.uniform(0.4, 1.3);
+      return;
+    }
+  }
+  if (const auto p = random_waypoint(w)) {
+    w.plan = {{*p, rng_.chance(0.5) ? rng_.uniform(1.0, 5.0) : 0.0}};
+    w.preferred_speed = w.pair ? rng_.uniform(0.5, 1.0) : rng_.uniform(0.4, 1.3);
+    return;
+  }
+  w.stand_until = time_ + 1.0;
+}
+
+void ScenarioWorld::add_wanderer(bool pair) {
+  Walker w;
+  w.pair = pair;
+  const core::Vec2 laser = laser_pose().position;
+  const double margin = 0.45 + (pair ? kPairHalfSpacing : 0.0);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const core::Vec2 p{rng_.uniform(margin, scene_.width_m - margin),
+                       rng_.uniform(margin, scene_.depth_m - margin)};
+    const double from_laser = core::distance(p, laser);
+    bool free = clearance(p) >= margin && from_laser >= 1.2 && from_laser <= 5.0;
+    for (const Walker& other : walkers_) {
+      free = free && core::distance(p, other.pose.position) >= 1.5;
+    }
+    if (free) {
+      w.pose = {p, rng_.uniform(-core::kPi, core::kPi)};
+      break;
+    }
+  }
+  const std::span<const double> offs = offsets(w);
+  for (std::size_t i = 0; i < offs.size(); ++i) {
+    w.ids[i] = next_id_++;
+    w.bodies[i].set_state(w.pose.transform({0.0, offs[i]}), w.pose.heading, 0.0);
+  }
+  w.last_progress = time_;
+  walkers_.push_back(w);
+}
+
+void ScenarioWorld::spawn_approacher() {
+  const core::Pose2 laser = laser_pose();
+  const double bearing = laser.heading + rng_.uniform(-0.5, 0.5);
+  const core::Vec2 start = laser.position + core::unit_vector(bearing) * kApproachRange;
+  for (const Walker& other : walkers_) {
+    if (other.present && core::distance(other.pose.position, start) < 1.2) {
+      next_spawn_ = time_ + 1.0;  // someone is there: try again in a second
+      return;
+    }
+  }
+  Walker w;
+  w.pose = {start, core::wrap_angle(bearing + core::kPi)};
+  const core::Vec2 near = laser.position + core::unit_vector(bearing) * rng_.uniform(0.9, 1.2);
+  const core::Vec2 away =
+      laser.position + core::unit_vector(bearing + rng_.uniform(-0.1, 0.1)) * kApproachRange;
+  w.plan = {{near, rng_.uniform(1.0, 3.0)}, {away, 0.0}};
+  w.preferred_speed = rng_.uniform(0.5, 1.2);
+  w.ids[0] = next_id_++;
+  w.bodies[0].set_state(start, w.pose.heading, 0.0);
+  w.last_progress = time_;
+  walkers_.push_back(w);
+  next_spawn_ = time_ + rng_.uniform(6.0, 9.0);
+}
+
+void ScenarioWorld::move_walker(Walker& w, double dt) {
+  if (!w.present) {
+    return;
+  }
+  core::Pose2 next = w.pose;
+  if (time_ >= w.stand_until) {
+    if (w.plan.empty()) {
+      refill_plan(w);
+    }
+    if (!w.present) {
+      return;
+    }
+  }
+  double target_speed = 0.0;
+  if (time_ >= w.stand_until && !w.plan.empty()) {
+    const Leg leg = w.plan.front();
+    const core::Vec2 to = leg.target - w.pose.position;
+    const double dist = to.norm();
+    if (dist < kArrival || time_ - w.last_progress > kGiveUpAfter) {
+      if (dist < kArrival) {
+        w.stand_until = time_ + leg.stand_s;
+      }
+      w.plan.erase(w.plan.begin());
+      w.best_distance = 1e9;
+      w.last_progress = time_;
+    } else {
+      if (dist < w.best_distance - 0.3) {
+        w.best_distance = dist;
+        w.last_progress = time_;
+      }
+      // The first heading, alternating around the one to the target, whose next 0.3 and 0.6 m are clear.
+      const double desired = to.angle();
+      std::optional<double> chosen;
+      for (int k = 0; k <= 12 && !chosen; ++k) {
+        const double h = desired + ((k + 1) / 2) * 0.3 * (k % 2 == 1 ? 1.0 : -1.0);
+        bool clear = true;
+        for (const double ahead : {0.3, 0.6}) {
+          const core::Vec2 p = w.pose.position + core::unit_vector(h) * std::min(ahead, dist);
+          clear = clear && may_head_to(w, p);
+        }
+        if (clear) {
+          chosen = h;
+        }
+      }
+      if (chosen) {
+        const double max_turn = (w.pair ? kTurnRatePair : kTurnRateSingle) * dt;
+        next.heading =
+            core::wrap_angle(w.pose.heading + std::clamp(core::angle_difference(*chosen, w.pose.heading),
+                                                         -max_turn, max_turn));
+        const double remaining = core::angle_difference(*chosen, next.heading);
+        target_speed = w.preferred_speed * std::max(0.0, std::cos(remaining));
+        if (leg.stand_s > 0.0) {
+          target_speed = std::min(target_speed, std::sqrt(2.0 * kDeceleration * 0.5 * dist));
+        }
+      }
+    }
+  }
+  w.speed += std::clamp(target_speed - w.speed, -kDeceleration * dt, kAcceleration * dt);
+  next.position = w.pose.position + core::unit_vector(next.heading) * (w.speed * dt);
+  if (!may_stand_at(w, next)) {
+    // Blocked ahead: stop, but keep turning towards the free heading (a pair only if the turn is free).
+    w.speed = 0.0;
+    next.position = w.pose.position;
+    if (!may_stand_at(w, next)) {
+      next = w.pose;
+    }
+  }
+  w.pose = next;
+  const std::span<const double> offs = offsets(w);
+  for (std::size_t i = 0; i < offs.size(); ++i) {
+    const core::Vec2 body = w.pose.transform({0.0, offs[i]});
+    const double body_speed = core::distance(body, w.bodies[i].position()) / dt;
+    w.bodies[i].set_state(body, w.pose.heading, body_speed);
+  }
+}
+
+void ScenarioWorld::move_robot(double dt) {
+  if (!robot_drives()) {
+    return;
+  }
+  // Stops while someone is close ahead, as the real robot's envelope would.
+  for (const Walker& w : walkers_) {
+    for (const double o : offsets(w)) {
+      const core::Vec2 rel = robot_.inverse_transform(w.pose.transform({0.0, o}));
+      if (w.present && rel.x > 0.0 && rel.norm() < 0.9) {
+        return;
+      }
+    }
+  }
+  circle_angle_ += kRobotSpeed / kRobotCircleRadius * dt;
+  robot_ = {
+      circle_centre_ + core::Vec2{std::sin(circle_angle_), -std::cos(circle_angle_)} * kRobotCircleRadius,
+      core::wrap_angle(circle_angle_)};
+}
+
+void ScenarioWorld::step(double dt) {
+  if (kind_ == ScenarioKind::kApproach && time_ >= next_spawn_) {
+    spawn_approacher();
+  }
+  for (Walker& w : walkers_) {
+    move_walker(w, dt);
+  }
+  move_robot(dt);
+  time_ += dt;
+}
+
+void ScenarioWorld::append_legs(std::vector<Circle>& circles) const {
+  for (const Walker& w : walkers_) {
+    if (!w.present) {
+      continue;
+    }
+    for (std::size_t i = 0; i < offsets(w).size(); ++i) {
+      for (const Circle& leg : w.bodies[i].legs()) {
+        circles.push_back(leg);
+      }
+    }
+  }
+}
+
+void ScenarioWorld::append_bodies(std::vector<BodyTruth>& bodies) const {
+  for (const Walker& w : walkers_) {
+    if (!w.present) {
+      continue;
+    }
+    for (std::size_t i = 0; i < offsets(w).size(); ++i) {
+      bodies.push_back({w.ids[i], w.bodies[i].position()});
+    }
+  }
+}
+
+}  // namespace robogame::sim
