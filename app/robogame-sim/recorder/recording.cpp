@@ -48,11 +48,16 @@ RecordingSummary run_recording(const RecordingSpec& spec,
                                const std::function<void(const RecordedFrame&)>& on_frame) {
   Rng seeds(spec.seed);
   ScenarioWorld world(spec.scenario, seeds.fork());
+  return record_world(world, seeds.fork(), spec.duration_s, on_frame);
+}
+
+RecordingSummary record_world(ScenarioWorld& world, std::uint64_t laser_seed, double duration_s,
+                              const std::function<void(const RecordedFrame&)>& on_frame) {
   const LaserParams params;
-  LaserModel laser(params, seeds.fork());
+  LaserModel laser(params, laser_seed);
   auto scan = std::make_unique<core::LaserScan>();
   const core::Pose2 first_laser = world.robot().compose(params.mount);
-  const auto scans = static_cast<std::size_t>(std::llround(spec.duration_s / params.period_s));
+  const auto scans = static_cast<std::size_t>(std::llround(duration_s / params.period_s));
   std::vector<Circle> circles;
   std::vector<BodyTruth> bodies;
   std::vector<LabelRow> labels;

@@ -47,6 +47,9 @@ struct RecordingSummary {
 // Runs the scenario and hands every scan with its labels to on_frame. Returns the counts; never fails.
 RecordingSummary run_recording(const RecordingSpec& spec,
                                const std::function<void(const RecordedFrame&)>& on_frame);
+// The same for a world the caller has set up, its laser noise seeded with laser_seed.
+RecordingSummary record_world(ScenarioWorld& world, std::uint64_t laser_seed, double duration_s,
+                              const std::function<void(const RecordedFrame&)>& on_frame);
 
 // Writes scans.csv, gt.csv and (driving robot) odometry.csv into dir (created when missing). Returns false
 // with error naming the file when a file cannot be written.

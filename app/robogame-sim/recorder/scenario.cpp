@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "app/robogame-sim/world/laser_model.hpp"
 #include "firmware/core/angles.hpp"
@@ -300,6 +301,16 @@ void ScenarioWorld::add_wanderer(bool pair) {
   }
   w.last_progress = time_;
   walkers_.push_back(w);
+}
+
+int ScenarioWorld::add_standing_person(core::Vec2 position, double heading) {
+  Walker w;
+  w.pose = {position, heading};
+  w.stand_until = std::numeric_limits<double>::infinity();
+  w.ids[0] = next_id_++;
+  w.bodies[0].set_state(position, heading, 0.0);
+  walkers_.push_back(w);
+  return w.ids[0];
 }
 
 void ScenarioWorld::spawn_approacher() {

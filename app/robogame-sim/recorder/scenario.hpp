@@ -53,6 +53,10 @@ class ScenarioWorld {
  public:
   ScenarioWorld(ScenarioKind kind, std::uint64_t seed);
 
+  // Adds a person standing at `position` (world frame) facing `heading` for good, with the next id; for
+  // tests that need a person at a known place. Returns the id.
+  int add_standing_person(core::Vec2 position, double heading);
+
   // Advances people and robot by dt seconds (small: 0.02 s). Never fails.
   void step(double dt);
 

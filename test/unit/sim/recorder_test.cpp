@@ -1,0 +1,204 @@
+// robogame-sim record: the recording is the same for a seed, loads with the readers robogame-tool uses,
+// carries its labels in the laser frame, and the person tracker run over the lab matches most of them.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/recordings/clear_mot.hpp"
+#include "app/recordings/recordings.hpp"
+#include "app/robogame-sim/recorder/recording.hpp"
+#include "app/robogame-sim/recorder/scenario.hpp"
+#include "app/robogame-sim/world/laser_model.hpp"
+#include "firmware/perception/tracker.hpp"
+
+namespace robogame::sim {
+namespace {
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A fresh folder under the test's temporary directory. Returns its path.
+std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("recorder-" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+std::filesystem::path record(const std::string& name, const RecordingSpec& spec) {
+  const std::filesystem::path dir = fresh_dir(name);
+  RecordingSummary summary;
+  std::string error;
+  EXPECT_TRUE(write_recording(spec, dir.string(), summary, error)) << error;
+  return dir;
+}
+
+// Every scan of a recording, read as robogame-tool reads it.
+std::vector<recordings::RecordedScan> load_scans(const std::filesystem::path& path) {
+  recordings::RecordingReader reader;
+  std::string error;
+  EXPECT_TRUE(reader.open(path.string(), error)) << error;
+  std::vector<recordings::RecordedScan> scans;
+  auto scan = std::make_unique<recordings::RecordedScan>();
+  while (reader.next(*scan, error)) {
+    scans.push_back(*scan);
+  }
+  EXPECT_EQ(error, "");
+  return scans;
+}
+
+TEST(SimRecorder, TheRecordingIsTheSameForASeed) {
+  const RecordingSpec spec{ScenarioKind::kDriving, 7, 5.0};
+  const auto a = record("same-a", spec);
+  const auto b = record("same-b", spec);
+  const auto c = record("same-c", {ScenarioKind::kDriving, 8, 5.0});
+  for (const char* file : {"scans.csv", "gt.csv", "odometry.csv"}) {
+    EXPECT_FALSE(read_text(a / file).empty()) << file;
+    EXPECT_EQ(read_text(a / file), read_text(b / file)) << file;
+  }
+  EXPECT_NE(read_text(a / "scans.csv"), read_text(c / "scans.csv"));
+}
+
+TEST(SimRecorder, FilesLoadWithTheRecordingReaders) {
+  const auto dir = record("layout", {ScenarioKind::kDriving, 3, 4.0});
+  const std::vector<recordings::RecordedScan> scans = load_scans(dir / "scans.csv");
+  ASSERT_EQ(scans.size(), 40U);
+  const LaserParams urg;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    EXPECT_NEAR(scans[i].t, 0.1 * static_cast<double>(i), 1e-9);
+    EXPECT_EQ(scans[i].scan.count, 682);
+    EXPECT_NEAR(scans[i].scan.angle_min, urg.angle_min, 1e-9);
+    EXPECT_NEAR(scans[i].scan.angle_increment, urg.angle_increment, 1e-9);
+    EXPECT_NEAR(scans[i].scan.range_max, 5.6, 1e-6);
+  }
+  std::vector<recordings::PositionRow> labels;
+  std::string error;
+  ASSERT_TRUE(recordings::load_positions((dir / "gt.csv").string(), labels, error)) << error;
+  EXPECT_FALSE(labels.empty());
+  for (const recordings::PositionRow& l : labels) {
+    EXPECT_LE(std::hypot(l.x, l.y), 5.6);
+  }
+  recordings::OdometryTable odometry;
+  ASSERT_TRUE(odometry.load((dir / "odometry.csv").string(), error)) << error;
+  EXPECT_NEAR(odometry.at(0.0)->position.norm(), 0.0, 1e-9);
+  EXPECT_GT(odometry.at(3.9)->position.norm(), 0.5);  // 0.2 m/s for 3.9 s along the circle
+  // No odometry for a standing robot.
+  EXPECT_FALSE(std::filesystem::exists(record("layout-lab", {ScenarioKind::kLab, 3, 1.0}) / "odometry.csv"));
+}
+
+TEST(SimRecorder, LabelsAreInTheLaserFrame) {
+  ScenarioWorld world(ScenarioKind::kEmpty, 1);
+  const core::Pose2 laser = world.robot().compose(LaserParams{}.mount);
+  const int ahead = world.add_standing_person(laser.transform({2.0, 0.0}), laser.heading + 3.14159);
+  const int left = world.add_standing_person(laser.transform({0.0, 1.5}), laser.heading);
+  const int behind = world.add_standing_person(laser.transform({-1.5, 0.0}), laser.heading);  // out of view
+  std::size_t frames = 0;
+  record_world(world, 1, 1.0, [&](const RecordedFrame& f) {
+    ++frames;
+    ASSERT_EQ(f.labels.size(), 2U);
+    for (const LabelRow& l : f.labels) {
+      EXPECT_NE(l.id, behind);
+      if (l.id == ahead) {
+        EXPECT_NEAR(l.position.x, 2.0, 1e-9);
+        EXPECT_NEAR(l.position.y, 0.0, 1e-9);
+      } else {
+        EXPECT_EQ(l.id, left);
+        EXPECT_NEAR(l.position.x, 0.0, 1e-9);
+        EXPECT_NEAR(l.position.y, 1.5, 1e-9);
+      }
+    }
+    // The legs (0.06 m radius, 0.1 m either side) face the beams around straight ahead at 1.94 m.
+    const std::size_t centre_beam =
+        static_cast<std::size_t>(std::lround(-f.scan.angle_min / f.scan.angle_increment));
+    int near_returns = 0;
+    for (std::size_t i = centre_beam - 12; i <= centre_beam + 12; ++i) {
+      near_returns += f.scan.valid(i) && std::abs(f.scan.ranges[i] - 1.95) < 0.08 ? 1 : 0;
+    }
+    EXPECT_GE(near_returns, 8);
+  });
+  EXPECT_EQ(frames, 10U);
+
+  // From the driving robot a standing person's labels, carried into the odometry frame, stay in one place.
+  ScenarioWorld driving(ScenarioKind::kDriving, 1);
+  const core::Pose2 start = driving.robot().compose(LaserParams{}.mount);
+  const int standing = driving.add_standing_person(start.transform({3.0, 0.5}), 0.0);
+  std::size_t seen = 0;
+  record_world(driving, 1, 10.0, [&](const RecordedFrame& f) {
+    for (const LabelRow& l : f.labels) {
+      if (l.id == standing) {
+        const core::Vec2 in_odometry = f.odometry.transform(l.position);
+        EXPECT_NEAR(in_odometry.x, 3.0, 1e-6);
+        EXPECT_NEAR(in_odometry.y, 0.5, 1e-6);
+        ++seen;
+      }
+    }
+  });
+  EXPECT_GT(seen, 50U);
+}
+
+// Runs the tracker as `robogame-tool track` does and scores it as `score-tracks` does. Returns the scores
+// and the share of scans with a person.
+recordings::ClearMotResult track_and_score(const std::filesystem::path& dir, double& scans_with_person) {
+  const std::vector<recordings::RecordedScan> scans = load_scans(dir / "scans.csv");
+  recordings::OdometryTable odometry;
+  std::string error;
+  const bool has_odometry = std::filesystem::exists(dir / "odometry.csv");
+  if (has_odometry) {
+    EXPECT_TRUE(odometry.load((dir / "odometry.csv").string(), error)) << error;
+  }
+  auto tracker = std::make_unique<perception::PersonTracker>(perception::Params{});
+  std::vector<recordings::PositionRow> tracks;
+  std::vector<double> times;
+  std::size_t with_person = 0;
+  for (const recordings::RecordedScan& s : scans) {
+    const core::Pose2 pose = has_odometry ? odometry.at(s.t).value_or(core::Pose2{}) : core::Pose2{};
+    EXPECT_EQ(tracker->process(s.scan, pose), perception::ScanStatus::kOk);
+    times.push_back(s.t);
+    with_person += tracker->people().empty() ? 0 : 1;
+    for (const perception::PersonEstimate& p : tracker->people()) {
+      const core::Vec2 local = tracker->laser_pose().inverse_transform(p.position);
+      tracks.push_back({s.t, static_cast<long>(p.track_id), local.x, local.y});
+    }
+  }
+  scans_with_person = static_cast<double>(with_person) / static_cast<double>(scans.size());
+  std::vector<recordings::PositionRow> labels;
+  EXPECT_TRUE(recordings::load_positions((dir / "gt.csv").string(), labels, error)) << error;
+  return recordings::score_clear_mot(times, tracks, labels, 0.75);
+}
+
+TEST(SimRecorder, TheTrackerMatchesMostLabelsOfTheLab) {
+  for (const ScenarioKind kind : kAllScenarios) {
+    const auto dir = record(std::string(scenario_name(kind)), {kind, 1, 60.0});
+    double share = 0.0;
+    const recordings::ClearMotResult r = track_and_score(dir, share);
+    std::printf(
+        "%-9s labels %zu matches %zu misses %zu false_positives %zu id_switches %zu motp %.3f m "
+        "mota %.3f, scans with a person %.1f %%\n",
+        std::string(scenario_name(kind)).c_str(), r.labels, r.matches, r.misses, r.false_positives,
+        r.id_switches, r.motp, r.mota, 100.0 * share);
+    if (kind == ScenarioKind::kLab) {
+      // Regression guard, well below the measured values (docs/perception.md, "Synthetic recordings").
+      EXPECT_GT(r.labels, 1000U);
+      EXPECT_GE(static_cast<double>(r.matches), 0.35 * static_cast<double>(r.labels));
+      EXPECT_LT(r.motp, 0.08);
+      EXPECT_LE(r.id_switches, 20U);
+    }
+    if (kind == ScenarioKind::kEmpty) {
+      EXPECT_EQ(r.labels, 0U);
+      EXPECT_LT(share, 0.05);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace robogame::sim
