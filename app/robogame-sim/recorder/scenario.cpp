@@ -79,9 +79,10 @@ ScenarioWorld::ScenarioWorld(ScenarioKind kind, std::uint64_t seed) : kind_(kind
   if (kind_ == ScenarioKind::kEmpty) {
     return;
   }
+  const bool fourth = rng_.chance(0.5);  // 3 or 4 people: a pair and one or two alone
   add_wanderer(true);
   add_wanderer(false);
-  if (rng_.chance(0.5)) {
+  if (fourth) {
     add_wanderer(false);
   }
 }
@@ -242,6 +243,11 @@ std::optional<core::Vec2> ScenarioWorld::random_waypoint(const Walker& w) {
         core::distance(p, w.pose.position) < 1.5) {
       continue;
     }
+    // Nobody walks past the robot within arm's reach on the way (a pair would be pressed against it).
+    const double passes = point_segment_distance(robot_.position, Segment{w.pose.position, p});
+    if (passes < kRobotGap + margin && passes < core::distance(w.pose.position, robot_.position) - 1e-6) {
+      continue;
+    }
     // Nobody waits on the driving robot's circle.
     if (robot_drives() && std::abs(core::distance(p, circle_centre_) - kRobotCircleRadius) < margin + 0.3) {
       continue;
@@ -367,13 +373,14 @@ void ScenarioWorld::move_walker(Walker& w, double dt) {
         w.best_distance = dist;
         w.last_progress = time_;
       }
-      // The first heading, alternating around the one to the target, whose next 0.3 and 0.6 m are clear.
+      // The first heading, alternating around the one to the target, whose next 0.05, 0.3 and 0.6 m are clear
+      // (the first so that a walker at a gap does not pick a heading that grazes it).
       const double desired = to.angle();
       std::optional<double> chosen;
       for (int k = 0; k <= 12 && !chosen; ++k) {
         const double h = desired + ((k + 1) / 2) * 0.3 * (k % 2 == 1 ? 1.0 : -1.0);
         bool clear = true;
-        for (const double ahead : {0.3, 0.6}) {
+        for (const double ahead : {0.05, 0.3, 0.6}) {
           const core::Vec2 p = w.pose.position + core::unit_vector(h) * std::min(ahead, dist);
           clear = clear && may_head_to(w, p);
         }

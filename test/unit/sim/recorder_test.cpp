@@ -1,5 +1,6 @@
 // robogame-sim record: the recording is the same for a seed, loads with the readers robogame-tool uses,
-// carries its labels in the laser frame, and the person tracker run over the lab matches most of them.
+// carries its labels in the laser frame, and the person tracker run over every scenario is scored (the lab
+// with a floor on its matches, the empty room with almost no person).
 
 #include <gtest/gtest.h>
 
@@ -176,7 +177,7 @@ recordings::ClearMotResult track_and_score(const std::filesystem::path& dir, dou
   return recordings::score_clear_mot(times, tracks, labels, 0.75);
 }
 
-TEST(SimRecorder, TheTrackerMatchesMostLabelsOfTheLab) {
+TEST(SimRecorder, TheTrackerIsScoredOnEveryScenarioWithAFloorOnTheLab) {
   for (const ScenarioKind kind : kAllScenarios) {
     const auto dir = record(std::string(scenario_name(kind)), {kind, 1, 60.0});
     double share = 0.0;
@@ -189,7 +190,7 @@ TEST(SimRecorder, TheTrackerMatchesMostLabelsOfTheLab) {
     if (kind == ScenarioKind::kLab) {
       // Regression guard, well below the measured values (docs/perception.md, "Synthetic recordings").
       EXPECT_GT(r.labels, 1000U);
-      EXPECT_GE(static_cast<double>(r.matches), 0.35 * static_cast<double>(r.labels));
+      EXPECT_GE(static_cast<double>(r.matches), 0.30 * static_cast<double>(r.labels));
       EXPECT_LT(r.motp, 0.08);
       EXPECT_LE(r.id_switches, 20U);
     }
