@@ -141,7 +141,7 @@ void ScenarioWorld::build_lab() {
   add_pillar({5.6, 3.0}, 0.20);
   add_cupboard({6.9, 6.0}, {8.0, 7.0});
   if (kind_ == ScenarioKind::kDriving) {
-    circle_centre_ = {2.1, 3.5};
+    circle_centre_ = {2.0, 3.2};  // 0.65 m from the nearer pillar: it hides part of the room briefly each lap
     robot_ = {circle_centre_ + core::Vec2{0.0, -kRobotCircleRadius}, 0.0};
   } else {
     robot_ = {0.8, 3.5, 0.0};
