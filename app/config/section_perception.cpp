@@ -78,6 +78,9 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.pair_max_distance = s.number("pair_max_distance", out.pair_max_distance, 0.05, 3.0);
   out.birth_pair_max_distance = s.number("birth_pair_max_distance", out.birth_pair_max_distance, 0.05, 3.0);
   out.birth_from_single_leg = s.boolean("birth_from_single_leg", out.birth_from_single_leg);
+  out.birth_from_leg_hidden_by_its_pair =
+      s.boolean("birth_from_leg_hidden_by_its_pair", out.birth_from_leg_hidden_by_its_pair);
+  out.hidden_leg_min_width = s.number("hidden_leg_min_width", out.hidden_leg_min_width, 0.0, 1.0);
   out.min_track_separation = s.number("min_track_separation", out.min_track_separation, 0.0, 5.0);
   out.merge_distance = s.number("merge_distance", out.merge_distance, 0.0, 5.0);
   out.merge_max_velocity_difference =
@@ -87,6 +90,8 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.confirm_min_straightness = s.number("confirm_min_straightness", out.confirm_min_straightness, 0.0, 1.0);
   out.confirm_min_speed = s.number("confirm_min_speed", out.confirm_min_speed, 0.0, 5.0);
   out.confirm_max_age = count(s, "confirm_max_age", out.confirm_max_age, 1, 100000);
+  out.confirm_window = count(s, "confirm_window", out.confirm_window, 2,
+                             static_cast<std::int64_t>(perception::kMaxConfirmWindow));
   out.tentative_miss_limit = count(s, "tentative_miss_limit", out.tentative_miss_limit, 0, 1000);
   out.confirmed_miss_limit = count(s, "confirmed_miss_limit", out.confirmed_miss_limit, 0, 1000);
   out.max_position_sigma = s.number("max_position_sigma", out.max_position_sigma, 0.01, 10.0);

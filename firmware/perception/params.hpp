@@ -11,9 +11,10 @@ namespace robogame::perception {
 
 // Compile-time capacities. Overflow policy: a segment, leg or track that does not fit is dropped and counted
 // in TrackerCounters; the scan is still processed with what fits.
-inline constexpr std::size_t kMaxSegments = 256;  // a cluttered 682-beam scan has 60-120 segments
-inline constexpr std::size_t kMaxLegs = 48;       // leg candidates per scan, after splitting merged blobs
-inline constexpr std::size_t kMaxTracks = 16;     // people (tentative and confirmed) tracked at once
+inline constexpr std::size_t kMaxSegments = 256;      // a cluttered 682-beam scan has 60-120 segments
+inline constexpr std::size_t kMaxLegs = 48;           // leg candidates per scan, after splitting merged blobs
+inline constexpr std::size_t kMaxTracks = 16;         // people (tentative and confirmed) tracked at once
+inline constexpr std::size_t kMaxConfirmWindow = 64;  // scans a tentative track remembers for confirmation
 
 struct SegmentationParams {
   // Two consecutive returns belong to one segment when they are closer than
@@ -106,13 +107,22 @@ struct TrackerParams {
   double pair_max_distance = 0.70;  // two legs of one person are at most this far apart (facts: 0.6-1.0)
   double birth_pair_max_distance = 0.60;
   bool birth_from_single_leg = false;  // a lone leg starts a track only when set (more clutter)
+  // A pair in which the near leg hides part of the far one (walking along the beams) may start a track.
+  bool birth_from_leg_hidden_by_its_pair = true;
+  // m, the hidden leg's visible width at least: the corridor recording's one ghost of this kind was born
+  // from a 4-5 cm sliver behind a door frame (0.05-0.07 keep it out, docs/perception.md).
+  double hidden_leg_min_width = 0.06;
   double min_track_separation = 0.45;  // no birth this close to an existing track
   double merge_distance = 0.25;        // two tracks closer than this: the younger one is deleted
   // ... and only when their velocities differ by less than this (m/s): two tracks on one person follow the
   // same legs, two people crossing walk different ways (the crossing test: centres 0.09 m apart).
   double merge_max_velocity_difference = 0.5;
-  int confirm_hits = 8;              // scans with a measurement before a track may be confirmed
-  double confirm_min_travel = 1.00;  // m it must have moved since its birth (clutter does not walk)
+  int confirm_hits = 8;  // scans with a measurement before a track may be confirmed
+  double confirm_min_travel =
+      1.00;  // m it must have moved within the confirmation window (clutter does not walk)
+  // Travel and straightness are measured over the track's latest this many scans with legs (or since its
+  // birth when younger): a track born on someone standing or turning is confirmed once they walk.
+  int confirm_window = 30;
   // Net displacement / path length at confirmation: a track hopping between clutter returns zigzags.
   double confirm_min_straightness = 0.9;
   double confirm_min_speed = 0.30;  // m/s it must be moving at when confirmed

@@ -280,8 +280,7 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
       ++t.static_hits;
     }
     t.stamp = stamp;
-    t.path_length += core::distance(t.filter.position(), t.last_position);
-    t.last_position = t.filter.position();
+    t.recent.add(t.filter.position());
   }
 }
 
@@ -298,10 +297,11 @@ void PersonTracker::delete_and_confirm() {
       ++counters_.deletions;
       continue;
     }
-    const double displacement = core::distance(t.filter.position(), t.birth_position);
+    const auto window = static_cast<std::size_t>(tp.confirm_window);
+    const double displacement = t.recent.travel(window);
     if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits && displacement >= tp.confirm_min_travel &&
         t.filter.velocity().norm() >= tp.confirm_min_speed &&
-        displacement >= tp.confirm_min_straightness * t.path_length &&
+        displacement >= tp.confirm_min_straightness * t.recent.length(window) &&
         static_cast<double>(t.static_hits) <= params_.static_map.max_static_fraction * t.hits) {
       t.confirmed = true;
       t.id = next_id_++;
@@ -344,9 +344,23 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
   const TrackerParams& tp = params_.tracker;
   const std::size_t n_legs = legs_.size();
   // Only free-standing legs start tracks: occluded pieces and halves of split blobs are mostly clutter
-  // (wall pieces behind a door frame, furniture) and are only used to update existing tracks.
-  auto free_leg = [this](std::size_t l) {
-    return leg_owner_[l] < 0 && !leg_static_[l] && !legs_[l].occluded && !legs_[l].from_split;
+  // (wall pieces behind a door frame, furniture) and are only used to update existing tracks. The one
+  // exception is a far leg partly hidden by the near leg right beside it in the scan: someone walking
+  // along the beams (towards the robot, or away) shows their legs like that most of the time.
+  const bool hidden_pairs = tp.birth_from_leg_hidden_by_its_pair;
+  auto free_leg = [this, hidden_pairs](std::size_t l) {
+    return leg_owner_[l] < 0 && !leg_static_[l] && (hidden_pairs || !legs_[l].occluded) &&
+           !legs_[l].from_split;
+  };
+  auto hidden_by = [this, &tp](std::size_t far, std::size_t near) {
+    const LegCandidate& f = legs_[far];
+    const LegCandidate& n = legs_[near];
+    const bool adjacent = n.last + 1 == f.first || f.last + 1 == n.first;
+    return f.occluded && !n.occluded && adjacent && n.position.norm() < f.position.norm() &&
+           f.width >= tp.hidden_leg_min_width;
+  };
+  auto may_pair = [&](std::size_t l, std::size_t m) {
+    return (!legs_[l].occluded && !legs_[m].occluded) || hidden_by(l, m) || hidden_by(m, l);
   };
   auto nearest_free = [&](std::size_t l) {
     int best = -1;
@@ -378,8 +392,7 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
     slot->active = true;
     slot->filter.reset(p, tp.kalman.sigma_measurement_pair, tp.kalman.initial_speed_sigma);
     slot->leg_pair.reset(tp.gait);
-    slot->birth_position = p;
-    slot->last_position = p;
+    slot->recent.reset(p);
     slot->hits = 1;
     slot->stamp = stamp;
     slot->born = stamp;
@@ -390,7 +403,8 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
       continue;
     }
     const int m = nearest_free(l);
-    if (m >= 0 && nearest_free(static_cast<std::size_t>(m)) == static_cast<int>(l)) {
+    if (m >= 0 && nearest_free(static_cast<std::size_t>(m)) == static_cast<int>(l) &&
+        may_pair(l, static_cast<std::size_t>(m))) {
       const core::Vec2 centre = (legs_odom_[l] + legs_odom_[static_cast<std::size_t>(m)]) * 0.5;
       leg_owner_[l] = leg_owner_[static_cast<std::size_t>(m)] = static_cast<int>(kMaxTracks);  // consumed
       if (!near_track(centre)) {

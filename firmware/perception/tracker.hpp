@@ -20,6 +20,7 @@
 #include "firmware/perception/leg_pair.hpp"
 #include "firmware/perception/params.hpp"
 #include "firmware/perception/person.hpp"
+#include "firmware/perception/recent_path.hpp"
 #include "firmware/perception/static_map.hpp"
 
 namespace robogame::perception {
@@ -79,10 +80,8 @@ class PersonTracker {
     bool confirmed = false;
     std::uint32_t id = 0;  // given at confirmation; 0 while tentative
     ConstantVelocityKalman filter;
-    LegPairModel leg_pair;  // where the two legs are around the centre
-    core::Vec2 birth_position;
-    core::Vec2 last_position;
-    double path_length = 0.0;  // length of the filtered path since birth
+    LegPairModel leg_pair;                 // where the two legs are around the centre
+    RecentPath<kMaxConfirmWindow> recent;  // filtered positions of the latest scans with legs
     int hits = 0;
     int static_hits = 0;
     int age = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "app/robogame-sim/world/gait.hpp"
@@ -169,6 +170,72 @@ TEST(TrackerSim, ABystanderStandingLongStaysTracked) {
   const PersonEstimate* bystander = nearest(last.people, last.truth[1], 0.3);
   ASSERT_NE(bystander, nullptr) << "a confirmed person standing for 12 s must stay tracked";
   EXPECT_FALSE(bystander->is_player);
+}
+
+// The time (s) from which `walker` is tracked in every scan to the end of the run, or -1 if never.
+double tracked_from(const std::vector<ScanResult>& results, std::size_t walker) {
+  double from = -1.0;
+  for (const ScanResult& r : results) {
+    const bool seen = nearest(r.people, r.truth[walker], 0.3) != nullptr;
+    if (!seen) {
+      from = -1.0;
+    } else if (from < 0.0) {
+      from = r.t;
+    }
+  }
+  return from;
+}
+
+// tracked_from for one walker on `path` in the empty room, tracked with `params`.
+double walker_tracked_from(const Params& params, std::function<core::Vec2(double)> path, double duration) {
+  auto tracker = std::make_unique<PersonTracker>(params);
+  std::vector<Walker> walkers(1);
+  walkers[0].path = std::move(path);
+  return tracked_from(run(walkers, duration, *tracker, [](sim::Scene&) {}), 0);
+}
+
+// Someone who first mills about on the spot (a track is born on their legs and gathers a crooked path)
+// is confirmed soon after they walk off: confirmation looks at the latest scans, not at the whole path
+// since the track's birth, which stays crooked until the track is dropped for its age and born again.
+TEST(TrackerSim, APersonWhoMilledAboutIsConfirmedSoonAfterWalkingOff) {
+  const auto milling_then_walking = [](double t) {
+    const core::Vec2 centre{2.5, -1.5};
+    if (t < 3.0) {  // a circle of 0.3 m radius at 0.6 m/s
+      const double a = 2.0 * t;
+      return centre + core::Vec2{0.3 * std::cos(a), 0.3 * std::sin(a)};
+    }
+    const core::Vec2 off = centre + core::Vec2{0.3 * std::cos(6.0), 0.3 * std::sin(6.0)};
+    return off + core::Vec2{0.0, std::min(t - 3.0, 4.0)};  // then north at 1 m/s
+  };
+  const auto tracked_from_start = [&](int window) {
+    Params params;
+    params.tracker.confirm_window = window;
+    return walker_tracked_from(params, milling_then_walking, 7.5);
+  };
+  const double recent = tracked_from_start(Params{}.tracker.confirm_window);
+  const double since_birth = tracked_from_start(static_cast<int>(kMaxConfirmWindow));
+  std::printf("milled about for 3 s, then walked: tracked from %.1f s (%.1f s counting since birth)\n",
+              recent, since_birth);
+  EXPECT_GT(recent, 3.0);
+  EXPECT_LT(recent, 5.5);
+  EXPECT_TRUE(since_birth < 0.0 || since_birth > recent + 0.5) << "since birth: " << since_birth;
+}
+
+// Walking across the beams the legs are one behind the other: the near one hides part of the far one most
+// of the time. Such a pair starts a track, so the walker is confirmed about half a second sooner.
+TEST(TrackerSim, APairWithOneLegHiddenByTheOtherStartsATrack) {
+  const auto tracked_from_start = [](bool hidden_pairs) {
+    Params params;
+    params.tracker.birth_from_leg_hidden_by_its_pair = hidden_pairs;
+    return walker_tracked_from(params, line_walk({3.5, -2.5}, {3.5, 2.5}, 0.8), 6.0);
+  };
+  const double with_hidden = tracked_from_start(true);
+  const double without = tracked_from_start(false);
+  std::printf("walking across at 3.5 m: tracked from %.1f s (%.1f s without births from hidden pairs)\n",
+              with_hidden, without);
+  EXPECT_GT(with_hidden, 0.0);
+  EXPECT_LT(with_hidden, 1.9);
+  EXPECT_GT(without, with_hidden + 0.25);
 }
 
 TEST(TrackerSim, ClutterNeverBecomesAPerson) {

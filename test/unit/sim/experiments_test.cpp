@@ -16,19 +16,29 @@ namespace {
 using Cases = cbr::CaseBaseStorage<4096>;
 
 // Section 4.1 / 5.1: a base trained by an unskilled player has a lower mean PSI than one trained by a
-// skilled player (paper: 0.25 and 0.74).
+// skilled player (paper: 0.25 and 0.74). Averaged over two seeds, like the learning-rate test below: one
+// reduced closed-loop run of two games spreads over 0.15-0.40 from seed to seed (unskilled, seeds 1-6).
 TEST(SimExperiments, UnskilledBaseHasLowerMeanPsiThanSkilledBase) {
-  auto unskilled = std::make_unique<Cases>();
-  auto skilled = std::make_unique<Cases>();
-  const TrainResult u = train_case_base(default_scene(), PlayerPreset::kUnskilled, 2, 3, 40, *unskilled);
-  const TrainResult s = train_case_base(default_scene(), PlayerPreset::kSkilled, 3, 3, 40, *skilled);
-  ASSERT_EQ(u.session.games_done, 2);
-  ASSERT_EQ(s.session.games_done, 3);
-  ASSERT_GT(u.cases, 0U);
-  ASSERT_GT(s.cases, 0U);
-  EXPECT_LT(u.mean_psi, 0.4);
-  EXPECT_GT(s.mean_psi, 0.6);
-  EXPECT_LT(u.mean_psi, s.mean_psi);
+  const std::uint64_t seeds[2] = {3, 4};
+  double unskilled_psi = 0.0;
+  double skilled_psi = 0.0;
+  for (const std::uint64_t seed : seeds) {
+    auto unskilled = std::make_unique<Cases>();
+    auto skilled = std::make_unique<Cases>();
+    const TrainResult u = train_case_base(default_scene(), PlayerPreset::kUnskilled, 2, seed, 40, *unskilled);
+    const TrainResult s = train_case_base(default_scene(), PlayerPreset::kSkilled, 3, seed, 40, *skilled);
+    ASSERT_EQ(u.session.games_done, 2) << "seed " << seed;
+    ASSERT_EQ(s.session.games_done, 3) << "seed " << seed;
+    ASSERT_GT(u.cases, 0U);
+    ASSERT_GT(s.cases, 0U);
+    std::printf("seed %llu: mean PSI unskilled %.3f, skilled %.3f\n", static_cast<unsigned long long>(seed),
+                u.mean_psi, s.mean_psi);
+    unskilled_psi += u.mean_psi / 2.0;
+    skilled_psi += s.mean_psi / 2.0;
+  }
+  EXPECT_LT(unskilled_psi, 0.4);
+  EXPECT_GT(skilled_psi, 0.6);
+  EXPECT_LT(unskilled_psi, skilled_psi);
 }
 
 // Section 4.4 / 5.4: with the scripted schedule (the first game needs 4 periods, the rest 1), sigma is 0
