@@ -127,7 +127,11 @@ struct TrackerParams {
   double confirm_min_straightness = 0.9;
   double confirm_min_speed = 0.30;  // m/s it must be moving at when confirmed
   int confirm_max_age = 60;         // a tentative track not confirmed within this many scans is dropped
-  int tentative_miss_limit = 2;     // consecutive misses that drop a tentative track
+  // Consecutive misses that drop a tentative track. 3 rather than 2: someone seen by one leg at a time, or
+  // hidden now and then by the person beside them, is confirmed instead of restarting from zero
+  // (general_tracking_moving_1: 47 labels matched instead of 30; breezyslam_exp1 stays free of people,
+  // with 4 it is not).
+  int tentative_miss_limit = 3;
   int confirmed_miss_limit = 5;     // consecutive misses that drop a confirmed track (0.5 s at 10 Hz)
   double max_position_sigma = 0.8;  // m, a track that has become this uncertain is dropped
   double heading_min_speed = 0.15;  // m/s: below it the heading is held

@@ -81,9 +81,11 @@ TEST(RealRecordings, ClearMotOnGeneralTrackingMoving1) {
               m.matches, m.misses, m.false_positives, m.id_switches, m.motp, m.mota);
   EXPECT_EQ(m.matches + m.misses, m.labels);
   // Floors from what the tracker achieves today (docs/perception.md): a regression guard, not a goal.
-  EXPECT_GE(m.matches, 25U);
+  // 47 matches, MOTP 0.121 m: the third person matched (label 1000) is seen by one leg in most scans and
+  // is followed 0.16 m off on average; the other two people's matches are as accurate as before.
+  EXPECT_GE(m.matches, 40U);
   EXPECT_LE(m.id_switches, 2U);
-  EXPECT_LT(m.motp, 0.12);
+  EXPECT_LT(m.motp, 0.14);
 }
 
 TEST(ClearMot, CountsMatchesMissesFalsePositivesAndSwitches) {
