@@ -130,6 +130,11 @@ void load_roam_section(ConfigReader& reader, motion::RoamParams& out) {
   out.search_half_angle_rad =
       s.number("search_half_angle_rad", out.search_half_angle_rad, 0.0, std::numbers::pi);
   out.candidates = static_cast<std::uint32_t>(s.integer("candidates", out.candidates, 1, 181));
+  out.escape_free_m = s.number("escape_free_m", out.escape_free_m, 0.0, 5.0);
+  if (out.escape_free_m > out.clearance_m) {
+    s.error("escape_free_m", "must not exceed clearance_m");
+    out.escape_free_m = std::min(motion::RoamParams{}.escape_free_m, out.clearance_m);
+  }
   out.seed = static_cast<std::uint64_t>(
       s.integer("seed", static_cast<std::int64_t>(out.seed), 0, std::numeric_limits<std::int64_t>::max()));
 }

@@ -16,11 +16,13 @@ double free_distance(std::span<const core::Vec2> obstacles, core::Vec2 dir, doub
     if (a2 > r2) {
       continue;  // outside the swept corridor
     }
+    // Moving away from the point or square to it only increases the distance. This also frees a robot
+    // whose disc already overlaps a point (a table leg inside the margin): it may leave, not come closer.
+    if (along <= 0.0) {
+      continue;
+    }
     // Contact when |p - t dir| = r: t = along - sqrt(r^2 - across^2).
     const double t = along - std::sqrt(r2 - a2);
-    if (along + std::sqrt(r2 - a2) <= 0.0) {
-      continue;  // entirely behind: moving away from it
-    }
     best = std::min(best, std::max(0.0, t));
   }
   return best;

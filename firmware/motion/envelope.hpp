@@ -52,7 +52,8 @@ struct EnvelopeResult {
 };
 
 // Distance the robot's disc (radius + margin) can travel along unit direction dir before touching any
-// obstacle point. Returns +infinity when nothing is in the way, 0 when already touching.
+// obstacle point. Returns +infinity when nothing is in the way, 0 when already touching a point it would
+// move closer to; a point the disc already overlaps does not block motion away from it.
 double free_distance(std::span<const core::Vec2> obstacles, core::Vec2 dir, double swept_radius);
 
 // Speed cap near the person at distance d. Returns the cap in m/s.

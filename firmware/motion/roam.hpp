@@ -22,6 +22,9 @@ struct RoamParams {
   double max_leg_s = 10.0;
   double search_half_angle_rad = 1.9;  // candidate directions lie within this angle of ahead (laser view)
   std::uint32_t candidates = 15;       // directions examined when something is ahead
+  // When no direction is clear for clearance_m, the freest is still taken if it is free for this far
+  // (a robot wedged between a table leg and a corner creeps out); otherwise the robot turns round.
+  double escape_free_m = 0.3;
   std::uint64_t seed = 1;
 };
 
@@ -41,13 +44,21 @@ class Roamer {
   std::uint64_t rng_state() const { return rng_.state(); }
 
  private:
+  struct Freest {
+    double angle;  // robot frame
+    double free;   // m, capped at 100
+  };
   void new_leg(core::TimePoint now, double heading);
+  // The direction of n evenly spaced over the search angle (shifted by offset) with the most free distance.
+  Freest freest_direction(std::span<const core::Vec2> obstacles, double swept_radius, std::uint32_t n,
+                          double offset) const;
 
   RoamParams params_;
   core::SplitMix64 rng_;
   double target_heading_ = 0.0;
   core::TimePoint leg_end_{};
   bool started_ = false;
+  bool turning_round_ = false;  // boxed in: turning round before choosing again
 };
 
 }  // namespace robogame::motion

@@ -82,6 +82,7 @@ TEST(ConfigGame, ShippedFileStatesTheCodeDefaults) {
   EXPECT_DOUBLE_EQ(c.roam.max_leg_s, d.roam.max_leg_s);
   EXPECT_DOUBLE_EQ(c.roam.search_half_angle_rad, d.roam.search_half_angle_rad);
   EXPECT_EQ(c.roam.candidates, d.roam.candidates);
+  EXPECT_DOUBLE_EQ(c.roam.escape_free_m, d.roam.escape_free_m);
   EXPECT_EQ(c.roam.seed, d.roam.seed);
 
   EXPECT_DOUBLE_EQ(c.field.gain, d.field.gain);
@@ -153,6 +154,8 @@ min_person_distance_m = 0.4
 [roam]
 min_leg_s = 8
 max_leg_s = 4
+clearance_m = 0.5
+escape_free_m = 0.6
 [field.psi0]
 attractor = { weight = 1.0 }
 body = { weight = -0.5, colour = "red" }
@@ -166,11 +169,12 @@ elbow = { weight = 1.0 }
   EXPECT_TRUE(has_error(r, "cbr.heading_radius_deg", "out of range: allowed 1 to 180"));
   EXPECT_TRUE(has_error(r, "envelope.min_person_distance_m", "larger than robot_radius_m"));
   EXPECT_TRUE(has_error(r, "roam.max_leg_s", "at least min_leg_s"));
+  EXPECT_TRUE(has_error(r, "roam.escape_free_m", "must not exceed clearance_m"));
   EXPECT_TRUE(has_error(r, "field.psi0.attractor.weight", "must be negative"));
   EXPECT_TRUE(has_error(r, "field.psi0.body.weight", "only the attractor is negated"));
   EXPECT_TRUE(has_error(r, "field.psi0.body.colour", "unknown key"));
   EXPECT_TRUE(has_error(r, "field.psi1.elbow", "unknown key"));
-  EXPECT_EQ(r.errors.size(), 10U);
+  EXPECT_EQ(r.errors.size(), 11U);
   const controller::ControllerParams d;
   const controller::ControllerParams& c = r.config.controller;
   EXPECT_EQ(c.game.learning_rate, d.game.learning_rate);
@@ -179,6 +183,7 @@ elbow = { weight = 1.0 }
   EXPECT_DOUBLE_EQ(c.envelope.robot_radius_m, d.envelope.robot_radius_m);
   EXPECT_DOUBLE_EQ(c.envelope.min_person_distance_m, d.envelope.min_person_distance_m);
   EXPECT_LE(c.roam.min_leg_s, c.roam.max_leg_s);
+  EXPECT_LE(c.roam.escape_free_m, c.roam.clearance_m);
   EXPECT_LT(c.field.psi0[3].weight, 0.0);
   EXPECT_GE(c.field.psi0[0].weight, 0.0);
   EXPECT_GE(c.game.approach_distance_m, c.envelope.min_person_distance_m);

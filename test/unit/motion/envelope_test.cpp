@@ -54,6 +54,23 @@ TEST(Envelope, StopsBeforeAnObstacleAheadButMaySlideAlongIt) {
   EXPECT_NEAR(back.twist.vx, -0.2, kEps);
 }
 
+TEST(Envelope, APointInsideTheMarginBlocksOnlyMotionTowardsIt) {
+  const EnvelopeParams p;
+  const std::vector<core::Vec2> leg = {{0.0, 0.26}};  // between the body (0.23 m) and the margin (0.28 m)
+  EnvelopeContext ctx;
+  ctx.obstacles = leg;
+  const EnvelopeResult towards = apply_envelope(p, ctx, {0.2, 0.05, 0.0});
+  EXPECT_EQ(towards.twist.vx, 0.0);
+  EXPECT_EQ(towards.twist.vy, 0.0);
+  EXPECT_NE(towards.flags & kEnvObstacleStop, 0U);
+  const EnvelopeResult along = apply_envelope(p, ctx, {0.2, 0.0, 0.0});
+  EXPECT_NEAR(along.twist.vx, 0.2, kEps);
+  const EnvelopeResult away = apply_envelope(p, ctx, {0.2, -0.1, 0.0});
+  EXPECT_NEAR(away.twist.vx, 0.2, kEps);
+  EXPECT_NEAR(away.twist.vy, -0.1, kEps);
+  EXPECT_EQ(away.flags & (kEnvObstacleStop | kEnvObstacleSlow), 0U);
+}
+
 TEST(Envelope, CapsSpeedByTheBrakingDistance) {
   const EnvelopeParams p;
   const std::vector<core::Vec2> post = {{0.6, 0.0}};

@@ -85,5 +85,43 @@ TEST(Roam, WandersARoomWithoutTouchingTheWalls) {
   EXPECT_GT(travelled, 30.0);
 }
 
+// A robot that ended up with a table leg inside its margin, in a room's corner (found in the simulated
+// lab: it backed there while playing, then roamed on the spot for hours): it must get out, touching nothing.
+TEST(Roam, LeavesAPocketBetweenATableLegAndACorner) {
+  const double half = 2.5;
+  const EnvelopeParams env;
+  const MotionLimits limits;
+  const OmniModel model = robotino3();
+  const core::Vec2 leg{half - 0.40, -half + 0.60};  // 0.26 m from the start: inside the 0.28 m swept disc
+  const core::Vec2 start{half - 0.38, -half + 0.34};
+  ASSERT_LT(core::distance(leg, start), env.robot_radius_m + env.corridor_margin_m);
+  RoamParams p;
+  p.seed = 5;
+  Roamer roamer(p);
+  core::Pose2 pose{start, -2.9};
+  core::Twist2 cmd;
+  double min_clearance = 1e9;
+  double farthest = 0.0;
+  const double dt = 0.02;
+  for (int i = 0; i < 3000; ++i) {
+    std::vector<core::Vec2> pts = scan_room(pose, half);
+    // The leg is always an obstacle, as the blind memory keeps it when it leaves the laser's view.
+    const core::Vec2 d = leg - pose.position;
+    const double c = std::cos(pose.heading);
+    const double s = std::sin(pose.heading);
+    pts.push_back({c * d.x + s * d.y, -s * d.x + c * d.y});
+    const core::Twist2 want = roamer.step(pose, pts, env.robot_radius_m + env.corridor_margin_m, at(i * dt));
+    EnvelopeContext ctx;
+    ctx.obstacles = pts;
+    cmd = shape_command(limits, model, env, ctx, cmd, want, dt).twist;
+    pose = integrate(pose, cmd, dt);
+    farthest = std::max(farthest, core::distance(pose.position, start));
+    min_clearance = std::min({min_clearance, half - std::abs(pose.position.x),
+                              half - std::abs(pose.position.y), core::distance(pose.position, leg)});
+  }
+  EXPECT_GT(farthest, 1.0) << "still in the pocket after 60 s";
+  EXPECT_GT(min_clearance, env.robot_radius_m);
+}
+
 }  // namespace
 }  // namespace robogame::motion
