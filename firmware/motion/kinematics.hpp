@@ -13,7 +13,7 @@ struct OmniModel {
   double wheel_radius_m = 0.060;
   double gear_ratio = 32.0;               // motor revolutions per wheel revolution
   double encoder_ticks_per_rev = 2000.0;  // per motor revolution (for the drives adapter)
-  double max_motor_rpm = 3000.0;  // ours (as app/config): the drives' rated speed; check on hardware
+  double max_motor_rpm = 3000.0;          // ours (as app/config): the drives' rated speed; check on hardware
 
   // rpm of a motor per m/s at the wheel rim: 60 * gear / (2 pi rw).
   double rpm_per_mps() const;

@@ -49,8 +49,8 @@ class SerialPort {
     SerialStatus status = SerialStatus::kOk;
     std::size_t bytes = 0;
   };
-  // One non-blocking read(2) of up to buf.size() bytes on the port's handle. Returns the bytes read (0 when none are waiting), or
-  // kNotOpen / kIoError.
+  // One non-blocking read(2) of up to buf.size() bytes on the port's handle. Returns the bytes read (0 when
+  // none are waiting), or kNotOpen / kIoError.
   ReadResult read_available(std::span<std::uint8_t> buf);
   // Writes all of `bytes` without waiting. Returns kOk, kWouldBlock (partial write, the rest is dropped),
   // kNotOpen or kIoError.

@@ -102,7 +102,7 @@ class PlayerModel {
   bool have_waypoint_ = false;
   double taken_at_ = 0.0;
   double phase_since_ = 0.0;
-  double offered_last_ = 0.0;  // when the robot last offered the ball while the player went to take it
+  double offered_last_ = 0.0;        // when the robot last offered the ball while the player went to take it
   double robot_still_since_ = -1.0;  // since when the robot has stood within reach of curiosity
   double pause_until_ = 0.0;
   double next_pause_check_ = 0.0;

@@ -50,8 +50,8 @@ TEST(EmulatedDrives, StopAfterTheirHeartbeatTimeoutWhenTheControllerDies) {
   }
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(rig.emulator->drive(i).object_value(object::kVelocityActual, 0), 0U);  // as 0x606C reports it
-    EXPECT_EQ(rig.emulator->drive(i).state(), DriveState::kSwitchOnDisabled);  // 0x605A = 2
-    EXPECT_GE(rig.emulator->drive(i).emcy_sent(), 1U);                         // 0x8130 heartbeat error
+    EXPECT_EQ(rig.emulator->drive(i).state(), DriveState::kSwitchOnDisabled);        // 0x605A = 2
+    EXPECT_GE(rig.emulator->drive(i).emcy_sent(), 1U);                               // 0x8130 heartbeat error
   }
 }
 

@@ -60,8 +60,8 @@ TEST(WheelOdometry, CountersWrapAndGapsDoNotJump) {
   const std::int32_t top = std::numeric_limits<std::int32_t>::max();
   fb.position_counts = {top - 100, 0, -(top - 100)};
   odo.update(fb);
-  // +200 counts on motor 1 (across the top) and -200 on motor 3 (across the bottom) in 20 ms: backward motion,
-  // vx = (m3 - m1) / (sqrt3 k) < 0.
+  // +200 counts on motor 1 (across the top) and -200 on motor 3 (across the bottom) in 20 ms: backward
+  // motion, vx = (m3 - m1) / (sqrt3 k) < 0.
   fb.stamp += std::chrono::milliseconds(20);
   fb.position_counts[0] = static_cast<std::int32_t>(static_cast<std::uint32_t>(top - 100) + 200U);
   fb.position_counts[2] = static_cast<std::int32_t>(static_cast<std::uint32_t>(-(top - 100)) - 200U);
