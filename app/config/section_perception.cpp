@@ -90,6 +90,9 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.confirm_min_straightness = s.number("confirm_min_straightness", out.confirm_min_straightness, 0.0, 1.0);
   out.confirm_min_speed = s.number("confirm_min_speed", out.confirm_min_speed, 0.0, 5.0);
   out.confirm_max_age = count(s, "confirm_max_age", out.confirm_max_age, 1, 100000);
+  out.confirm_min_travel_with_pairs =
+      s.number("confirm_min_travel_with_pairs", out.confirm_min_travel_with_pairs, 0.0, 20.0);
+  out.confirm_min_pair_share = s.number("confirm_min_pair_share", out.confirm_min_pair_share, 0.0, 1.0);
   out.confirm_window = count(s, "confirm_window", out.confirm_window, 2,
                              static_cast<std::int64_t>(perception::kMaxConfirmWindow));
   out.tentative_miss_limit = count(s, "tentative_miss_limit", out.tentative_miss_limit, 0, 1000);

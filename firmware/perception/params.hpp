@@ -123,6 +123,12 @@ struct TrackerParams {
   // Travel and straightness are measured over the track's latest this many scans with legs (or since its
   // birth when younger): a track born on someone standing or turning is confirmed once they walk.
   int confirm_window = 30;
+  // A track that had both legs in at least confirm_min_pair_share of its hits needs only this travel
+  // (0 = never): clutter ghosts hop between single returns and rarely show a pair, while a person walking
+  // towards or away from the laser shows both legs in most scans. A share of 0.5 lets the corridor
+  // recording's one ghost through; 0.55-0.75 with 0.4-0.6 m do not (docs/perception.md).
+  double confirm_min_travel_with_pairs = 0.5;
+  double confirm_min_pair_share = 0.7;
   // Net displacement / path length at confirmation: a track hopping between clutter returns zigzags.
   double confirm_min_straightness = 0.9;
   double confirm_min_speed = 0.30;  // m/s it must be moving at when confirmed

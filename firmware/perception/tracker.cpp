@@ -254,6 +254,7 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
     const GaitModelParams& gp = tp.gait;
     const double heading = body_heading(t);
     if (n_got == 2) {
+      ++t.pair_hits;
       const core::Vec2 leg1 = legs_odom_[static_cast<std::size_t>(got[0])];
       const core::Vec2 leg2 = legs_odom_[static_cast<std::size_t>(got[1])];
       t.filter.update((leg1 + leg2) * 0.5, kp.sigma_measurement_pair);
@@ -299,7 +300,12 @@ void PersonTracker::delete_and_confirm() {
     }
     const auto window = static_cast<std::size_t>(tp.confirm_window);
     const double displacement = t.recent.travel(window);
-    if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits && displacement >= tp.confirm_min_travel &&
+    // Seen with both legs most of the time: a shorter walk is enough (see the parameter).
+    const bool mostly_pairs = tp.confirm_min_travel_with_pairs > 0.0 &&
+                              displacement >= tp.confirm_min_travel_with_pairs &&
+                              t.pair_hits >= tp.confirm_min_pair_share * t.hits;
+    if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits &&
+        (displacement >= tp.confirm_min_travel || mostly_pairs) &&
         t.filter.velocity().norm() >= tp.confirm_min_speed &&
         displacement >= tp.confirm_min_straightness * t.recent.length(window) &&
         static_cast<double>(t.static_hits) <= params_.static_map.max_static_fraction * t.hits) {

@@ -84,6 +84,7 @@ class PersonTracker {
     RecentPath<kMaxConfirmWindow> recent;  // filtered positions of the latest scans with legs
     int hits = 0;
     int static_hits = 0;
+    int pair_hits = 0;  // scans in which both legs were assigned
     int age = 0;
     int misses = 0;
     int legs_seen = 0;

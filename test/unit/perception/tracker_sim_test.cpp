@@ -238,6 +238,22 @@ TEST(TrackerSim, APairWithOneLegHiddenByTheOtherStartsATrack) {
   EXPECT_GT(without, with_hidden + 0.25);
 }
 
+// Walking towards the laser the legs are side by side, a pair in most scans: such a track is confirmed
+// after confirm_min_travel_with_pairs (0.5 m) instead of confirm_min_travel (1 m).
+TEST(TrackerSim, APersonShowingBothLegsIsConfirmedAfterAShorterWalk) {
+  const auto tracked_from_start = [](double travel_with_pairs) {
+    Params params;
+    params.tracker.confirm_min_travel_with_pairs = travel_with_pairs;
+    return walker_tracked_from(params, line_walk({4.5, 0.4}, {1.2, 0.4}, 0.8), 5.0);
+  };
+  const double with_pairs = tracked_from_start(Params{}.tracker.confirm_min_travel_with_pairs);
+  const double without = tracked_from_start(0.0);
+  std::printf("walking towards the laser: tracked from %.1f s (%.1f s with the 1 m walk for every track)\n",
+              with_pairs, without);
+  EXPECT_GT(with_pairs, 0.0);
+  EXPECT_GT(without, with_pairs + 0.4);
+}
+
 TEST(TrackerSim, ClutterNeverBecomesAPerson) {
   auto tracker = std::make_unique<PersonTracker>();
   std::vector<Walker> none;
