@@ -3,6 +3,8 @@
 // looks) along a target heading that changes at random intervals, and turns towards the freest direction
 // when something is ahead. The generator is held in the state and seeded, so a run can be replayed.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -52,6 +54,11 @@ class Roamer {
   // The direction of n evenly spaced over the search angle (shifted by offset) with the most free distance.
   Freest freest_direction(std::span<const core::Vec2> obstacles, double swept_radius, std::uint32_t n,
                           double offset) const;
+  // The way out of a pocket: the middle of the widest run of two-degree steps free for escape_free_m.
+  // free < 0 when there is none.
+  Freest way_out(std::span<const core::Vec2> obstacles, double swept_radius);
+
+  static constexpr std::size_t kNearBins = 180;  // one per two degrees around the robot
 
   RoamParams params_;
   core::SplitMix64 rng_;
@@ -59,6 +66,10 @@ class Roamer {
   core::TimePoint leg_end_{};
   bool started_ = false;
   bool turning_round_ = false;  // boxed in: turning round before choosing again
+  // way_out's working set: the nearest point per two degrees within reach, so its work is bounded however
+  // many points the scan and the blind memory hold.
+  std::array<core::Vec2, kNearBins> near_{};
+  std::array<double, kNearBins> near_d2_{};
 };
 
 }  // namespace robogame::motion

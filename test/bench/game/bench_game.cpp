@@ -3,7 +3,8 @@
 //  - Controller::step per tick (median, p99, worst) with 10 000 and 100 000 cases, in a simulated game
 //    with the person tracker running on synthetic scans (perception included), or with the person
 //    injected (the whole game exercised). Wall time and this thread's CPU time per tick are both kept:
-//    on a shared machine the wall time's tail is mostly the process being preempted.
+//    on a shared machine the wall time's tail is mostly the process being preempted;
+//  - Roamer::step in a tight pocket (the two-degree search) and in the open.
 // Run: build/release/test/bench/game/bench_game (see docs/game.md for recorded numbers).
 
 #include <benchmark/benchmark.h>
@@ -20,6 +21,7 @@
 #include "firmware/controller/controller.hpp"
 #include "firmware/core/angles.hpp"
 #include "firmware/motion/kinematics.hpp"
+#include "firmware/motion/roam.hpp"
 #include "firmware/perception/tracker.hpp"
 
 namespace {
@@ -266,6 +268,35 @@ BENCHMARK(BM_ControllerStep)
     ->UseManualTime()
     ->Iterations(50000)
     ->Unit(benchmark::kMicrosecond);
+
+// Roamer::step with 2 001 obstacle points (about a scan plus a full blind memory), robot frame. Pocket: the
+// robot in a room's corner with a table leg inside its margin, where the coarse candidates are all blocked
+// and the two-degree search runs (the worst case of a tick's roaming); open: the same walls 2 m away.
+void BM_RoamStep(benchmark::State& state) {
+  const bool pocket = state.range(0) != 0;
+  const double gap_x = pocket ? 0.38 : 2.0;
+  const double gap_y = pocket ? 0.34 : 2.0;
+  const core::Pose2 pose{{0.0, 0.0}, -2.9};
+  std::vector<core::Vec2> points;
+  for (int i = 0; i < 1000; ++i) {
+    const double along = -4.0 + 0.005 * i;
+    points.push_back(pose.inverse_transform({along, -gap_y}));  // the wall below
+    points.push_back(pose.inverse_transform({gap_x, along}));   // the wall to the right
+  }
+  points.push_back(pose.inverse_transform({-0.02, 0.26}));  // the table leg, 0.26 m away
+  const double swept = 0.23 + 0.05;
+  const motion::RoamParams params;
+  bool escaped = false;
+  for (auto _ : state) {
+    motion::Roamer roamer(params);  // fresh each time: the choice is made on the first step
+    const core::Twist2 t = roamer.step(pose, points, swept, core::time_from_ns(0));
+    escaped = std::abs(core::angle_difference(roamer.target_heading(), pose.heading)) < 1.0;
+    benchmark::DoNotOptimize(t);
+  }
+  state.counters["points"] = static_cast<double>(points.size());
+  state.counters["way_out_ahead"] = escaped ? 1.0 : 0.0;
+}
+BENCHMARK(BM_RoamStep)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

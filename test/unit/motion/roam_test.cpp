@@ -106,10 +106,7 @@ TEST(Roam, LeavesAPocketBetweenATableLegAndACorner) {
   for (int i = 0; i < 3000; ++i) {
     std::vector<core::Vec2> pts = scan_room(pose, half);
     // The leg is always an obstacle, as the blind memory keeps it when it leaves the laser's view.
-    const core::Vec2 d = leg - pose.position;
-    const double c = std::cos(pose.heading);
-    const double s = std::sin(pose.heading);
-    pts.push_back({c * d.x + s * d.y, -s * d.x + c * d.y});
+    pts.push_back(pose.inverse_transform(leg));
     const core::Twist2 want = roamer.step(pose, pts, env.robot_radius_m + env.corridor_margin_m, at(i * dt));
     EnvelopeContext ctx;
     ctx.obstacles = pts;

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,11 +83,18 @@ TEST(RealRecordings, ClearMotOnGeneralTrackingMoving1) {
               m.matches, m.misses, m.false_positives, m.id_switches, m.motp, m.mota);
   EXPECT_EQ(m.matches + m.misses, m.labels);
   // Floors from what the tracker achieves today (docs/perception.md): a regression guard, not a goal.
-  // 47 matches, MOTP 0.121 m: the third person matched (label 1000) is seen by one leg in most scans and
-  // is followed 0.16 m off on average; the other two people's matches are as accurate as before.
+  // 48 matches, MOTP 0.119 m: the third person matched (label 1000) is seen by one leg in most scans and
+  // is followed 0.16 m off on average; the two people matched before (1005, 1006) keep the earlier bound.
   EXPECT_GE(m.matches, 40U);
   EXPECT_LE(m.id_switches, 2U);
   EXPECT_LT(m.motp, 0.14);
+  std::vector<PositionRow> earlier;
+  std::copy_if(labels.begin(), labels.end(), std::back_inserter(earlier),
+               [](const PositionRow& l) { return l.id == 1005 || l.id == 1006; });
+  const ClearMotResult e = score_clear_mot(r.scan_times, r.tracks, earlier, 0.75);
+  std::printf("  labels 1005 and 1006: matches %zu of %zu, motp %.3f\n", e.matches, e.labels, e.motp);
+  EXPECT_GE(e.matches, 25U);
+  EXPECT_LT(e.motp, 0.12);
 }
 
 TEST(ClearMot, CountsMatchesMissesFalsePositivesAndSwitches) {
