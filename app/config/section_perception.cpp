@@ -31,6 +31,8 @@ void load_legs(ConfigSection s, perception::LegParams& out) {
   out.line_mean_tol = s.number("line_mean_tol", out.line_mean_tol, 0.0, core::kPi);
   out.line_std_max = s.number("line_std_max", out.line_std_max, 0.0, core::kPi);
   out.leg_radius = s.number("leg_radius", out.leg_radius, 0.0, 0.3);
+  out.min_probability = s.number("min_probability", out.min_probability, 0.001, 0.999);
+  out.rule_probability = s.number("rule_probability", out.rule_probability, 0.001, 0.999);
   if (out.min_width > out.max_width) {
     s.error("min_width", "must not be above max_width");
   }
@@ -95,6 +97,19 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.confirm_min_pair_share = s.number("confirm_min_pair_share", out.confirm_min_pair_share, 0.0, 1.0);
   out.confirm_window = count(s, "confirm_window", out.confirm_window, 2,
                              static_cast<std::int64_t>(perception::kMaxConfirmWindow));
+  out.confirm_by_travel = s.boolean("confirm_by_travel", out.confirm_by_travel);
+  out.confirm_by_evidence = s.boolean("confirm_by_evidence", out.confirm_by_evidence);
+  out.evidence_max_range = s.number("evidence_max_range", out.evidence_max_range, 0.1, 60.0);
+  out.leg_evidence_cap = s.number("leg_evidence_cap", out.leg_evidence_cap, 0.0, 20.0);
+  out.pair_evidence = s.number("pair_evidence", out.pair_evidence, 0.0, 20.0);
+  out.scan_evidence_offset = s.number("scan_evidence_offset", out.scan_evidence_offset, -20.0, 20.0);
+  out.static_leg_evidence = s.number("static_leg_evidence", out.static_leg_evidence, 0.0, 20.0);
+  out.miss_evidence = s.number("miss_evidence", out.miss_evidence, 0.0, 20.0);
+  out.confirm_confidence = s.number("confirm_confidence", out.confirm_confidence, 0.0, 100.0);
+  out.drop_confidence = s.number("drop_confidence", out.drop_confidence, -100.0, 100.0);
+  out.max_confidence = s.number("max_confidence", out.max_confidence, 0.0, 100.0);
+  out.birth_single_min_probability =
+      s.number("birth_single_min_probability", out.birth_single_min_probability, 0.01, 0.99);
   out.tentative_miss_limit = count(s, "tentative_miss_limit", out.tentative_miss_limit, 0, 1000);
   out.confirmed_miss_limit = count(s, "confirmed_miss_limit", out.confirmed_miss_limit, 0, 1000);
   out.max_position_sigma = s.number("max_position_sigma", out.max_position_sigma, 0.01, 10.0);
@@ -102,6 +117,14 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.max_scan_interval = s.number("max_scan_interval", out.max_scan_interval, 0.01, 60.0);
   if (out.gate_base > out.gate_max) {
     s.error("gate_base", "must not be above gate_max");
+  }
+  if (out.drop_confidence >= out.confirm_confidence) {
+    s.error("drop_confidence",
+            "must be below confirm_confidence (a track would be dropped before confirmed)");
+  }
+  if (out.max_confidence < out.confirm_confidence) {
+    s.error("max_confidence",
+            "must not be below confirm_confidence (no track could be confirmed by evidence)");
   }
   if (out.confirm_max_age < out.confirm_hits) {
     s.error("confirm_max_age", "must not be below confirm_hits (no track could ever be confirmed)");

@@ -319,4 +319,18 @@ bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std
   });
 }
 
+bool load_leg_labels(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {
+  rows.clear();
+  return read_csv_rows(path, error, [&](int n, const std::vector<std::string>& fields, std::string& err) {
+    PositionRow r;
+    if (fields.size() != 3 || !to_double(fields[0], r.t) || !to_double(fields[1], r.x) ||
+        !to_double(fields[2], r.y) || !std::isfinite(r.t + r.x + r.y)) {
+      err = path + ": " + line_error(n, "expected t,x,y with numbers");
+      return false;
+    }
+    rows.push_back(r);
+    return true;
+  });
+}
+
 }  // namespace robogame::recordings

@@ -87,4 +87,8 @@ struct PositionRow {
 // Reads the first four columns of every non-comment line. Returns false with `error` on a bad line.
 bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error);
 
+// Reads a leg labels file (t,x,y per line: a leg's centre in the laser frame, t = the scan it labels) into
+// rows with id 0. Returns false with `error` on a bad line.
+bool load_leg_labels(const std::string& path, std::vector<PositionRow>& rows, std::string& error);
+
 }  // namespace robogame::recordings

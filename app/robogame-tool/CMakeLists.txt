@@ -7,5 +7,6 @@ target_link_libraries(robogame-tool PRIVATE robogame_warnings)
 target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception robogame_config)
 target_link_libraries(robogame-tool PRIVATE robogame_scip)
 target_link_libraries(robogame-tool PRIVATE robogame_store)
+target_link_libraries(robogame-tool PRIVATE robogame_leg_model robogame_leg_training)
 target_compile_definitions(robogame-tool PRIVATE
   ROBOGAME_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_report.py")

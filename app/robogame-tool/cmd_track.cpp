@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/config/config.hpp"
+#include "app/leg_model/leg_model_file.hpp"
 #include "app/recordings/recordings.hpp"
 #include "app/robogame-tool/command.hpp"
 #include "firmware/perception/tracker.hpp"
@@ -19,15 +20,17 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: robogame-tool track --scans FILE --out TRACKS.csv [--odometry ODOM.csv] [--legs LEGS.csv]\n"
-    "       [--config robogame.toml] [--set name=value]...\n"
+    "       [--config robogame.toml] [--set name=value]... [--leg-model FILE|builtin|none]\n"
     "  Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
     "  odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
     "  per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
     "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t).\n"
-    "  LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std of every leg candidate, "
-    "laser frame.\n"
+    "  LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std,log_odds of every leg\n"
+    "  candidate, laser frame.\n"
     "  Parameters: the defaults, then the [perception] section of --config, then each --set, named as in\n"
-    "  that section (tracker.gate_base=0.4, static_map.enabled=false), checked as the file is.\n";
+    "  that section (tracker.gate_base=0.4, static_map.enabled=false), checked as the file is.\n"
+    "  --leg-model: the leg classifier (default: the one built in from config/leg_model.txt; none: the\n"
+    "  hand-written leg tests).\n";
 
 int run_track(std::span<const std::string_view> args) {
   std::string scans_path;
@@ -35,6 +38,7 @@ int run_track(std::span<const std::string_view> args) {
   std::string odometry_path;
   std::string legs_path;
   std::string config_path;
+  std::string leg_model_path = "builtin";
   std::vector<std::string> overrides;
   std::string error;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -61,6 +65,8 @@ int run_track(std::span<const std::string_view> args) {
       overrides.push_back(value);
     } else if (a == "--legs") {
       legs_path = value;
+    } else if (a == "--leg-model") {
+      leg_model_path = value;
     } else {
       std::fprintf(stderr, "track: unknown option '%.*s'\n%s", static_cast<int>(a.size()), a.data(), kUsage);
       return 2;
@@ -87,6 +93,16 @@ int run_track(std::span<const std::string_view> args) {
   }
   if (!bad.empty()) {
     return 2;
+  }
+  auto leg_model = std::make_unique<perception::LegModel>();
+  if (leg_model_path == "builtin") {
+    params.leg_model = &leg_model::builtin_leg_model();
+  } else if (leg_model_path != "none") {
+    if (!leg_model::load_leg_model(leg_model_path, *leg_model, error)) {
+      std::fprintf(stderr, "track: %s\n", error.c_str());
+      return 2;
+    }
+    params.leg_model = leg_model.get();
   }
   recordings::RecordingReader reader;
   if (!reader.open(scans_path, error)) {
@@ -148,9 +164,9 @@ int run_track(std::span<const std::string_view> args) {
     const core::Pose2& laser = tracker->laser_pose();
     if (legs_out != nullptr) {
       for (const perception::LegCandidate& l : tracker->legs()) {
-        std::fprintf(legs_out, "%s,%.4f,%.4f,%.3f,%d,%d,%d,%.3f,%.3f\n", recorded->t_text.c_str(),
+        std::fprintf(legs_out, "%s,%.4f,%.4f,%.3f,%d,%d,%d,%.3f,%.3f,%.3f\n", recorded->t_text.c_str(),
                      l.position.x, l.position.y, l.width, l.last - l.first + 1, l.occluded ? 1 : 0,
-                     l.from_split ? 1 : 0, l.arc_mean, l.arc_std);
+                     l.from_split ? 1 : 0, l.arc_mean, l.arc_std, l.log_odds);
       }
     }
     if (!tracker->people().empty()) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/perception/leg_model.hpp"
+
 namespace robogame::perception {
 
 std::size_t extract_points(const core::LaserScan& scan, const BeamTrigTable& trig,
@@ -134,11 +136,24 @@ bool is_arc(const InscribedAngleStats& s, const LegParams& p) {
 }  // namespace
 
 std::size_t detect_legs(std::span<const ScanPoint> points, std::span<const Segment> segments,
-                        const LegParams& params, core::IFixedVector<LegCandidate>& legs) {
+                        const LegParams& params, int max_gap_beams, const LegModel* model,
+                        core::IFixedVector<LegCandidate>& legs, LegCandidateVisitor visit,
+                        void* visit_context) {
   legs.clear();
   std::size_t dropped = 0;
-  auto add = [&](const LegCandidate& leg) {
-    if (!legs.push_back(leg)) {
+  const bool learnt = model != nullptr && !model->empty();
+  const double min_log_odds = std::log(params.min_probability / (1.0 - params.min_probability));
+  const double rule_log_odds = std::log(params.rule_probability / (1.0 - params.rule_probability));
+  // Scores one candidate [first, last] and keeps it when it passes. `shape_ok` is the hand-written verdict,
+  // used only without a model.
+  auto consider = [&](LegCandidate leg, bool shape_ok) {
+    const LegFeatures features = compute_leg_features(points, leg.first, leg.last, max_gap_beams);
+    leg.log_odds = learnt ? leg_log_odds(*model, features) : rule_log_odds;
+    if (visit != nullptr) {
+      visit(visit_context, leg, features);
+    }
+    const bool keep = learnt ? leg.log_odds >= min_log_odds : shape_ok;
+    if (keep && !legs.push_back(leg)) {
       ++dropped;
     }
   };
@@ -156,15 +171,9 @@ std::size_t detect_legs(std::span<const ScanPoint> points, std::span<const Segme
     InscribedAngleStats iav;
     if (shape_tested) {
       iav = inscribed_angle_stats(points, s.first, s.last, params.iav_drop_ends_above);
-      if (is_line(iav, params)) {
-        continue;
-      }
     }
     const double max_width = occluded ? params.max_occluded_width : params.max_width;
     if (width <= max_width && (width >= params.min_width || occluded)) {
-      if (shape_tested && !is_arc(iav, params)) {
-        continue;
-      }
       LegCandidate leg;
       leg.position = leg_centre(points, s.first, s.last, params.leg_radius);
       leg.width = width;
@@ -173,11 +182,11 @@ std::size_t detect_legs(std::span<const ScanPoint> points, std::span<const Segme
       leg.occluded = occluded;
       leg.arc_mean = iav.mean;
       leg.arc_std = iav.stddev;
-      add(leg);
+      consider(leg, !is_line(iav, params) && (!shape_tested || is_arc(iav, params)));
       continue;
     }
     if (width > params.merged_min_width && width < params.merged_max_width && !occluded &&
-        static_cast<int>(n) >= 2 * params.min_points) {
+        static_cast<int>(n) >= 2 * params.min_points && !is_line(iav, params)) {
       // Two legs side by side: split the returns at the middle of the chord.
       const core::Vec2 a = points[s.first].position;
       const core::Vec2 chord = points[s.last].position - a;
@@ -197,7 +206,7 @@ std::size_t detect_legs(std::span<const ScanPoint> points, std::span<const Segme
         leg.position = leg_centre(points, leg.first, leg.last, params.leg_radius);
         leg.width = core::distance(points[leg.first].position, points[leg.last].position);
         leg.from_split = true;
-        add(leg);
+        consider(leg, true);
       }
     }
   }

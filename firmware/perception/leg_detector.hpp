@@ -12,6 +12,7 @@
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/laser_scan.hpp"
 #include "firmware/core/vec2.hpp"
+#include "firmware/perception/leg_features.hpp"
 #include "firmware/perception/params.hpp"
 
 namespace robogame::perception {
@@ -41,6 +42,9 @@ struct LegCandidate {
   bool from_split = false;  // one half of a merged two-leg segment
   double arc_mean = 0.0;    // inscribed angle mean and deviation (0 when too few returns to test)
   double arc_std = 0.0;
+  // Log-odds that this is a leg: from the learnt model when there is one, else the fixed
+  // LegParams::rule_probability of a candidate that passed the hand-written tests.
+  double log_odds = 0.0;
 };
 
 struct InscribedAngleStats {
@@ -72,8 +76,22 @@ std::size_t segment_points(std::span<const ScanPoint> points, const Segmentation
 InscribedAngleStats inscribed_angle_stats(std::span<const ScanPoint> points, std::size_t first,
                                           std::size_t last, int drop_ends_above);
 
-// Appends the leg candidates found in the segments. Returns the number of candidates that did not fit.
+struct LegModel;
+
+// Features of the returns [first, last] of `points` (at least one). The neighbours for the jumps are
+// points[first - 1] and points[last + 1] when they exist and lie at most max_gap_beams + 1 beams away.
+LegFeatures compute_leg_features(std::span<const ScanPoint> points, std::size_t first, std::size_t last,
+                                 int max_gap_beams);
+
+// Finds the leg candidates in the segments. Candidates are segments of leg size (and the halves of
+// segments wide enough for two legs side by side); with a `model`, each is kept when the model's
+// probability is at least params.min_probability (shape tests left to the model), without one when it
+// passes the hand-written tests (not a line, an arc by IAV). `visit`, when given, sees every candidate with
+// its features before that decision (for training). Returns the number of candidates that did not fit.
+using LegCandidateVisitor = void (*)(void* context, const LegCandidate& leg, const LegFeatures& features);
 std::size_t detect_legs(std::span<const ScanPoint> points, std::span<const Segment> segments,
-                        const LegParams& params, core::IFixedVector<LegCandidate>& legs);
+                        const LegParams& params, int max_gap_beams, const LegModel* model,
+                        core::IFixedVector<LegCandidate>& legs, LegCandidateVisitor visit = nullptr,
+                        void* visit_context = nullptr);
 
 }  // namespace robogame::perception

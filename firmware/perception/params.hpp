@@ -51,6 +51,11 @@ struct LegParams {
   double line_std_max = 0.20;
   // The returns lie on the front of the leg; its centre is this much farther along the beam.
   double leg_radius = 0.05;
+  // With the learnt model (Params::leg_model): candidates below this probability are dropped before
+  // tracking (the model replaces the line and arc tests above).
+  double min_probability = 0.5;
+  // Without a model: the probability given to every candidate that passed the hand-written tests.
+  double rule_probability = 0.7;
 
   bool operator==(const LegParams&) const = default;
 };
@@ -133,6 +138,26 @@ struct TrackerParams {
   double confirm_min_straightness = 0.9;
   double confirm_min_speed = 0.30;  // m/s it must be moving at when confirmed
   int confirm_max_age = 60;         // a tentative track not confirmed within this many scans is dropped
+  // Evidence instead of travel (off by default, docs/perception.md "Confidence"): every track keeps a
+  // confidence, the log-odds that it is a person, summed over its scans. A scan with legs adds each leg's
+  // log-odds (from the leg model, clipped to +-leg_evidence_cap), pair_evidence when both legs are seen,
+  // and subtracts scan_evidence_offset and static_leg_evidence per leg on static returns; a scan without
+  // legs subtracts miss_evidence. With confirm_by_evidence a track is confirmed at confirm_confidence
+  // instead of by the travel rule above, and dropped below drop_confidence; tentative tracks may then take
+  // static legs (someone who stood still before being seen) and lone legs of at least
+  // birth_single_min_probability start tracks. The confidence is kept in both modes.
+  bool confirm_by_travel = true;  // the travel rule above confirms (walking people)
+  bool confirm_by_evidence = false;
+  double evidence_max_range = 3.0;  // m from the laser: farther tracks are confirmed by travel only
+  double leg_evidence_cap = 3.0;
+  double pair_evidence = 1.0;
+  double scan_evidence_offset = 1.0;
+  double static_leg_evidence = 1.5;
+  double miss_evidence = 0.5;
+  double confirm_confidence = 6.0;
+  double drop_confidence = -2.0;
+  double max_confidence = 12.0;  // cap, so that a track that turns into clutter is let go in a few scans
+  double birth_single_min_probability = 0.6;
   // Consecutive misses that drop a tentative track. 3 rather than 2: someone seen by one leg at a time, or
   // hidden now and then by the person beside them, is confirmed instead of restarting from zero
   // (general_tracking_moving_1: 47 labels matched instead of 30; breezyslam_exp1 stays free of people,
@@ -171,7 +196,12 @@ struct PlayerParams {
   bool operator==(const PlayerParams&) const = default;
 };
 
+struct LegModel;
+
 struct Params {
+  // The learnt leg classifier (leg_model.hpp), owned by the caller and outliving the tracker; nullptr: the
+  // hand-written leg tests of LegParams decide (every candidate that passes gets rule_probability).
+  const LegModel* leg_model = nullptr;
   SegmentationParams segmentation;
   LegParams legs;
   TrackerParams tracker;

@@ -81,6 +81,12 @@ bool PersonTracker::leg_is_static(std::size_t leg) const {
   return static_cast<double>(on_static) > params_.static_map.max_static_fraction * n;
 }
 
+double PersonTracker::leg_evidence(std::size_t leg) const {
+  const TrackerParams& tp = params_.tracker;
+  const double shape = std::clamp(legs_[leg].log_odds, -tp.leg_evidence_cap, tp.leg_evidence_cap);
+  return shape - (leg_static_[leg] ? tp.static_leg_evidence : 0.0);
+}
+
 ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2& odometry) {
   if (!trig_.prepare(scan)) {
     ++counters_.rejected_scans;
@@ -117,7 +123,8 @@ ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2
                        laser_pose_.position.y + s * p.x + c * p.y};
   }
   counters_.segments_dropped += segment_points(points_.span(), params_.segmentation, segments_);
-  counters_.legs_dropped += detect_legs(points_.span(), segments_.span(), params_.legs, legs_);
+  counters_.legs_dropped += detect_legs(points_.span(), segments_.span(), params_.legs,
+                                        params_.segmentation.max_gap_beams, params_.leg_model, legs_);
 
   static_map_.begin_scan();
   for (std::size_t i = 0; i < legs_.size(); ++i) {
@@ -200,7 +207,10 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
       // and a walking person passing a post would stop at the post.
       const bool standing_person =
           t.confirmed && t.filter.velocity().norm() < params_.static_map.standing_static_max_speed;
-      if (leg_static_[l] && !standing_person) {
+      // By evidence, tentative tracks may take static legs too, at a cost in confidence: someone who stood
+      // still since before they were seen must be found, and a chair fed by its static legs loses it.
+      const bool tentative_by_evidence = !t.confirmed && tp.confirm_by_evidence;
+      if (leg_static_[l] && !standing_person && !tentative_by_evidence) {
         continue;
       }
       const double d = core::distance(predicted, legs_odom_[l]);
@@ -239,6 +249,7 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
     }
     if (n_got == 0) {
       ++t.misses;
+      t.confidence = std::max(t.confidence - tp.miss_evidence, -tp.max_confidence);
       t.legs_seen = 0;
       t.filter.damp_velocity(kp.velocity_damping_per_miss);
       t.turn_rate *= 1.0 - kp.turn_rate_smoothing;
@@ -246,11 +257,14 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
       continue;
     }
     bool any_static = false;
+    double evidence = -tp.scan_evidence_offset + (n_got == 2 ? tp.pair_evidence : 0.0);
     for (int k = 0; k < n_got; ++k) {
       const auto l = static_cast<std::size_t>(got[static_cast<std::size_t>(k)]);
       leg_owner_[l] = static_cast<int>(active[a]);
       any_static = any_static || leg_static_[l];
+      evidence += leg_evidence(l);
     }
+    t.confidence = std::clamp(t.confidence + evidence, -tp.max_confidence, tp.max_confidence);
     const GaitModelParams& gp = tp.gait;
     const double heading = body_heading(t);
     if (n_got == 2) {
@@ -285,6 +299,26 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
   }
 }
 
+bool PersonTracker::travel_confirms(const Track& t) const {
+  const TrackerParams& tp = params_.tracker;
+  const auto window = static_cast<std::size_t>(tp.confirm_window);
+  const double displacement = t.recent.travel(window);
+  // Seen with both legs most of the time: a shorter walk is enough (see the parameter).
+  const bool mostly_pairs = tp.confirm_min_travel_with_pairs > 0.0 &&
+                            displacement >= tp.confirm_min_travel_with_pairs &&
+                            t.pair_hits >= tp.confirm_min_pair_share * t.hits;
+  return (displacement >= tp.confirm_min_travel || mostly_pairs) &&
+         t.filter.velocity().norm() >= tp.confirm_min_speed &&
+         displacement >= tp.confirm_min_straightness * t.recent.length(window) &&
+         static_cast<double>(t.static_hits) <= params_.static_map.max_static_fraction * t.hits;
+}
+
+bool PersonTracker::evidence_confirms(const Track& t) const {
+  const TrackerParams& tp = params_.tracker;
+  return t.confidence >= tp.confirm_confidence &&
+         core::distance(t.filter.position(), laser_pose_.position) <= tp.evidence_max_range;
+}
+
 void PersonTracker::delete_and_confirm() {
   const TrackerParams& tp = params_.tracker;
   for (Track& t : tracks_) {
@@ -298,17 +332,13 @@ void PersonTracker::delete_and_confirm() {
       ++counters_.deletions;
       continue;
     }
-    const auto window = static_cast<std::size_t>(tp.confirm_window);
-    const double displacement = t.recent.travel(window);
-    // Seen with both legs most of the time: a shorter walk is enough (see the parameter).
-    const bool mostly_pairs = tp.confirm_min_travel_with_pairs > 0.0 &&
-                              displacement >= tp.confirm_min_travel_with_pairs &&
-                              t.pair_hits >= tp.confirm_min_pair_share * t.hits;
+    if (tp.confirm_by_evidence && !t.confirmed && t.confidence < tp.drop_confidence) {
+      t.active = false;
+      ++counters_.deletions;
+      continue;
+    }
     if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits &&
-        (displacement >= tp.confirm_min_travel || mostly_pairs) &&
-        t.filter.velocity().norm() >= tp.confirm_min_speed &&
-        displacement >= tp.confirm_min_straightness * t.recent.length(window) &&
-        static_cast<double>(t.static_hits) <= params_.static_map.max_static_fraction * t.hits) {
+        ((tp.confirm_by_travel && travel_confirms(t)) || (tp.confirm_by_evidence && evidence_confirms(t)))) {
       t.confirmed = true;
       t.id = next_id_++;
       ++counters_.confirmations;
@@ -354,9 +384,9 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
   // exception is a far leg partly hidden by the near leg right beside it in the scan: someone walking
   // along the beams (towards the robot, or away) shows their legs like that most of the time.
   const bool hidden_pairs = tp.birth_from_leg_hidden_by_its_pair;
-  auto free_leg = [this, hidden_pairs](std::size_t l) {
-    return leg_owner_[l] < 0 && !leg_static_[l] && (hidden_pairs || !legs_[l].occluded) &&
-           !legs_[l].from_split;
+  auto free_leg = [this, &tp, hidden_pairs](std::size_t l) {
+    return leg_owner_[l] < 0 && (!leg_static_[l] || tp.confirm_by_evidence) &&
+           (hidden_pairs || !legs_[l].occluded) && !legs_[l].from_split;
   };
   auto hidden_by = [this, &tp](std::size_t far, std::size_t near) {
     const LegCandidate& f = legs_[far];
@@ -388,7 +418,7 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
       return t.active && core::distance(t.filter.position(), p) < tp.min_track_separation;
     });
   };
-  auto start_track = [&](core::Vec2 p) {
+  auto start_track = [&](core::Vec2 p, double evidence) {
     auto slot = std::find_if(tracks_.begin(), tracks_.end(), [](const Track& t) { return !t.active; });
     if (slot == tracks_.end()) {
       ++counters_.births_dropped;
@@ -399,6 +429,7 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
     slot->filter.reset(p, tp.kalman.sigma_measurement_pair, tp.kalman.initial_speed_sigma);
     slot->leg_pair.reset(tp.gait);
     slot->recent.reset(p);
+    slot->confidence = std::clamp(evidence, -tp.max_confidence, tp.max_confidence);
     slot->hits = 1;
     slot->stamp = stamp;
     slot->born = stamp;
@@ -414,15 +445,20 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
       const core::Vec2 centre = (legs_odom_[l] + legs_odom_[static_cast<std::size_t>(m)]) * 0.5;
       leg_owner_[l] = leg_owner_[static_cast<std::size_t>(m)] = static_cast<int>(kMaxTracks);  // consumed
       if (!near_track(centre)) {
-        start_track(centre);
+        start_track(centre, leg_evidence(l) + leg_evidence(static_cast<std::size_t>(m)) + tp.pair_evidence -
+                                tp.scan_evidence_offset);
       }
     }
   }
-  if (tp.birth_from_single_leg) {
+  if (tp.birth_from_single_leg || tp.confirm_by_evidence) {
+    const double min_log_odds =
+        tp.confirm_by_evidence
+            ? std::log(tp.birth_single_min_probability / (1.0 - tp.birth_single_min_probability))
+            : -1e300;
     for (std::size_t l = 0; l < n_legs; ++l) {
-      if (free_leg(l) && !near_track(legs_odom_[l])) {
+      if (free_leg(l) && !leg_static_[l] && legs_[l].log_odds >= min_log_odds && !near_track(legs_odom_[l])) {
         leg_owner_[l] = static_cast<int>(kMaxTracks);
-        start_track(legs_odom_[l]);
+        start_track(legs_odom_[l], leg_evidence(l) - tp.scan_evidence_offset);
       }
     }
   }

@@ -84,7 +84,8 @@ class PersonTracker {
     RecentPath<kMaxConfirmWindow> recent;  // filtered positions of the latest scans with legs
     int hits = 0;
     int static_hits = 0;
-    int pair_hits = 0;  // scans in which both legs were assigned
+    int pair_hits = 0;        // scans in which both legs were assigned
+    double confidence = 0.0;  // log-odds that this is a person (TrackerParams, "Evidence")
     int age = 0;
     int misses = 0;
     int legs_seen = 0;
@@ -109,6 +110,9 @@ class PersonTracker {
   double body_heading(const Track& t) const;
   void update_turn_rate(Track& t, double dt) const;
   bool leg_is_static(std::size_t leg) const;
+  double leg_evidence(std::size_t leg) const;
+  bool travel_confirms(const Track& t) const;
+  bool evidence_confirms(const Track& t) const;
 
   Params params_;
   BeamTrigTable trig_;

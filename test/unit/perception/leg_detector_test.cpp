@@ -33,7 +33,9 @@ void detect(const sim::Scene& scene, Detection& d, const Params& params = {}) {
   ASSERT_TRUE(trig.prepare(scan));
   extract_points(scan, trig, params.segmentation, d.points);
   EXPECT_EQ(segment_points(d.points.span(), params.segmentation, d.segments), 0U);
-  EXPECT_EQ(detect_legs(d.points.span(), d.segments.span(), params.legs, d.legs), 0U);
+  EXPECT_EQ(detect_legs(d.points.span(), d.segments.span(), params.legs, params.segmentation.max_gap_beams,
+                        nullptr, d.legs),
+            0U);
 }
 
 TEST(InscribedAngles, ArcOfACircleHasAConstantAngleAndALineHasPi) {

@@ -1,0 +1,231 @@
+#include "app/leg_training/dataset.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "app/recordings/recordings.hpp"
+#include "firmware/core/beam_trig.hpp"
+#include "firmware/perception/leg_detector.hpp"
+
+namespace robogame::leg_training {
+namespace {
+
+std::string existing(const std::string& path) {
+  if (std::filesystem::exists(path)) {
+    return path;
+  }
+  if (std::filesystem::exists(path + ".gz")) {
+    return path + ".gz";
+  }
+  return path;  // the reader's error names it
+}
+
+// The candidates of one scan with their features.
+struct ScanCandidates {
+  struct Entry {
+    perception::LegCandidate leg;
+    perception::LegFeatures features;
+    core::Vec2 centroid;
+  };
+  std::vector<Entry> entries;
+  const core::FixedVector<perception::ScanPoint, core::kMaxBeams>* points = nullptr;
+};
+
+void collect(void* context, const perception::LegCandidate& leg, const perception::LegFeatures& features) {
+  auto* out = static_cast<ScanCandidates*>(context);
+  core::Vec2 sum;
+  for (std::size_t i = leg.first; i <= leg.last; ++i) {
+    sum += (*out->points)[i].position;
+  }
+  out->entries.push_back({leg, features, sum / static_cast<double>(leg.last - leg.first + 1)});
+}
+
+// Candidate extraction with the tracker's buffers, on the heap (they are large).
+class CandidateFinder {
+ public:
+  explicit CandidateFinder(const perception::Params& params) : params_(params) {}
+
+  bool find(const core::LaserScan& scan, ScanCandidates& out) {
+    out.entries.clear();
+    if (!trig_->prepare(scan)) {
+      return false;
+    }
+    perception::extract_points(scan, *trig_, params_.segmentation, *points_);
+    (void)perception::segment_points(points_->span(), params_.segmentation, *segments_);
+    out.points = points_.get();
+    (void)perception::detect_legs(points_->span(), segments_->span(), params_.legs,
+                                  params_.segmentation.max_gap_beams, nullptr, *legs_, collect, &out);
+    return true;
+  }
+
+ private:
+  perception::Params params_;
+  std::unique_ptr<core::BeamTrigTable> trig_ = std::make_unique<core::BeamTrigTable>();
+  std::unique_ptr<core::FixedVector<perception::ScanPoint, core::kMaxBeams>> points_ =
+      std::make_unique<core::FixedVector<perception::ScanPoint, core::kMaxBeams>>();
+  std::unique_ptr<core::FixedVector<perception::Segment, perception::kMaxSegments>> segments_ =
+      std::make_unique<core::FixedVector<perception::Segment, perception::kMaxSegments>>();
+  std::unique_ptr<core::FixedVector<perception::LegCandidate, 4 * perception::kMaxLegs>> legs_ =
+      std::make_unique<core::FixedVector<perception::LegCandidate, 4 * perception::kMaxLegs>>();
+};
+
+// Labels grouped by the scan they belong to.
+std::vector<std::vector<core::Vec2>> labels_per_scan(const std::vector<double>& scan_times,
+                                                     const std::vector<recordings::PositionRow>& rows,
+                                                     bool exact, double tolerance) {
+  std::vector<std::vector<core::Vec2>> out(scan_times.size());
+  for (const recordings::PositionRow& r : rows) {
+    // Leg labels carry their scan's time; person labels come after their scan.
+    auto it = std::upper_bound(scan_times.begin(), scan_times.end(), r.t + (exact ? 1e-4 : 0.0));
+    if (it == scan_times.begin()) {
+      continue;
+    }
+    --it;
+    const double lag = r.t - *it;
+    if ((exact && std::abs(lag) > 1e-3) || (!exact && lag > tolerance)) {
+      continue;
+    }
+    out[static_cast<std::size_t>(it - scan_times.begin())].push_back({r.x, r.y});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<RecordingSpec> standard_recordings(const std::string& data_dir) {
+  std::vector<RecordingSpec> specs;
+  for (const int n : {1, 2, 3, 4, 6, 7}) {
+    const std::string base = data_dir + "/legs/legs_positive_" + std::to_string(n);
+    specs.push_back({"legs_positive_" + std::to_string(n), existing(base + "_scans.csv"),
+                     existing(base + "_legs.csv"), LabelKind::kLegs});
+  }
+  for (const char* side : {"left", "rear", "right"}) {
+    const std::string name = std::string("legs_negative_2_") + side + "_scan";
+    specs.push_back({name, existing(data_dir + "/legs/" + name + "_scans.csv"), "", LabelKind::kNobody});
+  }
+  specs.push_back({"breezyslam_exp1", existing(data_dir + "/breezyslam_exp1.dat"), "", LabelKind::kNobody});
+  const std::string g = data_dir + "/general_tracking_moving_1";
+  specs.push_back(
+      {"general_tracking_moving_1", existing(g + "_scans.csv"), existing(g + "_gt.csv"), LabelKind::kPeople});
+  return specs;
+}
+
+RecordingSpec simulated_recording(const std::string& folder) {
+  const std::string name = "sim:" + std::filesystem::path(folder).filename().string();
+  // Simulated legs are easy and plentiful: they must not outweigh the real ones.
+  return {name, folder + "/scans.csv", folder + "/gt.csv", LabelKind::kPeopleEvery, 0.15};
+}
+
+Dataset build_dataset(const std::vector<RecordingSpec>& recordings, const perception::Params& params,
+                      const LabelRules& rules, bool progress) {
+  Dataset data;
+  data.recordings = recordings;
+  data.counts.resize(recordings.size());
+  CandidateFinder finder(params);
+  for (std::size_t r = 0; r < recordings.size(); ++r) {
+    const RecordingSpec& spec = recordings[r];
+    RecordingCounts& counts = data.counts[r];
+    std::string error;
+    // First pass: the scan times, so that labels can be put on their scans.
+    std::vector<double> times;
+    {
+      recordings::RecordingReader reader;
+      if (!reader.open(spec.scans, error)) {
+        throw std::runtime_error(error);
+      }
+      auto scan = std::make_unique<recordings::RecordedScan>();
+      while (reader.next(*scan, error)) {
+        times.push_back(scan->t);
+      }
+      if (!error.empty()) {
+        throw std::runtime_error(spec.scans + ": " + error);
+      }
+    }
+    std::vector<recordings::PositionRow> rows;
+    if (spec.kind == LabelKind::kLegs && !recordings::load_leg_labels(spec.labels, rows, error)) {
+      throw std::runtime_error(error);
+    }
+    if ((spec.kind == LabelKind::kPeople || spec.kind == LabelKind::kPeopleEvery) &&
+        !recordings::load_positions(spec.labels, rows, error)) {
+      throw std::runtime_error(error);
+    }
+    const auto labels =
+        labels_per_scan(times, rows, spec.kind == LabelKind::kLegs, rules.label_scan_tolerance);
+
+    recordings::RecordingReader reader;
+    if (!reader.open(spec.scans, error)) {
+      throw std::runtime_error(error);
+    }
+    auto scan = std::make_unique<recordings::RecordedScan>();
+    ScanCandidates found;
+    std::size_t index = 0;
+    while (reader.next(*scan, error)) {
+      const std::size_t s = index++;
+      ++counts.scans;
+      if (!finder.find(scan->scan, found)) {
+        continue;
+      }
+      const std::vector<core::Vec2>& here = labels[s];
+      counts.labels += here.size();
+      if (spec.kind == LabelKind::kLegs) {
+        for (const core::Vec2 label : here) {
+          counts.labels_with_candidate +=
+              std::any_of(found.entries.begin(), found.entries.end(),
+                          [&](const auto& e) { return core::distance(e.centroid, label) < rules.leg_match; });
+        }
+      }
+      for (const ScanCandidates::Entry& e : found.entries) {
+        double nearest = 1e9;
+        for (const core::Vec2 label : here) {
+          const core::Vec2 at = spec.kind == LabelKind::kLegs ? e.centroid : e.leg.position;
+          nearest = std::min(nearest, core::distance(at, label));
+        }
+        int verdict = -1;  // -1 ignored, 0 non-leg, 1 leg
+        switch (spec.kind) {
+          case LabelKind::kLegs:
+            if (!here.empty()) {
+              verdict = nearest < rules.leg_match ? 1 : nearest > rules.legs_clear ? 0 : -1;
+            }
+            break;
+          case LabelKind::kPeople:
+            if (!here.empty()) {
+              verdict = nearest < rules.person_leg_match ? 1 : nearest > rules.person_clear ? 0 : -1;
+            }
+            break;
+          case LabelKind::kPeopleEvery:
+            verdict = nearest < rules.person_leg_match ? 1 : nearest > rules.person_clear ? 0 : -1;
+            break;
+          case LabelKind::kNobody:
+            verdict = 0;
+            break;
+        }
+        if (verdict < 0) {
+          ++counts.ignored;
+          continue;
+        }
+        (verdict == 1 ? counts.legs : counts.non_legs) += 1;
+        LabelledCandidate c;
+        c.sample.features = e.features;
+        c.sample.leg = verdict == 1;
+        c.sample.weight = static_cast<float>(spec.weight);
+        c.recording = r;
+        c.scan = s;
+        c.position = e.leg.position;
+        data.candidates.push_back(c);
+      }
+    }
+    if (!error.empty()) {
+      throw std::runtime_error(spec.scans + ": " + error);
+    }
+    if (progress) {
+      std::fprintf(stderr, "  %-28s %5zu scans, %6zu legs, %6zu non-legs, %6zu ignored\n", spec.name.c_str(),
+                   counts.scans, counts.legs, counts.non_legs, counts.ignored);
+    }
+  }
+  return data;
+}
+
+}  // namespace robogame::leg_training

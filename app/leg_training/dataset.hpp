@@ -1,0 +1,76 @@
+#pragma once
+// Training data for the leg classifier: every leg candidate of every scan of a set of labelled recordings,
+// with its features and whether it is a leg. Candidates come from the tracker's own segmentation and
+// candidate geometry (perception::detect_legs), so the model learns exactly the cases it will judge.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "app/leg_training/boosting.hpp"
+#include "firmware/perception/params.hpp"
+
+namespace robogame::leg_training {
+
+enum class LabelKind {
+  // t,x,y leg centres of the one person there: in a scan with labels, candidates farther than
+  // LabelRules::legs_clear from every label are sure non-legs (nobody else is in these recordings); the
+  // rest, and every candidate of a scan without labels (the person outside the labelled region), is ignored
+  kLegs,
+  kPeople,       // t,id,x,y person centres in some scans; candidates in scans without labels are ignored
+  kPeopleEvery,  // t,id,x,y person centres, every person in view labelled in every scan (simulated)
+  kNobody,       // no one there: every candidate is a non-leg
+};
+
+struct RecordingSpec {
+  std::string name;    // for reports and --exclude
+  std::string scans;   // laser CSV or BreezySLAM .dat (optionally .gz where the reader supports it)
+  std::string labels;  // empty for kNobody
+  LabelKind kind = LabelKind::kNobody;
+  double weight = 1.0;  // of each of its candidates in training
+};
+
+// Which candidates count as legs and which as sure non-legs.
+struct LabelRules {
+  double leg_match = 0.15;             // m, candidate centroid to a labelled leg centre
+  double legs_clear = 1.0;             // m, farther from every labelled leg of the scan: a non-leg
+  double person_leg_match = 0.45;      // m, candidate centre to a labelled person centre: a leg
+  double person_clear = 1.0;           // m, farther from every person: a sure non-leg
+  double label_scan_tolerance = 0.15;  // s, a person label belongs to the latest scan at most this before it
+};
+
+struct LabelledCandidate {
+  Sample sample;
+  std::size_t recording = 0;  // index into the specs
+  std::size_t scan = 0;       // scan index within its recording
+  core::Vec2 position;        // the candidate's leg centre, laser frame
+};
+
+struct RecordingCounts {
+  std::size_t scans = 0;
+  std::size_t labels = 0;                 // labelled legs (kLegs) or person labels (kPeople*)
+  std::size_t labels_with_candidate = 0;  // kLegs: labelled legs that some candidate matches
+  std::size_t legs = 0;                   // candidates that are legs
+  std::size_t non_legs = 0;               // candidates that are sure non-legs
+  std::size_t ignored = 0;                // neither
+};
+
+struct Dataset {
+  std::vector<RecordingSpec> recordings;
+  std::vector<RecordingCounts> counts;  // per recording
+  std::vector<LabelledCandidate> candidates;
+};
+
+// The labelled real recordings of `data_dir` (test/data/laser): the six legs_positive and three
+// legs_negative_2 recordings, breezyslam_exp1 (nobody there) and general_tracking_moving_1. A file is looked
+// up as named and with ".gz".
+std::vector<RecordingSpec> standard_recordings(const std::string& data_dir);
+
+// A folder written by `robogame-sim record` (scans.csv, gt.csv).
+RecordingSpec simulated_recording(const std::string& folder);
+
+// Reads every recording. Throws std::runtime_error naming the file on a read error.
+Dataset build_dataset(const std::vector<RecordingSpec>& recordings, const perception::Params& params,
+                      const LabelRules& rules, bool progress);
+
+}  // namespace robogame::leg_training
