@@ -10,11 +10,17 @@ option(ROBOGAME_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(ROBOGAME_BUILD_TESTS "Build the unit and rig tests" ON)
 option(ROBOGAME_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
 option(ROBOGAME_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# Off for a plain `cmake -S . -B build`, so that a new compiler's false positive does not stop a user's
+# build; every preset (and so CI) turns it on.
+option(ROBOGAME_WERROR "Treat compiler warnings as errors" OFF)
 
 # Every target of the project links this: the warning set is the same everywhere.
 add_library(robogame_warnings INTERFACE)
-target_compile_options(robogame_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror -Wshadow
-                                                   -Wconversion -Wno-sign-conversion)
+target_compile_options(robogame_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                   -Wno-sign-conversion)
+if(ROBOGAME_WERROR)
+  target_compile_options(robogame_warnings INTERFACE -Werror)
+endif()
 if(ROBOGAME_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

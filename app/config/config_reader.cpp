@@ -66,11 +66,16 @@ bool read_document(const std::string& path, std::string_view what, std::string& 
 }
 
 std::string format_error(std::string_view file, const ConfigError& error) {
+  // Appended piece by piece: GCC 12 at -O3 reports a false -Wrestrict for `":" + std::to_string(...)`.
   std::string out(file);
   if (error.line > 0) {
-    out += ":" + std::to_string(error.line);
+    out += ':';
+    out += std::to_string(error.line);
   }
-  out += ": " + error.key + ": " + error.message;
+  out += ": ";
+  out += error.key;
+  out += ": ";
+  out += error.message;
   return out;
 }
 

@@ -5,7 +5,8 @@ target_link_libraries(robogame_urg_emulator PUBLIC robogame_scip Threads::Thread
 
 # Built without sanitizers: it is preloaded in front of the sanitizer runtimes' users (see pty_shim.c).
 add_library(robogame_pty_shim SHARED pty_shim.c)
-target_compile_options(robogame_pty_shim PRIVATE -fno-sanitize=all -Wall -Wextra -Werror)
+target_compile_options(robogame_pty_shim PRIVATE -fno-sanitize=all -Wall -Wextra
+                                                  $<$<BOOL:${ROBOGAME_WERROR}>:-Werror>)
 target_link_options(robogame_pty_shim PRIVATE -fno-sanitize=all)
 target_link_libraries(robogame_pty_shim PRIVATE dl)
 
