@@ -33,6 +33,7 @@ find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(ZLIB REQUIRED)  # the gzip-compressed recordings (app/recordings/line_reader.cpp)
 # System libraries found once here, as global imported targets every folder can link.
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET GLOBAL tomlplusplus)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET GLOBAL libsystemd)
@@ -113,7 +114,7 @@ endif()
 # scripts/check-package checks that every library the binaries need is here. The C and C++ runtimes'
 # minimum versions are the newest symbol versions the binaries use (GLIBC_2.35, GLIBCXX_3.4.29, GCC_4.5.0).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libc6 (>= 2.35), libstdc++6 (>= 11), libgcc-s1 (>= 4.5), libserialport0, libspdlog1.10, libfmt9, libgpiod2, libtomlplusplus3, libsqlite3-0, libsystemd0, systemd")
+    "libc6 (>= 2.35), libstdc++6 (>= 11), libgcc-s1 (>= 4.5), libserialport0, libspdlog1.10, libfmt9, libgpiod2, libtomlplusplus3, libsqlite3-0, libsystemd0, zlib1g, systemd")
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA

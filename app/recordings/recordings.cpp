@@ -1,34 +1,17 @@
 #include "app/recordings/recordings.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <cstring>
 
 #include "firmware/core/angles.hpp"
 
 namespace robogame::recordings {
 
 namespace {
-
-// Reads one line (without the newline) into `line`. Returns false at the end of the file.
-bool read_line(std::FILE* f, std::string& line) {
-  line.clear();
-  int c = 0;
-  bool any = false;
-  while ((c = std::fgetc(f)) != EOF) {
-    any = true;
-    if (c == '\n') {
-      break;
-    }
-    line.push_back(static_cast<char>(c));
-  }
-  if (!line.empty() && line.back() == '\r') {
-    line.pop_back();
-  }
-  return any;
-}
 
 // Splits at `sep` (or any whitespace when sep == ' '), keeping views into `line`.
 void split(const std::string& line, char sep, std::vector<std::string>& fields) {
@@ -82,49 +65,39 @@ std::string line_error(int line, const std::string& what) {
 
 // Reads a comma-separated file row by row, skipping blank and '#' lines, and hands each row's fields to
 // `on_row(line_number, fields, error)`, which returns false (with `error` set) to stop. Returns false when
-// the file cannot be opened (error says why) or a row was refused.
+// the file cannot be opened or read to its end (error says why) or a row was refused.
 template <typename OnRow>
 bool read_csv_rows(const std::string& path, std::string& error, OnRow on_row) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (f == nullptr) {
-    error = "cannot open '" + path + "': " + std::strerror(errno);
+  LineReader lines;
+  if (!lines.open(path, error)) {
     return false;
   }
   std::string line;
   std::vector<std::string> fields;
-  int n = 0;
-  bool ok = true;
-  while (ok && read_line(f, line)) {
-    ++n;
+  while (lines.next(line, error)) {
     if (is_comment_or_blank(line)) {
       continue;
     }
     split(line, ',', fields);
-    ok = on_row(n, fields, error);
+    if (!on_row(lines.line_number(), fields, error)) {
+      return false;
+    }
   }
-  std::fclose(f);
-  return ok;
+  return error.empty();
+}
+
+// Whether the file is in BreezySLAM's layout, compressed or not.
+bool is_dat_file(const std::string& path) {
+  return path.ends_with(".dat") || path.ends_with(".dat.gz");
 }
 
 }  // namespace
 
-RecordingReader::~RecordingReader() {
-  if (file_ != nullptr) {
-    std::fclose(file_);
-  }
-}
-
 bool RecordingReader::open(const std::string& path, std::string& error) {
-  if (file_ != nullptr) {
-    std::fclose(file_);
-  }
-  file_ = std::fopen(path.c_str(), "r");
-  if (file_ == nullptr) {
-    error = "cannot open '" + path + "': " + std::strerror(errno);
+  if (!lines_.open(path, error)) {
     return false;
   }
-  dat_ = path.size() >= 4 && path.compare(path.size() - 4, 4, ".dat") == 0;
-  line_number_ = 0;
+  dat_ = is_dat_file(path);
   have_ticks_ = false;
   pose_ = {};
   return true;
@@ -132,13 +105,12 @@ bool RecordingReader::open(const std::string& path, std::string& error) {
 
 bool RecordingReader::next(RecordedScan& out, std::string& error) {
   error.clear();
-  if (file_ == nullptr) {
+  if (!lines_.is_open() && !lines_.failed()) {
     error = "no recording open";
     return false;
   }
   std::string line;
-  while (read_line(file_, line)) {
-    ++line_number_;
+  while (lines_.next(line, error)) {
     if (is_comment_or_blank(line)) {
       continue;
     }
@@ -151,7 +123,7 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
   static thread_local std::vector<std::string> f;
   split(line, ',', f);
   if (f.size() < 8) {
-    error = line_error(line_number_, "expected at least 8 fields, got " + std::to_string(f.size()));
+    error = line_error(line_number(), "expected at least 8 fields, got " + std::to_string(f.size()));
     return false;
   }
   double t = 0.0;
@@ -161,22 +133,23 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
   double range_max = 0.0;
   double n = 0.0;
   if (!to_double(f[0], t) || !std::isfinite(t)) {
-    error = line_error(line_number_, "bad t '" + f[0] + "'");
+    error = line_error(line_number(), "bad t '" + f[0] + "'");
     return false;
   }
   if (!to_double(f[3], angle_min) || !to_double(f[4], increment) || !to_double(f[5], range_min) ||
       !to_double(f[6], range_max) || !to_double(f[7], n)) {
-    error = line_error(line_number_, "bad scan geometry fields 4-8");
+    error = line_error(line_number(), "bad scan geometry fields 4-8");
     return false;
   }
   if (n < 1 || n > static_cast<double>(core::kMaxBeams) || n != std::floor(n)) {
-    error = line_error(line_number_, "beam count " + f[7] + " outside 1.." + std::to_string(core::kMaxBeams));
+    error =
+        line_error(line_number(), "beam count " + f[7] + " outside 1.." + std::to_string(core::kMaxBeams));
     return false;
   }
   const auto count = static_cast<std::size_t>(n);
   if (f.size() != 8 + count) {
-    error = line_error(line_number_, "expected " + std::to_string(8 + count) + " fields for " + f[7] +
-                                         " beams, got " + std::to_string(f.size()));
+    error = line_error(line_number(), "expected " + std::to_string(8 + count) + " fields for " + f[7] +
+                                          " beams, got " + std::to_string(f.size()));
     return false;
   }
   out.t_text = f[0];
@@ -193,7 +166,7 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
   for (std::size_t i = 0; i < count; ++i) {
     double r = 0.0;
     if (!to_double(f[8 + i], r)) {
-      error = line_error(line_number_, "bad range '" + f[8 + i] + "' at beam " + std::to_string(i));
+      error = line_error(line_number(), "bad range '" + f[8 + i] + "' at beam " + std::to_string(i));
       return false;
     }
     s.ranges[i] = std::isfinite(r) ? static_cast<float>(r) : 0.0F;
@@ -207,15 +180,15 @@ bool RecordingReader::parse_dat(const std::string& line, RecordedScan& out, std:
   static thread_local std::vector<std::string> f;
   split(line, ' ', f);
   if (f.size() != kHeader + kBeams) {
-    error = line_error(line_number_, "expected " + std::to_string(kHeader + kBeams) + " fields, got " +
-                                         std::to_string(f.size()));
+    error = line_error(line_number(), "expected " + std::to_string(kHeader + kBeams) + " fields, got " +
+                                          std::to_string(f.size()));
     return false;
   }
   double t_us = 0.0;
   double left = 0.0;
   double right = 0.0;
   if (!to_double(f[0], t_us) || !to_double(f[2], left) || !to_double(f[3], right)) {
-    error = line_error(line_number_, "bad timestamp or wheel ticks");
+    error = line_error(line_number(), "bad timestamp or wheel ticks");
     return false;
   }
   if (have_ticks_) {
@@ -249,7 +222,7 @@ bool RecordingReader::parse_dat(const std::string& line, RecordedScan& out, std:
   for (std::size_t i = 0; i < kBeams; ++i) {
     double mm = 0.0;
     if (!to_double(f[kHeader + i], mm)) {
-      error = line_error(line_number_, "bad range '" + f[kHeader + i] + "' at beam " + std::to_string(i));
+      error = line_error(line_number(), "bad range '" + f[kHeader + i] + "' at beam " + std::to_string(i));
       return false;
     }
     s.ranges[i] = mm > 0.0 ? static_cast<float>(mm * 1e-3) : 0.0F;

@@ -1,13 +1,13 @@
 #pragma once
 // Reading laser recordings and ground truth from disk for the offline tools and the tests (never used by
-// firmware/): the shared "laser CSV" layout, BreezySLAM's .dat layout, odometry and track/label CSVs.
+// firmware/): the "laser CSV" layout, BreezySLAM's .dat layout, odometry and track/label CSVs. Every
+// reader takes plain files and gzip-compressed ones (name ending in ".gz") alike (LineReader).
 
-#include <cstdio>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/recordings/line_reader.hpp"
 #include "firmware/core/laser_scan.hpp"
 #include "firmware/core/pose2.hpp"
 
@@ -22,32 +22,35 @@ struct RecordedScan {
 };
 
 // Reads one recording scan by scan. Two layouts, chosen by open():
-//  - laser CSV (../shared/data/laser/README.md): t,t_header,frame,angle_min,angle_increment,range_min,
+//  - laser CSV (test/data/laser/README.md): t,t_header,frame,angle_min,angle_increment,range_min,
 //    range_max,n,r_0..r_{n-1}; inf/nan/0 become "no return" (0);
-//  - BreezySLAM .dat (file name ending in .dat): timestamp_us, 24 odometry/header fields (3rd and 4th
-//    are left/right wheel ticks), 682 ranges in mm (0 = no return), beam 0 at -120 deg, counter-clockwise
-//    (checked against the rotation seen while the robot turns); odometry integrated from the wheel ticks.
+//  - BreezySLAM .dat (file name ending in .dat or .dat.gz): timestamp_us, 24 odometry/header fields
+//    (3rd and 4th are left/right wheel ticks), 682 ranges in mm (0 = no return), beam 0 at -120 deg,
+//    counter-clockwise (checked against the rotation seen while the robot turns); odometry integrated
+//    from the wheel ticks.
 class RecordingReader {
  public:
   RecordingReader() = default;
   RecordingReader(const RecordingReader&) = delete;
   RecordingReader& operator=(const RecordingReader&) = delete;
-  ~RecordingReader();
+  ~RecordingReader() = default;
 
   // Opens `path`. Returns false with `error` set when the file cannot be opened.
   bool open(const std::string& path, std::string& error);
-  // Reads the next scan into `out`. Returns true on success; false at the end (error empty) or on a bad
-  // line (error names the line and the field; the reader stays usable and the next call reads on).
+  // Reads the next scan into `out`. Returns true on success; false at the end (error empty), on a bad
+  // line (error names the line and the field; the reader stays usable and the next call reads on), or
+  // when the file cannot be read on (error names the file; read_failed() is true and later calls return
+  // false with error empty).
   bool next(RecordedScan& out, std::string& error);
-  int line_number() const { return line_number_; }
+  bool read_failed() const { return lines_.failed(); }
+  int line_number() const { return lines_.line_number(); }
 
  private:
   bool parse_csv(const std::string& line, RecordedScan& out, std::string& error);
   bool parse_dat(const std::string& line, RecordedScan& out, std::string& error);
 
-  std::FILE* file_ = nullptr;
+  LineReader lines_;
   bool dat_ = false;
-  int line_number_ = 0;
   // BreezySLAM odometry integration state.
   bool have_ticks_ = false;
   double last_left_ = 0.0;

@@ -18,7 +18,8 @@ constexpr const char* kUsage =
     "  CLEAR MOT (matches, misses, false positives, identity switches, MOTP, MOTA) with a match gate of\n"
     "  M metres (0.75). A label belongs to the latest scan whose t is not after its own; the scan times are\n"
     "  read from --scans. Without --scans they are the tracks' times, and a label more than 0.1 s after\n"
-    "  the latest of them is taken to belong to a scan without tracks.\n";
+    "  the latest of them is taken to belong to a scan without tracks. Files whose names end in .gz are\n"
+    "  read gzip-compressed.\n";
 
 int run_score(std::span<const std::string_view> args) {
   std::string tracks_path;
@@ -81,6 +82,9 @@ int run_score(std::span<const std::string_view> args) {
         scan_times.push_back(scan.t);
       } else if (error.empty()) {
         break;
+      } else if (reader.read_failed()) {
+        std::fprintf(stderr, "score-tracks: %s\n", error.c_str());
+        return 1;
       }
     }
   } else {

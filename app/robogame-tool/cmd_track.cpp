@@ -23,7 +23,8 @@ constexpr const char* kUsage =
     "  Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
     "  odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
     "  per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
-    "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t).\n"
+    "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t). Input files\n"
+    "  whose names end in .gz are read gzip-compressed.\n"
     "  LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std of every leg candidate, "
     "laser frame.\n"
     "  Parameters: the defaults, then the [perception] section of --config, then each --set, named as in\n"
@@ -125,6 +126,14 @@ int run_track(std::span<const std::string_view> args) {
     if (!reader.next(*recorded, error)) {
       if (error.empty()) {
         break;
+      }
+      if (reader.read_failed()) {  // truncated or corrupt file: what follows cannot be read
+        std::fprintf(stderr, "track: %s\n", error.c_str());
+        std::fclose(out);
+        if (legs_out != nullptr) {
+          std::fclose(legs_out);
+        }
+        return 1;
       }
       std::fprintf(stderr, "track: %s: %s (line skipped)\n", scans_path.c_str(), error.c_str());
       ++bad_lines;

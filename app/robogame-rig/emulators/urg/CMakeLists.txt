@@ -1,7 +1,8 @@
 # URG-04LX emulator on a pty (library for tests and the rig) and the preload shim that makes a pty
 # acceptable to libserialport (see pty_shim.c and docs/laser.md).
 add_library(robogame_urg_emulator STATIC urg_emulator.cpp laser_csv_scene.cpp)
-target_link_libraries(robogame_urg_emulator PUBLIC robogame_scip Threads::Threads PRIVATE robogame_warnings util)
+target_link_libraries(robogame_urg_emulator PUBLIC robogame_scip Threads::Threads
+                      PRIVATE robogame_line_reader robogame_warnings util)
 
 # Built without sanitizers: it is preloaded in front of the sanitizer runtimes' users (see pty_shim.c).
 add_library(robogame_pty_shim SHARED pty_shim.c)

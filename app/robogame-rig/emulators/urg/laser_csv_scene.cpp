@@ -3,23 +3,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <numbers>
 #include <sstream>
+
+#include "app/recordings/line_reader.hpp"
 
 namespace robogame::rig {
 
 bool LaserCsvScene::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    error_ = "cannot open " + path;
+  recordings::LineReader lines;
+  if (!lines.open(path, error_)) {
     return false;
   }
   constexpr double kRadPerStep = 2.0 * std::numbers::pi / 1024.0;
   constexpr int kFront = 384;
   std::string line;
   double t0 = 0.0;
-  while (std::getline(in, line)) {
+  while (lines.next(line, error_)) {
     if (line.empty() || line[0] == '#') {
       continue;
     }
@@ -60,6 +60,9 @@ bool LaserCsvScene::load(const std::string& path) {
     }
     times_ms_.push_back((t - t0) * 1000.0);
     steps_.push_back(std::move(steps));
+  }
+  if (!error_.empty()) {
+    return false;  // truncated or unreadable: a scene cut short is not played
   }
   if (times_ms_.empty()) {
     error_ = "no scan in " + path;

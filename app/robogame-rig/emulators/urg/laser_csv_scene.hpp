@@ -1,8 +1,8 @@
 #pragma once
-// A URG scene read from a laser CSV recording (layout in /work/shared/data/laser/README.md): scans are played
-// in a loop at their recorded pace; each beam is mapped to the URG-04LX step nearest its angle, steps
-// without a beam or with inf/nan/out-of-range values get error code 0 (no return). Loading allocates; the
-// callback does not.
+// A URG scene read from a laser CSV recording, plain or .gz (layout in test/data/laser/README.md): scans
+// are played in a loop at their recorded pace; each beam is mapped to the URG-04LX step nearest its angle,
+// steps without a beam or with inf/nan/out-of-range values get error code 0 (no return). Loading
+// allocates; the callback does not.
 
 #include <cstdint>
 #include <span>
