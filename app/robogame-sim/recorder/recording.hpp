@@ -1,6 +1,6 @@
 #pragma once
 // `robogame-sim record`: a scenario (scenario.hpp) seen by the simulated URG-04LX, written as a labelled
-// recording in the layouts robogame-tool reads (../shared/data/laser/README.md):
+// recording in the layouts robogame-tool reads (test/data/laser/README.md):
 //  - scans.csv: the laser CSV layout, one scan per 0.1 s, t from 0 (no return = inf);
 //  - gt.csv: t,id,x,y, every person's body centre in the laser frame whose centre lies within the laser's
 //    angles and range (occluded or not), t = the scan's t;

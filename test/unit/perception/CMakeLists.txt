@@ -1,8 +1,8 @@
 robogame_add_test(perception_test
   SOURCES leg_detector_test.cpp recent_path_test.cpp tracker_sim_test.cpp recordings_test.cpp
   LIBS robogame_perception robogame_sim_world robogame_recordings robogame_alloc_counter)
-# The real recordings live next to the checkout (../shared in CI, /work/shared here).
+# The real recordings are part of the repository (test/data/laser/README.md).
 if(TARGET perception_test)
   target_compile_definitions(perception_test PRIVATE
-    ROBOGAME_LASER_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/laser")
+    ROBOGAME_LASER_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data/laser")
 endif()

@@ -1,4 +1,4 @@
-// The tracker on real recordings (../shared/data/laser) and the CLEAR MOT scorer.
+// The tracker on real recordings (test/data/laser/README.md) and the CLEAR MOT scorer.
 
 #include <gtest/gtest.h>
 
@@ -20,11 +20,10 @@ std::string data_file(const std::string& name) {
   return std::string(ROBOGAME_LASER_DATA_DIR) + "/" + name;
 }
 
-// Fails (does not skip) when the shared data set is missing: these numbers are part of the acceptance.
+// Fails (does not skip) when a recording is missing: these numbers are part of the acceptance.
 void require_file(const std::string& path) {
   ASSERT_TRUE(std::filesystem::exists(path))
-      << "real laser recording missing: " << path
-      << " (the shared data set must sit at ../shared/data/laser next to the checkout)";
+      << "real laser recording missing: " << path << " (it is part of the repository: test/data/laser)";
 }
 
 struct RunResult {
@@ -55,7 +54,7 @@ void run_recording(const std::string& path, RunResult& out) {
 }
 
 TEST(RealRecordings, BreezySlamCorridorHasFewerThanOnePercentScansWithAPerson) {
-  const std::string path = data_file("breezyslam_exp1.dat");
+  const std::string path = data_file("breezyslam_exp1.dat.gz");
   require_file(path);
   RunResult r;
   run_recording(path, r);
@@ -67,7 +66,7 @@ TEST(RealRecordings, BreezySlamCorridorHasFewerThanOnePercentScansWithAPerson) {
 }
 
 TEST(RealRecordings, ClearMotOnGeneralTrackingMoving1) {
-  const std::string scans = data_file("general_tracking_moving_1_scans.csv");
+  const std::string scans = data_file("general_tracking_moving_1_scans.csv.gz");
   const std::string truth = data_file("general_tracking_moving_1_gt.csv");
   require_file(scans);
   require_file(truth);
@@ -117,6 +116,30 @@ TEST(ClearMot, CountsMatchesMissesFalsePositivesAndSwitches) {
   EXPECT_EQ(m.id_switches, 1U);
   EXPECT_NEAR(m.motp, (0.05 + 0.05 + 0.1) / 3.0, 1e-9);
   EXPECT_NEAR(m.mota, 1.0 - 3.0 / 4.0, 1e-9);
+}
+
+TEST(Recordings, ATruncatedRecordingIsAnErrorNamingTheFile) {
+  const std::string whole = data_file("general_tracking_moving_1_scans.csv.gz");
+  require_file(whole);
+  const std::string cut = testing::TempDir() + "general_tracking_moving_1_cut.csv.gz";
+  std::filesystem::copy_file(whole, cut, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(cut, std::filesystem::file_size(whole) / 2);
+  RecordingReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(cut, error)) << error;
+  auto scan = std::make_unique<RecordedScan>();
+  std::size_t scans = 0;
+  while (reader.next(*scan, error)) {
+    ++scans;
+  }
+  std::filesystem::remove(cut);
+  EXPECT_GT(scans, 0U);
+  EXPECT_LT(scans, 873U);
+  EXPECT_TRUE(reader.read_failed());
+  EXPECT_NE(error.find(cut), std::string::npos) << error;
+  EXPECT_NE(error.find("truncated or corrupt gzip data"), std::string::npos) << error;
+  EXPECT_FALSE(reader.next(*scan, error));
+  EXPECT_TRUE(error.empty()) << error;
 }
 
 TEST(Recordings, ReportsABadLineAndReadsOn) {
