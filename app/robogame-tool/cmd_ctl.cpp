@@ -47,7 +47,10 @@ int run_ctl(std::span<const std::string_view> args) {
       socket_path = std::string(args[++i]);
       continue;
     }
-    request += (request.empty() ? "" : " ") + std::string(args[i]);
+    if (!request.empty()) {
+      request += ' ';
+    }
+    request += args[i];  // not `" " + std::string(...)`: GCC 12 at -O3 reports a false -Wrestrict there
   }
   if (request.empty()) {
     usage(stderr);

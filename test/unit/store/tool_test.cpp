@@ -44,6 +44,17 @@ ToolRun run_tool(const std::string& arguments) {
   return run;
 }
 
+// The start of game `id`'s row of player `player` in a games export. Built by appending: GCC 12 at -O3
+// reports a false -Wrestrict for `"\n" + std::to_string(id)`.
+std::string export_row_start(GameId id, int player) {
+  std::string row = "\n";
+  row += std::to_string(id);
+  row += ',';
+  row += std::to_string(player);
+  row += ',';
+  return row;
+}
+
 // Three games of player 4 (results by id: see play_game) and one of player 8.
 std::vector<GameId> make_database(const std::string& path) {
   Status status;
@@ -98,7 +109,7 @@ TEST(DbTool, ExportWritesCsvWithHeaderAndGameIds) {
   EXPECT_EQ(games.output.rfind("id,player,start_wall_ns,end_wall_ns,duration_s,result,", 0), 0U)
       << games.output;
   for (GameId id : ids) {
-    EXPECT_NE(games.output.find("\n" + std::to_string(id) + ",4,"), std::string::npos) << games.output;
+    EXPECT_NE(games.output.find(export_row_start(id, 4)), std::string::npos) << games.output;
   }
   const ToolRun cases = run_tool("db export " + path + " --table cases");
   ASSERT_EQ(cases.exit_code, 0) << cases.output;
@@ -195,7 +206,7 @@ TEST(DbTool, ReadsTheFileWhileAStoreWritesItAndSeesEveryAcknowledgedGame) {
     EXPECT_EQ(stats.exit_code, 0) << stats.output;
     EXPECT_EQ(report_run.exit_code, 0) << report_run.output;
     for (GameId id : before) {
-      EXPECT_NE(games.output.find("\n" + std::to_string(id) + ",1,"), std::string::npos)
+      EXPECT_NE(games.output.find(export_row_start(id, 1)), std::string::npos)
           << "acknowledged game " << id << " is missing from the export";
     }
   }
