@@ -11,7 +11,8 @@ struct gzFile_s;  // zlib's file handle, kept out of this header
 namespace robogame::recordings {
 
 // A file whose name ends in ".gz" must be gzip data and is decompressed while it is read; any other file
-// is read as it is. Lines may end in "\n" or "\r\n"; the last line needs no line end.
+// is read as it is (or decompressed too, should it hold gzip data). Lines may end in "\n" or "\r\n"; the
+// last line needs no line end.
 class LineReader {
  public:
   LineReader() = default;
