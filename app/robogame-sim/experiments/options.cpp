@@ -49,7 +49,8 @@ std::string usage() {
          "  --learning-rate L  0..100 (default 40, or the --config file's)\n"
          "  --config FILE      the game core's parameters from a robogame.toml (default: built-in)\n"
          "  --scale F          experiment sizes times F, 0 < F <= 1 (reduced runs)\n"
-         "  --scenario NAME    record: lab (default), approach, driving, empty\n"
+         "  --scenario NAME    record: lab (default), approach, driving, empty, standing, following,\n"
+         "                     waiting\n"
          "  --duration S       record: seconds recorded (default 60)\n"
          "  --quiet            no live status lines\n"
          "  --no-figures       data files only\n";

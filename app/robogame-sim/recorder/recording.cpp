@@ -99,7 +99,7 @@ bool write_recording(const RecordingSpec& spec, const std::string& dir, Recordin
   OutFile scans(base / "scans.csv");
   OutFile gt(base / "gt.csv");
   std::unique_ptr<OutFile> odometry;
-  if (scenario_robot_drives(spec.scenario)) {
+  if (scenario_info(spec.scenario).odometry) {
     odometry = std::make_unique<OutFile>(base / "odometry.csv");
   }
   for (const auto& [file, name] :
@@ -154,8 +154,8 @@ int run_record(const std::string& out_dir, const std::string& scenario, std::uin
                double duration_s) {
   const std::optional<ScenarioKind> kind = scenario_from_name(scenario);
   if (!kind) {
-    std::fprintf(stderr, "robogame-sim: record: unknown scenario '%s' (lab, approach, driving, empty)\n",
-                 scenario.c_str());
+    std::fprintf(stderr, "robogame-sim: record: unknown scenario '%s' (%s)\n", scenario.c_str(),
+                 scenario_names().c_str());
     return 2;
   }
   if (!(duration_s > 0.0) || duration_s > 3600.0) {

@@ -4,9 +4,10 @@
 //  - scans.csv: the laser CSV layout, one scan per 0.1 s, t from 0 (no return = inf);
 //  - gt.csv: t,id,x,y, every person's body centre in the laser frame whose centre lies within the laser's
 //    angles and range (occluded or not), t = the scan's t;
-//  - odometry.csv (driving robot only): t,x,y,heading, the laser's pose in the frame of its pose at t = 0
-//    (exact: the simulated robot does not slip), which `robogame-tool track --odometry` reads with the
-//    laser at the base's origin (the tool's default mount).
+//  - odometry.csv (the scenarios whose row says odometry: the driving and the roaming robot, not the
+//    following one): t,x,y,heading, the laser's pose in the frame of its pose at t = 0 (exact: the
+//    simulated robot does not slip), which `robogame-tool track --odometry` reads with the laser at the
+//    base's origin (the tool's default mount).
 
 #include <cstdint>
 #include <functional>

@@ -27,6 +27,20 @@ constexpr double kRobotCircleRadius = 0.9;
 // can still turn in place, and a pair, steered as one disc, can swing its two bodies round).
 constexpr double kHardFraction = 0.75;
 constexpr double kApproachRange = 6.0;  // m: approachers start and leave beyond the laser's 5.6 m
+// The roaming and following robot (a Robotino of 0.23 m radius).
+constexpr double kRobotWallGap = 0.3;          // m from walls and furniture footprints
+constexpr double kRoamTurnRate = 1.5;          // rad/s of the roaming robot (it faces where it goes)
+constexpr double kFollowCourseTurnRate = 4.0;  // rad/s of the following robot's course (omnidirectional)
+constexpr double kRobotWaypointGap = 1.0;      // m: no roaming waypoint closer to a person
+constexpr double kFollowTurnRate = 2.0;        // rad/s, turning to face the person
+constexpr double kFollowGain = 1.2;            // 1/s: speed per metre beyond the following distance
+constexpr double kFollowMaxSpeed = 1.5;        // m/s: enough to catch up with a person walking at 1.2 m/s
+constexpr double kTrailStep = 0.05;            // m between the points of the followed person's trail
+constexpr double kPursuitReach = 0.5;          // m: the following robot heads for the trail this far ahead
+constexpr double kFollowSlack = 0.2;           // m closer than the following distance before it backs away
+// People who stand for good.
+constexpr double kStepDuration = 0.6;  // s of a step on the spot
+constexpr double kStepSwing = 0.3;     // m/s: a step swings the legs as walking at this speed would (5 cm)
 
 constexpr std::array<double, 1> kSingleOffsets{0.0};
 constexpr std::array<double, 2> kPairOffsets{kPairHalfSpacing, -kPairHalfSpacing};
@@ -48,42 +62,58 @@ bool keeps(double next, double now, double limit) {
 }  // namespace
 
 std::optional<ScenarioKind> scenario_from_name(std::string_view name) {
-  for (const ScenarioKind k : kAllScenarios) {
-    if (scenario_name(k) == name) {
-      return k;
+  for (const ScenarioInfo& s : kScenarios) {
+    if (s.name == name) {
+      return s.kind;
     }
   }
   return std::nullopt;
 }
 
-std::string_view scenario_name(ScenarioKind kind) {
-  switch (kind) {
-    case ScenarioKind::kLab:
-      return "lab";
-    case ScenarioKind::kApproach:
-      return "approach";
-    case ScenarioKind::kDriving:
-      return "driving";
-    case ScenarioKind::kEmpty:
-      return "empty";
+const ScenarioInfo& scenario_info(ScenarioKind kind) {
+  for (const ScenarioInfo& s : kScenarios) {
+    if (s.kind == kind) {
+      return s;
+    }
   }
-  return "lab";
+  return kScenarios.front();
+}
+
+std::string scenario_names() {
+  std::string names;
+  for (const ScenarioInfo& s : kScenarios) {
+    names += (names.empty() ? "" : ", ") + std::string(s.name);
+  }
+  return names;
 }
 
 ScenarioWorld::ScenarioWorld(ScenarioKind kind, std::uint64_t seed) : kind_(kind), rng_(seed) {
+  robot_.robot = true;
   if (kind_ == ScenarioKind::kApproach) {
     build_approach_room();
     return;
   }
   build_lab();
-  if (kind_ == ScenarioKind::kEmpty) {
-    return;
+  const ScenarioInfo& s = info();
+  if (s.lone_walkers > 0) {
+    const bool extra = rng_.chance(s.extra_walker_chance);
+    if (s.pair) {
+      add_wanderer(true);
+    }
+    for (int i = 0; i < s.lone_walkers + (extra ? 1 : 0); ++i) {
+      // The followed person sets off from the following robot's place in front of it.
+      add_wanderer(false, s.robot == RobotMotion::kFollows && i == 0
+                              ? std::optional(robot_.pose.compose({s.follow_distance_m, 0.0, 0.0}))
+                              : std::nullopt);
+    }
   }
-  const bool fourth = rng_.chance(0.5);  // 3 or 4 people: a pair and one or two alone
-  add_wanderer(true);
-  add_wanderer(false);
-  if (fourth) {
-    add_wanderer(false);
+  if (s.standers.max_people > 0) {
+    const int spread = s.standers.max_people - s.standers.min_people;
+    const int count =
+        s.standers.min_people + std::min(static_cast<int>(rng_.uniform() * (spread + 1)), spread);
+    for (int i = 0; i < count; ++i) {
+      add_stander(s.standers);
+    }
   }
 }
 
@@ -140,11 +170,11 @@ void ScenarioWorld::build_lab() {
   add_pillar({3.2, 4.4}, 0.15);
   add_pillar({5.6, 3.0}, 0.20);
   add_cupboard({6.9, 6.0}, {8.0, 7.0});
-  if (kind_ == ScenarioKind::kDriving) {
+  if (info().robot == RobotMotion::kCircles) {
     circle_centre_ = {2.0, 3.2};  // 0.65 m from the nearer pillar: it hides part of the room briefly each lap
-    robot_ = {circle_centre_ + core::Vec2{0.0, -kRobotCircleRadius}, 0.0};
+    robot_.pose = {circle_centre_ + core::Vec2{0.0, -kRobotCircleRadius}, 0.0};
   } else {
-    robot_ = {0.8, 3.5, 0.0};
+    robot_.pose = {0.8, 3.5, 0.0};
   }
 }
 
@@ -156,12 +186,12 @@ void ScenarioWorld::build_approach_room() {
   add_chair({3.0, 8.4});
   add_chair({5.0, 0.6});
   add_pillar({6.8, 7.6}, 0.15);
-  robot_ = {0.6, 4.5, 0.0};
+  robot_.pose = {0.6, 4.5, 0.0};
   next_spawn_ = 0.0;
 }
 
 core::Pose2 ScenarioWorld::laser_pose() const {
-  return robot_.compose(LaserParams{}.mount);
+  return robot_.pose.compose(LaserParams{}.mount);
 }
 
 std::span<const double> ScenarioWorld::offsets(const Walker& w) const {
@@ -186,35 +216,74 @@ double ScenarioWorld::reach(const Walker& w) const {
   return w.pair ? kPairHalfSpacing : 0.0;
 }
 
-bool ScenarioWorld::may_head_to(const Walker& w, core::Vec2 centre) const {
+double ScenarioWorld::wall_gap(const Walker& w) const {
+  return w.robot ? kRobotWallGap : kBodyRadius + reach(w);
+}
+
+double ScenarioWorld::turn_rate(const Walker& w) const {
+  if (w.robot) {
+    return info().robot == RobotMotion::kFollows ? kFollowCourseTurnRate : kRoamTurnRate;
+  }
+  return w.pair ? kTurnRatePair : kTurnRateSingle;
+}
+
+double ScenarioWorld::body_gap(const Walker& w) const {
+  return w.robot ? kRobotGap : kPersonGap;
+}
+
+bool ScenarioWorld::may_head_to(const Walker& w, core::Vec2 centre, const Walker* ignored) const {
   const core::Vec2 from = w.pose.position;
+  const core::Vec2 robot = robot_.pose.position;
   const double r = reach(w);
-  if (!keeps(clearance(centre), clearance(from), kBodyRadius + r) ||
-      !keeps(core::distance(centre, robot_.position), core::distance(from, robot_.position), kRobotGap + r)) {
+  if (!keeps(clearance(centre), clearance(from), wall_gap(w)) ||
+      (!w.robot && ignored != &robot_ &&
+       !keeps(core::distance(centre, robot), core::distance(from, robot), kRobotGap + r))) {
     return false;
   }
   for (const Walker& other : walkers_) {
-    if (&other != &w && other.present &&
+    if (&other != &w && &other != ignored && other.present &&
         !keeps(core::distance(centre, other.pose.position), core::distance(from, other.pose.position),
-               kPersonGap + r + reach(other))) {
+               body_gap(w) + r + reach(other))) {
       return false;
     }
   }
   return true;
 }
 
+std::optional<double> ScenarioWorld::free_heading(const Walker& w, double desired, double within,
+                                                  const Walker* ignored) const {
+  // The first look-ahead so that a walker at a gap does not pick a heading that grazes it; the robot looks
+  // a step ahead too, since passing round a corner at its gap it would be stopped by its first step.
+  static constexpr std::array<double, 3> kWalkerLookAhead{0.05, 0.3, 0.6};
+  static constexpr std::array<double, 4> kRobotLookAhead{0.01, 0.05, 0.3, 0.6};
+  const std::span<const double> look_ahead =
+      w.robot ? std::span<const double>(kRobotLookAhead) : std::span<const double>(kWalkerLookAhead);
+  for (int k = 0; k <= 12; ++k) {
+    const double h = desired + ((k + 1) / 2) * 0.3 * (k % 2 == 1 ? 1.0 : -1.0);
+    bool clear = true;
+    for (const double ahead : look_ahead) {
+      clear =
+          clear && may_head_to(w, w.pose.position + core::unit_vector(h) * std::min(ahead, within), ignored);
+    }
+    if (clear) {
+      return h;
+    }
+  }
+  return std::nullopt;
+}
+
 bool ScenarioWorld::may_stand_at(const Walker& w, const core::Pose2& pose) const {
   // Walls and furniture against the walker's centre as one disc (a pair cannot straddle a chair, and can
   // always swing round in place); the robot and other people against each body.
-  if (!keeps(clearance(pose.position), clearance(w.pose.position),
-             kHardFraction * (kBodyRadius + reach(w)))) {
+  if (!keeps(clearance(pose.position), clearance(w.pose.position), kHardFraction * wall_gap(w))) {
     return false;
   }
+  const core::Vec2 robot = robot_.pose.position;
   for (const double o : offsets(w)) {
     const core::Vec2 body = pose.transform({0.0, o});
     const core::Vec2 now = w.pose.transform({0.0, o});
-    if (!keeps(core::distance(body, robot_.position), core::distance(now, robot_.position),
-               kHardFraction * kRobotGap)) {
+    if (!w.robot &&
+        !keeps(core::distance(body, robot), core::distance(now, robot), kHardFraction * kRobotGap)) {
       return false;
     }
     for (const Walker& other : walkers_) {
@@ -223,7 +292,7 @@ bool ScenarioWorld::may_stand_at(const Walker& w, const core::Pose2& pose) const
       }
       for (const double oo : offsets(other)) {
         const core::Vec2 q = other.pose.transform({0.0, oo});
-        if (!keeps(core::distance(body, q), core::distance(now, q), kHardFraction * kPersonGap)) {
+        if (!keeps(core::distance(body, q), core::distance(now, q), kHardFraction * body_gap(w))) {
           return false;
         }
       }
@@ -244,12 +313,14 @@ std::optional<core::Vec2> ScenarioWorld::random_waypoint(const Walker& w) {
       continue;
     }
     // Nobody walks past the robot within arm's reach on the way (a pair would be pressed against it).
-    const double passes = point_segment_distance(robot_.position, Segment{w.pose.position, p});
-    if (passes < kRobotGap + margin && passes < core::distance(w.pose.position, robot_.position) - 1e-6) {
+    const core::Vec2 robot = robot_.pose.position;
+    const double passes = point_segment_distance(robot, Segment{w.pose.position, p});
+    if (passes < kRobotGap + margin && passes < core::distance(w.pose.position, robot) - 1e-6) {
       continue;
     }
     // Nobody waits on the driving robot's circle.
-    if (robot_drives() && std::abs(core::distance(p, circle_centre_) - kRobotCircleRadius) < margin + 0.3) {
+    if (info().robot == RobotMotion::kCircles &&
+        std::abs(core::distance(p, circle_centre_) - kRobotCircleRadius) < margin + 0.3) {
       continue;
     }
     return p;
@@ -262,7 +333,25 @@ void ScenarioWorld::refill_plan(Walker& w) {
     w.present = false;  // back beyond the laser's range: gone
     return;
   }
-  if (!w.pair && rng_.chance(0.3)) {
+  const ScenarioInfo& s = info();
+  if (w.robot) {
+    // Roaming: on to a free point that no person stands near.
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      const auto p = random_waypoint(w);
+      const bool near_someone =
+          p && std::any_of(walkers_.begin(), walkers_.end(), [&](const Walker& o) {
+            return o.present && core::distance(o.pose.position, *p) < kRobotWaypointGap + reach(o);
+          });
+      if (p && !near_someone) {
+        w.plan = {{*p, 0.0}};
+        w.preferred_speed = s.roam_speed;
+        return;
+      }
+    }
+    w.stand_until = time_ + 1.0;
+    return;
+  }
+  if (!w.pair && rng_.chance(s.head_on_share)) {
     // Walk away first, then head-on at the laser, and stand in front of it.
     const core::Pose2 laser = laser_pose();
     const double bearing = laser.heading + rng_.uniform(-0.7, 0.7);
@@ -270,23 +359,21 @@ void ScenarioWorld::refill_plan(Walker& w) {
     const core::Vec2 near = laser.position + core::unit_vector(bearing) * rng_.uniform(1.0, 1.4);
     if (clearance(far) >= 0.45 && clearance(near) >= 0.45) {
       w.plan = {{far, 0.0}, {near, rng_.uniform(1.0, 3.0)}};
-      w.preferred_speed = rng_.uniform(0.4, 1.3);
+      w.preferred_speed = rng_.uniform(s.lone_min_speed, s.lone_max_speed);
       return;
     }
   }
   if (const auto p = random_waypoint(w)) {
     w.plan = {{*p, rng_.chance(0.5) ? rng_.uniform(1.0, 5.0) : 0.0}};
-    w.preferred_speed = w.pair ? rng_.uniform(0.5, 1.0) : rng_.uniform(0.4, 1.3);
+    w.preferred_speed = w.pair ? rng_.uniform(0.5, 1.0) : rng_.uniform(s.lone_min_speed, s.lone_max_speed);
     return;
   }
   w.stand_until = time_ + 1.0;
 }
 
-void ScenarioWorld::add_wanderer(bool pair) {
-  Walker w;
-  w.pair = pair;
+void ScenarioWorld::place(Walker& w) {
   const core::Vec2 laser = laser_pose().position;
-  const double margin = 0.45 + (pair ? kPairHalfSpacing : 0.0);
+  const double margin = 0.45 + (w.pair ? kPairHalfSpacing : 0.0);
   for (int attempt = 0; attempt < 200; ++attempt) {
     const core::Vec2 p{rng_.uniform(margin, scene_.width_m - margin),
                        rng_.uniform(margin, scene_.depth_m - margin)};
@@ -297,8 +384,18 @@ void ScenarioWorld::add_wanderer(bool pair) {
     }
     if (free) {
       w.pose = {p, rng_.uniform(-core::kPi, core::kPi)};
-      break;
+      return;
     }
+  }
+}
+
+void ScenarioWorld::add_wanderer(bool pair, std::optional<core::Pose2> at) {
+  Walker w;
+  w.pair = pair;
+  if (at) {
+    w.pose = *at;
+  } else {
+    place(w);
   }
   const std::span<const double> offs = offsets(w);
   for (std::size_t i = 0; i < offs.size(); ++i) {
@@ -309,14 +406,34 @@ void ScenarioWorld::add_wanderer(bool pair) {
   walkers_.push_back(w);
 }
 
+int ScenarioWorld::keep_standing(Walker w, const GaitParams& gait) {
+  w.stand_until = std::numeric_limits<double>::infinity();
+  w.ids[0] = next_id_++;
+  w.bodies[0] = WalkingPerson(gait);
+  w.bodies[0].set_state(w.pose.position, w.pose.heading, 0.0);
+  walkers_.push_back(std::move(w));
+  return walkers_.back().ids[0];
+}
+
 int ScenarioWorld::add_standing_person(core::Vec2 position, double heading) {
   Walker w;
   w.pose = {position, heading};
-  w.stand_until = std::numeric_limits<double>::infinity();
-  w.ids[0] = next_id_++;
-  w.bodies[0].set_state(position, heading, 0.0);
-  walkers_.push_back(w);
-  return w.ids[0];
+  return keep_standing(std::move(w), GaitParams{});
+}
+
+void ScenarioWorld::add_stander(const StandersSpec& spec) {
+  Walker w;
+  place(w);
+  Stance s;
+  s.home = w.pose;
+  s.sway_m = rng_.uniform(0.5, 1.0) * spec.max_sway_m;
+  s.sway_rate = 2.0 * core::kPi / rng_.uniform(2.0, 5.0);  // the weight goes from leg to leg every 2-5 s
+  s.sway_phase = rng_.uniform(0.0, 2.0 * core::kPi);
+  s.next_fidget = rng_.uniform(0.2, 1.0) * spec.fidget_every_s;
+  w.stance = s;
+  GaitParams gait;
+  gait.hip_half_width_m = rng_.uniform(0.075, 0.15);  // leg centres 0.15-0.3 m apart
+  keep_standing(std::move(w), gait);
 }
 
 void ScenarioWorld::spawn_approacher() {
@@ -347,7 +464,10 @@ void ScenarioWorld::move_walker(Walker& w, double dt) {
   if (!w.present) {
     return;
   }
-  core::Pose2 next = w.pose;
+  if (w.stance) {
+    move_stander(w, dt);
+    return;
+  }
   if (time_ >= w.stand_until) {
     if (w.plan.empty()) {
       refill_plan(w);
@@ -356,11 +476,10 @@ void ScenarioWorld::move_walker(Walker& w, double dt) {
       return;
     }
   }
-  double target_speed = 0.0;
+  std::optional<Leg> walking;
   if (time_ >= w.stand_until && !w.plan.empty()) {
     const Leg leg = w.plan.front();
-    const core::Vec2 to = leg.target - w.pose.position;
-    const double dist = to.norm();
+    const double dist = core::distance(leg.target, w.pose.position);
     if (dist < kArrival || time_ - w.last_progress > kGiveUpAfter) {
       if (dist < kArrival) {
         w.stand_until = time_ + leg.stand_s;
@@ -373,31 +492,28 @@ void ScenarioWorld::move_walker(Walker& w, double dt) {
         w.best_distance = dist;
         w.last_progress = time_;
       }
-      // The first heading, alternating around the one to the target, whose next 0.05, 0.3 and 0.6 m are clear
-      // (the first so that a walker at a gap does not pick a heading that grazes it).
-      const double desired = to.angle();
-      std::optional<double> chosen;
-      for (int k = 0; k <= 12 && !chosen; ++k) {
-        const double h = desired + ((k + 1) / 2) * 0.3 * (k % 2 == 1 ? 1.0 : -1.0);
-        bool clear = true;
-        for (const double ahead : {0.05, 0.3, 0.6}) {
-          const core::Vec2 p = w.pose.position + core::unit_vector(h) * std::min(ahead, dist);
-          clear = clear && may_head_to(w, p);
-        }
-        if (clear) {
-          chosen = h;
-        }
-      }
-      if (chosen) {
-        const double max_turn = (w.pair ? kTurnRatePair : kTurnRateSingle) * dt;
-        next.heading =
-            core::wrap_angle(w.pose.heading + std::clamp(core::angle_difference(*chosen, w.pose.heading),
-                                                         -max_turn, max_turn));
-        const double remaining = core::angle_difference(*chosen, next.heading);
-        target_speed = w.preferred_speed * std::max(0.0, std::cos(remaining));
-        if (leg.stand_s > 0.0) {
-          target_speed = std::min(target_speed, std::sqrt(2.0 * kDeceleration * 0.5 * dist));
-        }
+      walking = leg;
+    }
+  }
+  // The followed person goes their way: the robot behind makes room (only the hard gap holds them).
+  const bool followed = info().robot == RobotMotion::kFollows && &w == &walkers_.front();
+  steer(w, walking, dt, followed ? &robot_ : nullptr);
+}
+
+void ScenarioWorld::steer(Walker& w, const std::optional<Leg>& leg, double dt, const Walker* ignored) {
+  core::Pose2 next = w.pose;
+  double target_speed = 0.0;
+  if (leg) {
+    const core::Vec2 to = leg->target - w.pose.position;
+    const double dist = to.norm();
+    if (const std::optional<double> chosen = free_heading(w, to.angle(), dist, ignored)) {
+      const double max_turn = turn_rate(w) * dt;
+      next.heading = core::wrap_angle(
+          w.pose.heading + std::clamp(core::angle_difference(*chosen, w.pose.heading), -max_turn, max_turn));
+      const double remaining = core::angle_difference(*chosen, next.heading);
+      target_speed = w.preferred_speed * std::max(0.0, std::cos(remaining));
+      if (leg->stand_s > 0.0) {
+        target_speed = std::min(target_speed, std::sqrt(2.0 * kDeceleration * 0.5 * dist));
       }
     }
   }
@@ -420,21 +536,95 @@ void ScenarioWorld::move_walker(Walker& w, double dt) {
   }
 }
 
+void ScenarioWorld::move_stander(Walker& w, double dt) {
+  Stance& s = *w.stance;
+  const double fidget_every = info().standers.fidget_every_s;
+  if (fidget_every > 0.0 && time_ >= s.next_fidget) {
+    if (rng_.chance(0.5)) {
+      s.step_from = time_;
+      s.step_phase = rng_.chance(0.5) ? 0.0 : core::kPi;
+    } else {
+      const double turn = rng_.uniform(0.3, 1.5);  // rad
+      s.turn_rate = rng_.uniform(0.2, 0.5) * (rng_.chance(0.5) ? 1.0 : -1.0);
+      s.turn_until = time_ + turn / std::abs(s.turn_rate);
+    }
+    s.next_fidget = time_ + rng_.uniform(0.5, 1.5) * fidget_every;
+  }
+  if (time_ < s.turn_until) {
+    s.home.heading = core::wrap_angle(s.home.heading + s.turn_rate * dt);
+  }
+  const double sway = s.sway_phase + s.sway_rate * time_;
+  w.pose = {s.home.transform({0.3 * s.sway_m * std::sin(1.7 * sway), s.sway_m * std::sin(sway)}),
+            s.home.heading};
+  // Half a gait cycle in place: one leg forward and back, the other back and forward.
+  const double into_step = time_ - s.step_from;
+  const bool stepping = s.step_from >= 0.0 && into_step < kStepDuration;
+  w.bodies[0].set_stance(w.pose.position, w.pose.heading, stepping ? kStepSwing : 0.0,
+                         stepping ? s.step_phase + core::kPi * into_step / kStepDuration : 0.0);
+}
+
+void ScenarioWorld::follow_person(double dt) {
+  // The robot drives as a walker along the person's trail (so round furniture where the person went),
+  // heading for its first point kPursuitReach away at the speed that closes on follow_distance_m, or backs
+  // away from a person who comes closer than follow_distance_m - kFollowSlack; its body turns to face the
+  // person all the while (it is omnidirectional). The person's own gap is left to these speeds and the
+  // hard gap.
+  const Walker& person = walkers_.front();
+  Walker& r = robot_;
+  if (trail_.empty() || core::distance(trail_.back(), person.pose.position) > kTrailStep) {
+    trail_.push_back(person.pose.position);
+  }
+  // The trail from its point nearest the robot on (a shortcut where the person came back), and on it the
+  // first point kPursuitReach away.
+  const auto from_robot = [&](core::Vec2 p) { return core::distance(p, r.pose.position); };
+  trail_.erase(trail_.begin(),
+               std::min_element(trail_.begin(), trail_.end(),
+                                [&](core::Vec2 a, core::Vec2 b) { return from_robot(a) < from_robot(b); }));
+  Leg leg{*std::find_if(trail_.begin(), trail_.end() - 1,
+                        [&](core::Vec2 p) { return from_robot(p) >= kPursuitReach; }),
+          0.0};
+  const core::Vec2 to = person.pose.position - r.pose.position;
+  const double distance = std::max(to.norm(), 1e-6);
+  const double moving_away = person.speed * std::cos(person.pose.heading - to.angle());
+  const double behind = info().follow_distance_m;
+  r.preferred_speed = std::clamp(moving_away + kFollowGain * (distance - behind), 0.0, kFollowMaxSpeed);
+  if (distance < behind - kFollowSlack) {
+    leg.target = r.pose.position - to * (kPursuitReach / distance);
+    r.preferred_speed = std::clamp(kFollowGain * (behind - distance) - moving_away, 0.0, kFollowMaxSpeed);
+  }
+  const double facing = r.pose.heading;
+  r.pose.heading = robot_course_;
+  steer(r, leg, dt, &person);
+  robot_course_ = r.pose.heading;
+  const double max_turn = kFollowTurnRate * dt;
+  r.pose.heading =
+      core::wrap_angle(facing + std::clamp(core::angle_difference(to.angle(), facing), -max_turn, max_turn));
+}
+
 void ScenarioWorld::move_robot(double dt) {
-  if (!robot_drives()) {
-    return;
+  switch (info().robot) {
+    case RobotMotion::kStands:
+      return;
+    case RobotMotion::kRoams:
+      move_walker(robot_, dt);
+      return;
+    case RobotMotion::kFollows:
+      follow_person(dt);
+      return;
+    case RobotMotion::kCircles:
+      break;
   }
   // Stops while someone is close ahead, as the real robot's envelope would.
   for (const Walker& w : walkers_) {
     for (const double o : offsets(w)) {
-      const core::Vec2 rel = robot_.inverse_transform(w.pose.transform({0.0, o}));
+      const core::Vec2 rel = robot_.pose.inverse_transform(w.pose.transform({0.0, o}));
       if (w.present && rel.x > 0.0 && rel.norm() < 0.9) {
         return;
       }
     }
   }
   circle_angle_ += kRobotSpeed / kRobotCircleRadius * dt;
-  robot_ = {
+  robot_.pose = {
       circle_centre_ + core::Vec2{std::sin(circle_angle_), -std::cos(circle_angle_)} * kRobotCircleRadius,
       core::wrap_angle(circle_angle_)};
 }

@@ -30,6 +30,13 @@ void WalkingPerson::set_state(core::Vec2 position, double heading, double speed)
   speed_ = speed;
 }
 
+void WalkingPerson::set_stance(core::Vec2 position, double heading, double speed, double phase) {
+  placed_ = true;
+  pose_ = {position, heading};
+  speed_ = speed;
+  phase_ = phase;
+}
+
 void WalkingPerson::add_to(Scene& scene) const {
   for (const Circle& leg : legs()) {
     scene.circles.push_back(leg);

@@ -37,6 +37,10 @@ class WalkingPerson {
   // Moves the body centre to `position` facing `heading` (radians), walking at `speed` m/s; the gait phase
   // advances by the distance from the previous position. Never fails.
   void set_state(core::Vec2 position, double heading, double speed);
+  // Moves the body centre as set_state does but sets the gait phase instead of advancing it: a person
+  // standing (speed 0: the legs side by side) or stepping on the spot (the legs swing as at `speed` while
+  // the body stays). Never fails.
+  void set_stance(core::Vec2 position, double heading, double speed, double phase);
 
   core::Vec2 position() const { return pose_.position; }
   double heading() const { return pose_.heading; }

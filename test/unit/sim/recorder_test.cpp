@@ -1,6 +1,8 @@
 // robogame-sim record: the recording is the same for a seed, loads with the readers robogame-tool uses,
-// carries its labels in the laser frame, and the person tracker run over every scenario is scored (the lab
-// with a floor on its matches, the empty room with almost no person).
+// carries its labels in the laser frame, the standing, following and waiting scenarios do what they say
+// (people who stand stay, the following robot keeps near 1 m, nobody in furniture, the robot in no one),
+// and the person tracker run over every scenario is scored (the lab with a floor on its matches, the empty
+// room with almost no person).
 
 #include <gtest/gtest.h>
 
@@ -8,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -60,15 +63,23 @@ std::vector<recordings::RecordedScan> load_scans(const std::filesystem::path& pa
 }
 
 TEST(SimRecorder, TheRecordingIsTheSameForASeed) {
-  const RecordingSpec spec{ScenarioKind::kDriving, 7, 5.0};
-  const auto a = record("same-a", spec);
-  const auto b = record("same-b", spec);
-  const auto c = record("same-c", {ScenarioKind::kDriving, 8, 5.0});
-  for (const char* file : {"scans.csv", "gt.csv", "odometry.csv"}) {
-    EXPECT_FALSE(read_text(a / file).empty()) << file;
-    EXPECT_EQ(read_text(a / file), read_text(b / file)) << file;
+  for (const ScenarioKind kind :
+       {ScenarioKind::kDriving, ScenarioKind::kStanding, ScenarioKind::kFollowing, ScenarioKind::kWaiting}) {
+    const std::string name(scenario_name(kind));
+    const RecordingSpec spec{kind, 7, 5.0};
+    const auto a = record("same-a-" + name, spec);
+    const auto b = record("same-b-" + name, spec);
+    const auto c = record("same-c-" + name, {kind, 8, 5.0});
+    std::vector<std::string> files{"scans.csv", "gt.csv"};
+    if (scenario_info(kind).odometry) {
+      files.emplace_back("odometry.csv");
+    }
+    for (const std::string& file : files) {
+      EXPECT_FALSE(read_text(a / file).empty()) << name << " " << file;
+      EXPECT_EQ(read_text(a / file), read_text(b / file)) << name << " " << file;
+    }
+    EXPECT_NE(read_text(a / "scans.csv"), read_text(c / "scans.csv")) << name;
   }
-  EXPECT_NE(read_text(a / "scans.csv"), read_text(c / "scans.csv"));
 }
 
 TEST(SimRecorder, FilesLoadWithTheRecordingReaders) {
@@ -94,8 +105,15 @@ TEST(SimRecorder, FilesLoadWithTheRecordingReaders) {
   ASSERT_TRUE(odometry.load((dir / "odometry.csv").string(), error)) << error;
   EXPECT_NEAR(odometry.at(0.0)->position.norm(), 0.0, 1e-9);
   EXPECT_GT(odometry.at(3.9)->position.norm(), 0.5);  // 0.2 m/s for 3.9 s along the circle
-  // No odometry for a standing robot.
+  // No odometry for a standing robot, nor for the following one (the tracker gets none there); the roaming
+  // robot's is written.
   EXPECT_FALSE(std::filesystem::exists(record("layout-lab", {ScenarioKind::kLab, 3, 1.0}) / "odometry.csv"));
+  EXPECT_FALSE(std::filesystem::exists(record("layout-following", {ScenarioKind::kFollowing, 3, 1.0}) /
+                                       "odometry.csv"));
+  for (const ScenarioKind kind : {ScenarioKind::kStanding, ScenarioKind::kWaiting}) {
+    const std::string name(scenario_name(kind));
+    EXPECT_TRUE(std::filesystem::exists(record("layout-" + name, {kind, 3, 1.0}) / "odometry.csv")) << name;
+  }
 }
 
 TEST(SimRecorder, LabelsAreInTheLaserFrame) {
@@ -148,6 +166,129 @@ TEST(SimRecorder, LabelsAreInTheLaserFrame) {
   EXPECT_GT(seen, 50U);
 }
 
+// What a scenario's people and robot did over a recording, in the world frame.
+struct Motions {
+  std::map<int, std::vector<core::Vec2>> labelled;  // each person's labels carried into the world frame
+  std::map<int, std::vector<core::Vec2>> bodies;    // each person's body centre at every scan
+  std::vector<core::Pose2> robot;                   // at every scan
+  double closest_to_robot = 1e9;                    // robot centre to any body centre
+};
+
+Motions record_motions(ScenarioKind kind, std::uint64_t seed, double duration_s) {
+  Rng seeds(seed);  // as run_recording seeds them, so that these are the recordings of `record --seed`
+  ScenarioWorld world(kind, seeds.fork());
+  Motions m;
+  std::vector<BodyTruth> bodies;
+  record_world(world, seeds.fork(), duration_s, [&](const RecordedFrame& f) {
+    const core::Pose2 laser = world.robot().compose(LaserParams{}.mount);
+    for (const LabelRow& l : f.labels) {
+      m.labelled[l.id].push_back(laser.transform(l.position));
+    }
+    bodies.clear();
+    world.append_bodies(bodies);
+    for (const BodyTruth& b : bodies) {
+      m.bodies[b.id].push_back(b.position);
+      m.closest_to_robot = std::min(m.closest_to_robot, core::distance(b.position, world.robot().position));
+    }
+    m.robot.push_back(world.robot());
+  });
+  return m;
+}
+
+double path_length(const std::vector<core::Vec2>& points) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    length += core::distance(points[i - 1], points[i]);
+  }
+  return length;
+}
+
+TEST(SimRecorder, StandingFollowingAndWaitingDoWhatTheySay) {
+  const Scene room = ScenarioWorld(ScenarioKind::kStanding, 1).scene();
+  for (const ScenarioKind kind :
+       {ScenarioKind::kStanding, ScenarioKind::kFollowing, ScenarioKind::kWaiting}) {
+    for (const std::uint64_t seed : {1U, 2U, 3U}) {
+      const std::string name = std::string(scenario_name(kind)) + " seed " + std::to_string(seed);
+      const Motions m = record_motions(kind, seed, 60.0);
+      ASSERT_FALSE(m.bodies.empty()) << name;
+      // Labels in the room, off walls and furniture; the robot never in a wall or a person.
+      for (const auto& [id, labels] : m.labelled) {
+        for (const core::Vec2 p : labels) {
+          EXPECT_TRUE(room.inside(p, 0.2)) << name << " id " << id;
+          EXPECT_GT(room.clearance(p), 0.15) << name << " id " << id;
+        }
+      }
+      std::vector<core::Vec2> robot_path;
+      for (const core::Pose2& r : m.robot) {
+        EXPECT_GT(room.clearance(r.position), 0.23) << name;  // the Robotino's radius
+        robot_path.push_back(r.position);
+      }
+      EXPECT_GT(m.closest_to_robot, 0.45) << name;
+      EXPECT_GT(path_length(robot_path), 5.0) << name;  // it roams or follows
+      if (kind == ScenarioKind::kFollowing) {
+        // The followed person (the first) walks, and the robot keeps near 1 m behind them.
+        const std::vector<core::Vec2>& person = m.bodies.at(1);
+        EXPECT_GT(path_length(person), 10.0) << name;
+        std::size_t near = 0;
+        for (std::size_t i = 0; i < person.size(); ++i) {
+          const double d = core::distance(person[i], m.robot[i].position);
+          near += d >= 0.6 && d <= 1.6 ? 1 : 0;
+        }
+        EXPECT_GE(static_cast<double>(near), 0.9 * static_cast<double>(person.size())) << name;
+        EXPECT_GE(m.labelled.at(1).size(), person.size() * 9 / 10) << name;  // in view nearly always
+      } else {
+        // People who stand: 2-4 (standing) or 1 (waiting), each within 0.15 m of where they stood first.
+        const ScenarioInfo& info = scenario_info(kind);
+        EXPECT_GE(static_cast<int>(m.bodies.size()), info.standers.min_people) << name;
+        EXPECT_LE(static_cast<int>(m.bodies.size()), info.standers.max_people) << name;
+        for (const auto& [id, body] : m.bodies) {
+          double farthest = 0.0;
+          for (const core::Vec2 p : body) {
+            farthest = std::max(farthest, core::distance(p, body.front()));
+          }
+          EXPECT_LT(farthest, 0.15) << name << " id " << id;
+          EXPECT_GT(farthest, 0.002) << name << " id " << id;  // they sway
+        }
+      }
+    }
+  }
+}
+
+// A standing person's legs stand side by side 0.15-0.3 m apart around the body centre, and now and then a
+// step on the spot swings them fore and aft (they stand farther apart for a moment).
+TEST(SimRecorder, StandingPeopleStandOnTheirLegs) {
+  ScenarioWorld world(ScenarioKind::kStanding, 4);
+  std::vector<Circle> legs;
+  std::vector<BodyTruth> bodies;
+  std::map<int, std::pair<double, double>> apart_range;  // id -> least and most apart
+  for (int k = 0; k < 3000; ++k) {
+    legs.clear();
+    bodies.clear();
+    world.append_legs(legs);
+    world.append_bodies(bodies);
+    ASSERT_EQ(legs.size(), 2 * bodies.size());
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const core::Vec2 left = legs[2 * i].centre;
+      const core::Vec2 right = legs[2 * i + 1].centre;
+      EXPECT_LT(core::distance((left + right) * 0.5, bodies[i].position), 1e-9);
+      const double apart = core::distance(left, right);
+      auto [range, fresh] = apart_range.try_emplace(bodies[i].id, apart, apart);
+      range->second.first = std::min(range->second.first, apart);
+      range->second.second = std::max(range->second.second, apart);
+    }
+    world.step(0.02);
+  }
+  ASSERT_GE(apart_range.size(), 2U);
+  bool stepped = false;
+  for (const auto& [id, range] : apart_range) {
+    EXPECT_GE(range.first, 0.15 - 1e-9) << id;
+    EXPECT_LE(range.first, 0.3 + 1e-9) << id;
+    EXPECT_LE(range.second, std::hypot(0.3, 2.0 * 0.18 * 0.3) + 1e-9) << id;  // a step swings 0.054 m
+    stepped = stepped || range.second > range.first + 0.01;
+  }
+  EXPECT_TRUE(stepped);
+}
+
 // Runs the tracker as `robogame-tool track` does and scores it as `score-tracks` does. Returns the scores
 // and the share of scans with a person.
 recordings::ClearMotResult track_and_score(const std::filesystem::path& dir, double& scans_with_person) {
@@ -179,7 +320,8 @@ recordings::ClearMotResult track_and_score(const std::filesystem::path& dir, dou
 }
 
 TEST(SimRecorder, TheTrackerIsScoredOnEveryScenarioWithAFloorOnTheLab) {
-  for (const ScenarioKind kind : kAllScenarios) {
+  for (const ScenarioInfo& info : kScenarios) {
+    const ScenarioKind kind = info.kind;
     const auto dir = record(std::string(scenario_name(kind)), {kind, 1, 60.0});
     double share = 0.0;
     const recordings::ClearMotResult r = track_and_score(dir, share);
