@@ -22,12 +22,15 @@ long frame_of(const std::vector<double>& scan_times, double t) {
 }  // namespace
 
 ClearMotResult score_clear_mot(const std::vector<double>& scan_times, const std::vector<PositionRow>& tracks,
-                               const std::vector<PositionRow>& labels, double gate) {
+                               const std::vector<PositionRow>& labels, double gate, double settle_s) {
   ClearMotResult result;
   std::map<long, std::vector<const PositionRow*>> labels_of;
   std::map<long, std::vector<const PositionRow*>> tracks_of;
+  std::map<long, double> first_seen;  // label id -> time of its first label
   for (const PositionRow& l : labels) {
     labels_of[frame_of(scan_times, l.t)].push_back(&l);
+    const auto [it, fresh] = first_seen.try_emplace(l.id, l.t);
+    it->second = std::min(it->second, l.t);
   }
   for (const PositionRow& t : tracks) {
     tracks_of[frame_of(scan_times, t.t)].push_back(&t);
@@ -99,12 +102,15 @@ ClearMotResult score_clear_mot(const std::vector<double>& scan_times, const std:
     // 3. Count.
     for (std::size_t i = 0; i < frame_labels.size(); ++i) {
       const PositionRow& l = *frame_labels[i];
+      const bool settled = l.t - first_seen[l.id] >= settle_s - 1e-9;
+      result.settled_labels += settled ? 1 : 0;
       if (match_of_label[i] < 0) {
         ++result.misses;
         continue;
       }
       const PositionRow& t = *frame_tracks[static_cast<std::size_t>(match_of_label[i])];
       ++result.matches;
+      result.settled_matches += settled ? 1 : 0;
       distance_sum += std::hypot(t.x - l.x, t.y - l.y);
       const auto prev = last_track_of_label.find(l.id);
       if (prev != last_track_of_label.end() && prev->second != t.id) {

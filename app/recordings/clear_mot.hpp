@@ -17,14 +17,20 @@ struct ClearMotResult {
   std::size_t id_switches = 0;
   double motp = 0.0;  // mean distance of the matches (m)
   double mota = 0.0;  // 1 - (misses + false positives + switches) / labels
+  // Of the labels at least settle_s after the first label of their id (all of them for settle_s 0): how
+  // many, and how many of those matched. Scored as all the others; the share says how a tracker does once
+  // it has had settle_s to find a person.
+  std::size_t settled_labels = 0;
+  std::size_t settled_matches = 0;
 };
 
 // Scores `tracks` (rows t,track_id,x,y) against `labels` (t,id,x,y) with a match gate of `gate` metres.
 // `scan_times` are the times of every scan of the recording, ascending: a label belongs to the latest scan
 // whose t is not after the label's t, and a track row to the scan whose t equals its own. Per frame, matches
 // kept from the previous frame (same label id and track id, still within the gate) are kept; the rest is
-// assigned by minimum total distance. Returns the totals.
+// assigned by minimum total distance. Labels less than settle_s after the first label of their id are left
+// out of settled_labels and settled_matches only. Returns the totals.
 ClearMotResult score_clear_mot(const std::vector<double>& scan_times, const std::vector<PositionRow>& tracks,
-                               const std::vector<PositionRow>& labels, double gate);
+                               const std::vector<PositionRow>& labels, double gate, double settle_s = 0.0);
 
 }  // namespace robogame::recordings

@@ -15,16 +15,20 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: robogame-tool score-tracks --tracks TRACKS.csv --truth GT.csv [--scans FILE] [--gate M]\n"
+    "                                  [--from-first-seen S]\n"
     "  CLEAR MOT (matches, misses, false positives, identity switches, MOTP, MOTA) with a match gate of\n"
     "  M metres (0.75). A label belongs to the latest scan whose t is not after its own; the scan times are\n"
     "  read from --scans. Without --scans they are the tracks' times, and a label more than 0.1 s after\n"
-    "  the latest of them is taken to belong to a scan without tracks.\n";
+    "  the latest of them is taken to belong to a scan without tracks. --from-first-seen S adds to the line\n"
+    "  the labels and matches counting only labels at least S seconds after their id's first label (the\n"
+    "  scores themselves count every label).\n";
 
 int run_score(std::span<const std::string_view> args) {
   std::string tracks_path;
   std::string truth_path;
   std::string scans_path;
   double gate = 0.75;
+  double from_first_seen = -1.0;  // not asked for
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
     if (a == "-h" || a == "--help") {
@@ -48,6 +52,14 @@ int run_score(std::span<const std::string_view> args) {
       gate = std::strtod(value.c_str(), &end);
       if (end != value.c_str() + value.size() || !(gate > 0.0)) {
         std::fprintf(stderr, "score-tracks: --gate needs a positive number, got '%s'\n", value.c_str());
+        return 2;
+      }
+    } else if (a == "--from-first-seen") {
+      char* end = nullptr;
+      from_first_seen = std::strtod(value.c_str(), &end);
+      if (end != value.c_str() + value.size() || !(from_first_seen >= 0.0)) {
+        std::fprintf(stderr, "score-tracks: --from-first-seen needs a number of seconds >= 0, got '%s'\n",
+                     value.c_str());
         return 2;
       }
     } else {
@@ -100,11 +112,17 @@ int run_score(std::span<const std::string_view> args) {
     std::sort(scan_times.begin(), scan_times.end());
   }
   std::sort(scan_times.begin(), scan_times.end());
-  const recordings::ClearMotResult r = recordings::score_clear_mot(scan_times, tracks, labels, gate);
+  const recordings::ClearMotResult r =
+      recordings::score_clear_mot(scan_times, tracks, labels, gate, std::max(from_first_seen, 0.0));
   std::printf(
       "frames %zu labels %zu matches %zu misses %zu false_positives %zu id_switches %zu motp %.4f m "
-      "mota %.4f\n",
+      "mota %.4f",
       r.frames, r.labels, r.matches, r.misses, r.false_positives, r.id_switches, r.motp, r.mota);
+  if (from_first_seen >= 0.0) {
+    std::printf(" from_first_seen %.1f s: labels %zu matches %zu", from_first_seen, r.settled_labels,
+                r.settled_matches);
+  }
+  std::printf("\n");
   return 0;
 }
 

@@ -119,6 +119,37 @@ TEST(ClearMot, CountsMatchesMissesFalsePositivesAndSwitches) {
   EXPECT_NEAR(m.mota, 1.0 - 3.0 / 4.0, 1e-9);
 }
 
+TEST(ClearMot, SettledCountsLeaveOutEachPersonsFirstSeconds) {
+  const std::vector<double> scan_times{0.0, 0.5, 1.0, 1.5, 2.0, 2.5};
+  // Person 1 is labelled from 0.0 s and tracked from 0.5 s, person 2 labelled from 1.0 s and tracked from
+  // 2.0 s.
+  std::vector<PositionRow> labels;
+  std::vector<PositionRow> tracks;
+  for (const double t : scan_times) {
+    labels.push_back({t, 1, 1.0, 0.0});
+    if (t >= 0.5) {
+      tracks.push_back({t, 7, 1.0, 0.05});
+    }
+    if (t >= 1.0) {
+      labels.push_back({t, 2, 3.0, 0.0});
+    }
+    if (t >= 2.0) {
+      tracks.push_back({t, 8, 3.0, 0.05});
+    }
+  }
+  const ClearMotResult all = score_clear_mot(scan_times, tracks, labels, 0.75);
+  EXPECT_EQ(all.labels, 10U);
+  EXPECT_EQ(all.matches, 7U);
+  EXPECT_EQ(all.settled_labels, 10U);
+  EXPECT_EQ(all.settled_matches, 7U);
+  const ClearMotResult settled = score_clear_mot(scan_times, tracks, labels, 0.75, 1.0);
+  EXPECT_EQ(settled.labels, all.labels);  // the scores themselves are the same
+  EXPECT_EQ(settled.matches, all.matches);
+  EXPECT_EQ(settled.false_positives, all.false_positives);
+  EXPECT_EQ(settled.settled_labels, 4U + 2U);  // person 1 from 1.0 s, person 2 from 2.0 s
+  EXPECT_EQ(settled.settled_matches, 6U);  // not person 1's match at 0.5 s
+}
+
 TEST(Recordings, ReportsABadLineAndReadsOn) {
   const std::string path = testing::TempDir() + "bad_scans.csv";
   std::FILE* f = std::fopen(path.c_str(), "w");
