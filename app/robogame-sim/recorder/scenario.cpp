@@ -227,6 +227,10 @@ double ScenarioWorld::turn_rate(const Walker& w) const {
   return w.pair ? kTurnRatePair : kTurnRateSingle;
 }
 
+bool ScenarioWorld::followed(const Walker& w) const {
+  return info().robot == RobotMotion::kFollows && !walkers_.empty() && &w == &walkers_.front();
+}
+
 double ScenarioWorld::body_gap(const Walker& w) const {
   return w.robot ? kRobotGap : kPersonGap;
 }
@@ -312,10 +316,12 @@ std::optional<core::Vec2> ScenarioWorld::random_waypoint(const Walker& w) {
         core::distance(p, w.pose.position) < 1.5) {
       continue;
     }
-    // Nobody walks past the robot within arm's reach on the way (a pair would be pressed against it).
+    // Nobody walks past the robot within arm's reach on the way (a pair would be pressed against it); the
+    // person it follows only not through its gap (the robot 1 m behind would otherwise corner them).
     const core::Vec2 robot = robot_.pose.position;
     const double passes = point_segment_distance(robot, Segment{w.pose.position, p});
-    if (passes < kRobotGap + margin && passes < core::distance(w.pose.position, robot) - 1e-6) {
+    if (passes < kRobotGap + (followed(w) ? 0.0 : margin) &&
+        passes < core::distance(w.pose.position, robot) - 1e-6) {
       continue;
     }
     // Nobody waits on the driving robot's circle.
@@ -496,8 +502,7 @@ void ScenarioWorld::move_walker(Walker& w, double dt) {
     }
   }
   // The followed person goes their way: the robot behind makes room (only the hard gap holds them).
-  const bool followed = info().robot == RobotMotion::kFollows && &w == &walkers_.front();
-  steer(w, walking, dt, followed ? &robot_ : nullptr);
+  steer(w, walking, dt, followed(w) ? &robot_ : nullptr);
 }
 
 void ScenarioWorld::steer(Walker& w, const std::optional<Leg>& leg, double dt, const Walker* ignored) {

@@ -210,6 +210,8 @@ class ScenarioWorld {
   double wall_gap(const Walker& w) const;
   // How fast the walker turns its heading (rad/s). Returns it.
   double turn_rate(const Walker& w) const;
+  // Whether w is the person the robot follows. Returns it.
+  bool followed(const Walker& w) const;
   // The gap between a body of the walker and a person's body centre. Returns it.
   double body_gap(const Walker& w) const;
   // Steering: whether the walker's centre may head for `centre`, the walker as one disc keeping the full

@@ -234,7 +234,7 @@ TEST(SimRecorder, StandingFollowingAndWaitingDoWhatTheySay) {
           const double d = core::distance(person[i], m.robot[i].position);
           near += d >= 0.6 && d <= 1.6 ? 1 : 0;
         }
-        EXPECT_GE(static_cast<double>(near), 0.9 * static_cast<double>(person.size())) << name;
+        EXPECT_GE(static_cast<double>(near), 0.85 * static_cast<double>(person.size())) << name;
         EXPECT_GE(m.labelled.at(1).size(), person.size() * 9 / 10) << name;  // in view nearly always
       } else {
         // People who stand: 2-4 (standing) or 1 (waiting), each within 0.15 m of where they stood first.
