@@ -147,7 +147,7 @@ TEST(ClearMot, SettledCountsLeaveOutEachPersonsFirstSeconds) {
   EXPECT_EQ(settled.matches, all.matches);
   EXPECT_EQ(settled.false_positives, all.false_positives);
   EXPECT_EQ(settled.settled_labels, 4U + 2U);  // person 1 from 1.0 s, person 2 from 2.0 s
-  EXPECT_EQ(settled.settled_matches, 6U);  // not person 1's match at 0.5 s
+  EXPECT_EQ(settled.settled_matches, 6U);      // not person 1's match at 0.5 s
 }
 
 TEST(Recordings, ReportsABadLineAndReadsOn) {
