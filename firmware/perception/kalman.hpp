@@ -25,6 +25,12 @@ class ConstantVelocityKalman {
     P_(2, 2) = P_(3, 3) = speed_sigma * speed_sigma;
   }
 
+  // Starts from a given state and covariance (an estimate handed in from elsewhere, to be predicted).
+  void set(const State& state, const Covariance& covariance) {
+    x_ = state;
+    P_ = covariance;
+  }
+
   // Advances by dt seconds under white-noise acceleration of sigma `sigma_acc` (m/s^2), the velocity
   // turning at `turn_rate` rad/s meanwhile (0: straight, the constant-velocity model). A dt <= 0 is a
   // no-op.

@@ -59,6 +59,59 @@ bool PersonTracker::select_player(std::uint32_t track_id) {
   return false;
 }
 
+PersonEstimate PersonTracker::predicted_at(const PersonEstimate& person, core::TimePoint now) const {
+  ConstantVelocityKalman filter;
+  core::TimePoint since = person.stamp;
+  double turn_rate = 0.0;
+  const Track* own = nullptr;
+  for (const Track& t : tracks_) {
+    if (t.active && t.confirmed && person.track_id != 0 && t.id == person.track_id &&
+        t.stamp == person.stamp) {
+      own = &t;
+      break;
+    }
+  }
+  if (own != nullptr) {
+    // The filter was predicted to the latest scan even when that scan missed the track, so its state
+    // belongs to that scan's time, not to the estimate's stamp (the last scan that measured it).
+    filter = own->filter;
+    since = last_stamp_;
+    turn_rate = own->turn_rate;
+  } else {
+    // An unknown velocity is taken as standing rather than spreading NaN into the position.
+    const bool velocity_known = std::isfinite(person.velocity.x) && std::isfinite(person.velocity.y);
+    const core::Vec2 v = velocity_known ? person.velocity : core::Vec2{};
+    ConstantVelocityKalman::State x;
+    x << person.position.x, person.position.y, v.x, v.y;
+    ConstantVelocityKalman::Covariance P = ConstantVelocityKalman::Covariance::Zero();
+    P(0, 0) = person.position_variance_xx;
+    P(0, 1) = P(1, 0) = person.position_variance_xy;
+    P(1, 1) = person.position_variance_yy;
+    P(2, 2) = person.velocity_variance_xx;
+    P(2, 3) = P(3, 2) = person.velocity_variance_xy;
+    P(3, 3) = person.velocity_variance_yy;
+    filter.set(x, P);
+  }
+  PersonEstimate out = person;
+  if (now <= since) {
+    return out;
+  }
+  filter.predict(core::to_seconds(now - since), params_.tracker.kalman.sigma_acceleration, turn_rate);
+  out.position = filter.position();
+  out.velocity = filter.velocity();
+  const auto& P = filter.covariance();
+  out.position_variance_xx = P(0, 0);
+  out.position_variance_xy = P(0, 1);
+  out.position_variance_yy = P(1, 1);
+  out.velocity_variance_xx = P(2, 2);
+  out.velocity_variance_xy = P(2, 3);
+  out.velocity_variance_yy = P(3, 3);
+  if (person.heading_from_motion && out.velocity.norm() > params_.tracker.heading_min_speed) {
+    out.heading = out.velocity.angle();
+  }
+  return out;
+}
+
 int PersonTracker::miss_limit(const Track& t) const {
   if (!t.confirmed) {
     return params_.tracker.tentative_miss_limit;

@@ -64,6 +64,12 @@ class PersonTracker {
   // Makes the confirmed track `track_id` the player. Returns false when no such confirmed track exists.
   bool select_player(std::uint32_t track_id);
   void clear_player() { player_id_ = 0; }
+  // `person` moved to `now` by the tracker's motion model, the tracker itself unchanged: for one of
+  // people() (same track id and stamp) its track's filter is predicted from the latest scan with the
+  // track's turn rate; any other estimate (one injected from outside) is predicted from its own stamp by
+  // the straight constant-velocity model with its own velocity. Position, velocity, their variances and
+  // a heading from motion follow the prediction; a `now` not after the estimate's time changes nothing.
+  PersonEstimate predicted_at(const PersonEstimate& person, core::TimePoint now) const;
 
   // Leg candidates of the latest scan in the laser frame (for tools and tests).
   std::span<const LegCandidate> legs() const { return legs_.span(); }
