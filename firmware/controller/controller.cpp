@@ -47,11 +47,30 @@ std::uint32_t Controller::stale_reasons(const Inputs& in) const {
   return reasons;
 }
 
-const perception::PersonEstimate* Controller::current_person(const Inputs& in) {
+core::Pose2 Controller::pose_at_scan(const core::LaserScan& scan, const core::Pose2& fallback) {
+  const PoseAt at = odometry_history_.pose_at(scan.stamp, fallback);
+  switch (at.lookup) {
+    case PoseLookup::kInterpolated:
+      ++scan_pose_counters_.interpolated;
+      break;
+    case PoseLookup::kNewest:
+      ++scan_pose_counters_.newest;
+      break;
+    case PoseLookup::kOldest:
+      ++scan_pose_counters_.oldest;
+      break;
+    case PoseLookup::kEmpty:
+      ++scan_pose_counters_.no_history;
+      break;
+  }
+  return at.pose;
+}
+
+const perception::PersonEstimate* Controller::current_person(const Inputs& in, const core::Pose2& scan_pose) {
   const perception::PersonEstimate* p = in.person;
   if (p == nullptr) {
     if (in.new_scan != nullptr && in.laser.ok) {
-      (void)tracker_->process(*in.new_scan, in.odometry);  // a refused scan is counted by the tracker
+      (void)tracker_->process(*in.new_scan, scan_pose);  // a refused scan is counted by the tracker
     }
     p = tracker_->player();
   }
@@ -62,17 +81,20 @@ const perception::PersonEstimate* Controller::current_person(const Inputs& in) {
   return p;
 }
 
-void Controller::update_obstacles(const Inputs& in, const perception::PersonEstimate* person) {
+void Controller::update_obstacles(const Inputs& in, const perception::PersonEstimate* person,
+                                  const core::Pose2& scan_pose) {
   std::optional<core::Vec2> person_robot;
   if (person != nullptr) {
-    person_robot = in.odometry.inverse_transform(person->position);
+    // The person where the scan saw them, in the robot frame of the scan (the points' frame).
+    const perception::PersonEstimate at_scan = tracker_->predicted_at(*person, in.new_scan->stamp);
+    person_robot = scan_pose.inverse_transform(at_scan.position);
   }
-  // Kept in the robot frame of this scan with the odometry of this moment, so that they stay put in the
-  // world while the robot moves until the next scan. A scan whose geometry the table refuses has no
+  // Kept in the robot frame of this scan with the odometry pose at its stamp, so that they stay put in
+  // the world while the robot moves until the next scan. A scan whose geometry the table refuses has no
   // usable points (the tracker refuses it too).
   blind_memory_.on_new_scan(params_.envelope.memory, params_.envelope.laser_half_fov_rad,
-                            obstacles_scan_.span(), obstacles_scan_odometry_, in.odometry, in.now);
-  obstacles_scan_odometry_ = in.odometry;
+                            obstacles_scan_.span(), obstacles_scan_odometry_, scan_pose, in.now);
+  obstacles_scan_odometry_ = scan_pose;
   if (!obstacle_trig_.prepare(*in.new_scan)) {
     obstacles_scan_.clear();
     return;
@@ -115,8 +137,17 @@ void Controller::step(const Inputs& in, Outputs& out) {
   if (!odometry_ok) {
     out.stop_reasons |= kStopBadInput;
   }
+  if (odometry_ok && in.drives.ok) {
+    (void)odometry_history_.add(in.drives.stamp, in.odometry);  // a repeated sample is not added again
+  }
+  // The scan was taken before this tick (on the robot 60-80 ms): its points and legs belong to the pose
+  // the base had then, not to this tick's.
+  core::Pose2 scan_pose = in.odometry;
+  if (odometry_ok && in.new_scan != nullptr) {
+    scan_pose = pose_at_scan(*in.new_scan, in.odometry);
+  }
 
-  const perception::PersonEstimate* person = odometry_ok ? current_person(in) : nullptr;
+  const perception::PersonEstimate* person = odometry_ok ? current_person(in, scan_pose) : nullptr;
   game::GameInputs gi;
   gi.now = last_now_;
   gi.player_id = in.player_id;
@@ -125,18 +156,17 @@ void Controller::step(const Inputs& in, Outputs& out) {
   gi.odometry = in.odometry;
   gi.swept_radius = params_.envelope.robot_radius_m + params_.envelope.corridor_margin_m;
   if (person != nullptr) {
-    // Predict the person to now from the last scan (at most person_timeout ahead).
-    const double ahead = core::to_seconds(core::age(in.now, person->stamp));
-    const core::Vec2 v = std::isfinite(person->velocity.x) && std::isfinite(person->velocity.y)
-                             ? person->velocity
-                             : core::Vec2{};
-    const core::Vec2 position = person->position + v * ahead;
+    // The person now, by the tracker's motion model from its latest scan (at most person_timeout ahead).
+    const perception::PersonEstimate ahead = tracker_->predicted_at(*person, in.now);
+    const bool ahead_ok =
+        std::isfinite(ahead.position.x) && std::isfinite(ahead.position.y) && std::isfinite(ahead.heading);
+    const perception::PersonEstimate& now_person = ahead_ok ? ahead : *person;
     gi.person_present = true;
-    gi.person = core::Pose2{in.odometry.inverse_transform(position),
-                            core::angle_difference(person->heading, in.odometry.heading)};
+    gi.person = core::Pose2{in.odometry.inverse_transform(now_person.position),
+                            core::angle_difference(now_person.heading, in.odometry.heading)};
   }
   if (odometry_ok && in.new_scan != nullptr && (out.stop_reasons & kStopLaserStale) == 0U) {
-    update_obstacles(in, person);
+    update_obstacles(in, person, scan_pose);
   }
   if (odometry_ok) {
     move_obstacles_to(in.odometry);
@@ -180,6 +210,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   t.pending_case_changes = static_cast<std::uint32_t>(cases_->pending_changes());
   t.person_present = gi.person_present;
   t.person_distance_m = gi.person_present ? gi.person.position.norm() : 0.0;
+  t.person = gi.person_present ? gi.person : core::Pose2{};
   t.person_track_id = person != nullptr ? person->track_id : 0;
   t.ball_in_cup = game_.ball_in_cup();
   t.obstacle_points = static_cast<std::uint32_t>(obstacles_robot_.size());

@@ -5,6 +5,7 @@
 
 #include "firmware/cbr/case_base.hpp"
 #include "firmware/controller/inputs.hpp"
+#include "firmware/controller/odometry_history.hpp"
 #include "firmware/controller/outputs.hpp"
 #include "firmware/core/beam_trig.hpp"
 #include "firmware/core/fixed_vector.hpp"
@@ -43,6 +44,14 @@ struct ControllerParams {
   perception::Params perception;  // includes the laser's mount pose, also used for obstacles
 };
 
+// How the poses of the scans were found in the odometry history, over the controller's life.
+struct ScanPoseCounters {
+  std::uint64_t interpolated = 0;  // between two odometry samples: the normal case
+  std::uint64_t newest = 0;        // at or after the newest sample: that pose
+  std::uint64_t oldest = 0;        // older than the whole history: its oldest pose
+  std::uint64_t no_history = 0;    // no odometry sample yet: the tick's odometry
+};
+
 // One tick of the whole pipeline. Pure: no I/O, no allocation after construction, no clock of its own.
 class Controller {
  public:
@@ -69,11 +78,18 @@ class Controller {
   const ControllerParams& params() const { return params_; }
   // The obstacle points the envelope used on the last tick, in that tick's robot frame.
   std::span<const core::Vec2> obstacles() const { return obstacles_robot_.span(); }
+  const ScanPoseCounters& scan_pose_counters() const { return scan_pose_counters_; }
+
+  // Odometry samples kept for pairing scans with the pose at their stamp: 1.28 s of 50 Hz ticks, well
+  // beyond the laser's 60-80 ms delivery lag and its staleness timeout.
+  static constexpr std::size_t kOdometryHistoryCapacity = 64;
 
  private:
   std::uint32_t stale_reasons(const Inputs& in) const;
-  const perception::PersonEstimate* current_person(const Inputs& in);
-  void update_obstacles(const Inputs& in, const perception::PersonEstimate* person);
+  core::Pose2 pose_at_scan(const core::LaserScan& scan, const core::Pose2& fallback);
+  const perception::PersonEstimate* current_person(const Inputs& in, const core::Pose2& scan_pose);
+  void update_obstacles(const Inputs& in, const perception::PersonEstimate* person,
+                        const core::Pose2& scan_pose);
   void move_obstacles_to(const core::Pose2& odometry);
 
   ControllerParams params_;
@@ -82,8 +98,12 @@ class Controller {
   std::unique_ptr<perception::PersonTracker> tracker_;
   game::Game game_;
 
-  // Obstacle points of the latest scan in the robot frame at that scan (with the odometry pose of that
-  // moment), and the same moved into the robot frame of the current tick by one rigid transform.
+  // The ticks' odometry by the drives' stamps; a scan is paired with the pose at its own stamp.
+  OdometryHistory<kOdometryHistoryCapacity> odometry_history_;
+  ScanPoseCounters scan_pose_counters_;
+
+  // Obstacle points of the latest scan in the robot frame at that scan (with the odometry pose at the
+  // scan's stamp), and the same moved into the robot frame of the current tick by one rigid transform.
   core::BeamTrigTable obstacle_trig_;
   core::FixedVector<core::Vec2, core::kMaxBeams> obstacles_scan_;
   core::Pose2 obstacles_scan_odometry_;

@@ -35,6 +35,7 @@ struct Telemetry {
   std::uint32_t pending_case_changes = 0;
   bool person_present = false;
   double person_distance_m = 0.0;
+  core::Pose2 person;  // as the game was given it: this tick's robot frame, heading relative to the robot's
   std::uint32_t person_track_id = 0;
   bool ball_in_cup = false;  // the level the game accepted (after its own settle time)
   std::uint32_t obstacle_points = 0;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "firmware/core/angles.hpp"
@@ -89,6 +90,200 @@ TEST(Controller, ObstaclePointsStayPutInTheWorldBetweenScans) {
     EXPECT_NEAR(c.obstacles()[i].x, expected.x, 1e-9);
     EXPECT_NEAR(c.obstacles()[i].y, expected.y, 1e-9);
   }
+}
+
+// A base that turns and drives at speed at once (omni: heading and position move independently), its
+// odometry exact, so the pose at any moment is known: up to 1.2 rad/s and 0.3 m/s.
+core::Pose2 swerving_pose(double t) {
+  return {0.4 * std::sin(0.7 * t), 0.3 * std::sin(0.5 * t), 0.8 * std::sin(1.5 * t)};
+}
+
+core::TimePoint at_s(double t) {
+  return core::time_from_ns(2'000'000'000 + std::llround(t * 1e9));
+}
+
+// A scan of the odometry frame's round room (radius 5 m around the origin) and leg circles of 0.06 m,
+// taken by a laser at `laser` (odometry frame).
+core::LaserScan world_scan(core::TimePoint stamp, const core::Pose2& laser,
+                           std::span<const core::Vec2> legs) {
+  core::LaserScan s;
+  s.stamp = stamp;
+  s.angle_min = -2.08621;
+  s.angle_increment = 0.00613592;
+  s.count = 682;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const core::Vec2 d = core::unit_vector(laser.heading + s.angle_of(i));
+    const double b = laser.position.dot(d);
+    double r = -b + std::sqrt(b * b - (laser.position.squared_norm() - 25.0));
+    for (const core::Vec2 leg : legs) {
+      const core::Vec2 c = leg - laser.position;
+      const double along = d.dot(c);
+      const double across2 = c.squared_norm() - along * along;
+      if (along > 0.0 && across2 < 0.06 * 0.06) {
+        r = std::min(r, along - std::sqrt(0.06 * 0.06 - across2));
+      }
+    }
+    s.ranges[i] = static_cast<float>(std::min(r, 5.5));
+  }
+  return s;
+}
+
+// On the robot a scan reaches the loop 60-80 ms after its stamp. Its points are where the robot was at the
+// stamp: paired with the pose at the stamp (from the odometry history) they land where the walls are;
+// paired with the tick's pose, as before, they are off by the turn of those 70 ms.
+TEST(Controller, ALateScanIsPairedWithThePoseAtItsStamp) {
+  const ControllerParams params;
+  Controller c{params};
+  Outputs out;
+  const double tick_s = 0.02;
+  const double lag_s = 0.07;
+  const int scan_tick = 105;  // t = 2.1 s: turning at 1.2 rad/s, moving at 0.3 m/s
+  core::LaserScan scan;
+  const core::Pose2& mount = params.perception.laser_mount;
+  for (int i = 0; i <= scan_tick + 3; ++i) {
+    const double t = i * tick_s;
+    Inputs in = fresh_inputs(at_s(t));
+    in.odometry = swerving_pose(t);
+    if (i == scan_tick) {
+      const double ts = t - lag_s;
+      scan = world_scan(at_s(ts), swerving_pose(ts).compose(mount), {});
+      in.new_scan = &scan;
+      in.laser.stamp = scan.stamp;
+    }
+    c.step(in, out);
+    if (i < scan_tick) {
+      continue;
+    }
+    // This tick's and the later ticks' obstacles, in the world: the scan's points seen from the true pose
+    // at its stamp, within the interpolation's error (well under a millimetre).
+    ASSERT_GE(c.obstacles().size(), scan.count);
+    const core::Pose2 truth = swerving_pose(scan_tick * tick_s - lag_s);
+    const core::Pose2 tick_pose = swerving_pose(scan_tick * tick_s);
+    double worst = 0.0;
+    double off_with_tick_pose = 0.0;
+    for (std::size_t b = 0; b < scan.count; ++b) {
+      const core::Vec2 in_robot =
+          mount.transform(core::unit_vector(scan.angle_of(b)) * static_cast<double>(scan.ranges[b]));
+      const core::Vec2 world = in.odometry.transform(c.obstacles()[b]);
+      worst = std::max(worst, core::distance(world, truth.transform(in_robot)));
+      off_with_tick_pose += core::distance(world, tick_pose.transform(in_robot)) / scan.count;
+    }
+    EXPECT_LT(worst, 1e-3) << "tick " << i;
+    EXPECT_GT(off_with_tick_pose, 0.2) << "tick " << i;  // the walls are 4.5-5.3 m away, 0.084 rad turned
+  }
+  EXPECT_EQ(c.scan_pose_counters().interpolated, 1U);
+}
+
+// The tracker gets the pose at the scan's stamp too: a person walking past a swerving robot is where they
+// were in the world, and the game is given them moved on to the tick by the tracker's own model. A second
+// controller handed the same scans stamped with the tick's time (the tick's pose, as before) places them
+// measurably off.
+TEST(Controller, APersonSeenFromASwervingRobotIsWhereTheyWere) {
+  const ControllerParams params;
+  Controller at_stamp{params};
+  Controller at_tick{params};
+  Outputs out_stamp;
+  Outputs out_tick;
+  const double tick_s = 0.02;
+  const double lag_s = 0.07;
+  const core::Pose2& mount = params.perception.laser_mount;
+  // Walks along the odometry frame's y axis 1.8 m ahead of the robot's start, legs side by side as seen.
+  const auto person_at = [](double t) { return core::Vec2{1.8, -1.4 + 0.7 * t}; };
+  core::LaserScan scan;
+  double error_stamp = 0.0;
+  double error_tick = 0.0;
+  double error_now = 0.0;
+  int compared = 0;
+  for (int i = 0; i < 200; ++i) {  // 4 s
+    const double t = i * tick_s;
+    Inputs in = fresh_inputs(at_s(t));
+    in.odometry = swerving_pose(t);
+    in.ball_in_cup = true;
+    const bool scan_tick = i % 5 == 4;
+    if (scan_tick) {
+      const double ts = t - lag_s;
+      const core::Vec2 p = person_at(ts);
+      const core::Vec2 legs[] = {p + core::Vec2{0.0, 0.12}, p - core::Vec2{0.0, 0.12}};
+      scan = world_scan(at_s(ts), swerving_pose(ts).compose(mount), legs);
+      in.new_scan = &scan;
+      in.laser.stamp = scan.stamp;
+    }
+    at_stamp.step(in, out_stamp);
+    if (scan_tick) {
+      scan.stamp = in.now;  // the same scan, taken for one of this tick
+    }
+    at_tick.step(in, out_tick);
+    const perception::PersonEstimate* a = at_stamp.tracker().player();
+    const perception::PersonEstimate* b = at_tick.tracker().player();
+    if (!scan_tick || t < 2.0) {
+      continue;
+    }
+    ASSERT_NE(a, nullptr) << "t " << t;
+    ASSERT_NE(b, nullptr) << "t " << t;
+    // Odometry = the world here. The estimate is the person at the scan's stamp.
+    const core::Vec2 truth = person_at(t - lag_s);
+    error_stamp += core::distance(a->position, truth);
+    error_tick += core::distance(b->position, truth);
+    // What the game was given: the person at this tick, in this tick's robot frame.
+    ASSERT_TRUE(out_stamp.telemetry.person_present);
+    error_now += core::distance(in.odometry.transform(out_stamp.telemetry.person.position), person_at(t));
+    ++compared;
+  }
+  ASSERT_GT(compared, 8);
+  error_stamp /= compared;
+  error_tick /= compared;
+  error_now /= compared;
+  EXPECT_LT(error_stamp, 0.01);
+  EXPECT_LT(error_now, 0.01);
+  EXPECT_GT(error_tick, 3.0 * error_stamp);
+  EXPECT_GT(error_tick, 0.06);
+}
+
+// At start-up the history holds fewer ticks than the scan's lag: the oldest pose is held (the best known,
+// and right for a robot that has just started), and the scan is counted as older than the history.
+TEST(Controller, AScanOlderThanTheHistoryTakesItsOldestPose) {
+  const ControllerParams params;
+  Controller c{params};
+  Outputs out;
+  const core::Pose2& mount = params.perception.laser_mount;
+  for (int i = 0; i < 2; ++i) {
+    Inputs in = fresh_inputs(at_s(0.02 * i));
+    in.odometry = swerving_pose(2.0 + 0.02 * i);
+    c.step(in, out);
+  }
+  core::LaserScan scan = world_scan(at_s(-0.03), swerving_pose(1.97).compose(mount), {});
+  Inputs in = fresh_inputs(at_s(0.04));
+  in.odometry = swerving_pose(2.04);
+  in.new_scan = &scan;
+  in.laser.stamp = scan.stamp;
+  c.step(in, out);
+  EXPECT_EQ(c.scan_pose_counters().oldest, 1U);
+  EXPECT_NEAR(c.tracker().laser_pose().heading, swerving_pose(2.0).compose(mount).heading, 1e-12);
+  ASSERT_GE(c.obstacles().size(), scan.count);
+  const core::Vec2 in_robot = mount.transform(core::unit_vector(scan.angle_of(0)) * double{scan.ranges[0]});
+  const core::Vec2 world = in.odometry.transform(c.obstacles()[0]);
+  EXPECT_NEAR(core::distance(world, swerving_pose(2.0).transform(in_robot)), 0.0, 1e-9);
+
+  // A scan newer than the drives' latest sample: that sample's pose, held.
+  Inputs later = fresh_inputs(at_s(0.06));
+  later.odometry = swerving_pose(2.06);
+  later.drives.stamp = at_s(0.04);  // no new drive feedback this tick
+  scan.stamp = at_s(0.06);
+  later.new_scan = &scan;
+  c.step(later, out);
+  EXPECT_EQ(c.scan_pose_counters().newest, 1U);
+  EXPECT_NEAR(c.tracker().laser_pose().heading, swerving_pose(2.04).compose(mount).heading, 1e-12);
+
+  // Without any odometry sample (the drives never reported): the tick's odometry.
+  Controller fresh{params};
+  Inputs blind = fresh_inputs(at_s(0.0));
+  blind.drives.ok = false;
+  blind.odometry = swerving_pose(1.0);
+  blind.new_scan = &scan;
+  scan.stamp = at_s(-0.07);
+  fresh.step(blind, out);
+  EXPECT_EQ(fresh.scan_pose_counters().no_history, 1U);
+  EXPECT_NEAR(fresh.tracker().laser_pose().heading, swerving_pose(1.0).compose(mount).heading, 1e-12);
 }
 
 // A small world: the robot moves exactly as commanded (odometry = truth), the person is handed to the
@@ -341,6 +536,39 @@ TEST(Controller, TicksDoNotAllocateWithTheTrackerRunning) {
   EXPECT_EQ(scope.allocations(), 0U);
   EXPECT_GT(c.game().counters().games_started, 0U);
   EXPECT_GT(c.tracker().counters().scans, 50U);
+}
+
+// The odometry history is a fixed ring: ticks that fill it, wrap it and look scans up in it allocate
+// nothing, with the tracker running on late scans of a walking person and a swerving base.
+TEST(Controller, LateScansAndTheOdometryHistoryAllocateNothing) {
+  auto cases = std::make_unique<cbr::CaseBaseStorage<2000>>();
+  const ControllerParams params;
+  Controller c{params, *cases};
+  Outputs out;
+  std::vector<core::LaserScan> scans(60);
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const double ts = 0.1 * static_cast<double>(k) - 0.07;  // as stamped below, for the first round
+    const core::Vec2 p{1.8, -1.4 + 0.7 * std::fmod(ts, 4.0)};
+    const core::Vec2 legs[] = {p + core::Vec2{0.0, 0.12}, p - core::Vec2{0.0, 0.12}};
+    scans[k] = world_scan(at_s(ts), swerving_pose(ts).compose(params.perception.laser_mount), legs);
+  }
+  test::AllocationScope scope;
+  for (int i = 0; i < 3000; ++i) {
+    const double t = 0.02 * i;
+    Inputs in = fresh_inputs(at_s(t));
+    in.odometry = swerving_pose(t);
+    in.ball_in_cup = true;
+    if (i % 5 == 0 && i > 0) {
+      core::LaserScan& scan = scans[static_cast<std::size_t>(i / 5) % scans.size()];
+      scan.stamp = at_s(t - 0.07);
+      in.new_scan = &scan;
+      in.laser.stamp = scan.stamp;
+    }
+    c.step(in, out);
+  }
+  EXPECT_EQ(scope.allocations(), 0U);
+  EXPECT_GT(c.scan_pose_counters().interpolated, 500U);
+  EXPECT_EQ(c.scan_pose_counters().oldest, 0U);
 }
 
 }  // namespace
