@@ -41,7 +41,7 @@ std::string usage() {
          "  --out DIR          where data files and figures go (default sim-out)\n"
          "  --seed N           random seed (default 1); every run is the same for a seed\n"
          "  --scene FILE       scene file (default: the built-in lab, as config/scenes/lab.toml)\n"
-         "  --player NAME      unskilled, skilled, improving, declining, sideways, schedule\n"
+         "  --player NAME      unskilled, skilled, improving, declining, sideways, schedule, waiting\n"
          "  --games N          games to play (each command has its default)\n"
          "  --seeds N          learning-rate: runs per L from --seed on, averaged (default 5)\n"
          "  --db PATH          play: keep the case base and game history in this SQLite file\n"
@@ -152,7 +152,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
       o.player = parse_preset(v);
       if (!o.player) {
         error = "--player: '" + v +
-                "' is not one of unskilled, skilled, improving, declining, sideways, schedule";
+                "' is not one of unskilled, skilled, improving, declining, sideways, schedule, waiting";
         return std::nullopt;
       }
     } else {

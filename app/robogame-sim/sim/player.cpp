@@ -9,6 +9,8 @@ namespace {
 // A robot standing this near for this long draws a wandering player to it.
 constexpr double kCuriousRange = 3.0;
 constexpr double kCuriousAfterS = 6.0;
+// A waiting player takes the robot's offer once it has lasted this long.
+constexpr double kWaitingAcceptAfterS = 1.0;
 
 double lerp(double a, double b, double s) {
   return a + (b - a) * s;
@@ -34,6 +36,27 @@ SkillParts skilled_parts() {
   p.persistence = 0.95;
   p.periods_needed = 0.3;  // within the first period
   return p;
+}
+
+SkillParts waiting_parts() {
+  SkillParts p = skilled_parts();
+  p.waits = true;
+  return p;
+}
+
+core::Pose2 random_waiting_pose(const Scene& scene, core::Vec2 away_from, double min_distance_m,
+                                std::uint64_t seed) {
+  constexpr double kClear = 0.7;
+  Rng rng(seed ^ 0x5851F42D4C957F2DULL);
+  for (int i = 0; i < 200; ++i) {
+    const core::Vec2 p{rng.uniform(kClear, scene.width_m - kClear),
+                       rng.uniform(kClear, scene.depth_m - kClear)};
+    const double heading = rng.uniform(-core::kPi, core::kPi);
+    if (!scene.collides(p, kClear) && core::distance(p, away_from) >= min_distance_m) {
+      return {p, heading};
+    }
+  }
+  return {{scene.width_m / 2, scene.depth_m / 2}, 0.0};
 }
 
 SkillParts parts_at(double skill) {
@@ -62,6 +85,8 @@ std::optional<PlayerPreset> parse_preset(std::string_view name) {
     return PlayerPreset::kSideways;
   if (name == "schedule")
     return PlayerPreset::kSchedule;
+  if (name == "waiting")
+    return PlayerPreset::kWaiting;
   return std::nullopt;
 }
 
@@ -79,6 +104,8 @@ std::string_view preset_name(PlayerPreset p) {
       return "sideways";
     case PlayerPreset::kSchedule:
       return "schedule";
+    case PlayerPreset::kWaiting:
+      return "waiting";
   }
   return "?";
 }
@@ -106,6 +133,8 @@ SkillParts parts_for_game(PlayerPreset preset, int game, int games) {
       p.periods_needed = game < std::max(1, games / 5) ? 3.5 : 0.3;
       return p;
     }
+    case PlayerPreset::kWaiting:
+      return waiting_parts();
   }
   return skilled_parts();
 }
@@ -183,6 +212,23 @@ core::Vec2 PlayerModel::clear_point(const PlayerView& view, const Scene& scene, 
   return centre + core::unit_vector(bearing) * distance;
 }
 
+PlayerAction PlayerModel::wait_in_place(const PlayerView& view) {
+  if (!waiting_) {
+    waiting_at_ = view.self;
+    waiting_ = true;
+  }
+  // The weight shifts from foot to foot: 1 cm to the side and back every 4 s, kept on the spot.
+  constexpr double kSway = 0.01;
+  constexpr double kSwayRate = core::kTwoPi / 4.0;
+  const core::Vec2 side = core::unit_vector(waiting_at_.heading + core::kPi / 2);
+  const core::Vec2 target = waiting_at_.position + side * (kSway * std::sin(kSwayRate * view.t));
+  PlayerAction a;
+  a.velocity =
+      side * (kSway * kSwayRate * std::cos(kSwayRate * view.t)) + (target - view.self.position) * 2.0;
+  a.facing = waiting_at_.heading;
+  return a;
+}
+
 PlayerAction PlayerModel::walk_to(const PlayerView& view, core::Vec2 target, double speed,
                                   double stop_distance) const {
   PlayerAction a;
@@ -208,6 +254,25 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
 
   if (view.holding_ball && phase_ != PlayerPhase::kRetreating && phase_ != PlayerPhase::kChasing) {
     on_ball_taken(view.t);
+  }
+  if (parts_.waits && phase_ == PlayerPhase::kWandering) {
+    a = wait_in_place(view);
+    // The invitation is the robot coming up and offering the ball for a while; nothing else moves them
+    // (a roaming robot slows below the offering speed for a moment at every turn it starts or ends).
+    const bool invited = view.robot_offers && robot_distance < 1.6;
+    if (!invited) {
+      offered_since_ = -1.0;
+    } else if (offered_since_ < 0.0) {
+      offered_since_ = view.t;
+    }
+    if (invited && view.t - offered_since_ >= kWaitingAcceptAfterS) {
+      offered_since_ = -1.0;
+      phase_ = PlayerPhase::kTaking;
+      phase_since_ = view.t;
+      offered_last_ = view.t;
+      waiting_ = false;
+    }
+    return a;
   }
   switch (phase_) {
     case PlayerPhase::kLeaving:

@@ -4,8 +4,9 @@
 // simulation used, section 4.4) after how many evaluation periods of a game they manage to hand the ball
 // back at the earliest. Presets: unskilled (about 4 periods), skilled (within one), improving and declining
 // (skill moving between the two over the session), sideways (a skilled player who circles the robot before
-// closing in, section 5.3) and the learning-rate schedule of section 4.4 (10 games needing 4 periods, then
-// 40 needing 1).
+// closing in, section 5.3), the learning-rate schedule of section 4.4 (10 games needing 4 periods, then
+// 40 needing 1) and waiting (a skilled player who stands still where they are until the robot comes and
+// offers the ball).
 
 #include <cstdint>
 #include <deque>
@@ -26,16 +27,37 @@ struct SkillParts {
   double persistence = 0.8;     // 0..1: share of time spent chasing (the rest in short pauses)
   double periods_needed = 2.0;  // evaluation periods into a game before the ball can be handed back
   bool sideways = false;        // circles the robot sideways before closing in
+  // Stands motionless where they are (legs side by side, a sway of 1 cm) until the robot has offered the
+  // ball within 1.6 m for 1 s; not drawn to a robot that stands elsewhere.
+  bool waits = false;
 };
 
 // The two ends of the skill scale and a point between them (skill in [0, 1], each part linear).
 SkillParts unskilled_parts();
 SkillParts skilled_parts();
 SkillParts parts_at(double skill);
+// Skilled, but waiting for the robot (SkillParts::waits).
+SkillParts waiting_parts();
 
-enum class PlayerPreset : std::uint8_t { kUnskilled, kSkilled, kImproving, kDeclining, kSideways, kSchedule };
+// A random place in the scene where a person would stand and wait: at least 0.7 m from walls, furniture
+// and legs (not pressed to a wall, not among a table's legs, not inside a cupboard) and at least
+// `min_distance_m` from `away_from` (the robot's start, so that the robot has to find them), facing a
+// random way. Deterministic for a seed; the room's centre when 200 draws find no such place.
+core::Pose2 random_waiting_pose(const Scene& scene, core::Vec2 away_from, double min_distance_m,
+                                std::uint64_t seed);
 
-// Parses "unskilled", "skilled", "improving", "declining", "sideways", "schedule". Returns nullopt otherwise.
+enum class PlayerPreset : std::uint8_t {
+  kUnskilled,
+  kSkilled,
+  kImproving,
+  kDeclining,
+  kSideways,
+  kSchedule,
+  kWaiting
+};
+
+// Parses "unskilled", "skilled", "improving", "declining", "sideways", "schedule", "waiting". Returns
+// nullopt otherwise.
 std::optional<PlayerPreset> parse_preset(std::string_view name);
 std::string_view preset_name(PlayerPreset p);
 // The skill parts of game `game` (0-based) of a session of `games` games. Returns them; never fails.
@@ -88,6 +110,8 @@ class PlayerModel {
 
  private:
   core::Vec2 delayed_robot(const PlayerView& view);
+  // Standing still at the spot where waiting began (SkillParts::waits).
+  PlayerAction wait_in_place(const PlayerView& view);
   core::Vec2 random_point(const Scene& scene);
   // A point `distance` from `centre` at `bearing` or the nearest bearing to it whose surroundings are clear
   // by view.keep_clear_m; the wanted point when no bearing is clear.
@@ -114,6 +138,9 @@ class PlayerModel {
   double next_standoff_change_ = 0.0;
   double standoff_ = 1.0;
   double bearing_offset_ = 0.0;
+  core::Pose2 waiting_at_;  // where the waiting player stands, set when waiting begins
+  bool waiting_ = false;
+  double offered_since_ = -1.0;  // since when the robot has offered the ball to the waiting player
   std::deque<std::pair<double, core::Vec2>> robot_history_;
 };
 

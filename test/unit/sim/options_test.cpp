@@ -56,7 +56,8 @@ TEST(SimOptions, RefusesBadValuesByName) {
 }
 
 TEST(SimOptions, PresetsRoundTripAndScheduleFollowsSection44) {
-  for (const char* name : {"unskilled", "skilled", "improving", "declining", "sideways", "schedule"}) {
+  for (const char* name :
+       {"unskilled", "skilled", "improving", "declining", "sideways", "schedule", "waiting"}) {
     const auto p = parse_preset(name);
     ASSERT_TRUE(p) << name;
     EXPECT_EQ(preset_name(*p), name);
