@@ -19,11 +19,13 @@ struct Inputs {
   core::TimePoint now{};
 
   // A scan that arrived since the previous tick, or nullptr. Owned by the caller for the tick's duration.
-  // step() runs the person tracker on it (unless `person` below is given) and takes its obstacles.
+  // step() runs the person tracker on it (unless `person` below is given) and takes its obstacles, both
+  // with the odometry pose at the scan's stamp (interpolated from the odometry of earlier ticks).
   const core::LaserScan* new_scan = nullptr;
   DeviceStatus laser;
 
-  // Wheel odometry: the base's pose in the odometry frame and its measured body velocity.
+  // Wheel odometry: the base's pose in the odometry frame and its measured body velocity, as of
+  // drives.stamp (the time of the drive feedback they were integrated to).
   core::Pose2 odometry;
   core::Twist2 measured_twist;
   DeviceStatus drives;
