@@ -1,9 +1,12 @@
 #include "app/leg_training/dataset.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
 #include "app/recordings/recordings.hpp"
@@ -107,6 +110,9 @@ std::vector<RecordingSpec> standard_recordings(const std::string& data_dir) {
     specs.push_back({name, existing(data_dir + "/legs/" + name + "_scans.csv"), "", LabelKind::kNobody});
   }
   specs.push_back({"breezyslam_exp1", existing(data_dir + "/breezyslam_exp1.dat"), "", LabelKind::kNobody});
+  specs.push_back({"demo_stationary_background",
+                   existing(data_dir + "/demo_stationary_simple_environment_scans.csv"), "",
+                   LabelKind::kStaticBackground});
   const std::string g = data_dir + "/general_tracking_moving_1";
   specs.push_back(
       {"general_tracking_moving_1", existing(g + "_scans.csv"), existing(g + "_gt.csv"), LabelKind::kPeople});
@@ -131,14 +137,33 @@ Dataset build_dataset(const std::vector<RecordingSpec>& recordings, const percep
     std::string error;
     // First pass: the scan times, so that labels can be put on their scans.
     std::vector<double> times;
+    std::map<std::pair<int, int>, int> cell_hits;  // kStaticBackground: scans in which each cell had a return
+    auto cell_of = [](core::Vec2 p) {
+      return std::pair<int, int>{static_cast<int>(std::floor(p.x / 0.1)),
+                                 static_cast<int>(std::floor(p.y / 0.1))};
+    };
     {
       recordings::RecordingReader reader;
       if (!reader.open(spec.scans, error)) {
         throw std::runtime_error(error);
       }
       auto scan = std::make_unique<recordings::RecordedScan>();
+      std::set<std::pair<int, int>> seen;
       while (reader.next(*scan, error)) {
         times.push_back(scan->t);
+        if (spec.kind == LabelKind::kStaticBackground) {
+          seen.clear();
+          const core::LaserScan& ls = scan->scan;
+          for (std::size_t i = 0; i < ls.count; ++i) {
+            if (ls.valid(i)) {
+              const double a = ls.angle_of(i);
+              seen.insert(cell_of({ls.ranges[i] * std::cos(a), ls.ranges[i] * std::sin(a)}));
+            }
+          }
+          for (const auto& c : seen) {
+            ++cell_hits[c];
+          }
+        }
       }
       if (!error.empty()) {
         throw std::runtime_error(spec.scans + ": " + error);
@@ -201,6 +226,12 @@ Dataset build_dataset(const std::vector<RecordingSpec>& recordings, const percep
           case LabelKind::kNobody:
             verdict = 0;
             break;
+          case LabelKind::kStaticBackground: {
+            const auto it = cell_hits.find(cell_of(e.centroid));
+            const int hits = it == cell_hits.end() ? 0 : it->second;
+            verdict = hits >= rules.background_share * static_cast<double>(times.size()) ? 0 : -1;
+            break;
+          }
         }
         if (verdict < 0) {
           ++counts.ignored;

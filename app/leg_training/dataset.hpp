@@ -20,6 +20,9 @@ enum class LabelKind {
   kPeople,       // t,id,x,y person centres in some scans; candidates in scans without labels are ignored
   kPeopleEvery,  // t,id,x,y person centres, every person in view labelled in every scan (simulated)
   kNobody,       // no one there: every candidate is a non-leg
+  // A laser that does not move, people walking past: candidates on places that return a hit in at least
+  // LabelRules::background_share of the scans are sure non-legs (walls, furniture), the rest is ignored
+  kStaticBackground,
 };
 
 struct RecordingSpec {
@@ -37,6 +40,7 @@ struct LabelRules {
   double person_leg_match = 0.45;      // m, candidate centre to a labelled person centre: a leg
   double person_clear = 1.0;           // m, farther from every person: a sure non-leg
   double label_scan_tolerance = 0.15;  // s, a person label belongs to the latest scan at most this before it
+  double background_share = 0.8;       // kStaticBackground: share of scans a 0.1 m cell must be hit in
 };
 
 struct LabelledCandidate {
@@ -62,7 +66,8 @@ struct Dataset {
 };
 
 // The labelled real recordings of `data_dir` (test/data/laser): the six legs_positive and three
-// legs_negative_2 recordings, breezyslam_exp1 (nobody there) and general_tracking_moving_1. A file is looked
+// legs_negative_2 recordings, breezyslam_exp1 (nobody there), general_tracking_moving_1 and the background
+// of demo_stationary_simple_environment (kStaticBackground). A file is looked
 // up as named and with ".gz".
 std::vector<RecordingSpec> standard_recordings(const std::string& data_dir);
 

@@ -149,6 +149,7 @@ struct TrackerParams {
   bool confirm_by_travel = true;  // the travel rule above confirms (walking people)
   bool confirm_by_evidence = false;
   double evidence_max_range = 3.0;  // m from the laser: farther tracks are confirmed by travel only
+  int evidence_min_pairs = 0;       // scans with both legs a track needs before evidence confirms it
   double leg_evidence_cap = 3.0;
   double pair_evidence = 1.0;
   double scan_evidence_offset = 1.0;

@@ -368,7 +368,7 @@ bool PersonTracker::travel_confirms(const Track& t) const {
 
 bool PersonTracker::evidence_confirms(const Track& t) const {
   const TrackerParams& tp = params_.tracker;
-  return t.confidence >= tp.confirm_confidence &&
+  return t.confidence >= tp.confirm_confidence && t.pair_hits >= tp.evidence_min_pairs &&
          core::distance(t.filter.position(), laser_pose_.position) <= tp.evidence_max_range;
 }
 

@@ -1,1 +1,1 @@
-robogame_add_bench(bench_perception SOURCES bench_perception.cpp LIBS robogame_perception robogame_sim_world)
+robogame_add_bench(bench_perception SOURCES bench_perception.cpp LIBS robogame_perception robogame_leg_model robogame_sim_world)

@@ -1,5 +1,6 @@
 // Time per 682-beam URG-04LX scan through the whole tracker (segmentation, legs, assignment, filters,
-// static map) with 0, 1 and 5 people walking in a furnished room. Reports the median (Google Benchmark's
+// static map) with 0, 1 and 5 people walking in a furnished room, without and with the leg classifier
+// (BM_TrackerScan/PEOPLE/MODEL). Reports the median (Google Benchmark's
 // aggregate); per scan, the median and worst wall-clock time (median_us, worst_us) and thread CPU time
 // (median_cpu_us, worst_cpu_us: what the tracker costs when other processes share the core).
 
@@ -11,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "app/leg_model/leg_model_file.hpp"
 #include "app/robogame-sim/world/gait.hpp"
 #include "app/robogame-sim/world/laser_model.hpp"
 #include "app/robogame-sim/world/scene.hpp"
@@ -70,7 +72,13 @@ double median_of(std::vector<double>& v) {
 void BM_TrackerScan(benchmark::State& state) {
   const int people = static_cast<int>(state.range(0));
   const auto scans = make_scans(people, 400);
-  auto tracker = std::make_unique<perception::PersonTracker>();
+  perception::Params params;
+  // Second argument 1: the shipped leg classifier decides which segments are legs (0: the hand-written
+  // tests).
+  if (state.range(1) != 0) {
+    params.leg_model = &leg_model::builtin_leg_model();
+  }
+  auto tracker = std::make_unique<perception::PersonTracker>(params);
   std::size_t k = 0;
   std::int64_t stamp_ns = 1'000'000'000;
   std::size_t tracks = 0;
@@ -103,9 +111,7 @@ void BM_TrackerScan(benchmark::State& state) {
   state.counters["max_tracks"] = static_cast<double>(tracks);
 }
 BENCHMARK(BM_TrackerScan)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(5)
+    ->ArgsProduct({{0, 1, 5}, {0, 1}})
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
