@@ -26,6 +26,8 @@ void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint6
   inputs_.loop_overrun = previous_overran_;
   if (operator_state_ != nullptr) {
     inputs_.player_id = operator_state_->player_id.load(std::memory_order_relaxed);
+    inputs_.paused = operator_state_->paused.load(std::memory_order_relaxed) ||
+                     operator_state_->stopped.load(std::memory_order_relaxed);
   }
   devices_.read(now, inputs_);
   controller_.step(inputs_, outputs_);

@@ -188,6 +188,10 @@ void Controller::step(const Inputs& in, Outputs& out) {
   t.transitions = game_.counters().transitions;
   t.envelope_overrides = envelope_overrides_;
   t.events_dropped = game_.counters().events_dropped;
+
+  face_.step({last_now_, t.state, t.avoid_ends_game, t.person_present, t.person_distance_m, out.stop_reasons,
+              in.paused, out.events.span()},
+             out.face);
 }
 
 }  // namespace robogame::controller

@@ -9,6 +9,7 @@
 #include "firmware/core/beam_trig.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
+#include "firmware/face/face.hpp"
 #include "firmware/field/potential_field.hpp"
 #include "firmware/game/game.hpp"
 #include "firmware/motion/envelope.hpp"
@@ -41,6 +42,7 @@ struct ControllerParams {
   game::GameParams game;
   cbr::CbrParams cbr;             // used when the controller owns its case base
   perception::Params perception;  // includes the laser's mount pose, also used for obstacles
+  face::FaceTable face;           // the head's expressions (app/face loads the file); empty = dark
 };
 
 // One tick of the whole pipeline. Pure: no I/O, no allocation after construction, no clock of its own.
@@ -94,6 +96,7 @@ class Controller {
   core::TimePoint last_now_{};
   bool started_ = false;
   std::uint64_t envelope_overrides_ = 0;
+  face::Face face_{params_.face};  // after params_: reads its table
 };
 
 }  // namespace robogame::controller

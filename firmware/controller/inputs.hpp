@@ -38,6 +38,9 @@ struct Inputs {
   // The player id set by the operator (0 = unknown): cases are learnt per player.
   cbr::PlayerId player_id = 0;
 
+  // The operator paused or stopped the robot (the loop zeroes the command after step): the face shows it.
+  bool paused = false;
+
   // The player from outside the core, or nullptr. When given, it replaces the tracker's player (the
   // tracker is then not run): for the simulator's ground truth and for tests. Odometry frame; a track_id
   // of 0 or a stamp older than ControllerParams::person_timeout means "no person".

@@ -4,6 +4,7 @@
 
 #include "firmware/cbr/case.hpp"
 #include "firmware/core/pose2.hpp"
+#include "firmware/face/face.hpp"
 #include "firmware/game/game.hpp"
 #include "firmware/motion/kinematics.hpp"
 
@@ -53,6 +54,8 @@ struct Outputs {
   // This tick's game events, in order (state changes, game and period results, case-base notices), for
   // the log and the storage queue. The case data itself is drained from Controller::case_base().
   game::EventList events;
+  // The head's expression and frame for this tick (docs/head.md).
+  face::FaceOutput face;
 };
 
 }  // namespace robogame::controller
