@@ -9,3 +9,4 @@ target_link_libraries(robogame-tool PRIVATE robogame_scip)
 target_link_libraries(robogame-tool PRIVATE robogame_store)
 target_compile_definitions(robogame-tool PRIVATE
   ROBOGAME_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_report.py")
+target_link_libraries(robogame-tool PRIVATE robogame_face_file)
