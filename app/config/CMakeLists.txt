@@ -3,5 +3,5 @@ file(GLOB config_sections CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/section_
 add_library(robogame_config STATIC config_reader.cpp load_config.cpp ${config_sections})
 target_link_libraries(robogame_config PUBLIC PkgConfig::TOMLPLUSPLUS robogame_controller PRIVATE robogame_warnings)
 # The device sections carry the hal modules' own parameter structs.
-target_link_libraries(robogame_config PUBLIC robogame_can robogame_drive robogame_gpio robogame_urg)
+target_link_libraries(robogame_config PUBLIC robogame_can robogame_drive robogame_gpio robogame_urg robogame_head)
 target_link_libraries(robogame_config PUBLIC robogame_store)

@@ -12,6 +12,7 @@
 #include "hal/can/can_transport.hpp"
 #include "hal/drive/drive_bus.hpp"
 #include "hal/gpio/cup_switch.hpp"
+#include "hal/head/head_display.hpp"
 #include "hal/store/store.hpp"
 #include "hal/urg/urg_driver.hpp"
 
@@ -60,7 +61,8 @@ struct Config {
   hal::can::CanParams can;
   hal::drive::DriveParams drives;  // max_motor_rpm comes from [robot]
   hal::gpio::CupSwitchParams cup;
-  hal::urg::UrgParams laser;  // its backoff_initial/backoff_max are [devices] reopen_initial/reopen_max
+  hal::urg::UrgParams laser;   // its backoff_initial/backoff_max are [devices] reopen_initial/reopen_max
+  hal::head::HeadParams head;  // [head]; the face file it names is loaded by the program (app/face)
   DevicesConfig devices;
   ControlConfig control;
   store::StoreParams store;  // [store]; on_game_durable is set by the code that owns the store, not the file
@@ -88,6 +90,7 @@ void load_can_section(ConfigReader& reader, hal::can::CanParams& out);
 void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out);
 void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out);
 void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out);
+void load_head_section(ConfigReader& reader, hal::head::HeadParams& out);
 void load_devices_section(ConfigReader& reader, DevicesConfig& out);
 void load_control_section(ConfigReader& reader, ControlConfig& out);
 void load_store_section(ConfigReader& reader, store::StoreParams& out);

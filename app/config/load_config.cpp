@@ -18,6 +18,7 @@ LoadResult load_config_text(std::string_view toml_text, std::string_view source_
   result.config.drives.max_motor_rpm = result.config.robot.max_motor_rpm;
   load_cup_section(reader, result.config.cup);
   load_laser_section(reader, result.config.laser);
+  load_head_section(reader, result.config.head);
   load_devices_section(reader, result.config.devices);
   // One reopen policy for every device: the laser's driver reopens its port on the same back-off.
   result.config.laser.backoff_initial = result.config.devices.reopen_initial;

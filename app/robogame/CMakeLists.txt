@@ -3,10 +3,10 @@ add_library(robogame_service STATIC service_loop.cpp tick_stats.cpp builtin_worl
                                     control_server.cpp robot_devices.cpp device_opener.cpp)
 target_link_libraries(robogame_service PUBLIC robogame_controller robogame_hal_clock robogame_hal_systemd robogame_drive robogame_urg
                              robogame_game_store
-                             robogame_gpio spdlog::spdlog
+                             robogame_gpio robogame_head spdlog::spdlog
                       PRIVATE robogame_warnings)
 
 add_executable(robogame main.cpp)
 target_compile_definitions(robogame PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")
-target_link_libraries(robogame PRIVATE robogame_service robogame_config robogame_logging robogame_process
+target_link_libraries(robogame PRIVATE robogame_service robogame_config robogame_face_file robogame_logging robogame_process
                                        robogame_warnings)

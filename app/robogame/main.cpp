@@ -17,6 +17,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/config/config.hpp"
+#include "app/face/face_file.hpp"
 #include "app/game_store/game_recorder.hpp"
 #include "app/logging/logging.hpp"
 #include "app/process/stop_signals.hpp"
@@ -153,18 +154,27 @@ int main(int argc, char** argv) {
     return *code;
   }
 
-  const config::LoadResult loaded = config::load_config_file(opt.config_path);
+  config::LoadResult loaded = config::load_config_file(opt.config_path);
   for (const auto& e : loaded.errors) {
     std::fprintf(stderr, "%s\n", config::format_error(opt.config_path, e).c_str());
   }
+  // The head's face file ([head] frames, "" = the built-in copy): checked like the configuration itself.
+  const auto face_errors =
+      face_file::load_face_file(loaded.config.head.frames, loaded.config.controller.face);
+  for (const auto& e : face_errors) {
+    const std::string name =
+        loaded.config.head.frames.empty() ? std::string(face_file::kBuiltinName) : loaded.config.head.frames;
+    std::fprintf(stderr, "%s\n", face_file::format_error(name, e).c_str());
+  }
+  const std::size_t error_count = loaded.errors.size() + face_errors.size();
   if (opt.check_config) {
-    if (loaded.ok()) {
+    if (error_count == 0) {
       std::printf("%s: configuration is valid\n", opt.config_path.c_str());
     }
-    return loaded.ok() ? kExitOk : kExitUsage;
+    return error_count == 0 ? kExitOk : kExitUsage;
   }
-  if (!loaded.ok()) {
-    std::fprintf(stderr, "robogame: %zu configuration error(s); not starting\n", loaded.errors.size());
+  if (error_count > 0) {
+    std::fprintf(stderr, "robogame: %zu configuration error(s); not starting\n", error_count);
     return kExitUsage;
   }
   const config::Config& cfg = loaded.config;
@@ -206,6 +216,7 @@ int main(int argc, char** argv) {
   device_params.drives = cfg.drives;
   device_params.cup = cfg.cup;
   device_params.laser = cfg.laser;
+  device_params.head = cfg.head;
   device_params.model = cfg.controller.model;
   device_params.reopen_min = cfg.devices.reopen_initial;
   device_params.reopen_max = cfg.devices.reopen_max;

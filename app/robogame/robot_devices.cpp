@@ -48,7 +48,10 @@ const char* device_state_name(DeviceState state) {
 }
 
 RobotDevices::RobotDevices(const RobotDevicesParams& params)
-    : params_(params), laser_(with_reopen_backoff(params.laser, params)), odometry_(params.model) {
+    : params_(params),
+      laser_(with_reopen_backoff(params.laser, params)),
+      head_(params.head),
+      odometry_(params.model) {
   opener_.set_job(DeviceOpener::kDrives, [this](core::TimePoint now) { open_drives_job(now); });
   opener_.set_job(DeviceOpener::kCup, [this](core::TimePoint now) { open_cup_job(now); });
   // The laser's port is closed while this runs: poll() then only tries to open it (libserialport
@@ -72,6 +75,15 @@ bool RobotDevices::open(core::TimePoint now) {
     spdlog::error("laser: {} (check [laser] device = \"{}\"); retrying with back-off", laser_.last_error(),
                   params_.laser.device);
     laser_missing_logged_ = true;
+  }
+  // The head: a missing one is a warning, the robot plays with a dark face.
+  if (params_.head.enabled && !head_.open()) {
+    spdlog::warn(
+        "{} (check [head] device = \"{}\", address); the face stays dark, the robot plays on; "
+        "retrying with back-off",
+        head_.error(), params_.head.device);
+    head_failure_logged_ = true;
+    schedule_retry(now, head_backoff_);
   }
   return bus_ != nullptr && cup_ != nullptr && laser_.state() != hal::urg::UrgState::kClosed;
 }
@@ -257,7 +269,52 @@ void RobotDevices::read_laser(core::TimePoint now, controller::Inputs& in) {
   laser_state_ = state;
 }
 
+void RobotDevices::write_head(core::TimePoint now, const face::FaceOutput& face) {
+  if (!params_.head.enabled) {
+    return;
+  }
+  if (!head_.is_open()) {
+    if (now < head_backoff_.next) {
+      return;
+    }
+    if (!head_.open()) {
+      if (!head_failure_logged_) {
+        spdlog::warn(
+            "{} (check [head] device = \"{}\", address); the face stays dark, the robot plays on; "
+            "retrying with back-off",
+            head_.error(), params_.head.device);
+        head_failure_logged_ = true;
+      }
+      schedule_retry(now, head_backoff_);
+      return;
+    }
+    if (head_failure_logged_) {
+      spdlog::info("head: {} is back", params_.head.device);
+      head_failure_logged_ = false;
+    }
+    head_backoff_ = Backoff{};
+    head_shown_ = false;
+    return;  // the set-up was this tick's writes; the frame follows on the next
+  }
+  if (head_shown_ && face.changes == head_changes_) {
+    return;
+  }
+  if (!head_.show(face.bitmap)) {
+    if (!head_failure_logged_) {
+      spdlog::warn("{}; the face is dark, the robot plays on; reopening with back-off", head_.error());
+      head_failure_logged_ = true;
+    }
+    schedule_retry(now, head_backoff_);
+    return;
+  }
+  if (head_.written()) {
+    head_shown_ = true;
+    head_changes_ = face.changes;
+  }
+}
+
 void RobotDevices::write(core::TimePoint now, const controller::Outputs& out) {
+  write_head(now, out.face);
   if (!bus_) {
     return;
   }
@@ -348,6 +405,10 @@ DeviceHealth RobotDevices::health() const {
   h.drive_opens = drive_opens_;
   h.cup_opens = cup_opens_;
   h.stopped_ticks = stopped_ticks_;
+  h.head = head_.is_open() ? DeviceState::kOk : DeviceState::kMissing;
+  h.head_opens = head_.counters().opens;
+  h.head_frames = head_.counters().frames;
+  h.head_failures = head_.counters().failures;
   return h;
 }
 
@@ -355,10 +416,12 @@ void RobotDevices::log_health() const {
   const DeviceHealth h = health();
   spdlog::info(
       "devices: laser={} drives={} cup={} laser_scans={} laser_connects={} laser_closes={} drive_opens={} "
-      "drive_faults={} drive_recoveries={} can_tx={} can_rx={} cup_opens={} cup_events={} stopped_ticks={}",
+      "drive_faults={} drive_recoveries={} can_tx={} can_rx={} cup_opens={} cup_events={} stopped_ticks={} "
+      "head={} head_opens={} head_frames={} head_failures={}",
       device_state_name(h.laser), device_state_name(h.drives), device_state_name(h.cup), h.laser_scans,
       h.laser_connects, h.laser_closes, h.drive_opens, h.drive_faults, h.drive_recoveries, h.can_tx, h.can_rx,
-      h.cup_opens, h.cup_events, h.stopped_ticks);
+      h.cup_opens, h.cup_events, h.stopped_ticks, params_.head.enabled ? device_state_name(h.head) : "off",
+      h.head_opens, h.head_frames, h.head_failures);
 }
 
 const char* RobotDevices::drive_error() const {

@@ -25,6 +25,7 @@
 #include "hal/drive/drive_bus.hpp"
 #include "hal/drive/wheel_odometry.hpp"
 #include "hal/gpio/cup_switch.hpp"
+#include "hal/head/head_display.hpp"
 #include "hal/urg/urg_driver.hpp"
 
 namespace robogame::app {
@@ -36,6 +37,8 @@ struct RobotDevicesParams {
   // The laser's driver reopens its port itself; its backoff_initial/backoff_max are replaced by reopen_min
   // and reopen_max.
   hal::urg::UrgParams laser;
+  // The head's LED matrix: never a stop reason; lost, it is reopened with the same back-off.
+  hal::head::HeadParams head;
   motion::OmniModel model;  // wheel rpm -> body twist for the odometry
   // One reopen policy for every device ([devices] reopen_initial_s, reopen_max_s).
   core::Duration reopen_min = core::from_seconds(0.1);
@@ -57,7 +60,8 @@ struct DeviceHealth {
   DeviceState laser = DeviceState::kMissing;
   DeviceState drives = DeviceState::kMissing;
   DeviceState cup = DeviceState::kMissing;
-  std::uint64_t drive_opens = 0;  // successful opens of the CAN transport
+  DeviceState head = DeviceState::kMissing;  // also when [head] enabled = false
+  std::uint64_t drive_opens = 0;             // successful opens of the CAN transport
   std::uint64_t cup_opens = 0;
   std::uint64_t drive_faults = 0;  // DriveBus stops
   std::uint64_t drive_recoveries = 0;
@@ -68,6 +72,9 @@ struct DeviceHealth {
   std::uint64_t laser_connects = 0;  // streaming starts
   std::uint64_t laser_closes = 0;    // the port closed after a fault (unplug, timeout, sensor fault...)
   std::uint64_t stopped_ticks = 0;   // ticks written with zero setpoints because of a stop reason
+  std::uint64_t head_opens = 0;
+  std::uint64_t head_frames = 0;    // frames written to the head's chip
+  std::uint64_t head_failures = 0;  // failed opens and writes
 };
 
 class RobotDevices final : public Devices {
@@ -114,6 +121,8 @@ class RobotDevices final : public Devices {
   void adopt_cup(core::TimePoint now);
   void drop_drives();
   void read_laser(core::TimePoint now, controller::Inputs& in);
+  // The face's frame to the head: at most one write per tick, only when the frame changed.
+  void write_head(core::TimePoint now, const face::FaceOutput& face);
   DeviceState laser_state(core::TimePoint now) const;
 
   struct Backoff {
@@ -157,6 +166,13 @@ class RobotDevices final : public Devices {
   StopPhase stop_phase_ = StopPhase::kIdle;
   core::TimePoint stop_started_{};
   bool drives_disabled_ = false;
+
+  // The head is opened on the loop's thread: a few system calls, no allocation (HeadDisplay).
+  hal::head::HeadDisplay head_;
+  Backoff head_backoff_;
+  bool head_failure_logged_ = false;
+  bool head_shown_ = false;  // the frame of head_changes_ is on the chip
+  std::uint32_t head_changes_ = 0;
 
   hal::drive::WheelOdometry odometry_;  // survives a reopened bus: the pose holds across the gap
 

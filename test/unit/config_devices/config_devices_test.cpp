@@ -1,4 +1,4 @@
-// The [can], [drives] and [cup] sections of the configuration.
+// The [can], [drives], [cup] and [head] sections of the configuration.
 #include <gtest/gtest.h>
 
 #include "app/config/config.hpp"
@@ -80,6 +80,46 @@ debounce_ms = 0
   EXPECT_TRUE(has_error(r, "cup.source", "fifo:"));
   EXPECT_TRUE(has_error(r, "cup.bias", ""));
   EXPECT_TRUE(has_error(r, "cup.debounce_ms", ""));
+}
+
+TEST(ConfigDevices, TheHeadSectionIsReadAndChecked) {
+  const LoadResult defaults = load_config_text("", "empty");
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_TRUE(defaults.config.head.enabled);
+  EXPECT_EQ(defaults.config.head.device, "/dev/i2c-1");
+  EXPECT_EQ(defaults.config.head.address, 0x70);
+  EXPECT_EQ(defaults.config.head.brightness, 8);
+  EXPECT_EQ(defaults.config.head.frames, "");
+
+  const LoadResult r = load_config_text(R"(
+[head]
+enabled = false
+device = "unix:/tmp/rig/head.sock"
+address = 0x73
+brightness = 15
+frames = "/etc/robogame/face.txt"
+)",
+                                        "head");
+  expect_no_errors(r, "head");
+  EXPECT_FALSE(r.config.head.enabled);
+  EXPECT_EQ(r.config.head.device, "unix:/tmp/rig/head.sock");
+  EXPECT_EQ(r.config.head.address, 0x73);
+  EXPECT_EQ(r.config.head.brightness, 15);
+  EXPECT_EQ(r.config.head.frames, "/etc/robogame/face.txt");
+
+  const LoadResult bad = load_config_text(R"(
+[head]
+device = ""
+address = 0x20
+brightness = 16
+eyes = 2
+)",
+                                          "bad");
+  EXPECT_TRUE(has_error(bad, "head.device", "i2c-dev"));
+  EXPECT_TRUE(has_error(bad, "head.address", ""));
+  EXPECT_TRUE(has_error(bad, "head.brightness", ""));
+  EXPECT_TRUE(has_error(bad, "head.eyes", "unknown"));
+  EXPECT_EQ(bad.errors.size(), 4U);
 }
 
 }  // namespace
