@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "app/face/face_file.hpp"
 #include "firmware/controller/controller.hpp"
 #include "firmware/core/angles.hpp"
 #include "hal/clock/monotonic_clock.hpp"
@@ -140,6 +141,17 @@ bool Rig::start(std::string& error) {
     return false;
   }
 
+  const auto face_errors = face_file::parse_face_text(face_file::builtin_face_text(), face_);
+  if (!face_errors.empty()) {
+    error = face_file::format_error(face_file::kBuiltinName, face_errors.front());
+    return false;
+  }
+  head_ = EmulatedHead::listen(params_.head_socket(), error);
+  if (!head_) {
+    return false;
+  }
+  head_decoder_ = std::make_unique<ExpressionDecoder>(face_);
+
   if (::mkfifo(params_.control_fifo().c_str(), 0660) != 0 && errno != EEXIST) {
     error = "control FIFO '" + params_.control_fifo() + "': mkfifo: " + std::strerror(errno);
     return false;
@@ -158,7 +170,7 @@ bool Rig::start(std::string& error) {
   const std::string ready = "service_config=" + params_.service_config +
                             "\ncan=unix:" + params_.can_socket() + "\ncup=fifo:" + params_.cup_fifo() +
                             "\nlaser=" + params_.laser_link() + "\nlaser_pty=" + laser_->slave_path() +
-                            "\ncontrol=" + params_.control_fifo() +
+                            "\nhead=unix:" + params_.head_socket() + "\ncontrol=" + params_.control_fifo() +
                             "\nservice_control=" + params_.control_socket + "\nstore=" + params_.store_path +
                             "\npid=" + std::to_string(::getpid()) + "\n";
   // Written under a temporary name and renamed, so a reader never sees half of it.
@@ -207,9 +219,26 @@ void Rig::step_bus(core::TimePoint now) {
   }
 }
 
+void Rig::step_head(core::TimePoint now) {
+  head_->step();
+  const Ht16k33Registers& r = head_->registers();
+  if (r.oscillator_on != head_registers_.oscillator_on || r.display_on != head_registers_.display_on ||
+      r.blink != head_registers_.blink || r.dimming != head_registers_.dimming) {
+    log(now, "head: oscillator %s, display %s, blink %u, dimming %u/16", r.oscillator_on ? "on" : "off",
+        r.display_on ? "on" : "off", static_cast<unsigned>(r.blink), static_cast<unsigned>(r.dimming) + 1U);
+  }
+  head_registers_ = r;
+  if (head_decoder_->update(head_->shown())) {
+    ++counters_.head_expressions;
+    const std::string_view name = head_decoder_->expression();
+    log(now, "head: expression %s", name.empty() ? "(none)" : std::string(name).c_str());
+  }
+}
+
 void Rig::tick(core::TimePoint now) {
   ++counters_.ticks;
   step_bus(now);
+  step_head(now);
   motion::WheelSpeeds rpm{};
   for (std::size_t i = 0; i < rpm.size(); ++i) {
     rpm[i] = bus_->drive(i).velocity_actual();
@@ -298,7 +327,7 @@ void Rig::log_status(core::TimePoint now) {
   const UrgEmulatorCounters lc = laser_->counters();
   log(now,
       "status: t=%.1f robot=(%.2f, %.2f, %.0f deg) v=%.2f m/s person=%.2f m phase=%s ball=%s games=%llu/%llu "
-      "drives_enabled=%d master=%s laser_streaming=%d scans=%llu bumps=%llu violations=%llu",
+      "drives_enabled=%d master=%s laser_streaming=%d scans=%llu bumps=%llu violations=%llu face=%s",
       world_->time_s(), pose.position.x, pose.position.y, pose.heading * 180.0 / M_PI,
       std::hypot(measured_.vx, measured_.vy), world_->person_distance(),
       std::string(sim::phase_name(world_->player().phase())).c_str(),
@@ -307,7 +336,8 @@ void Rig::log_status(core::TimePoint now) {
       bus_->master_connected() ? "yes" : "no", laser_->streaming() ? 1 : 0,
       static_cast<unsigned long long>(lc.scans_sent),
       static_cast<unsigned long long>(world_->robot().counters().bumps),
-      static_cast<unsigned long long>(envelope_.violations()));
+      static_cast<unsigned long long>(envelope_.violations()),
+      head_decoder_->expression().empty() ? "-" : std::string(head_decoder_->expression()).c_str());
 }
 
 bool Rig::apply(const std::string& line, core::TimePoint now, std::string& error) {
@@ -443,7 +473,7 @@ bool Rig::finish(std::string& error) {
       "summary: ticks=%llu late_ticks=%llu games_started=%llu games_done=%llu service_runs=%llu rpdo1=%llu "
       "nonzero_setpoints=%llu scans_sent=%llu laser_plugs=%llu commands=%llu refused=%llu "
       "speed_violations=%llu accel_violations=%llu person_violations=%llu max_speed=%.3f max_accel=%.2f "
-      "max_brake=%.2f min_approach_distance=%.2f bumps=%llu",
+      "max_brake=%.2f min_approach_distance=%.2f bumps=%llu head_expressions=%llu head_ram_writes=%llu",
       static_cast<unsigned long long>(counters_.ticks), static_cast<unsigned long long>(counters_.late_ticks),
       static_cast<unsigned long long>(counters_.games_started),
       static_cast<unsigned long long>(counters_.games_done),
@@ -457,7 +487,9 @@ bool Rig::finish(std::string& error) {
       static_cast<unsigned long long>(e.accel_violations),
       static_cast<unsigned long long>(e.person_violations), e.max_speed, e.max_accel, e.max_brake,
       e.min_moving_distance > 1e8 ? -1.0 : e.min_moving_distance,
-      static_cast<unsigned long long>(world_ ? world_->robot().counters().bumps : 0));
+      static_cast<unsigned long long>(world_ ? world_->robot().counters().bumps : 0),
+      static_cast<unsigned long long>(counters_.head_expressions),
+      static_cast<unsigned long long>(head_ ? head_->counters().ram_writes : 0));
   if (laser_) {
     laser_->stop();
   }

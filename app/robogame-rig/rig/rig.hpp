@@ -6,6 +6,8 @@
 //                     simulated robot (forward kinematics of the Robotino 3 base)
 //   DIR/laser         symlink to the URG-04LX emulator's pty; its scans are the world's ray-cast scans
 //   DIR/cup.fifo      the cup switch's edge events; the world's hand-over opens and closes it
+//   DIR/head.sock     the head's HT16K33 (unix SEQPACKET, one datagram per I2C write); its RAM is decoded
+//                     back to the face's expressions (logged as `head: expression NAME`)
 //   DIR/control.fifo  fault injection and requests (rig_command.hpp)
 //
 // One thread runs the world and the drives, waiting in ppoll() for the CAN socket, the control FIFO and the
@@ -23,6 +25,7 @@
 
 #include "app/robogame-rig/emulators/cup/emulated_cup.hpp"
 #include "app/robogame-rig/emulators/drives/emulated_drive_bus.hpp"
+#include "app/robogame-rig/emulators/head/emulated_head.hpp"
 #include "app/robogame-rig/emulators/urg/urg_emulator.hpp"
 #include "app/robogame-rig/rig/envelope_monitor.hpp"
 #include "app/robogame-rig/rig/rig_command.hpp"
@@ -42,6 +45,7 @@ struct RigCounters {
   std::uint64_t masters = 0;       // CAN masters (service runs) seen
   std::uint64_t rpdo1_frames = 0;  // setpoint frames from the master
   std::uint64_t nonzero_setpoints = 0;
+  std::uint64_t head_expressions = 0;  // expression changes decoded from the head's chip
 };
 
 class Rig {
@@ -73,6 +77,7 @@ class Rig {
   void step_bus(core::TimePoint now);
   void read_control(core::TimePoint now);
   void log_status(core::TimePoint now);
+  void step_head(core::TimePoint now);
   void log(core::TimePoint now, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
   void on_frame(core::TimePoint now, const protocol::CanFrame& f);
 
@@ -83,6 +88,10 @@ class Rig {
   std::unique_ptr<EmulatedDriveBus> bus_;
   std::unique_ptr<EmulatedCupSwitch> cup_;
   std::unique_ptr<UrgEmulator> laser_;
+  std::unique_ptr<EmulatedHead> head_;
+  face::FaceTable face_;  // the built-in face file, as the service's [head] frames = ""
+  std::unique_ptr<ExpressionDecoder> head_decoder_;
+  Ht16k33Registers head_registers_;  // as last logged
   int control_fd_ = -1;
   std::string control_buffer_;
   bool quit_ = false;

@@ -131,6 +131,7 @@ std::string service_config_text(const RigParams& p) {
     << "[can]\ninterface = " << quoted("unix:" + p.can_socket()) << "\nlog = " << quoted(p.can_log) << "\n\n"
     << "[cup]\nsource = " << quoted("fifo:" + p.cup_fifo()) << "\nrig_initial_active = true\n\n"
     << "[laser]\ndevice = " << quoted(p.laser_link()) << "\n\n"
+    << "[head]\ndevice = " << quoted("unix:" + p.head_socket()) << "\n\n"
     << "[control]\nsocket = " << quoted(p.control_socket) << "\n\n"
     << "[store]\npath = " << quoted(p.store_path) << "\n";
   return o.str();

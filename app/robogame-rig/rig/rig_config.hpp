@@ -63,6 +63,7 @@ struct RigParams {
   // Resolved paths of the devices under dir.
   std::string can_socket() const { return dir + "/can0.sock"; }
   std::string cup_fifo() const { return dir + "/cup.fifo"; }
+  std::string head_socket() const { return dir + "/head.sock"; }
   std::string laser_link() const { return dir + "/laser"; }
   std::string control_fifo() const { return dir + "/control.fifo"; }
 };
