@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The play session: paths of the robot and the person coloured by time, and PSI and distance over time."""
+"""The play session: paths of the robot and the person coloured by time, and PSI, distance and the head's
+expression over time (each change of expression marked on the timeline)."""
 import os
 import sys
 
@@ -25,7 +26,8 @@ fig.colorbar(lc, ax=ax, label="time (s)")
 ax.grid(alpha=0.3)
 simplot.save(fig, folder, "play_paths")
 
-fig, (a1, a2) = simplot.plt.subplots(2, 1, figsize=(10, 5), sharex=True)
+fig, (a1, a2, a3) = simplot.plt.subplots(3, 1, figsize=(10, 7), sharex=True,
+                                         gridspec_kw={"height_ratios": [1, 1, 1.2]})
 a1.plot(t, [float(r["psi"]) for r in rows], lw=1)
 a1.set_ylabel("PSI")
 a1.set_ylim(0, 1)
@@ -36,7 +38,26 @@ a2.plot(t, d, lw=1)
 held = [0.2 if r["ball_in_cup"] == "0" else None for r in rows]
 a2.plot(t, held, lw=4, color="tab:orange", label="player holds the ball")
 a2.set_ylabel("distance (m)")
-a2.set_xlabel("simulated time (s)")
 a2.grid(alpha=0.3)
 a2.legend(loc="upper right")
+
+# The head: one row per expression, a step line through the changes and a mark at each change.
+face_path = os.path.join(folder, "play_face.csv")
+changes = simplot.read_csv(face_path) if os.path.exists(face_path) else []
+names = []
+for r in changes:
+    if r["expression"] not in names:
+        names.append(r["expression"])
+if changes:
+    ct = [float(r["t"]) for r in changes] + [t[-1]]
+    cy = [names.index(r["expression"]) for r in changes]
+    a3.step(ct, cy + [cy[-1]], where="post", lw=0.8, color="0.5")
+    a3.scatter(ct[:-1], cy, s=9, color="tab:red", zorder=3, label="expression changes (%d)" % len(changes))
+    a3.set_yticks(range(len(names)))
+    a3.set_yticklabels(names, fontsize=7)
+    a3.set_ylim(-0.5, len(names) - 0.5)
+    a3.legend(loc="upper right", fontsize=7)
+a3.set_ylabel("face")
+a3.set_xlabel("simulated time (s)")
+a3.grid(alpha=0.3)
 simplot.save(fig, folder, "play_psi_distance")

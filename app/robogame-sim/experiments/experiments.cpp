@@ -509,7 +509,12 @@ int run_play(const Options& o) {
   plan.max_sim_s = kMaxSessionS;
   Session session(scene, world_params(g), plan, *ctrl);
   std::ostringstream csv;
-  csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game\n";
+  csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game,face\n";
+  // Every change of the head's expression, at the tick it happened (the trajectory is sampled).
+  std::ostringstream face_csv;
+  face_csv << "t,expression,situation,game\n";
+  std::uint8_t shown_expression = face::kNoExpression;
+  bool face_started = false;
   std::ostringstream games_csv;
   games_csv << "game,id,result,periods,started_s,ended_s,duration_s,mean_psi_after,cases_after\n";
   double next_status = 1.0;
@@ -523,6 +528,13 @@ int run_play(const Options& o) {
       last_now = v.in.now;
     }
     const double t = v.world.time_s();
+    const std::string_view face_name = o.controller.face.name_of(v.out.face.expression);
+    if (!face_started || v.out.face.expression != shown_expression) {
+      face_started = true;
+      shown_expression = v.out.face.expression;
+      face_csv << fmt_num(t) << ',' << (face_name.empty() ? "-" : face_name) << ','
+               << face::to_string(v.out.face.situation) << ',' << v.games_done + 1 << '\n';
+    }
     for (const game::GameEvent& e : v.out.events) {
       if (e.kind == game::EventKind::kGameStarted) {
         started_at = t;
@@ -544,16 +556,18 @@ int run_play(const Options& o) {
       csv << fmt_num(t) << ',' << fmt_num(v.world.robot().pose().position.x) << ','
           << fmt_num(v.world.robot().pose().position.y) << ',' << fmt_num(v.world.person().pose().position.x)
           << ',' << fmt_num(v.world.person().pose().position.y) << ',' << (v.world.ball_in_cup() ? 1 : 0)
-          << ',' << fmt_num(v.game.psi) << ',' << v.game.state << ',' << v.games_done + 1 << '\n';
+          << ',' << fmt_num(v.game.psi) << ',' << v.game.state << ',' << v.games_done + 1 << ','
+          << (face_name.empty() ? "-" : face_name) << '\n';
     }
     if (!o.quiet && t >= next_status) {
       next_status += 1.0;
       std::printf(
           "t %5.0fs  game %2d/%d  %-10s psi %.2f  dist %4.2f m  ball %-6s  player %-10s periods won %u lost "
-          "%u\n",
+          "%u  face %s\n",
           t, std::min(v.games_done + 1, games), games, std::string(v.game.state).c_str(), v.game.psi,
           v.world.person_distance(), v.world.ball_in_cup() ? "cup" : "player",
-          std::string(phase_name(v.world.player().phase())).c_str(), v.game.periods_won, v.game.periods_lost);
+          std::string(phase_name(v.world.player().phase())).c_str(), v.game.periods_won, v.game.periods_lost,
+          face_name.empty() ? "-" : std::string(face_name).c_str());
     }
   });
   if (recorder && !recorder->close(last_now, ctrl->case_base())) {
@@ -572,7 +586,8 @@ int run_play(const Options& o) {
       .number("simulated_s", r.sim_s)
       .number("speed_factor", r.speed_factor);
   if (!write(o.out + "/play_trajectory.csv", csv.str()) ||
-      !write(o.out + "/play_games.csv", games_csv.str()) || !write(o.out + "/play.json", j.str()) ||
+      !write(o.out + "/play_games.csv", games_csv.str()) ||
+      !write(o.out + "/play_face.csv", face_csv.str()) || !write(o.out + "/play.json", j.str()) ||
       !write(o.out + "/play_cases.csv", cases_csv(*cases))) {
     return 1;
   }

@@ -1,6 +1,7 @@
 #include "app/robogame-sim/experiments/options.hpp"
 
 #include "app/config/config.hpp"
+#include "app/face/face_file.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -163,9 +164,22 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
   return o;
 }
 
+namespace {
+
+// The head's face file into the controller's table: the built-in copy, or [head] frames of --config.
+bool load_face(const std::string& frames, Options& opts, std::vector<std::string>& errors) {
+  const auto face_errors = face_file::load_face_file(frames, opts.controller.face);
+  for (const auto& e : face_errors) {
+    errors.push_back(face_file::format_error(frames.empty() ? face_file::kBuiltinName : frames, e));
+  }
+  return face_errors.empty();
+}
+
+}  // namespace
+
 bool apply_config_file(Options& opts, std::vector<std::string>& errors) {
   if (opts.config.empty()) {
-    return true;
+    return load_face("", opts, errors);
   }
   const config::LoadResult r = config::load_config_file(opts.config);
   for (const config::ConfigError& e : r.errors) {
@@ -175,6 +189,9 @@ bool apply_config_file(Options& opts, std::vector<std::string>& errors) {
     return false;
   }
   opts.controller = r.config.controller;
+  if (!load_face(r.config.head.frames, opts, errors)) {
+    return false;
+  }
   if (!opts.learning_rate_given) {
     opts.learning_rate = r.config.controller.game.learning_rate;
   }

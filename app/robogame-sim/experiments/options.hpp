@@ -38,8 +38,9 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
 
 // Reads opts.config (when set) with robogame's own loader and takes its game-core sections ([game], [cbr],
 // [motion], [envelope], [roam], [field], [robot]) into opts.controller, and its learning rate unless
-// --learning-rate was given. Returns true when there was nothing to read or the file is valid; otherwise
-// false with one "FILE:LINE: key: problem" line per error in errors.
+// --learning-rate was given; and the head's face file (the file's [head] frames, else the built-in copy of
+// config/face.txt) into opts.controller.face. Returns true when there was nothing to read or the file is
+// valid; otherwise false with one "FILE:LINE: key: problem" line per error in errors.
 bool apply_config_file(Options& opts, std::vector<std::string>& errors);
 
 // The usage text. Returns it.

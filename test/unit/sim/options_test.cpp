@@ -121,5 +121,15 @@ TEST(SimOptions, ConfigFileSetsTheGameCoreAndBadFilesSayWhy) {
   EXPECT_EQ(none->learning_rate, 40);
 }
 
+TEST(SimOptions, TheHeadsFaceIsTheBuiltInFileWithoutAConfig) {
+  std::string error;
+  auto o = parse_options({"play"}, error);
+  ASSERT_TRUE(o) << error;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(apply_config_file(*o, errors));
+  EXPECT_EQ(o->controller.face.expression_count, 11);
+  EXPECT_EQ(o->controller.face.name_of(o->controller.face.expression_of[0]), "looking");
+}
+
 }  // namespace
 }  // namespace robogame::sim
