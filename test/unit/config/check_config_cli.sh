@@ -30,4 +30,11 @@ grep -q 'bad.toml:5: robot.modle: unknown key' "$tmp/out" || { cat "$tmp/out"; f
 rc=$?
 [ "$rc" -eq 2 ] || fail "missing file: exit $rc, expected 2"
 grep -q 'missing.toml: <file>: cannot read' "$tmp/out" || { cat "$tmp/out"; fail "missing file not reported"; }
+# The head's face file named in [head] frames is checked too, its errors named by the face file's line.
+printf 'robogame-face 1\nexpression blank once\nframe 100\n' >"$tmp/face.txt"
+printf '[head]\nframes = "%s"\n' "$tmp/face.txt" >"$tmp/head.toml"
+"$bin" --config "$tmp/head.toml" --check-config >"$tmp/out" 2>&1
+rc=$?
+[ "$rc" -eq 2 ] || { cat "$tmp/out"; fail "bad face file: exit $rc, expected 2"; }
+grep -q "face.txt:3: frame has 0 rows" "$tmp/out" || { cat "$tmp/out"; fail "face file error not named"; }
 echo "check_config_cli: all cases pass"
