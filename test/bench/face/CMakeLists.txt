@@ -1,0 +1,1 @@
+robogame_add_bench(bench_face SOURCES bench_face.cpp LIBS robogame_face robogame_face_file robogame_head robogame_emu_head)
