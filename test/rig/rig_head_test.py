@@ -9,7 +9,10 @@ brightness 8); once a game is played to the end, the decoded expressions hold, i
 (roaming), `surprised` (a person found), `offering` (driving to them with the ball), `taken` (the ball
 picked up), `eager` or `watching` (evaluating a close or a far player) and `delighted` (the ball back),
 then `looking` again; every expression decoded is one the face file knows (no frame the file does not
-have reached the chip); SIGTERM leaves the chip in standby with the display dark.
+have reached the chip); `head unplug`: the service reports the head missing and the robot keeps moving,
+stopped on no tick beyond its own loop overruns (a lost head is a warning, never a stop); `head replug`:
+the head is ok again, the chip is set up anew and shows an expression again; SIGTERM leaves the chip in
+standby with the display dark.
 
 usage: rig_head_test.py --rig BIN --service BIN --work DIR [--preload LD_PRELOAD]"""
 import os
@@ -64,6 +67,30 @@ def main():
                      follows(names, STORY) >= 0, " ".join(names))
         unknown = sorted(set(names) - KNOWN)
         checks.check("every frame on the chip is one of the face file's", not unknown, str(unknown))
+        # The head goes away in the middle of play: a warning, never a stop.
+        before, lines = service.devices(), service.devices_lines()
+        overruns_before = int(service.health().get("overruns", "0"))
+        t_unplug = rig.command("head unplug")
+        gone = service.wait_devices({"head": "missing"}, 10.0, newer_than=lines)
+        checks.check("head unplug: the service reports the head missing", gone, str(service.devices()))
+        moving = h.wait_moving(session.can_log, 15.0)
+        checks.check("head unplug: the robot keeps moving", moving is not None, "")
+        after = service.devices()
+        stopped = int(after.get("stopped_ticks", "0")) - int(before.get("stopped_ticks", "0"))
+        overruns = int(service.health().get("overruns", "0")) - overruns_before
+        checks.check("head unplug: no tick stopped beyond the loop's own overruns", stopped <= 2 * overruns,
+                     "%d stopped ticks, %d overruns" % (stopped, overruns))
+        lines = service.devices_lines()
+        t_replug = rig.command("head replug")
+        back = service.wait_devices({"head": "ok"}, 10.0, newer_than=lines)
+        checks.check("head replug: the head is ok again", back, str(service.devices()))
+        time.sleep(1.0)
+        setups = [s for s, m in rig.lines(r"^head: oscillator on, display on, blink 0, dimming 9/16$")
+                  if s > t_replug]
+        shown = [s for s, m in rig.lines(r"^head: expression (\S+)$") if s > t_replug and m.group(1) in KNOWN]
+        checks.check("head replug: the chip is set up anew and shows an expression", setups and shown,
+                     "%d set-ups, %d expressions after the replug (unplugged at %.1f)" % (len(setups), len(shown),
+                                                                                        t_unplug))
         code = service.terminate()
         checks.check("SIGTERM: exit 0", code == 0, "exit %s" % code)
         time.sleep(0.3)  # a rig tick or more: the last transactions are taken in

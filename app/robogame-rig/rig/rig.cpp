@@ -355,6 +355,12 @@ bool Rig::apply(const std::string& line, core::TimePoint now, std::string& error
     case CommandKind::kLaserUnplug:
       laser_->unplug();
       break;
+    case CommandKind::kHeadUnplug:
+      head_->set_unplugged(true);
+      break;
+    case CommandKind::kHeadReplug:
+      head_->set_unplugged(false);
+      break;
     case CommandKind::kLaserReplug:
       laser_->replug();
       break;

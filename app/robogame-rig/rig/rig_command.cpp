@@ -125,6 +125,12 @@ ParsedCommand parse_rig_command(std::string_view line) {
   if (verb == "cup") {
     return parse_cup(w);
   }
+  if (verb == "head") {
+    if (w.size() == 2 && (w[1] == "unplug" || w[1] == "replug")) {
+      return ok(w[1] == "unplug" ? CommandKind::kHeadUnplug : CommandKind::kHeadReplug);
+    }
+    return refused("head: one of 'head unplug', 'head replug'");
+  }
   if (verb == "bus-off" || verb == "bus-on" || verb == "status" || verb == "quit") {
     if (w.size() != 1) {
       return refused(std::string(verb) + " takes no argument");
@@ -161,6 +167,7 @@ const char* rig_command_usage() {
          "  bus-off | bus-on                 the CAN controller goes off the bus / restarts\n"
          "  cup bounce [PERIOD_MS]           the switch contact chatters (default every 30 ms)\n"
          "  cup steady                       the chatter ends; the level follows the ball again\n"
+         "  head unplug | head replug        the head's LED driver is gone / back (from reset)\n"
          "  status                           one status line now\n"
          "  mark TEXT                        TEXT into the rig's log\n"
          "  quit                             stop the rig\n";

@@ -10,6 +10,7 @@
 //   bus-off | bus-on                   the CAN controller goes off the bus / restarts
 //   cup bounce [PERIOD_MS]             the switch contact chatters every PERIOD_MS (default 30) ...
 //   cup steady                         ... until this; the level then follows the ball again
+//   head unplug | head replug          the head's HT16K33 is gone (socket removed) / back from reset
 //   status                             one status line now
 //   mark TEXT                          TEXT into the rig's log (tests mark their phases)
 //   quit                               the rig stops (as on SIGTERM)
@@ -34,6 +35,8 @@ enum class CommandKind : std::uint8_t {
   kBusOn,
   kCupBounce,
   kCupSteady,
+  kHeadUnplug,
+  kHeadReplug,
   kStatus,
   kMark,
   kQuit,

@@ -27,6 +27,8 @@ TEST(RigCommand, EveryCommandParses) {
       {"cup bounce", CommandKind::kCupBounce, 0, 30},
       {"cup bounce 12", CommandKind::kCupBounce, 0, 12},
       {"cup steady", CommandKind::kCupSteady, 0, 0},
+      {"head unplug", CommandKind::kHeadUnplug, 0, 0},
+      {"head replug", CommandKind::kHeadReplug, 0, 0},
       {"status", CommandKind::kStatus, 0, 0},
       {"quit", CommandKind::kQuit, 0, 0},
   };
