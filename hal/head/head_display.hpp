@@ -32,24 +32,29 @@ struct HeadCounters {
 
 class HeadDisplay {
  public:
+  // Keeps the parameters; no I/O. Never fails.
   explicit HeadDisplay(const HeadParams& params);
+  // Closes as close() does. Never fails.
   ~HeadDisplay();
   HeadDisplay(const HeadDisplay&) = delete;
   HeadDisplay& operator=(const HeadDisplay&) = delete;
 
   // Opens the device and sets the chip up: oscillator on, dimming from brightness, RAM cleared, display on
-  // without blinking. Returns false with error() naming the device and the system error (the display is
-  // then closed); never allocates.
+  // without blinking; never allocates. Returns true when open (at once when it already was), false with
+  // error() naming the device, the step and the system error when any step failed (the display is then
+  // closed).
   bool open();
-  // Writes the whole display RAM for `bitmap` in one transaction. Returns false when the write failed (the
-  // display is then closed, error() set, to be opened again), true when it was written or, on the rig's
-  // socket, when the socket was full (counted in busy; written() then stays false). Never allocates.
+  // Writes the whole display RAM for `bitmap` in one transaction; never allocates. Returns true when it was
+  // written or, on the rig's socket, when the socket was full (counted in busy; written() then stays
+  // false); false when not open or the write failed (the display is then closed, error() set, to be
+  // opened again).
   bool show(const face::Bitmap& bitmap);
   // Blanks the display and puts the chip in standby when open, then closes. Never fails.
   void close();
 
+  // Never fails.
   bool is_open() const { return fd_ >= 0; }
-  // True when the latest show() reached the chip.
+  // True when the latest show() reached the chip. Never fails.
   bool written() const { return written_; }
   // The latest failure as one line, "" when none. Never fails.
   const char* error() const { return error_.data(); }

@@ -40,12 +40,13 @@ class EmulatedHead {
   // Accepts a master and takes in every pending transaction. Never blocks; never fails (a master that
   // went away is dropped and the next one accepted).
   void step();
-  // The rig's fault: unplugged, the connection drops and the socket is gone until plugged in again.
+  // The rig's fault: unplugged, the connection drops and the socket is gone until plugged in again. Never
+  // fails (a socket that cannot be made again leaves it unplugged).
   void set_unplugged(bool unplugged);
 
   const Ht16k33Registers& registers() const { return registers_; }
   const EmulatedHeadCounters& counters() const { return counters_; }
-  // What the LEDs show: the RAM while the oscillator and the display are on, else dark.
+  // What the LEDs show: the RAM while the oscillator and the display are on, else dark. Never fails.
   face::Bitmap shown() const;
   int poll_fd() const { return client_fd_ >= 0 ? client_fd_ : listen_fd_; }
 
@@ -67,7 +68,7 @@ class EmulatedHead {
 class ExpressionDecoder {
  public:
   explicit ExpressionDecoder(const face::FaceTable& table) : table_(table) {}
-  // Returns true when the expression changed with this bitmap.
+  // Takes the bitmap the chip shows. Returns true when the expression changed with it; never fails.
   bool update(const face::Bitmap& shown);
   std::string_view expression() const { return table_.name_of(expression_); }
 
