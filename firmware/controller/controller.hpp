@@ -10,6 +10,7 @@
 #include "firmware/core/beam_trig.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
+#include "firmware/face/face.hpp"
 #include "firmware/field/potential_field.hpp"
 #include "firmware/game/game.hpp"
 #include "firmware/motion/envelope.hpp"
@@ -42,6 +43,7 @@ struct ControllerParams {
   game::GameParams game;
   cbr::CbrParams cbr;             // used when the controller owns its case base
   perception::Params perception;  // includes the laser's mount pose, also used for obstacles
+  face::FaceTable face;           // the head's expressions (app/face loads the file); empty = dark
 };
 
 // How the poses of the scans were found in the odometry history, over the controller's life.
@@ -114,6 +116,7 @@ class Controller {
   core::TimePoint last_now_{};
   bool started_ = false;
   std::uint64_t envelope_overrides_ = 0;
+  face::Face face_{params_.face};  // after params_: reads its table
 };
 
 }  // namespace robogame::controller
