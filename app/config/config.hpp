@@ -58,6 +58,9 @@ struct Config {
   LogConfig log;
   RobotConfig robot;
   controller::ControllerParams controller;
+  // [perception] leg_model; controller.perception.leg_model is set from it by whoever loads the model
+  // (app/leg_model resolve_leg_model), since the configuration holds no model itself.
+  std::string leg_model = "builtin";
   hal::can::CanParams can;
   hal::drive::DriveParams drives;  // max_motor_rpm comes from [robot]
   hal::gpio::CupSwitchParams cup;
@@ -104,7 +107,9 @@ void load_roam_section(ConfigReader& reader, motion::RoamParams& out);
 void load_field_section(ConfigReader& reader, field::FieldParams& out);
 void load_game_core_sections(ConfigReader& reader, controller::ControllerParams& out);
 // [perception] with its sub-tables, into the controller's perception parameters.
-void load_perception_section(ConfigReader& reader, perception::Params& out);
+// `leg_model`, when given, receives [perception] leg_model: "builtin" (the model built in from
+// config/leg_model.txt), "none" (the hand-written leg tests) or the path of a model file.
+void load_perception_section(ConfigReader& reader, perception::Params& out, std::string* leg_model = nullptr);
 
 // Applies "name=value" assignments named as in the [perception] section ("tracker.gate_base=0.4",
 // "static_map.enabled=false") to `params`, each parsed and range-checked as in the file (for the tools'

@@ -26,7 +26,7 @@ LoadResult load_config_text(std::string_view toml_text, std::string_view source_
   load_control_section(reader, result.config.control);
   load_store_section(reader, result.config.store);
   load_game_core_sections(reader, result.config.controller);
-  load_perception_section(reader, result.config.controller.perception);
+  load_perception_section(reader, result.config.controller.perception, &result.config.leg_model);
   // The controller's kinematics (wheel setpoints, limits) use the [robot] geometry.
   const RobotConfig& robot = result.config.robot;
   motion::OmniModel& model = result.config.controller.model;

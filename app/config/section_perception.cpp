@@ -162,8 +162,14 @@ void load_player(ConfigSection s, perception::PlayerParams& out) {
 
 }  // namespace
 
-void load_perception_section(ConfigReader& reader, perception::Params& out) {
+void load_perception_section(ConfigReader& reader, perception::Params& out, std::string* leg_model) {
   ConfigSection s = reader.section("perception");
+  const std::string model = s.string("leg_model", leg_model != nullptr ? *leg_model : "builtin");
+  if (model.empty()) {
+    s.error("leg_model", "must be builtin, none or the path of a leg model file");
+  } else if (leg_model != nullptr) {
+    *leg_model = model;
+  }
   out.laser_mount.position.x = s.number("laser_x_m", out.laser_mount.position.x, -2.0, 2.0);
   out.laser_mount.position.y = s.number("laser_y_m", out.laser_mount.position.y, -2.0, 2.0);
   out.laser_mount.heading = core::deg_to_rad(

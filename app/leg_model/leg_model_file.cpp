@@ -233,6 +233,23 @@ bool load_leg_model(const std::string& path, perception::LegModel& out, std::str
   return parse_leg_model(text, path, out, error);
 }
 
+bool resolve_leg_model(const std::string& spec, perception::LegModel& storage,
+                       const perception::LegModel*& out, std::string& error) {
+  if (spec == "builtin") {
+    out = &builtin_leg_model();
+    return true;
+  }
+  if (spec == "none") {
+    out = nullptr;
+    return true;
+  }
+  if (!load_leg_model(spec, storage, error)) {
+    return false;
+  }
+  out = &storage;
+  return true;
+}
+
 std::string format_leg_model(const perception::LegModel& model, std::string_view comment) {
   std::string text;
   char number[32];

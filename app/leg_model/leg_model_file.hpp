@@ -39,6 +39,12 @@ bool load_leg_model(const std::string& path, perception::LegModel& out, std::str
 // The text of a model file for `model`, with `comment` lines (each prefixed with "# ") and the checksum.
 std::string format_leg_model(const perception::LegModel& model, std::string_view comment);
 
+// The model named by a [perception] leg_model value: "builtin" (builtin_leg_model()), "none" (nullptr: the
+// hand-written leg tests) or a file path, loaded into `storage`. Returns false with `error` set (as
+// load_leg_model) when the file is missing or wrong; `out` is set only on success.
+bool resolve_leg_model(const std::string& spec, perception::LegModel& storage,
+                       const perception::LegModel*& out, std::string& error);
+
 // The model built into this binary from config/leg_model.txt (parsed once, on first use). Never empty:
 // the build fails when the shipped file does not parse.
 const perception::LegModel& builtin_leg_model();

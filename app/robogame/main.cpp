@@ -19,6 +19,7 @@
 #include "app/config/config.hpp"
 #include "app/face/face_file.hpp"
 #include "app/game_store/game_recorder.hpp"
+#include "app/leg_model/leg_model_file.hpp"
 #include "app/logging/logging.hpp"
 #include "app/process/stop_signals.hpp"
 #include "app/robogame/builtin_world.hpp"
@@ -166,7 +167,15 @@ int main(int argc, char** argv) {
         loaded.config.head.frames.empty() ? std::string(face_file::kBuiltinName) : loaded.config.head.frames;
     std::fprintf(stderr, "%s\n", face_file::format_error(name, e).c_str());
   }
-  const std::size_t error_count = loaded.errors.size() + face_errors.size();
+  // The leg classifier ([perception] leg_model): a missing or damaged file stops the start like a bad key.
+  static perception::LegModel leg_model_storage;  // static: 100 kB, and it must outlive the controller
+  std::string model_error;
+  const bool model_ok = leg_model::resolve_leg_model(
+      loaded.config.leg_model, leg_model_storage, loaded.config.controller.perception.leg_model, model_error);
+  if (!model_ok) {
+    std::fprintf(stderr, "%s: perception.leg_model: %s\n", opt.config_path.c_str(), model_error.c_str());
+  }
+  const std::size_t error_count = loaded.errors.size() + face_errors.size() + (model_ok ? 0 : 1);
   if (opt.check_config) {
     if (error_count == 0) {
       std::printf("%s: configuration is valid\n", opt.config_path.c_str());

@@ -145,9 +145,10 @@ struct TrackerParams {
   // legs subtracts miss_evidence. With confirm_by_evidence a track is confirmed at confirm_confidence
   // instead of by the travel rule above, and dropped below drop_confidence; tentative tracks may then take
   // static legs (someone who stood still before being seen) and lone legs of at least
-  // birth_single_min_probability start tracks. The confidence is kept in both modes.
+  // birth_single_min_probability start tracks. The confidence is kept in both modes. Without a leg model
+  // (Params::leg_model) there is no evidence to sum and only travel confirms.
   bool confirm_by_travel = true;  // the travel rule above confirms (walking people)
-  bool confirm_by_evidence = false;
+  bool confirm_by_evidence = true;
   double evidence_max_range = 3.0;  // m from the laser: farther tracks are confirmed by travel only
   int evidence_min_pairs = 0;       // scans with both legs a track needs before evidence confirms it
   double leg_evidence_cap = 3.0;

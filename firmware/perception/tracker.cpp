@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "firmware/core/angles.hpp"
+#include "firmware/perception/leg_model.hpp"
 
 namespace robogame::perception {
 
@@ -262,7 +263,7 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
           t.confirmed && t.filter.velocity().norm() < params_.static_map.standing_static_max_speed;
       // By evidence, tentative tracks may take static legs too, at a cost in confidence: someone who stood
       // still since before they were seen must be found, and a chair fed by its static legs loses it.
-      const bool tentative_by_evidence = !t.confirmed && tp.confirm_by_evidence;
+      const bool tentative_by_evidence = !t.confirmed && by_evidence();
       if (leg_static_[l] && !standing_person && !tentative_by_evidence) {
         continue;
       }
@@ -352,6 +353,11 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
   }
 }
 
+bool PersonTracker::by_evidence() const {
+  // The hand-written leg tests give every candidate the same probability: no evidence to sum.
+  return params_.tracker.confirm_by_evidence && params_.leg_model != nullptr && !params_.leg_model->empty();
+}
+
 bool PersonTracker::travel_confirms(const Track& t) const {
   const TrackerParams& tp = params_.tracker;
   const auto window = static_cast<std::size_t>(tp.confirm_window);
@@ -385,13 +391,13 @@ void PersonTracker::delete_and_confirm() {
       ++counters_.deletions;
       continue;
     }
-    if (tp.confirm_by_evidence && !t.confirmed && t.confidence < tp.drop_confidence) {
+    if (by_evidence() && !t.confirmed && t.confidence < tp.drop_confidence) {
       t.active = false;
       ++counters_.deletions;
       continue;
     }
     if (!t.confirmed && t.misses == 0 && t.hits >= tp.confirm_hits &&
-        ((tp.confirm_by_travel && travel_confirms(t)) || (tp.confirm_by_evidence && evidence_confirms(t)))) {
+        ((tp.confirm_by_travel && travel_confirms(t)) || (by_evidence() && evidence_confirms(t)))) {
       t.confirmed = true;
       t.id = next_id_++;
       ++counters_.confirmations;
@@ -438,8 +444,8 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
   // along the beams (towards the robot, or away) shows their legs like that most of the time.
   const bool hidden_pairs = tp.birth_from_leg_hidden_by_its_pair;
   auto free_leg = [this, &tp, hidden_pairs](std::size_t l) {
-    return leg_owner_[l] < 0 && (!leg_static_[l] || tp.confirm_by_evidence) &&
-           (hidden_pairs || !legs_[l].occluded) && !legs_[l].from_split;
+    return leg_owner_[l] < 0 && (!leg_static_[l] || by_evidence()) && (hidden_pairs || !legs_[l].occluded) &&
+           !legs_[l].from_split;
   };
   auto hidden_by = [this, &tp](std::size_t far, std::size_t near) {
     const LegCandidate& f = legs_[far];
@@ -503,11 +509,10 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
       }
     }
   }
-  if (tp.birth_from_single_leg || tp.confirm_by_evidence) {
+  if (tp.birth_from_single_leg || by_evidence()) {
     const double min_log_odds =
-        tp.confirm_by_evidence
-            ? std::log(tp.birth_single_min_probability / (1.0 - tp.birth_single_min_probability))
-            : -1e300;
+        by_evidence() ? std::log(tp.birth_single_min_probability / (1.0 - tp.birth_single_min_probability))
+                      : -1e300;
     for (std::size_t l = 0; l < n_legs; ++l) {
       if (free_leg(l) && !leg_static_[l] && legs_[l].log_odds >= min_log_odds && !near_track(legs_odom_[l])) {
         leg_owner_[l] = static_cast<int>(kMaxTracks);

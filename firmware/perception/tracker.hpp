@@ -117,6 +117,7 @@ class PersonTracker {
   void update_turn_rate(Track& t, double dt) const;
   bool leg_is_static(std::size_t leg) const;
   double leg_evidence(std::size_t leg) const;
+  bool by_evidence() const;  // confirm_by_evidence, and there is a leg model to give the evidence
   bool travel_confirms(const Track& t) const;
   bool evidence_confirms(const Track& t) const;
 

@@ -1,5 +1,6 @@
 #include "app/robogame-sim/experiments/game_probe.hpp"
 
+#include "app/leg_model/leg_model_file.hpp"
 #include "app/robogame-sim/world/laser_model.hpp"
 
 namespace robogame::sim {
@@ -22,6 +23,9 @@ controller::ControllerParams controller_params(const SimGameSettings& settings) 
   p.game.learning_rate = settings.learning_rate;
   p.roam.seed = settings.seed;
   p.perception.laser_mount = LaserParams{}.mount;  // where the simulated laser sits on the robot
+  if (p.perception.leg_model == nullptr) {
+    p.perception.leg_model = &leg_model::builtin_leg_model();  // the shipped classifier, as on the robot
+  }
   return p;
 }
 

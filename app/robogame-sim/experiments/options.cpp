@@ -2,6 +2,7 @@
 
 #include "app/config/config.hpp"
 #include "app/face/face_file.hpp"
+#include "app/leg_model/leg_model_file.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -190,6 +191,20 @@ bool apply_config_file(Options& opts, std::vector<std::string>& errors) {
     return false;
   }
   opts.controller = r.config.controller;
+  // The classifier of [perception] leg_model; the file's model lives as long as the process.
+  static perception::LegModel leg_model_storage;
+  std::string model_error;
+  if (r.config.leg_model == "none") {
+    errors.push_back(opts.config +
+                     ": perception.leg_model: none is for robogame-tool track --leg-model none; "
+                     "the simulator plays with a classifier (builtin or a file)");
+    return false;
+  }
+  if (!leg_model::resolve_leg_model(r.config.leg_model, leg_model_storage,
+                                    opts.controller.perception.leg_model, model_error)) {
+    errors.push_back(opts.config + ": perception.leg_model: " + model_error);
+    return false;
+  }
   if (!load_face(r.config.head.frames, opts, errors)) {
     return false;
   }

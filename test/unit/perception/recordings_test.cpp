@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/leg_model/leg_model_file.hpp"
 #include "app/recordings/clear_mot.hpp"
 #include "app/recordings/recordings.hpp"
 #include "firmware/perception/tracker.hpp"
@@ -33,11 +34,15 @@ struct RunResult {
   std::vector<PositionRow> tracks;  // laser frame
 };
 
-void run_recording(const std::string& path, RunResult& out) {
+// `leg_model` nullptr: the hand-written leg tests and the travel rule ([perception] leg_model = "none");
+// otherwise that classifier with the defaults (evidence confirms too), as the service and the simulator run.
+void run_recording(const std::string& path, RunResult& out, const perception::LegModel* leg_model = nullptr) {
   RecordingReader reader;
   std::string error;
   ASSERT_TRUE(reader.open(path, error)) << error;
-  auto tracker = std::make_unique<perception::PersonTracker>();
+  perception::Params params;
+  params.leg_model = leg_model;
+  auto tracker = std::make_unique<perception::PersonTracker>(params);
   auto scan = std::make_unique<RecordedScan>();
   while (reader.next(*scan, error)) {
     ASSERT_EQ(tracker->process(scan->scan, scan->has_odometry ? scan->odometry : core::Pose2{}),
@@ -53,6 +58,38 @@ void run_recording(const std::string& path, RunResult& out) {
   ASSERT_TRUE(error.empty()) << error;
 }
 
+double share_with_people(const RunResult& r) {
+  return static_cast<double>(r.scans_with_people) / static_cast<double>(r.scans);
+}
+
+// With the shipped classifier (which was trained on these recordings too: an in-sample check, the held-out
+// numbers are in docs/perception.md) the people-free recordings keep few people; the aim of under
+// 1 % is not met: these bounds guard what the defaults measure today (breezyslam_exp1 11.2 %, whose
+// remaining tracks are leg pairs beside the robot between 240 s and 256 s; legs_negative_2 left, rear and
+// right 0 %, 8.0 % and 1.4 %).
+TEST(RealRecordings, PeopleFreeRecordingsWithTheShippedClassifier) {
+  struct Case {
+    const char* file;
+    std::size_t scans;
+    double max_share;
+  };
+  const Case cases[] = {{"breezyslam_exp1.dat.gz", 756U, 0.15},
+                        {"legs/legs_negative_2_left_scan_scans.csv.gz", 435U, 0.02},
+                        {"legs/legs_negative_2_rear_scan_scans.csv.gz", 435U, 0.10},
+                        {"legs/legs_negative_2_right_scan_scans.csv.gz", 434U, 0.03}};
+  for (const Case& c : cases) {
+    const std::string path = data_file(c.file);
+    require_file(path);
+    RunResult r;
+    run_recording(path, r, &leg_model::builtin_leg_model());
+    EXPECT_EQ(r.scans, c.scans) << c.file;
+    std::printf("%s, shipped classifier: %zu of %zu scans report a person (%.2f %%)\n", c.file,
+                r.scans_with_people, r.scans, 100.0 * share_with_people(r));
+    EXPECT_LT(share_with_people(r), c.max_share) << c.file;
+  }
+}
+
+// Without the classifier (hand-written leg tests, travel rule): the corridor stays free of people.
 TEST(RealRecordings, BreezySlamCorridorHasFewerThanOnePercentScansWithAPerson) {
   const std::string path = data_file("breezyslam_exp1.dat.gz");
   require_file(path);
@@ -63,6 +100,30 @@ TEST(RealRecordings, BreezySlamCorridorHasFewerThanOnePercentScansWithAPerson) {
   std::printf("breezyslam_exp1: %zu of %zu scans report a person (%.2f %%)\n", r.scans_with_people, r.scans,
               100.0 * rate);
   EXPECT_LT(rate, 0.01);
+}
+
+// The shipped classifier with evidence: fewer false positives than the travel rule (104), at most the
+// issue's 50; the matches stay above the travel rule's floor. (In-sample: the classifier saw this recording;
+// trained without it the tracker matches 27 labels with 31 false positives, docs/perception.md.)
+TEST(RealRecordings, ClearMotOnGeneralTrackingMoving1WithTheShippedClassifier) {
+  const std::string scans = data_file("general_tracking_moving_1_scans.csv.gz");
+  const std::string truth = data_file("general_tracking_moving_1_gt.csv");
+  require_file(scans);
+  require_file(truth);
+  RunResult r;
+  run_recording(scans, r, &leg_model::builtin_leg_model());
+  std::vector<PositionRow> labels;
+  std::string error;
+  ASSERT_TRUE(load_positions(truth, labels, error)) << error;
+  const ClearMotResult m = score_clear_mot(r.scan_times, r.tracks, labels, 0.75);
+  std::printf(
+      "general_tracking_moving_1, shipped classifier: matches %zu misses %zu fp %zu idsw %zu motp %.3f mota "
+      "%.3f\n",
+      m.matches, m.misses, m.false_positives, m.id_switches, m.motp, m.mota);
+  EXPECT_GE(m.matches, 40U);
+  EXPECT_LE(m.false_positives, 50U);
+  EXPECT_LE(m.id_switches, 2U);
+  EXPECT_LT(m.motp, 0.10);
 }
 
 TEST(RealRecordings, ClearMotOnGeneralTrackingMoving1) {

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/leg_model/leg_model_file.hpp"
 #include "app/robogame-sim/world/gait.hpp"
 #include "app/robogame-sim/world/laser_model.hpp"
 #include "app/robogame-sim/world/scene.hpp"
@@ -277,6 +278,38 @@ TEST(TrackerSim, ClutterSeenFromAMovingRobotNeverBecomesAPerson) {
     with_people += r.people.empty() ? 0 : 1;
   }
   EXPECT_EQ(with_people, 0U);
+}
+
+// The shipped classifier with the defaults (evidence confirms): someone standing still with both legs in view
+// 1.5 m ahead is a person within a second; the travel rule alone never confirms them.
+TEST(TrackerSim, APersonStandingStillIsConfirmedByTheEvidenceOfTheirLegs) {
+  Params with_model;
+  with_model.leg_model = &leg_model::builtin_leg_model();
+  const auto standing = [](double) { return core::Vec2{1.5, 0.3}; };
+  const double from = walker_tracked_from(with_model, standing, 5.0);
+  std::printf("standing person tracked from %.1f s (shipped classifier)\n", from);
+  EXPECT_GE(from, 0.0);
+  EXPECT_LE(from, 1.0);
+  EXPECT_LT(walker_tracked_from(Params{}, standing, 5.0), 0.0);  // hand-written legs, travel only
+}
+
+// ... and the furniture of the clutter room, seen from a standing and from a moving robot, does not add up
+// to a person with the same classifier.
+TEST(TrackerSim, ClutterStaysOutWithTheShippedClassifier) {
+  Params with_model;
+  with_model.leg_model = &leg_model::builtin_leg_model();
+  std::vector<Walker> none;
+  for (const bool moving : {false, true}) {
+    auto tracker = std::make_unique<PersonTracker>(with_model);
+    const auto results = run(none, 20.0, *tracker, add_clutter, [moving](double t) {
+      return moving ? core::Pose2{0.3 * t, 0.05 * t, 0.05 * t} : core::Pose2{};
+    });
+    std::size_t with_people = 0;
+    for (const ScanResult& r : results) {
+      with_people += r.people.empty() ? 0 : 1;
+    }
+    EXPECT_EQ(with_people, 0U) << (moving ? "moving robot" : "standing robot");
+  }
 }
 
 TEST(TrackerSim, CompensatesRobotMotionFromOdometry) {

@@ -6,4 +6,4 @@ robogame_add_test(sim_options_test SOURCES options_test.cpp LIBS robogame_sim_ex
 robogame_add_test(sim_experiments_test SOURCES experiments_test.cpp LIBS robogame_sim_experiments)
 robogame_add_test(sim_session_test SOURCES session_test.cpp waiting_player_test.cpp LIBS robogame_sim_experiments)
 robogame_add_test(sim_recorder_test SOURCES recorder_test.cpp
-                  LIBS robogame_sim_recorder robogame_recordings robogame_perception)
+                  LIBS robogame_sim_recorder robogame_recordings robogame_perception robogame_leg_model)

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/leg_model/leg_model_file.hpp"
 #include "app/recordings/clear_mot.hpp"
 #include "app/recordings/recordings.hpp"
 #include "app/robogame-sim/recorder/recording.hpp"
@@ -299,7 +300,9 @@ recordings::ClearMotResult track_and_score(const std::filesystem::path& dir, dou
   if (has_odometry) {
     EXPECT_TRUE(odometry.load((dir / "odometry.csv").string(), error)) << error;
   }
-  auto tracker = std::make_unique<perception::PersonTracker>(perception::Params{});
+  perception::Params params;
+  params.leg_model = &leg_model::builtin_leg_model();  // as robogame-sim and the service track
+  auto tracker = std::make_unique<perception::PersonTracker>(params);
   std::vector<recordings::PositionRow> tracks;
   std::vector<double> times;
   std::size_t with_person = 0;
