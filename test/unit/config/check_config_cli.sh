@@ -37,4 +37,19 @@ printf '[head]\nframes = "%s"\n' "$tmp/face.txt" >"$tmp/head.toml"
 rc=$?
 [ "$rc" -eq 2 ] || { cat "$tmp/out"; fail "bad face file: exit $rc, expected 2"; }
 grep -q "face.txt:3: frame has 0 rows" "$tmp/out" || { cat "$tmp/out"; fail "face file error not named"; }
+# The leg classifier named in [perception] leg_model: a missing file and a damaged one (checksum) are refused.
+printf '[perception]\nleg_model = "%s"\n' "$tmp/missing_model.txt" >"$tmp/model.toml"
+"$bin" --config "$tmp/model.toml" --check-config >"$tmp/out" 2>&1
+rc=$?
+[ "$rc" -eq 2 ] || { cat "$tmp/out"; fail "missing leg model: exit $rc, expected 2"; }
+grep -q "perception.leg_model: cannot read leg model $tmp/missing_model.txt" "$tmp/out" || { cat "$tmp/out"; fail "missing leg model not named"; }
+model_src="$(dirname "$shipped")/leg_model.txt"
+sed 's/^bias \(.*\)$/bias 9\1/' "$model_src" >"$tmp/damaged_model.txt"
+printf '[perception]\nleg_model = "%s"\n' "$tmp/damaged_model.txt" >"$tmp/model.toml"
+"$bin" --config "$tmp/model.toml" --check-config >"$tmp/out" 2>&1
+rc=$?
+[ "$rc" -eq 2 ] || { cat "$tmp/out"; fail "damaged leg model: exit $rc, expected 2"; }
+grep -q "damaged_model.txt:.*checksum mismatch" "$tmp/out" || { cat "$tmp/out"; fail "damaged leg model not named"; }
+printf '[perception]\nleg_model = "%s"\n' "$model_src" >"$tmp/model.toml"
+"$bin" --config "$tmp/model.toml" --check-config >"$tmp/out" 2>&1 || { cat "$tmp/out"; fail "the shipped leg model file is refused"; }
 echo "check_config_cli: all cases pass"
