@@ -415,8 +415,9 @@ TEST(TrackerSim, WalkingPlayerPassingAPostIsNotCapturedByIt) {
 // The acceptance test of issue 4, with the defaults. Without the turn rate and the legs model (the straight
 // constant-velocity filter of 1.5 / 0.08 / 0.18): position RMS 0.30 m, heading RMS 47 deg and an identity
 // switch at the second pillar (docs/perception.md).
-TEST(TrackerSim, FigureEightAtOneMetrePerSecondWithOcclusions) {
-  auto tracker = std::make_unique<PersonTracker>();
+// Runs the figure-eight acceptance walk with `params` (the defaults, with or without the leg classifier).
+void figure_eight(const Params& params, const char* what) {
+  auto tracker = std::make_unique<PersonTracker>(params);
   // Gerono lemniscate centred 2.2 m ahead, 2.4 m by 1.2 m, walked at 1 m/s by arc length.
   constexpr double kA = 1.2;
   std::vector<double> arc_t;
@@ -461,16 +462,23 @@ TEST(TrackerSim, FigureEightAtOneMetrePerSecondWithOcclusions) {
     heading_sq += dh * dh;
     ++n;
   }
-  ASSERT_GT(n, 0);
+  ASSERT_GT(n, 0) << what;
   const double pos_rms = std::sqrt(pos_sq / n);
   const double heading_rms_deg = core::rad_to_deg(std::sqrt(heading_sq / n));
   std::printf(
-      "figure-eight: %d scans scored, %d without a track, position RMS %.3f m, heading RMS %.1f deg\n", n,
-      missing, pos_rms, heading_rms_deg);
-  EXPECT_LT(pos_rms, 0.10);
-  EXPECT_LT(heading_rms_deg, 20.0);
-  EXPECT_LT(missing, n / 20);
-  EXPECT_EQ(identity_switches(results, 0, 2.0), 0);
+      "figure-eight (%s): %d scans scored, %d without a track, position RMS %.3f m, heading RMS %.1f deg\n",
+      what, n, missing, pos_rms, heading_rms_deg);
+  EXPECT_LT(pos_rms, 0.10) << what;
+  EXPECT_LT(heading_rms_deg, 20.0) << what;
+  EXPECT_LT(missing, n / 20) << what;
+  EXPECT_EQ(identity_switches(results, 0, 2.0), 0) << what;
+}
+
+TEST(TrackerSim, FigureEightAtOneMetrePerSecondWithOcclusions) {
+  Params shipped;
+  shipped.leg_model = &leg_model::builtin_leg_model();
+  figure_eight(shipped, "shipped classifier");
+  figure_eight(Params{}, "hand-written legs");
 }
 
 TEST(TrackerSim, ProcessingAScanAllocatesNothing) {
