@@ -505,16 +505,21 @@ TEST(TrackerSim, ProcessingAScanAllocatesNothing) {
     caster.scan_from({}, scene.segments, scene.circles,
                      core::time_from_ns(static_cast<std::int64_t>((1.0 + t) * 1e9)), scans[k]);
   }
-  auto tracker = std::make_unique<PersonTracker>();
-  for (std::size_t k = 0; k < 10; ++k) {
-    ASSERT_EQ(tracker->process(scans[k], {}), ScanStatus::kOk);
+  Params shipped;
+  shipped.leg_model = &leg_model::builtin_leg_model();  // built (and parsed) before the scope
+  for (const Params& params : {Params{}, shipped}) {
+    auto tracker = std::make_unique<PersonTracker>(params);
+    for (std::size_t k = 0; k < 10; ++k) {
+      ASSERT_EQ(tracker->process(scans[k], {}), ScanStatus::kOk);
+    }
+    const test::AllocationScope scope;
+    for (std::size_t k = 10; k < scans.size(); ++k) {
+      ASSERT_EQ(tracker->process(scans[k], {0.01 * static_cast<double>(k), 0.0, 0.0}), ScanStatus::kOk);
+    }
+    EXPECT_EQ(scope.allocations(), 0U)
+        << (params.leg_model != nullptr ? "with" : "without") << " the classifier";
+    EXPECT_GT(tracker->track_count(), 0U);
   }
-  const test::AllocationScope scope;
-  for (std::size_t k = 10; k < scans.size(); ++k) {
-    ASSERT_EQ(tracker->process(scans[k], {0.01 * static_cast<double>(k), 0.0, 0.0}), ScanStatus::kOk);
-  }
-  EXPECT_EQ(scope.allocations(), 0U);
-  EXPECT_GT(tracker->track_count(), 0U);
 }
 
 TEST(TrackerSim, RejectsBadScansWithAReason) {
