@@ -12,6 +12,19 @@ namespace {
 
 constexpr double kForbidden = 1e6;  // cost of an assignment outside the gate
 
+// A person's position, velocity and their covariances from a track's filter.
+void set_from_filter(const ConstantVelocityKalman& filter, PersonEstimate& out) {
+  out.position = filter.position();
+  out.velocity = filter.velocity();
+  const auto& P = filter.covariance();
+  out.position_variance_xx = P(0, 0);
+  out.position_variance_xy = P(0, 1);
+  out.position_variance_yy = P(1, 1);
+  out.velocity_variance_xx = P(2, 2);
+  out.velocity_variance_xy = P(2, 3);
+  out.velocity_variance_yy = P(3, 3);
+}
+
 }  // namespace
 
 PersonTracker::PersonTracker(const Params& params) {
@@ -98,15 +111,7 @@ PersonEstimate PersonTracker::predicted_at(const PersonEstimate& person, core::T
     return out;
   }
   filter.predict(core::to_seconds(now - since), params_.tracker.kalman.sigma_acceleration, turn_rate);
-  out.position = filter.position();
-  out.velocity = filter.velocity();
-  const auto& P = filter.covariance();
-  out.position_variance_xx = P(0, 0);
-  out.position_variance_xy = P(0, 1);
-  out.position_variance_yy = P(1, 1);
-  out.velocity_variance_xx = P(2, 2);
-  out.velocity_variance_xy = P(2, 3);
-  out.velocity_variance_yy = P(3, 3);
+  set_from_filter(filter, out);
   if (person.heading_from_motion && out.velocity.norm() > params_.tracker.heading_min_speed) {
     out.heading = out.velocity.angle();
   }
@@ -611,17 +616,9 @@ void PersonTracker::publish() {
     }
     PersonEstimate p;
     p.track_id = t.id;
-    p.position = t.filter.position();
-    p.velocity = t.filter.velocity();
+    set_from_filter(t.filter, p);
     p.heading = t.heading;
     p.heading_from_motion = t.heading_from_motion;
-    const auto& P = t.filter.covariance();
-    p.position_variance_xx = P(0, 0);
-    p.position_variance_xy = P(0, 1);
-    p.position_variance_yy = P(1, 1);
-    p.velocity_variance_xx = P(2, 2);
-    p.velocity_variance_xy = P(2, 3);
-    p.velocity_variance_yy = P(3, 3);
     p.stamp = t.stamp;
     p.legs_seen = static_cast<std::uint8_t>(t.legs_seen);
     p.missed_scans = static_cast<std::uint16_t>(std::min(t.misses, 65535));
