@@ -22,8 +22,11 @@ if(ROBOGAME_WERROR)
   target_compile_options(robogame_warnings INTERFACE -Werror)
 endif()
 if(ROBOGAME_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow is not part of "undefined" in GCC and Clang: a double of seconds beyond int64
+  # nanoseconds (from_seconds) would pass unnoticed without it.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # Includes are spelt from the repository root: "firmware/core/vec2.hpp", "hal/urg/urg_driver.hpp".

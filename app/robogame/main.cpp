@@ -68,11 +68,14 @@ void print_usage(std::FILE* out) {
       "                     robot stays still)\n"
       "  --builtin-player   the built-in world with a scripted player who takes the ball and hands\n"
       "                     it back: real games, kept in the store ([store] path)\n"
-      "  --duration SEC     stop after SEC seconds (default: run until SIGINT/SIGTERM)\n"
+      "  --duration SEC     stop after SEC seconds, at most 31536000 (default: run until SIGINT/SIGTERM)\n"
       "  --version          print the version\n"
       "\n"
       "exit codes: 0 clean stop or valid config, 1 runtime failure, 2 usage or configuration error\n");
 }
+
+// The longest --duration: a year of seconds, far from the int64 nanoseconds of the loop's end time.
+constexpr double kMaxDurationS = 365.0 * 24.0 * 3600.0;
 
 struct Options {
   std::string config_path;
@@ -120,8 +123,11 @@ std::optional<int> parse_options(int argc, char** argv, Options& opt) {
       }
       char* end = nullptr;
       const double d = std::strtod(v, &end);
-      if (end == v || *end != '\0' || !(d > 0.0)) {
-        std::fprintf(stderr, "robogame: --duration needs a positive number of seconds, got '%s'\n", v);
+      // inf or 1e300 would overflow the loop's end time (int64 nanoseconds); NaN fails both tests.
+      if (end == v || *end != '\0' || !(d > 0.0) || !(d <= kMaxDurationS)) {
+        std::fprintf(stderr,
+                     "robogame: --duration needs a number of seconds in (0, %.0f] (a year), got '%s'\n",
+                     kMaxDurationS, v);
         return kExitUsage;
       }
       opt.duration_s = d;

@@ -27,8 +27,22 @@ constexpr std::int64_t to_ns(TimePoint t) {
 constexpr double to_seconds(Duration d) {
   return std::chrono::duration<double>(d).count();
 }
+// Saturates at Duration::min() and max() (inf, 1e10 s): converting a double beyond the int64 nanoseconds
+// would be undefined behaviour. NaN gives zero. Callers that take seconds from a file or a command line
+// still check the range, since a saturated duration added to a time point overflows in turn.
 constexpr Duration from_seconds(double s) {
-  return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
+  constexpr double kTwoTo63 = 9223372036854775808.0;  // exact in a double; int64 ends one below it
+  const double ns = s * 1e9;
+  if (ns != ns) {
+    return Duration::zero();
+  }
+  if (ns >= kTwoTo63) {
+    return Duration::max();
+  }
+  if (ns < -kTwoTo63) {
+    return Duration::min();
+  }
+  return Duration(static_cast<Duration::rep>(ns));
 }
 
 // How old a sample taken at `stamp` is at `now`. A sample from the future (clock mix-up) counts as age zero.
