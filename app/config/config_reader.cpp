@@ -1,8 +1,9 @@
 #include "app/config/config_reader.hpp"
 
+#include "app/files/regular_file.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 namespace robogame::config {
@@ -54,14 +55,11 @@ bool parse_document(std::string_view toml_text, std::string_view source_name, to
 
 bool read_document(const std::string& path, std::string_view what, std::string& text,
                    std::vector<ConfigError>& errors) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    errors.push_back({"<file>", "cannot read the " + std::string(what), 0});
+  std::string error;
+  if (!files::read_regular_file(path, what, files::kMaxConfigBytes, text, error)) {
+    errors.push_back({"<file>", std::move(error), 0});
     return false;
   }
-  std::ostringstream content;
-  content << in.rdbuf();
-  text = content.str();
   return true;
 }
 

@@ -28,7 +28,8 @@ std::string format_error(std::string_view file, const ConfigError& error);
 // text is not TOML; never throws.
 bool parse_document(std::string_view toml_text, std::string_view source_name, toml::table& root,
                     std::vector<ConfigError>& errors);
-// Reads a whole file into `text`. Returns false and appends one "<file>" error saying `what` cannot be read.
+// Reads a whole file into `text`: a regular file of at most 1 MiB (files::read_regular_file). Returns false
+// and appends one "<file>" error saying why `what` cannot be read (missing, a directory, a FIFO, too large).
 bool read_document(const std::string& path, std::string_view what, std::string& text,
                    std::vector<ConfigError>& errors);
 

@@ -1,8 +1,8 @@
 #include "app/face/face_file.hpp"
 
+#include "app/files/regular_file.hpp"
+
 #include <charconv>
-#include <fstream>
-#include <sstream>
 
 namespace robogame::face_file {
 namespace {
@@ -322,14 +322,13 @@ std::vector<FaceFileError> load_face_file(const std::string& path, face::FaceTab
   if (path.empty()) {
     return parse_face_text(builtin_face_text(), table);
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::string text;
+  std::string error;
+  if (!files::read_regular_file(path, "face file", files::kMaxFaceFileBytes, text, error)) {
     table = face::FaceTable{};
-    return {{0, "cannot read the face file"}};
+    return {{0, std::move(error)}};
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_face_text(text.str(), table);
+  return parse_face_text(text, table);
 }
 
 std::string format_error(std::string_view file, const FaceFileError& error) {

@@ -31,6 +31,8 @@ constexpr int kScheduleGames = 50;  // section 4.4: 10 + 40
 // Runs per learning rate: one closed-loop run orders neighbouring rates by chance (docs/experiments.md).
 constexpr int kLearningRateSeeds = 5;
 constexpr double kMaxSessionS = 4.0 * 3600.0;
+// An unusable --scene file is a usage error, as a bad option or --config is in main().
+constexpr int kExitBadInput = 2;
 
 int scaled(const Options& o, int games) {
   return std::max(1, static_cast<int>(std::lround(games * o.scale)));
@@ -202,7 +204,10 @@ int run_train(const Options& o) {
     return 2;
   }
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o)) {
+  if (!load_scene(o, scene)) {
+    return kExitBadInput;
+  }
+  if (!prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kTrainGames));
@@ -239,7 +244,10 @@ int run_train(const Options& o) {
 
 int run_adapt(const Options& o) {
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o)) {
+  if (!load_scene(o, scene)) {
+    return kExitBadInput;
+  }
+  if (!prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kAdaptGames));
@@ -287,7 +295,10 @@ int run_adapt(const Options& o) {
 
 int run_trajectories(const Options& o) {
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o)) {
+  if (!load_scene(o, scene)) {
+    return kExitBadInput;
+  }
+  if (!prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kTrainGames));
@@ -346,7 +357,10 @@ int run_trajectories(const Options& o) {
 
 int run_learning_rate(const Options& o) {
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o)) {
+  if (!load_scene(o, scene)) {
+    return kExitBadInput;
+  }
+  if (!prepare_out(o)) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kScheduleGames));
@@ -480,7 +494,10 @@ std::unique_ptr<app::GameRecorder> open_recorder(const std::string& path, contro
 
 int run_play(const Options& o) {
   Scene scene;
-  if (!load_scene(o, scene) || !prepare_out(o)) {
+  if (!load_scene(o, scene)) {
+    return kExitBadInput;
+  }
+  if (!prepare_out(o)) {
     return 1;
   }
   const PlayerPreset preset = o.player.value_or(PlayerPreset::kImproving);

@@ -2,4 +2,4 @@
 # on the shared geometry and laser of robogame_sim_world.
 add_library(robogame_sim STATIC scene.cpp robot_plant.cpp person_body.cpp player.cpp world.cpp)
 target_link_libraries(robogame_sim PUBLIC robogame_sim_world robogame_core robogame_controller
-                      PkgConfig::TOMLPLUSPLUS PRIVATE robogame_warnings)
+                      PkgConfig::TOMLPLUSPLUS PRIVATE robogame_files robogame_warnings)

@@ -1,7 +1,8 @@
 #include "app/robogame-sim/sim/scene.hpp"
 
+#include "app/files/regular_file.hpp"
+
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -188,15 +189,14 @@ SceneLoadResult parse_scene(std::string_view toml_text, std::string_view source_
 }
 
 SceneLoadResult load_scene_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::string text;
+  std::string error;
+  if (!files::read_regular_file(path, "scene file", files::kMaxSceneBytes, text, error)) {
     SceneLoadResult result;
-    result.errors.push_back(path + ": <file>: cannot read the scene file");
+    result.errors.push_back(path + ": <file>: " + error);
     return result;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), path);
+  return parse_scene(text, path);
 }
 
 Scene default_scene() {

@@ -123,7 +123,7 @@ TEST(FaceFile, AnUnreadableFileIsOneError) {
   const auto errors = load_face_file("/nonexistent/face.txt", t);
   ASSERT_EQ(errors.size(), 1U);
   EXPECT_EQ(format_error("/nonexistent/face.txt", errors[0]),
-            "/nonexistent/face.txt: cannot read the face file");
+            "/nonexistent/face.txt: cannot read the face file: No such file or directory");
 }
 
 }  // namespace
