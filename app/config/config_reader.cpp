@@ -174,6 +174,12 @@ std::string ConfigSection::string(std::string_view key, std::string_view fallbac
     reader_->add_error(full_key(key), "expected a string, got " + type_name(*node), node);
     return std::string(fallback);
   }
+  // TOML allows "\u0000"; every string here is a path or a name for a C call, which would stop there.
+  if (s->find('\0') != std::string::npos) {
+    reader_->add_error(full_key(key), "contains a NUL character (\\u0000), which no path or name may hold",
+                       node);
+    return std::string(fallback);
+  }
   return *s;
 }
 

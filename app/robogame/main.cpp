@@ -86,6 +86,15 @@ struct Options {
   std::optional<double> duration_s;
 };
 
+bool known_log_level(std::string_view level) {
+  for (const std::string_view known : {"trace", "debug", "info", "warn", "error", "critical", "off"}) {
+    if (level == known) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // Returns the options, or an exit code when parsing ended the run (help, version, usage error).
 std::optional<int> parse_options(int argc, char** argv, Options& opt) {
   for (int i = 1; i < argc; ++i) {
@@ -113,6 +122,13 @@ std::optional<int> parse_options(int argc, char** argv, Options& opt) {
     } else if (arg == "--log-level") {
       const char* v = value(arg);
       if (v == nullptr) {
+        return kExitUsage;
+      }
+      // Checked here, so that --check-config refuses it as well, not only the start.
+      if (!known_log_level(v)) {
+        std::fprintf(
+            stderr,
+            "robogame: --log-level: '%s' is not one of trace, debug, info, warn, error, critical, off\n", v);
         return kExitUsage;
       }
       opt.log_level = v;
