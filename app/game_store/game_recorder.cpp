@@ -41,6 +41,7 @@ std::unique_ptr<GameRecorder> GameRecorder::open(const GameRecorderParams& param
   // The store logs a disabled store and a moved-aside file itself, one line each.
   r->store_ = store::Store::open(std::move(sp), status, report);
   r->disabled_ = !status.is_ok();
+  r->open_status_ = status.code;
   const std::size_t cases = std::max<std::size_t>(params.store.max_cases_per_evaluation, 1);
   r->changes_.resize(cases);
   r->updates_.resize(cases);

@@ -90,6 +90,8 @@ class GameRecorder {
   bool close(core::TimePoint now, cbr::CaseBase& cases);
 
   bool enabled() const { return !disabled_; }
+  // How opening the store ended: kOk, or why it is disabled (kBusy: another process writes the file).
+  store::StatusCode open_status() const { return open_status_; }
   // Store counters (zeros after close()). Any thread.
   store::StoreCounters store_counters() const;
   const GameRecorderCounters& counters() const { return counters_; }
@@ -114,6 +116,7 @@ class GameRecorder {
   std::int64_t wall_offset_ns_;
   std::unique_ptr<store::Store> store_;
   bool disabled_ = false;
+  store::StatusCode open_status_ = store::StatusCode::kOk;
 
   // The game being played (in_game_), as it will be stored.
   bool in_game_ = false;

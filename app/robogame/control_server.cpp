@@ -22,57 +22,135 @@ std::string errno_text() {
   return std::strerror(errno);
 }
 
+const char* file_kind(mode_t mode) {
+  if (S_ISREG(mode)) {
+    return "a regular file";
+  }
+  if (S_ISDIR(mode)) {
+    return "a directory";
+  }
+  if (S_ISLNK(mode)) {
+    return "a symbolic link";
+  }
+  if (S_ISFIFO(mode)) {
+    return "a FIFO";
+  }
+  return "a device file";
+}
+
+enum class Probe { kNobody, kAnswers, kUnknown };
+
+// Whether a process accepts connections on the socket at `addr`. Non-blocking, so a full backlog (EAGAIN)
+// counts as an answer instead of a wait.
+Probe probe(const sockaddr_un& addr) {
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0) {
+    return Probe::kUnknown;
+  }
+  const int rc = connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr);
+  const int err = errno;
+  close(fd);
+  if (rc == 0 || err == EAGAIN || err == EINPROGRESS) {
+    return Probe::kAnswers;
+  }
+  if (err == ECONNREFUSED) {
+    return Probe::kNobody;
+  }
+  errno = err;
+  return Probe::kUnknown;
+}
+
 }  // namespace
 
-bool ControlServer::start(const ControlServerParams& params, std::string& error) {
+ControlStart ControlServer::start(const ControlServerParams& params, std::string& error) {
+  const std::string& path = params.socket_path;
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
-  if (params.socket_path.empty() || params.socket_path.size() >= sizeof addr.sun_path) {
-    error = "control socket path is empty or too long: '" + params.socket_path + "'";
-    return false;
+  if (path.empty() || path.size() >= sizeof addr.sun_path || path.find('\0') != std::string::npos) {
+    static_assert(sizeof addr.sun_path == 108, "the message below names 107 bytes");
+    error = "control socket path is empty, longer than 107 bytes or holds a NUL: '" + path + "'";
+    return ControlStart::kFailed;
   }
-  std::memcpy(addr.sun_path, params.socket_path.c_str(), params.socket_path.size());
+  std::memcpy(addr.sun_path, path.c_str(), path.size());
+  // Only a socket that nobody answers on is removed (one left by a killed run). A regular file there may be
+  // the database or the configuration given the same name by mistake.
+  struct stat st {};
+  if (lstat(path.c_str(), &st) == 0) {
+    if (!S_ISSOCK(st.st_mode)) {
+      error = "control socket " + path + ": " + file_kind(st.st_mode) +
+              " is there, not a socket; it is left alone (check [control] socket)";
+      return ControlStart::kFailed;
+    }
+    switch (probe(addr)) {
+      case Probe::kAnswers:
+        error = "control socket " + path + ": another robogame instance is answering on it";
+        return ControlStart::kInUse;
+      case Probe::kUnknown:
+        error = "control socket " + path + ": cannot tell whether another instance uses it (" + errno_text() +
+                "); it is left alone";
+        return ControlStart::kFailed;
+      case Probe::kNobody:
+        if (unlink(path.c_str()) != 0 && errno != ENOENT) {
+          error = "control socket " + path + ": cannot remove the stale socket: " + errno_text();
+          return ControlStart::kFailed;
+        }
+        break;
+    }
+  } else if (errno != ENOENT) {
+    error = "control socket " + path + ": " + errno_text();
+    return ControlStart::kFailed;
+  }
   listen_fd_ = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (listen_fd_ < 0) {
     error = "control socket: " + errno_text();
-    return false;
+    return ControlStart::kFailed;
   }
-  unlink(params.socket_path.c_str());  // a socket file left by a killed run
   // Create the socket with no permissions for others from the start, then open it up to mode.
   const mode_t old_umask = umask(0177);
   const int bound = bind(listen_fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr);
   umask(old_umask);
-  if (bound != 0 || listen(listen_fd_, 4) != 0) {
-    error = "control socket " + params.socket_path + ": " + errno_text();
+  if (bound != 0) {
+    // EADDRINUSE: another process bound the path since the check above. Nothing of ours to remove.
+    error = "control socket " + path + ": " + errno_text();
     stop();
-    return false;
+    return ControlStart::kFailed;
   }
-  path_ = params.socket_path;
+  // From here the file is ours: remember which one it is, so that stop() removes exactly that one.
+  path_ = path;
+  if (lstat(path.c_str(), &st) == 0) {
+    bound_dev_ = st.st_dev;
+    bound_ino_ = st.st_ino;
+  }
+  if (listen(listen_fd_, 4) != 0) {
+    error = "control socket " + path + ": " + errno_text();
+    stop();
+    return ControlStart::kFailed;
+  }
   if (!params.group.empty()) {
     const group* g = getgrnam(params.group.c_str());
     if (g == nullptr) {
       error = "control socket: no group named '" + params.group + "'";
       stop();
-      return false;
+      return ControlStart::kFailed;
     }
     if (chown(path_.c_str(), static_cast<uid_t>(-1), g->gr_gid) != 0) {
       error = "control socket: chown to group " + params.group + ": " + errno_text();
       stop();
-      return false;
+      return ControlStart::kFailed;
     }
   }
   if (chmod(path_.c_str(), static_cast<mode_t>(params.mode)) != 0) {
     error = "control socket: chmod: " + errno_text();
     stop();
-    return false;
+    return ControlStart::kFailed;
   }
   if (pipe2(wake_pipe_, O_CLOEXEC) != 0) {
     error = "control socket: pipe: " + errno_text();
     stop();
-    return false;
+    return ControlStart::kFailed;
   }
   thread_ = std::thread([this] { serve(); });
-  return true;
+  return ControlStart::kListening;
 }
 
 void ControlServer::stop() {
@@ -88,7 +166,11 @@ void ControlServer::stop() {
     }
   }
   if (!path_.empty()) {
-    unlink(path_.c_str());
+    struct stat st {};
+    if (lstat(path_.c_str(), &st) == 0 && S_ISSOCK(st.st_mode) && st.st_dev == bound_dev_ &&
+        st.st_ino == bound_ino_) {
+      unlink(path_.c_str());
+    }
     path_.clear();
   }
 }

@@ -217,16 +217,39 @@ int main(int argc, char** argv) {
     return kExitRuntime;
   }
 
+  // The store first: its file lock is what keeps a second instance on the same configuration from
+  // starting (and from touching the first one's socket or devices). Any other store problem disables
+  // persistence (logged by the store) and the robot plays on.
+  app::GameRecorderParams recorder_params;
+  recorder_params.store = cfg.store;
+  const std::int64_t wall_offset_ns = hal::wall_clock_ns() - core::to_ns(hal::monotonic_now());
+  const auto recorder = app::GameRecorder::open(recorder_params, wall_offset_ns, [](store::GameId id) {
+    spdlog::info("committed game {}", id);  // on the store's writer thread, once the game is durable
+  });
+  if (recorder->open_status() == store::StatusCode::kBusy) {
+    spdlog::error("robogame: another instance is running: it holds the store's lock on {}.lock; not starting",
+                  cfg.store.database.path);
+    logging::shutdown_logging();
+    return kExitRuntime;
+  }
+
   app::OperatorState operator_state;
   app::ControlServer control(operator_state);
   if (!cfg.control.socket.empty()) {
     const app::ControlServerParams control_params{cfg.control.socket, cfg.control.group,
                                                   static_cast<unsigned>(cfg.control.mode)};
-    if (control.start(control_params, error)) {
-      spdlog::info("control: listening on {}", cfg.control.socket);
-    } else {
-      // The robot is as safe without the socket; only operator control is missing, and the log says so.
-      spdlog::warn("control: {}; operator control is unavailable", error);
+    switch (control.start(control_params, error)) {
+      case app::ControlStart::kListening:
+        spdlog::info("control: listening on {}", cfg.control.socket);
+        break;
+      case app::ControlStart::kInUse:
+        spdlog::error("robogame: another instance is running ({}); not starting", error);
+        logging::shutdown_logging();
+        return kExitRuntime;
+      case app::ControlStart::kFailed:
+        // The robot is as safe without the socket; only operator control is missing, and the log says so.
+        spdlog::error("control: {}; operator control is unavailable", error);
+        break;
     }
   }
 
@@ -251,14 +274,6 @@ int main(int argc, char** argv) {
     }
     devices = &robot;
   }
-  // The store: the case base and the game history in [store] path (the unit's StateDirectory). A file
-  // that cannot be used is logged by the store and the robot plays on without persistence.
-  app::GameRecorderParams recorder_params;
-  recorder_params.store = cfg.store;
-  const std::int64_t wall_offset_ns = hal::wall_clock_ns() - core::to_ns(hal::monotonic_now());
-  const auto recorder = app::GameRecorder::open(recorder_params, wall_offset_ns, [](store::GameId id) {
-    spdlog::info("committed game {}", id);  // on the store's writer thread, once the game is durable
-  });
   app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, *devices,
                         {&notifier, &operator_state, recorder.get()});
   recorder->load(loop.controller());

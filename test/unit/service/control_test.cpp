@@ -4,6 +4,8 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "app/robogame/builtin_world.hpp"
@@ -90,7 +92,7 @@ TEST_F(ControlServerTest, ServesRequestsWithTheConfiguredMode) {
   OperatorState state;
   ControlServer server(state);
   std::string error;
-  ASSERT_TRUE(server.start({path_, "", 0660}, error)) << error;
+  ASSERT_EQ(server.start({path_, "", 0660}, error), ControlStart::kListening) << error;
   struct stat st {};
   ASSERT_EQ(stat(path_.c_str(), &st), 0);
   EXPECT_TRUE(S_ISSOCK(st.st_mode));
@@ -108,8 +110,87 @@ TEST_F(ControlServerTest, UnknownGroupIsAClearError) {
   OperatorState state;
   ControlServer server(state);
   std::string error;
-  EXPECT_FALSE(server.start({path_, "no-such-group-robogame", 0660}, error));
+  EXPECT_EQ(server.start({path_, "no-such-group-robogame", 0660}, error), ControlStart::kFailed);
   EXPECT_NE(error.find("no group named 'no-such-group-robogame'"), std::string::npos) << error;
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// [control] socket set to the database's name by mistake: the server used to unlink whatever was there,
+// so the database went. A file that is not a socket is an error naming the path, and stays as it was.
+TEST_F(ControlServerTest, ARegularFileAtThePathIsAnErrorAndIsNeverRemoved) {
+  {
+    std::ofstream f(path_);
+    f << "the database";
+  }
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  EXPECT_EQ(server.start({path_, "", 0660}, error), ControlStart::kFailed);
+  EXPECT_NE(error.find(path_ + ": a regular file is there, not a socket"), std::string::npos) << error;
+  server.stop();
+  EXPECT_EQ(file_text(path_), "the database");
+  unlink(path_.c_str());
+}
+
+// A socket file left by a killed run (nobody answers) is replaced.
+TEST_F(ControlServerTest, AStaleSocketIsReplaced) {
+  const int stale = socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path_.c_str());
+  ASSERT_EQ(bind(stale, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+  close(stale);  // the file stays, nobody listens
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  ASSERT_EQ(server.start({path_, "", 0660}, error), ControlStart::kListening) << error;
+  EXPECT_EQ(ask(path_, "player 2\n"), "ok\n");
+  server.stop();
+  EXPECT_NE(access(path_.c_str(), F_OK), 0);
+}
+
+// A second service on the same configuration: the first one's socket answers, so the second is refused
+// and the first keeps its socket, also after the second is gone.
+TEST_F(ControlServerTest, ASocketThatAnswersIsAnotherInstanceAndIsLeftAlone) {
+  OperatorState first_state;
+  ControlServer first(first_state);
+  std::string error;
+  ASSERT_EQ(first.start({path_, "", 0660}, error), ControlStart::kListening) << error;
+  {
+    OperatorState second_state;
+    ControlServer second(second_state);
+    EXPECT_EQ(second.start({path_, "", 0660}, error), ControlStart::kInUse);
+    EXPECT_NE(error.find("another robogame instance is answering on it"), std::string::npos) << error;
+  }
+  EXPECT_EQ(ask(path_, "player 9\n"), "ok\n");
+  EXPECT_EQ(first_state.player_id.load(), 9U);
+  first.stop();
+  EXPECT_NE(access(path_.c_str(), F_OK), 0);
+}
+
+// At exit the server removes only the socket it bound itself: one that replaced it since stays.
+TEST_F(ControlServerTest, StopLeavesAloneASocketThatIsNotItsOwn) {
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  ASSERT_EQ(server.start({path_, "", 0660}, error), ControlStart::kListening) << error;
+  ASSERT_EQ(unlink(path_.c_str()), 0);
+  const int other = socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path_.c_str());
+  ASSERT_EQ(bind(other, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+  server.stop();
+  struct stat st {};
+  EXPECT_EQ(lstat(path_.c_str(), &st), 0) << "the other process's socket was removed";
+  close(other);
+  unlink(path_.c_str());
 }
 
 TEST(ServiceLoopOperator, PauseAndStopGiveZeroVelocityOnTheSameTick) {
