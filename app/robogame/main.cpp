@@ -20,6 +20,7 @@
 #include "app/face/face_file.hpp"
 #include "app/game_store/game_recorder.hpp"
 #include "app/logging/logging.hpp"
+#include "app/process/ignored_signals.hpp"
 #include "app/process/stop_signals.hpp"
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/control_server.hpp"
@@ -209,11 +210,23 @@ int main(int argc, char** argv) {
 
   // No SA_RESTART: the timer's read() returns EINTR so the loop sees the stop flag.
   const std::atomic<bool>& stop = process::install_stop_signals();
+  // HUP, USR1 and USR2 would end the service at once, with no orderly stop: logged and ignored instead.
+  std::optional<process::IgnoredSignals> ignored_signals;
+  ignored_signals.emplace([](int signal) {
+    spdlog::warn(
+        "signal: {} received and ignored (it does not reload the configuration; SIGTERM stops the service)",
+        process::IgnoredSignals::name(signal));
+  });
+  // Every exit from here: the reporting thread ends before the logger it logs to.
+  auto shutdown_logging = [&ignored_signals] {
+    ignored_signals.reset();
+    logging::shutdown_logging();
+  };
 
   hal::ServiceNotifier notifier;
   if (!notifier.open_from_environment(error)) {
     spdlog::error("systemd: {}", error);
-    logging::shutdown_logging();
+    shutdown_logging();
     return kExitRuntime;
   }
 
@@ -229,7 +242,7 @@ int main(int argc, char** argv) {
   if (recorder->open_status() == store::StatusCode::kBusy) {
     spdlog::error("robogame: another instance is running: it holds the store's lock on {}.lock; not starting",
                   cfg.store.database.path);
-    logging::shutdown_logging();
+    shutdown_logging();
     return kExitRuntime;
   }
 
@@ -244,7 +257,7 @@ int main(int argc, char** argv) {
         break;
       case app::ControlStart::kInUse:
         spdlog::error("robogame: another instance is running ({}); not starting", error);
-        logging::shutdown_logging();
+        shutdown_logging();
         return kExitRuntime;
       case app::ControlStart::kFailed:
         // The robot is as safe without the socket; only operator control is missing, and the log says so.
@@ -311,6 +324,6 @@ int main(int argc, char** argv) {
   } else {
     spdlog::info("stopped cleanly after {} ticks", loop.stats().ticks());
   }
-  logging::shutdown_logging();
+  shutdown_logging();
   return code == 0 ? kExitOk : kExitRuntime;
 }
