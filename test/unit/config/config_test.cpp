@@ -58,6 +58,34 @@ TEST(Config, UnknownNestedKeyIsNamedWithFullPath) {
   EXPECT_TRUE(has_error(r, "robot.extra", "unknown key"));
 }
 
+// The control server binds its socket at [control] socket; naming the database there used to delete it.
+TEST(Config, ControlSocketNamingTheDatabaseIsRefusedNamingBothKeys) {
+  const auto r = config::load_config_text(
+      "[store]\npath = \"/var/lib/robogame/robogame.db\"\n"
+      "[control]\nsocket = \"/var/lib/robogame//robogame.db\"\n",
+      "test");
+  ASSERT_EQ(r.errors.size(), 1U);
+  EXPECT_TRUE(has_error(r, "control.socket", "is also store.path, the database")) << r.errors[0].message;
+  EXPECT_EQ(r.errors[0].line, 4U);
+  const auto lock = config::load_config_text(
+      "[store]\npath = \"/tmp/x.db\"\n[control]\nsocket = \"/tmp/x.db.lock\"\n", "test");
+  EXPECT_TRUE(has_error(lock, "control.socket", "is also store.path's lock file (.lock)"));
+  expect_no_errors(config::load_config_text(
+                       "[store]\npath = \"/tmp/x.db\"\n[control]\nsocket = \"/tmp/x.sock\"\n", "test"),
+                   "test");
+}
+
+// Checked by --check-config, not found only when the server binds or a C call cuts the string short.
+TEST(Config, ControlSocketPathOver107BytesAndNulInAStringAreErrors) {
+  const std::string long_path = "/" + std::string(107, 'x');
+  EXPECT_TRUE(has_error(config::load_config_text("[control]\nsocket = \"" + long_path + "\"\n", "test"),
+                        "control.socket", "is 108 bytes long; a unix socket path has at most 107"));
+  expect_no_errors(
+      config::load_config_text("[control]\nsocket = \"" + long_path.substr(0, 107) + "\"\n", "test"), "test");
+  EXPECT_TRUE(has_error(config::load_config_text("[store]\npath = \"/tmp/a\\u0000b\"\n", "test"),
+                        "store.path", "contains a NUL character"));
+}
+
 TEST(Config, RobotPresetAndOverride) {
   const LoadResult r = load_config_text("[robot]\nmodel = \"robotino2\"\nwheel_radius_m = 0.04\n", "t");
   ASSERT_TRUE(r.ok());
