@@ -21,6 +21,7 @@
 #include "app/game_store/game_recorder.hpp"
 #include "app/leg_model/leg_model_file.hpp"
 #include "app/logging/logging.hpp"
+#include "app/process/ignored_signals.hpp"
 #include "app/process/stop_signals.hpp"
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/control_server.hpp"
@@ -69,11 +70,14 @@ void print_usage(std::FILE* out) {
       "                     robot stays still)\n"
       "  --builtin-player   the built-in world with a scripted player who takes the ball and hands\n"
       "                     it back: real games, kept in the store ([store] path)\n"
-      "  --duration SEC     stop after SEC seconds (default: run until SIGINT/SIGTERM)\n"
+      "  --duration SEC     stop after SEC seconds, at most 31536000 (default: run until SIGINT/SIGTERM)\n"
       "  --version          print the version\n"
       "\n"
       "exit codes: 0 clean stop or valid config, 1 runtime failure, 2 usage or configuration error\n");
 }
+
+// The longest --duration: a year of seconds, far from the int64 nanoseconds of the loop's end time.
+constexpr double kMaxDurationS = 365.0 * 24.0 * 3600.0;
 
 struct Options {
   std::string config_path;
@@ -83,6 +87,15 @@ struct Options {
   std::optional<std::string> log_level;
   std::optional<double> duration_s;
 };
+
+bool known_log_level(std::string_view level) {
+  for (const std::string_view known : {"trace", "debug", "info", "warn", "error", "critical", "off"}) {
+    if (level == known) {
+      return true;
+    }
+  }
+  return false;
+}
 
 // Returns the options, or an exit code when parsing ended the run (help, version, usage error).
 std::optional<int> parse_options(int argc, char** argv, Options& opt) {
@@ -113,6 +126,13 @@ std::optional<int> parse_options(int argc, char** argv, Options& opt) {
       if (v == nullptr) {
         return kExitUsage;
       }
+      // Checked here, so that --check-config refuses it as well, not only the start.
+      if (!known_log_level(v)) {
+        std::fprintf(
+            stderr,
+            "robogame: --log-level: '%s' is not one of trace, debug, info, warn, error, critical, off\n", v);
+        return kExitUsage;
+      }
       opt.log_level = v;
     } else if (arg == "--duration") {
       const char* v = value(arg);
@@ -121,8 +141,11 @@ std::optional<int> parse_options(int argc, char** argv, Options& opt) {
       }
       char* end = nullptr;
       const double d = std::strtod(v, &end);
-      if (end == v || *end != '\0' || !(d > 0.0)) {
-        std::fprintf(stderr, "robogame: --duration needs a positive number of seconds, got '%s'\n", v);
+      // inf or 1e300 would overflow the loop's end time (int64 nanoseconds); NaN fails both tests.
+      if (end == v || *end != '\0' || !(d > 0.0) || !(d <= kMaxDurationS)) {
+        std::fprintf(stderr,
+                     "robogame: --duration needs a number of seconds in (0, %.0f] (a year), got '%s'\n",
+                     kMaxDurationS, v);
         return kExitUsage;
       }
       opt.duration_s = d;
@@ -196,11 +219,39 @@ int main(int argc, char** argv) {
 
   // No SA_RESTART: the timer's read() returns EINTR so the loop sees the stop flag.
   const std::atomic<bool>& stop = process::install_stop_signals();
+  // HUP, USR1 and USR2 would end the service at once, with no orderly stop: logged and ignored instead.
+  std::optional<process::IgnoredSignals> ignored_signals;
+  ignored_signals.emplace([](int signal) {
+    spdlog::warn(
+        "signal: {} received and ignored (it does not reload the configuration; SIGTERM stops the service)",
+        process::IgnoredSignals::name(signal));
+  });
+  // Every exit from here: the reporting thread ends before the logger it logs to.
+  auto shutdown_logging = [&ignored_signals] {
+    ignored_signals.reset();
+    logging::shutdown_logging();
+  };
 
   hal::ServiceNotifier notifier;
   if (!notifier.open_from_environment(error)) {
     spdlog::error("systemd: {}", error);
-    logging::shutdown_logging();
+    shutdown_logging();
+    return kExitRuntime;
+  }
+
+  // The store first: its file lock is what keeps a second instance on the same configuration from
+  // starting (and from touching the first one's socket or devices). Any other store problem disables
+  // persistence (logged by the store) and the robot plays on.
+  app::GameRecorderParams recorder_params;
+  recorder_params.store = cfg.store;
+  const std::int64_t wall_offset_ns = hal::wall_clock_ns() - core::to_ns(hal::monotonic_now());
+  const auto recorder = app::GameRecorder::open(recorder_params, wall_offset_ns, [](store::GameId id) {
+    spdlog::info("committed game {}", id);  // on the store's writer thread, once the game is durable
+  });
+  if (recorder->open_status() == store::StatusCode::kBusy) {
+    spdlog::error("robogame: another instance is running: it holds the store's lock on {}.lock; not starting",
+                  cfg.store.database.path);
+    shutdown_logging();
     return kExitRuntime;
   }
 
@@ -209,11 +260,18 @@ int main(int argc, char** argv) {
   if (!cfg.control.socket.empty()) {
     const app::ControlServerParams control_params{cfg.control.socket, cfg.control.group,
                                                   static_cast<unsigned>(cfg.control.mode)};
-    if (control.start(control_params, error)) {
-      spdlog::info("control: listening on {}", cfg.control.socket);
-    } else {
-      // The robot is as safe without the socket; only operator control is missing, and the log says so.
-      spdlog::warn("control: {}; operator control is unavailable", error);
+    switch (control.start(control_params, error)) {
+      case app::ControlStart::kListening:
+        spdlog::info("control: listening on {}", cfg.control.socket);
+        break;
+      case app::ControlStart::kInUse:
+        spdlog::error("robogame: another instance is running ({}); not starting", error);
+        shutdown_logging();
+        return kExitRuntime;
+      case app::ControlStart::kFailed:
+        // The robot is as safe without the socket; only operator control is missing, and the log says so.
+        spdlog::error("control: {}; operator control is unavailable", error);
+        break;
     }
   }
 
@@ -238,14 +296,6 @@ int main(int argc, char** argv) {
     }
     devices = &robot;
   }
-  // The store: the case base and the game history in [store] path (the unit's StateDirectory). A file
-  // that cannot be used is logged by the store and the robot plays on without persistence.
-  app::GameRecorderParams recorder_params;
-  recorder_params.store = cfg.store;
-  const std::int64_t wall_offset_ns = hal::wall_clock_ns() - core::to_ns(hal::monotonic_now());
-  const auto recorder = app::GameRecorder::open(recorder_params, wall_offset_ns, [](store::GameId id) {
-    spdlog::info("committed game {}", id);  // on the store's writer thread, once the game is durable
-  });
   app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, *devices,
                         {&notifier, &operator_state, recorder.get()});
   recorder->load(loop.controller());
@@ -283,6 +333,6 @@ int main(int argc, char** argv) {
   } else {
     spdlog::info("stopped cleanly after {} ticks", loop.stats().ticks());
   }
-  logging::shutdown_logging();
+  shutdown_logging();
   return code == 0 ? kExitOk : kExitRuntime;
 }
