@@ -60,13 +60,26 @@ Game::Game(const GameParams& params, const field::FieldParams& field, const moti
     : params_(params), field_(field), roamer_(roam), cases_(cases), psi_(params.initial_psi) {}
 
 double Game::period_elapsed_s(core::TimePoint now) const {
-  return state_ == State::kEvaluate ? core::to_seconds(core::age(now, period_start_)) : 0.0;
+  return state_ == State::kEvaluate ? core::to_seconds(core::age(now - held_for_, period_start_)) : 0.0;
 }
 
-GameEvent Game::make(EventKind kind, core::TimePoint now) const {
+core::TimePoint Game::advance_clock(const GameInputs& in) {
+  // A held step's interval since the previous step counts as held: the clock stands on the held steps
+  // and moves on again from the first step after the release.
+  if (clock_started_ && in.held && in.now > last_step_) {
+    held_for_ += in.now - last_step_;
+  }
+  if (!clock_started_ || in.now > last_step_) {
+    last_step_ = in.now;
+  }
+  clock_started_ = true;
+  return in.now - held_for_;
+}
+
+GameEvent Game::make(EventKind kind) const {
   GameEvent e;
   e.kind = kind;
-  e.time = now;
+  e.time = stamp_;
   e.from = state_;
   e.to = state_;
   e.game_id = game_id_;
@@ -84,7 +97,7 @@ void Game::push(core::IFixedVector<GameEvent>& events, GameEvent e) {
 }
 
 void Game::enter(State to, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
-  GameEvent e = make(EventKind::kStateChanged, now);
+  GameEvent e = make(EventKind::kStateChanged);
   e.to = to;
   push(events, e);
   ++counters_.transitions;
@@ -98,7 +111,7 @@ void Game::enter(State to, core::TimePoint now, core::IFixedVector<GameEvent>& e
   }
 }
 
-Game::Edge Game::update_cup(const GameInputs& in) {
+Game::Edge Game::update_cup(const GameInputs& in, core::TimePoint now) {
   if (!in.cup_valid) {
     return Edge::kNone;  // a stale or faulty switch says nothing; the accepted level is kept
   }
@@ -106,7 +119,7 @@ Game::Edge Game::update_cup(const GameInputs& in) {
     cup_known_ = true;
     cup_level_ = in.ball_in_cup;
     cup_candidate_ = in.ball_in_cup;
-    candidate_since_ = in.now;
+    candidate_since_ = now;
     return Edge::kNone;
   }
   if (in.ball_in_cup != cup_candidate_) {
@@ -114,24 +127,24 @@ Game::Edge Game::update_cup(const GameInputs& in) {
       ++counters_.bounces_filtered;  // the previous candidate did not last long enough
     }
     cup_candidate_ = in.ball_in_cup;
-    candidate_since_ = in.now;
+    candidate_since_ = now;
   }
   if (cup_candidate_ != cup_level_ &&
-      core::age(in.now, candidate_since_) >= core::from_seconds(params_.cup_settle_s)) {
+      core::age(now, candidate_since_) >= core::from_seconds(params_.cup_settle_s)) {
     cup_level_ = cup_candidate_;
     return cup_level_ ? Edge::kReturned : Edge::kPickedUp;
   }
   return Edge::kNone;
 }
 
-void Game::update_person(const GameInputs& in) {
+void Game::update_person(const GameInputs& in, core::TimePoint now) {
   if (in.person_present) {
     if (!person_seen_) {
-      person_since_ = in.now;
+      person_since_ = now;
     }
     person_seen_ = true;
     person_ever_ = true;
-    person_last_ = in.now;
+    person_last_ = now;
   } else {
     person_seen_ = false;
   }
@@ -144,15 +157,15 @@ bool Game::person_lost(core::TimePoint now) const {
   return !person_seen_ && core::age(now, since) > core::from_seconds(params_.player_lost_timeout_s);
 }
 
-void Game::start_game(const GameInputs& in, core::IFixedVector<GameEvent>& events) {
+void Game::start_game(const GameInputs& in, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
   game_id_ = next_game_id_++;
-  lost_reference_ = in.now;
+  lost_reference_ = now;
   player_ = in.player_id;
   period_ = 0;
   ++counters_.games_started;
-  push(events, make(EventKind::kGameStarted, in.now));
+  push(events, make(EventKind::kGameStarted));
   avoid_ends_game_ = false;
-  enter(State::kAvoid, in.now, events);
+  enter(State::kAvoid, now, events);
 }
 
 void Game::start_period(core::TimePoint now) {
@@ -163,9 +176,9 @@ void Game::start_period(core::TimePoint now) {
   cases_.begin_period();
 }
 
-void Game::finish_period(cbr::Outcome outcome, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
-  const std::size_t updated = cases_.end_period(outcome, params_.learning_rate, now);
-  GameEvent e = make(EventKind::kPeriodEnded, now);
+void Game::finish_period(cbr::Outcome outcome, core::IFixedVector<GameEvent>& events) {
+  const std::size_t updated = cases_.end_period(outcome, params_.learning_rate, stamp_);
+  GameEvent e = make(EventKind::kPeriodEnded);
   e.result = outcome == cbr::Outcome::kPositive ? Result::kPositive : Result::kNegative;
   e.count = static_cast<std::uint32_t>(updated);
   push(events, e);
@@ -174,13 +187,13 @@ void Game::finish_period(cbr::Outcome outcome, core::TimePoint now, core::IFixed
   } else {
     ++counters_.periods_negative;
   }
-  GameEvent c = make(EventKind::kCasesChanged, now);
+  GameEvent c = make(EventKind::kCasesChanged);
   c.count = static_cast<std::uint32_t>(cases_.pending_changes());
   push(events, c);
 }
 
 void Game::end_game(Result result, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
-  GameEvent e = make(EventKind::kGameEnded, now);
+  GameEvent e = make(EventKind::kGameEnded);
   e.result = result;
   e.count = period_;
   push(events, e);
@@ -198,9 +211,9 @@ void Game::end_game(Result result, core::TimePoint now, core::IFixedVector<GameE
   rest_until_ = now + core::from_seconds(params_.rest_after_game_s);
 }
 
-void Game::unexpected(bool level, core::TimePoint now, core::IFixedVector<GameEvent>& events) {
+void Game::unexpected(bool level, core::IFixedVector<GameEvent>& events) {
   ++counters_.unexpected_switch;
-  GameEvent e = make(EventKind::kUnexpectedSwitch, now);
+  GameEvent e = make(EventKind::kUnexpectedSwitch);
   e.ball_in_cup = level;
   push(events, e);
 }
@@ -213,12 +226,12 @@ double Game::face(const GameInputs& in) const {
   return std::clamp(params_.face_gain * bearing, -params_.max_face_rate, params_.max_face_rate);
 }
 
-core::Twist2 Game::roam(const GameInputs& in) {
+core::Twist2 Game::roam(const GameInputs& in, core::TimePoint now) {
   if (roam_restart_) {
-    roamer_.restart(in.odometry, in.now);
+    roamer_.restart(in.odometry, now);
     roam_restart_ = false;
   }
-  return roamer_.step(in.odometry, in.obstacles, in.swept_radius, in.now);
+  return roamer_.step(in.odometry, in.obstacles, in.swept_radius, now);
 }
 
 core::Twist2 Game::approach(const GameInputs& in) const {
@@ -261,13 +274,13 @@ core::Twist2 Game::evaluate(const GameInputs& in, core::IFixedVector<GameEvent>&
   obs.y = static_cast<float>(in.person.position.y);
   obs.heading = static_cast<float>(in.person.heading);
   const float psi_for_new = params_.new_case_takes_current_psi ? psi_ : params_.initial_psi;
-  const cbr::Match m = cases_.observe(obs, psi_for_new, in.now);
+  const cbr::Match m = cases_.observe(obs, psi_for_new, stamp_);
   if (m.ok) {
     psi_ = m.psi;
     current_case_ = m.id;
   } else {
     ++counters_.cases_refused;
-    push(events, make(EventKind::kCaseRefused, in.now));
+    push(events, make(EventKind::kCaseRefused));
   }
   // The field is evaluated at the robot (the origin of the robot frame) around the person's pose.
   const field::GaussianSet set = field::interpolate(field_, static_cast<double>(psi_));
@@ -276,91 +289,96 @@ core::Twist2 Game::evaluate(const GameInputs& in, core::IFixedVector<GameEvent>&
 }
 
 core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& events) {
-  const Edge edge = update_cup(in);
-  update_person(in);
-  const core::Duration in_state = core::age(in.now, state_since_);
+  stamp_ = in.now;
+  const core::TimePoint now = advance_clock(in);
+  if (in.held) {
+    return {};  // standing still, timers stopped: the cup and the person are looked at again on release
+  }
+  const Edge edge = update_cup(in, now);
+  update_person(in, now);
+  const core::Duration in_state = core::age(now, state_since_);
 
   switch (state_) {
     case State::kRoam: {
       if (edge == Edge::kPickedUp) {
         // Someone took the ball while the robot roamed: a game if a person is there, else a surprise.
         if (in.person_present) {
-          start_game(in, events);
+          start_game(in, now, events);
         } else {
-          unexpected(false, in.now, events);
+          unexpected(false, events);
         }
         break;
       }
-      const bool confirmed =
-          person_seen_ && core::age(in.now, person_since_) >= core::from_seconds(params_.person_confirm_s) &&
-          in.person.position.norm() <= params_.max_start_range_m;
-      if (cup_known_ && cup_level_ && confirmed && in.now >= rest_until_) {
-        enter(State::kApproach, in.now, events);
+      const bool confirmed = person_seen_ &&
+                             core::age(now, person_since_) >= core::from_seconds(params_.person_confirm_s) &&
+                             in.person.position.norm() <= params_.max_start_range_m;
+      if (cup_known_ && cup_level_ && confirmed && now >= rest_until_) {
+        enter(State::kApproach, now, events);
       }
       break;
     }
     case State::kApproach:
       if (edge == Edge::kPickedUp) {
-        start_game(in, events);
+        start_game(in, now, events);
       } else if (edge == Edge::kReturned) {
-        unexpected(true, in.now, events);
-      } else if (person_lost(in.now)) {
-        enter(State::kRoam, in.now, events);
+        unexpected(true, events);
+      } else if (person_lost(now)) {
+        enter(State::kRoam, now, events);
       }
       break;
     case State::kAvoid:
       if (!avoid_ends_game_) {
         if (edge == Edge::kReturned) {
           // Handed back before Evaluate began: a Positive game with no visited case.
-          finish_period(cbr::Outcome::kPositive, in.now, events);
-          end_game(Result::kPositive, in.now, events);
+          finish_period(cbr::Outcome::kPositive, events);
+          end_game(Result::kPositive, now, events);
           avoid_ends_game_ = true;
-          enter(State::kAvoid, in.now, events);
+          enter(State::kAvoid, now, events);
         } else if (edge == Edge::kPickedUp) {
-          unexpected(false, in.now, events);
-        } else if (person_lost(in.now)) {
+          unexpected(false, events);
+        } else if (person_lost(now)) {
           cases_.discard_period();
-          end_game(Result::kAbandoned, in.now, events);
-          enter(State::kRoam, in.now, events);
+          end_game(Result::kAbandoned, now, events);
+          enter(State::kRoam, now, events);
         } else if (in_state >= core::from_seconds(params_.avoid_duration_s)) {
-          start_period(in.now);
-          enter(State::kEvaluate, in.now, events);
+          start_period(now);
+          enter(State::kEvaluate, now, events);
         }
       } else {
         if (edge == Edge::kPickedUp) {
           // Taken again right after handing it back: the player wants another game.
           if (in.person_present) {
-            start_game(in, events);
+            start_game(in, now, events);
           } else {
-            unexpected(false, in.now, events);
+            unexpected(false, events);
           }
         } else if (edge == Edge::kReturned) {
-          unexpected(true, in.now, events);
+          unexpected(true, events);
         } else if (in_state >= core::from_seconds(params_.avoid_duration_s)) {
           avoid_ends_game_ = false;
-          enter(State::kRoam, in.now, events);
+          enter(State::kRoam, now, events);
         }
       }
       break;
     case State::kEvaluate:
       if (edge == Edge::kReturned) {
-        finish_period(cbr::Outcome::kPositive, in.now, events);
-        end_game(Result::kPositive, in.now, events);
+        finish_period(cbr::Outcome::kPositive, events);
+        end_game(Result::kPositive, now, events);
         avoid_ends_game_ = true;
-        enter(State::kAvoid, in.now, events);
+        enter(State::kAvoid, now, events);
       } else if (edge == Edge::kPickedUp) {
-        unexpected(false, in.now, events);
-      } else if (person_lost(in.now)) {
+        unexpected(false, events);
+      } else if (person_lost(now)) {
         cases_.discard_period();
-        end_game(Result::kAbandoned, in.now, events);
-        enter(State::kRoam, in.now, events);
-      } else if (core::age(in.now, period_start_) >= core::from_seconds(params_.evaluation_period_s)) {
-        finish_period(cbr::Outcome::kNegative, in.now, events);
+        end_game(Result::kAbandoned, now, events);
+        enter(State::kRoam, now, events);
+      } else if (core::age(now, period_start_) >= core::from_seconds(params_.evaluation_period_s)) {
+        finish_period(cbr::Outcome::kNegative, events);
         if (params_.max_periods_per_game != 0 && period_ >= params_.max_periods_per_game) {
-          end_game(Result::kNegative, in.now, events);
-          enter(State::kRoam, in.now, events);
+          end_game(Result::kNegative, now, events);
+          enter(State::kRoam, now, events);
         } else {
-          start_period(in.now);  // Algorithm I: Negative, update, and the next Evaluate begins
+          start_period(now);  // Algorithm I: Negative, update, and the next Evaluate begins
         }
       }
       break;
@@ -368,7 +386,7 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
 
   switch (state_) {
     case State::kRoam:
-      return roam(in);
+      return roam(in, now);
     case State::kApproach:
       return approach(in);
     case State::kAvoid:

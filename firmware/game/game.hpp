@@ -5,6 +5,8 @@
 // for the current PSI and PSI is taken from the case base; ball returned: Positive, period expired:
 // Negative and a new period starts; each period's result updates the visited cases. The player lost for
 // longer than a timeout ends the game (Abandoned, nothing learnt) and the robot roams again.
+// While the operator holds the game (GameInputs::held) it stands still: no transition, no event, and its
+// clock stops, so no period, Avoid, player-lost, confirmation, settle or rest time runs out meanwhile.
 // Pure and deterministic: time, person, cup and obstacles are inputs; randomness is the seeded roamer.
 
 #include <cstdint>
@@ -89,6 +91,9 @@ struct GameInputs {
   core::Pose2 odometry;
   std::span<const core::Vec2> obstacles;
   double swept_radius = 0.28;
+  // The operator holds the game: step() returns zero, changes nothing and the game's clock stops. The
+  // other inputs are not looked at; on release the game goes on from where it stood.
+  bool held = false;
 };
 
 struct GameCounters {
@@ -112,7 +117,7 @@ class Game {
 
   // One tick: advances the state machine, appends this tick's events to `events` (a full list drops the
   // rest, counted) and returns the desired body velocity (robot frame) before limits and envelope.
-  // Never fails.
+  // A held step (in.held) returns zero and only stops the game's clock. Never fails.
   core::Twist2 step(const GameInputs& in, core::IFixedVector<GameEvent>& events);
 
   State state() const { return state_; }
@@ -120,6 +125,8 @@ class Game {
   float psi() const { return psi_; }
   std::uint32_t game_id() const { return game_id_; }
   std::uint32_t period() const { return period_; }
+  // Evaluate: the seconds of the period so far on the game's clock (held time left out), as of `now`,
+  // the time of the latest step or later; 0 in the other states.
   double period_elapsed_s(core::TimePoint now) const;
   bool ball_in_cup() const { return cup_level_; }
   cbr::CaseId current_case() const { return current_case_; }
@@ -131,19 +138,21 @@ class Game {
  private:
   enum class Edge : std::uint8_t { kNone, kPickedUp, kReturned };
 
-  Edge update_cup(const GameInputs& in);
-  void update_person(const GameInputs& in);
+  Edge update_cup(const GameInputs& in, core::TimePoint now);
+  void update_person(const GameInputs& in, core::TimePoint now);
   bool person_lost(core::TimePoint now) const;
   void enter(State to, core::TimePoint now, core::IFixedVector<GameEvent>& events);
   void push(core::IFixedVector<GameEvent>& events, GameEvent e);
-  GameEvent make(EventKind kind, core::TimePoint now) const;
-  void start_game(const GameInputs& in, core::IFixedVector<GameEvent>& events);
+  GameEvent make(EventKind kind) const;
+  void start_game(const GameInputs& in, core::TimePoint now, core::IFixedVector<GameEvent>& events);
   void start_period(core::TimePoint now);
-  void finish_period(cbr::Outcome outcome, core::TimePoint now, core::IFixedVector<GameEvent>& events);
+  void finish_period(cbr::Outcome outcome, core::IFixedVector<GameEvent>& events);
   void end_game(Result result, core::TimePoint now, core::IFixedVector<GameEvent>& events);
-  void unexpected(bool level, core::TimePoint now, core::IFixedVector<GameEvent>& events);
+  void unexpected(bool level, core::IFixedVector<GameEvent>& events);
+  // Advances the held time by this step's share and returns the game's clock at in.now.
+  core::TimePoint advance_clock(const GameInputs& in);
 
-  core::Twist2 roam(const GameInputs& in);
+  core::Twist2 roam(const GameInputs& in, core::TimePoint now);
   core::Twist2 approach(const GameInputs& in) const;
   core::Twist2 avoid(const GameInputs& in) const;
   core::Twist2 evaluate(const GameInputs& in, core::IFixedVector<GameEvent>& events);
@@ -153,6 +162,15 @@ class Game {
   field::FieldParams field_;
   motion::Roamer roamer_;
   cbr::CaseBase& cases_;
+
+  // Two times: events and case updates are stamped with the host's time of the step (stamp_: the store
+  // turns it into wall time), while every timer below runs on the game's clock, the host's time less the
+  // time spent held (held_for_), so that a hold stops them all at once. The private functions' `now` is
+  // that clock.
+  core::TimePoint stamp_{};
+  core::TimePoint last_step_{};
+  core::Duration held_for_{0};
+  bool clock_started_ = false;
 
   State state_ = State::kRoam;
   bool avoid_ends_game_ = false;

@@ -31,6 +31,7 @@ class GameTest : public ::testing::Test {
       in.player_id = 3;
       in.cup_valid = cup_valid;
       in.ball_in_cup = ball;
+      in.held = held;
       EventList list;
       last = game->step(in, list);
       for (const GameEvent& e : list) {
@@ -39,6 +40,20 @@ class GameTest : public ::testing::Test {
       ++ticks;
     }
     return last;
+  }
+  // The time of the latest step.
+  core::TimePoint last_now() const {
+    return core::time_from_ns((ticks - 1) * 20'000'000) + core::from_seconds(100.0);
+  }
+  // Held for s seconds: every step returns zero and adds no event.
+  void hold_s(double s) {
+    held = true;
+    const std::size_t before = events.size();
+    for (int i = 0; i < static_cast<int>(seconds(s) + 0.5); ++i) {
+      EXPECT_EQ(run(1), core::Twist2{});
+    }
+    EXPECT_EQ(events.size(), before);
+    held = false;
   }
   double seconds(double s) { return s / kTick; }
   void run_s(double s) { run(static_cast<int>(seconds(s) + 0.5)); }
@@ -86,6 +101,7 @@ class GameTest : public ::testing::Test {
   core::Pose2 person{1.5, 0.0, core::kPi};
   bool cup_valid = true;
   bool ball = true;
+  bool held = false;
 };
 
 TEST_F(GameTest, RoamsUntilAPersonIsConfirmedAndTheBallIsInTheCup) {
@@ -414,6 +430,131 @@ TEST_F(GameTest, EvaluateFollowsTheFieldForTheRetrievedPsi) {
     }
     EXPECT_NEAR(v.vy, 0.0, 1e-6);
   }
+}
+
+// The case base's view of the cases, to compare before and after a hold.
+struct CaseState {
+  cbr::CaseId id;
+  float psi;
+  std::uint32_t visits;
+  std::int64_t updated_ns;
+  bool operator==(const CaseState&) const = default;
+};
+std::vector<CaseState> case_states(const cbr::CaseBase& cases) {
+  std::vector<CaseState> out;
+  for (const cbr::Case& c : cases.cases()) {
+    out.push_back({c.id, c.psi, c.visits, c.updated_ns});
+  }
+  return out;
+}
+
+TEST_F(GameTest, AHoldLongerThanTheEvaluationPeriodExpiresNothing) {
+  reach_evaluate();
+  run_s(5.0);
+  const std::vector<CaseState> before = case_states(*cases);
+  ASSERT_FALSE(before.empty());
+  const std::size_t visited = cases->visited_count();
+  const std::uint64_t lookups = cases->counters().lookups;
+  const double elapsed = game->period_elapsed_s(last_now());
+  hold_s(30.0);  // longer than the 20 s period
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->period(), 1U);
+  EXPECT_NEAR(game->period_elapsed_s(last_now()), elapsed, 1e-9);  // the period's clock stood still
+  EXPECT_EQ(case_states(*cases), before);
+  EXPECT_EQ(cases->visited_count(), visited);
+  EXPECT_EQ(cases->counters().lookups, lookups);  // not even looked at
+  EXPECT_EQ(cases->pending_changes(), before.size());
+  EXPECT_EQ(game->counters().periods_negative, 0U);
+  // Released: the period goes on from where it stood and expires 20 s after it began, holds left out.
+  run_s(14.8);
+  EXPECT_EQ(game->period(), 1U);
+  EXPECT_TRUE(take(EventKind::kPeriodEnded).empty());
+  run_s(0.2);
+  const auto periods = take(EventKind::kPeriodEnded);
+  ASSERT_EQ(periods.size(), 1U);
+  EXPECT_EQ(periods[0].result, Result::kNegative);
+  EXPECT_EQ(periods[0].period, 1U);
+  EXPECT_EQ(game->period(), 2U);
+}
+
+TEST_F(GameTest, AfterAHoldInEvaluateThePeriodCanStillEndPositive) {
+  reach_evaluate();
+  run_s(5.0);
+  hold_s(30.0);
+  run_s(1.0);
+  ball = true;
+  run_s(0.2);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  const auto periods = take(EventKind::kPeriodEnded);
+  ASSERT_EQ(periods.size(), 1U);
+  EXPECT_EQ(periods[0].result, Result::kPositive);
+  EXPECT_EQ(periods[0].period, 1U);
+  EXPECT_EQ(take(EventKind::kGameEnded)[0].result, Result::kPositive);
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, 0.7F);  // learnt once, Positive
+  }
+}
+
+TEST_F(GameTest, AvoidsThreeSecondsDoNotRunOutWhileHeld) {
+  reach_approach();
+  ball = false;
+  run_s(0.2);  // taken: Avoid from 0.1 s on (the cup's settle time)
+  ASSERT_EQ(game->state(), State::kAvoid);
+  run_s(1.0);
+  hold_s(10.0);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  run_s(1.6);  // 2.7 s of Avoid
+  EXPECT_EQ(game->state(), State::kAvoid);
+  EXPECT_LT(run(1).vx, 0.0);  // still backing away
+  run_s(0.4);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  // The Avoid after the ball came back waits the same way.
+  run_s(2.0);
+  ball = true;
+  run_s(0.2);
+  ASSERT_EQ(game->state(), State::kAvoid);
+  ASSERT_TRUE(game->avoid_ends_game());
+  run_s(1.0);
+  hold_s(10.0);
+  run_s(1.6);
+  EXPECT_EQ(game->state(), State::kAvoid);
+  run_s(0.4);
+  EXPECT_EQ(game->state(), State::kRoam);
+}
+
+TEST_F(GameTest, ThePlayerLostClockStopsWhileHeld) {
+  reach_evaluate();
+  run_s(2.0);
+  person_present = false;
+  run_s(2.0);
+  hold_s(10.0);
+  run_s(2.9);  // 4.9 s without the player, the hold left out
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  run_s(0.2);
+  EXPECT_EQ(game->state(), State::kRoam);
+  const auto ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kAbandoned);
+  EXPECT_TRUE(take(EventKind::kPeriodEnded).empty());
+}
+
+TEST_F(GameTest, TheBallReturnedDuringAHoldCountsOnRelease) {
+  reach_evaluate();
+  run_s(2.0);
+  held = true;
+  run_s(1.0);
+  ball = true;  // handed back while held: nothing happens yet
+  run_s(5.0);
+  held = false;
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  EXPECT_TRUE(take(EventKind::kPeriodEnded).empty());
+  run_s(0.2);  // the cup's settle time after the release
+  EXPECT_EQ(game->state(), State::kAvoid);
+  const auto periods = take(EventKind::kPeriodEnded);
+  ASSERT_EQ(periods.size(), 1U);
+  EXPECT_EQ(periods[0].result, Result::kPositive);
+  // Events keep the host's time: the hold is not taken out of their stamps.
+  EXPECT_GT(periods[0].time, last_now() - core::from_seconds(0.2));
 }
 
 }  // namespace
