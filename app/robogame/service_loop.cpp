@@ -24,18 +24,19 @@ ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
 void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint64_t missed) {
   inputs_.now = now;
   inputs_.loop_overrun = previous_overran_;
+  // The operator's requests are read once per tick, so the status below reports what this tick did.
+  bool paused = false;
+  bool stopped = false;
   if (operator_state_ != nullptr) {
     inputs_.player_id = operator_state_->player_id.load(std::memory_order_relaxed);
-    inputs_.paused = operator_state_->paused.load(std::memory_order_relaxed) ||
-                     operator_state_->stopped.load(std::memory_order_relaxed);
+    paused = operator_state_->paused.load(std::memory_order_relaxed);
+    stopped = operator_state_->stopped.load(std::memory_order_relaxed);
   }
+  // A pause or stop is the core's hold: it zeroes the command (kStopHeld), stops the game's clock and
+  // ramps up from the zero that was sent on resume.
+  inputs_.operator_hold = paused || stopped;
   devices_.read(now, inputs_);
   controller_.step(inputs_, outputs_);
-  if (operator_state_ != nullptr && (operator_state_->paused.load(std::memory_order_relaxed) ||
-                                     operator_state_->stopped.load(std::memory_order_relaxed))) {
-    outputs_.command = core::Twist2{};
-    outputs_.stop_reasons |= kStopOperator;
-  }
   devices_.write(now, outputs_);
   if (recorder_ != nullptr) {
     recorder_->record(inputs_, outputs_, controller_);  // after the setpoints are out: never blocks
@@ -46,11 +47,9 @@ void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint6
   // A tick that overran makes the next one stop the robot: its inputs were read against a late deadline.
   previous_overran_ = missed > 0 || work > period_;
   if (operator_state_ != nullptr) {
-    operator_state_->publish({stats_.ticks(), stats_.overruns(), outputs_.stop_reasons,
-                              operator_state_->player_id.load(std::memory_order_relaxed),
-                              operator_state_->paused.load(std::memory_order_relaxed),
-                              operator_state_->stopped.load(std::memory_order_relaxed), outputs_.command.vx,
-                              outputs_.command.vy, outputs_.command.omega});
+    operator_state_->publish({stats_.ticks(), stats_.overruns(), outputs_.stop_reasons, inputs_.player_id,
+                              paused, stopped, outputs_.command.vx, outputs_.command.vy,
+                              outputs_.command.omega});
   }
   if (notifier_ != nullptr && notifier_->watchdog_ping_interval() > core::Duration::zero() &&
       now >= next_watchdog_) {

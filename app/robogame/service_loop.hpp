@@ -16,9 +16,6 @@
 
 namespace robogame::app {
 
-// Stop reason of the service itself (beside the core's): the operator paused or stopped the robot.
-inline constexpr std::uint32_t kStopOperator = 1U << 31;
-
 // Optional parts the loop talks to besides the devices; each may be null.
 struct ServiceLoopLinks {
   hal::ServiceNotifier* notifier = nullptr;  // systemd watchdog pings

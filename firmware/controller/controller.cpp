@@ -120,6 +120,9 @@ void Controller::step(const Inputs& in, Outputs& out) {
   out.events.clear();
   out.telemetry = Telemetry{};
   out.stop_reasons = stale_reasons(in);
+  if (in.operator_hold) {
+    out.stop_reasons |= kStopHeld;
+  }
 
   double dt = 0.0;
   if (started_) {
@@ -155,6 +158,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   gi.ball_in_cup = in.ball_in_cup;
   gi.odometry = in.odometry;
   gi.swept_radius = params_.envelope.robot_radius_m + params_.envelope.corridor_margin_m;
+  gi.held = in.operator_hold;
   if (person != nullptr) {
     // The person now, by the tracker's motion model from its latest scan (at most person_timeout ahead).
     const perception::PersonEstimate ahead = tracker_->predicted_at(*person, in.now);
@@ -179,6 +183,9 @@ void Controller::step(const Inputs& in, Outputs& out) {
 
   std::uint32_t flags = 0;
   if (out.stop_reasons != kStopNone) {
+    // Every stop reason, the operator's hold included, stops on this tick: the drives get zero setpoints
+    // on any stop reason anyway (app/robogame), so a ramp down here would never reach them. The next
+    // tick without one ramps up from this zero.
     out.command = core::Twist2{};
   } else {
     motion::EnvelopeContext ctx;
@@ -221,7 +228,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   t.events_dropped = game_.counters().events_dropped;
 
   face_.step({last_now_, t.state, t.avoid_ends_game, t.person_present, t.person_distance_m, out.stop_reasons,
-              in.paused, out.events.span()},
+              in.operator_hold, out.events.span()},
              out.face);
 }
 

@@ -66,7 +66,9 @@ class Controller {
   Controller& operator=(const Controller&) = delete;
 
   // Computes this tick's outputs from the inputs. Never fails: any stale input or fault yields zero
-  // velocity with the reasons set in out.stop_reasons; the game keeps its timers running meanwhile.
+  // velocity with the reasons set in out.stop_reasons; the game keeps its timers running meanwhile. The
+  // operator's hold (in.operator_hold) stops the robot the same way (kStopHeld) and stops the game's
+  // clock as well.
   void step(const Inputs& in, Outputs& out);
 
   // The case base: load persisted cases before the first step; drain export_changes() after steps that

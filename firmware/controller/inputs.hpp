@@ -40,8 +40,9 @@ struct Inputs {
   // The player id set by the operator (0 = unknown): cases are learnt per player.
   cbr::PlayerId player_id = 0;
 
-  // The operator paused or stopped the robot (the loop zeroes the command after step): the face shows it.
-  bool paused = false;
+  // The operator holds the robot (paused or stopped it). While set the command is zero (kStopHeld), the
+  // game waits with its clock stopped and the face shows it; on release the command ramps up from zero.
+  bool operator_hold = false;
 
   // The player from outside the core, or nullptr. When given, it replaces the tracker's player (the
   // tracker is then not run): for the simulator's ground truth and for tests. Odometry frame; a track_id

@@ -20,6 +20,7 @@ enum StopReason : std::uint32_t {
   kStopLoopOverrun = 1U << 4,
   kStopNotStarted = 1U << 5,
   kStopBadInput = 1U << 6,  // odometry or time not usable (non-finite pose, time going backwards)
+  kStopHeld = 1U << 7,      // the operator holds the robot (Inputs::operator_hold): the game waits
 };
 
 // One sample of what the core is doing, every tick.

@@ -94,7 +94,7 @@ struct FaceInputs {
   bool person_present = false;
   double person_distance_m = 0.0;
   std::uint32_t stop_reasons = 0;  // the tick's stop reasons (any bit set counts)
-  bool paused = false;             // the operator's pause or stop
+  bool paused = false;             // the operator holds the robot (controller::Inputs::operator_hold)
   std::span<const game::GameEvent> events;
 };
 

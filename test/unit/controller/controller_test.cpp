@@ -297,6 +297,7 @@ class World {
     in.odometry = robot;
     in.ball_in_cup = ball_in_cup;
     in.player_id = 1;
+    in.operator_hold = hold;
     perception::PersonEstimate est;
     if (person_visible) {
       est.track_id = 1;
@@ -347,6 +348,7 @@ class World {
   core::Vec2 person_velocity;
   bool person_visible = true;
   bool ball_in_cup = true;
+  bool hold = false;
 };
 
 ControllerParams with_initial_psi(float psi) {
@@ -446,6 +448,109 @@ TEST(Controller, StaleInputStopsAtOnceAndMotionRampsUpAfterwards) {
   w.tick();
   EXPECT_EQ(w.out.stop_reasons, kStopNone);
   EXPECT_LE(std::hypot(w.out.command.vx, w.out.command.vy), params.limits.max_linear_accel * 0.02 + 1e-9);
+}
+
+// Held for `seconds`: on every tick the robot stands (command and wheels zero, the hold the only stop
+// reason, the face paused) and the game adds no event.
+void hold_for(World& w, double seconds) {
+  w.hold = true;
+  const std::size_t events = w.events.size();
+  const int n = static_cast<int>(seconds / w.dt + 0.5);
+  for (int i = 0; i < n; ++i) {
+    w.tick();
+    EXPECT_EQ(w.out.stop_reasons, kStopHeld);
+    EXPECT_EQ(w.out.command, core::Twist2{});
+    EXPECT_EQ(w.out.wheel_rpm, (motion::WheelSpeeds{0.0, 0.0, 0.0}));
+    EXPECT_EQ(w.out.telemetry.desired, core::Twist2{});
+    EXPECT_EQ(w.out.face.situation, face::Situation::kPaused);
+  }
+  EXPECT_EQ(w.events.size(), events);
+  w.hold = false;
+}
+
+// The operator's hold stops the robot on the tick it comes, like any stop reason, and keeps it standing;
+// on release the command rises from the zero that was sent, by at most max_accel * dt per tick, instead
+// of jumping back to the speed of before.
+TEST(Controller, AHoldStopsTheRobotAndTheReleaseRampsUpFromZero) {
+  const ControllerParams params;
+  World w{params};
+  w.play_until_evaluate();
+  w.ball_in_cup = true;
+  w.run(0.3);  // Avoid after the return: backing away at speed
+  const core::Twist2 moving = w.out.command;
+  ASSERT_GT(std::hypot(moving.vx, moving.vy), 0.2);
+  const core::Pose2 stood = w.robot;
+  hold_for(w, 2.0);
+  EXPECT_EQ(w.robot.position, stood.position);
+  EXPECT_EQ(w.robot.heading, stood.heading);
+  EXPECT_EQ(w.out.telemetry.state, game::State::kAvoid);
+  const double max_dv = params.limits.max_linear_accel * w.dt + 1e-9;
+  const double max_dw = params.limits.max_angular_accel * w.dt + 1e-9;
+  core::Twist2 previous;  // what was sent on the last held tick
+  for (int i = 1; i <= 10; ++i) {
+    w.tick();
+    const core::Twist2& c = w.out.command;
+    EXPECT_EQ(w.out.stop_reasons, kStopNone);
+    EXPECT_LE(std::hypot(c.vx - previous.vx, c.vy - previous.vy), max_dv) << "tick " << i;
+    EXPECT_LE(std::abs(c.omega - previous.omega), max_dw) << "tick " << i;
+    EXPECT_LE(std::hypot(c.vx, c.vy), i * max_dv) << "tick " << i;
+    previous = c;
+  }
+  // Still Avoid's backing away (its 3 s did not run out meanwhile), up to speed step by step.
+  EXPECT_EQ(w.out.telemetry.state, game::State::kAvoid);
+  EXPECT_GT(std::hypot(previous.vx, previous.vy), 5 * params.limits.max_linear_accel * w.dt);
+}
+
+// A hold in Evaluate longer than the evaluation period: no period expires, no case is touched, and after
+// the release the same period goes on and is won when the ball comes back.
+TEST(Controller, AHoldInEvaluateLearnsNothingAndThePeriodGoesOn) {
+  const ControllerParams params;
+  World w{params};
+  w.play_until_evaluate();
+  w.run(2.0);
+  const cbr::CaseBase& cases = w.controller.case_base();
+  ASSERT_GT(cases.size(), 0U);
+  std::vector<cbr::Case> before(cases.cases().begin(), cases.cases().end());
+  const cbr::CaseBaseCounters counters = cases.counters();
+  const std::size_t pending = cases.pending_changes();
+  const double elapsed = w.out.telemetry.period_elapsed_s;
+  const float mean_psi = w.out.telemetry.mean_psi;
+  hold_for(w, params.game.evaluation_period_s + 10.0);
+  EXPECT_EQ(w.out.telemetry.state, game::State::kEvaluate);
+  EXPECT_EQ(w.out.telemetry.period, 1U);
+  EXPECT_NEAR(w.out.telemetry.period_elapsed_s, elapsed, 1e-9);
+  ASSERT_EQ(cases.size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(cases.cases()[i].id, before[i].id);
+    EXPECT_EQ(cases.cases()[i].psi, before[i].psi);
+    EXPECT_EQ(cases.cases()[i].visits, before[i].visits);
+    EXPECT_EQ(cases.cases()[i].updated_ns, before[i].updated_ns);
+  }
+  EXPECT_EQ(cases.counters().lookups, counters.lookups);
+  EXPECT_EQ(cases.counters().created, counters.created);
+  EXPECT_EQ(cases.pending_changes(), pending);
+  EXPECT_EQ(w.out.telemetry.mean_psi, mean_psi);
+  EXPECT_EQ(w.controller.game().counters().periods_negative, 0U);
+
+  w.run(1.0);
+  EXPECT_EQ(w.out.telemetry.state, game::State::kEvaluate);
+  EXPECT_EQ(w.out.telemetry.period, 1U);
+  EXPECT_NEAR(w.out.telemetry.period_elapsed_s, elapsed + 1.0, 1e-9);
+  w.ball_in_cup = true;
+  w.run(0.3);
+  EXPECT_EQ(w.out.telemetry.state, game::State::kAvoid);
+  std::vector<game::GameEvent> periods;
+  for (const game::GameEvent& e : w.events) {
+    if (e.kind == game::EventKind::kPeriodEnded) {
+      periods.push_back(e);
+    }
+  }
+  ASSERT_EQ(periods.size(), 1U);
+  EXPECT_EQ(periods[0].result, game::Result::kPositive);
+  EXPECT_EQ(periods[0].period, 1U);
+  for (const cbr::Case& c : cases.cases()) {
+    EXPECT_FLOAT_EQ(c.psi, 0.7F);  // 0.5 learnt once towards 1
+  }
 }
 
 TEST(Controller, BadOdometryAndTimeGoingBackwardsStop) {

@@ -56,7 +56,7 @@ struct HeadGame {
     in.drives = {true, now};
     in.cup = {s.cup_ok, now};
     in.ball_in_cup = s.ball_in_cup;
-    in.paused = s.paused;
+    in.operator_hold = s.paused;
     perception::PersonEstimate person;
     if (s.person_m > 0.0) {
       person.track_id = 7;

@@ -4,12 +4,14 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <string>
 
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/control_protocol.hpp"
 #include "app/robogame/control_server.hpp"
 #include "app/robogame/service_loop.hpp"
+#include "hal/clock/monotonic_clock.hpp"
 
 namespace robogame::app {
 namespace {
@@ -118,13 +120,60 @@ TEST(ServiceLoopOperator, PauseAndStopGiveZeroVelocityOnTheSameTick) {
   ServiceLoop loop({50.0, 60.0}, controller::ControllerParams{}, world, {nullptr, &state});
   const core::TimePoint t0 = core::time_from_ns(5'000'000'000);
   loop.tick(t0, t0, 0);
-  EXPECT_EQ(loop.last_outputs().stop_reasons & kStopOperator, 0U);
+  EXPECT_EQ(loop.last_outputs().stop_reasons & controller::kStopHeld, 0U);
   state.paused = true;
   loop.tick(t0 + loop.period(), t0 + loop.period(), 0);
-  EXPECT_NE(loop.last_outputs().stop_reasons & kStopOperator, 0U);
+  EXPECT_NE(loop.last_outputs().stop_reasons & controller::kStopHeld, 0U);
   EXPECT_EQ(loop.last_outputs().command, core::Twist2{});
   EXPECT_TRUE(state.read().paused);
   EXPECT_EQ(state.read().ticks, 2U);
+}
+
+// The pause is the core's hold: the robot roaming at speed stops on the tick it is paused and on every
+// tick after, the game waits, and on resume the command rises from the zero that was sent, within the
+// acceleration limit, never straight back to the speed it had. The same for stop.
+TEST(ServiceLoopOperator, ResumeRampsUpFromZeroAndTheGameWaitedMeanwhile) {
+  const controller::ControllerParams params;
+  BuiltinWorld world;
+  OperatorState state;
+  ServiceLoop loop({50.0, 60.0}, params, world, {nullptr, &state});
+  const double dt = 0.02;
+  // From the real clock on, as the loop measures its work with it: the synthetic ticks then run ahead of
+  // it and none counts as an overrun.
+  core::TimePoint now = hal::monotonic_now();
+  auto tick = [&] {
+    loop.tick(now, now, 0);
+    now += loop.period();
+  };
+  for (std::atomic<bool>* request : {&state.paused, &state.stopped}) {
+    for (int i = 0; i < 150; ++i) {  // 3 s of roaming: up to speed
+      tick();
+    }
+    const core::Twist2 moving = loop.last_outputs().command;
+    ASSERT_GT(std::hypot(moving.vx, moving.vy), 0.1);
+    const std::uint64_t transitions = loop.last_outputs().telemetry.transitions;
+    *request = true;
+    for (int i = 0; i < 100; ++i) {  // held for 2 s
+      tick();
+      EXPECT_EQ(loop.last_outputs().command, core::Twist2{});
+      EXPECT_EQ(loop.last_outputs().stop_reasons, controller::kStopHeld);
+      EXPECT_EQ(loop.last_outputs().face.situation, face::Situation::kPaused);
+    }
+    EXPECT_EQ(loop.last_outputs().telemetry.transitions, transitions);
+    EXPECT_EQ(state.read().stop_reasons, controller::kStopHeld);
+    *request = false;
+    core::Twist2 previous;
+    for (int i = 0; i < 10; ++i) {
+      tick();
+      const core::Twist2 c = loop.last_outputs().command;
+      EXPECT_EQ(loop.last_outputs().stop_reasons, controller::kStopNone);
+      EXPECT_LE(std::hypot(c.vx - previous.vx, c.vy - previous.vy),
+                params.limits.max_linear_accel * dt + 1e-9);
+      EXPECT_LE(std::abs(c.omega - previous.omega), params.limits.max_angular_accel * dt + 1e-9);
+      previous = c;
+    }
+    EXPECT_GT(std::hypot(previous.vx, previous.vy), 0.0);  // moving again
+  }
 }
 
 // Sees the player id that the loop hands to the core.
