@@ -227,8 +227,9 @@ void Controller::step(const Inputs& in, Outputs& out) {
   t.envelope_overrides = envelope_overrides_;
   t.events_dropped = game_.counters().events_dropped;
 
-  face_.step({last_now_, t.state, t.avoid_ends_game, t.person_present, t.person_distance_m, out.stop_reasons,
-              in.operator_hold, out.events.span()},
+  // The hold shows as paused, not as a fault: a fault's delay then starts only once something else stops.
+  face_.step({last_now_, t.state, t.avoid_ends_game, t.person_present, t.person_distance_m,
+              out.stop_reasons & ~kStopHeld, in.operator_hold, out.events.span()},
              out.face);
 }
 

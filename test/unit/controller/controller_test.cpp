@@ -298,6 +298,7 @@ class World {
     in.ball_in_cup = ball_in_cup;
     in.player_id = 1;
     in.operator_hold = hold;
+    in.cup.ok = cup_ok;
     perception::PersonEstimate est;
     if (person_visible) {
       est.track_id = 1;
@@ -349,6 +350,7 @@ class World {
   bool person_visible = true;
   bool ball_in_cup = true;
   bool hold = false;
+  bool cup_ok = true;
 };
 
 ControllerParams with_initial_psi(float psi) {
@@ -499,6 +501,20 @@ TEST(Controller, AHoldStopsTheRobotAndTheReleaseRampsUpFromZero) {
   // Still Avoid's backing away (its 3 s did not run out meanwhile), up to speed step by step.
   EXPECT_EQ(w.out.telemetry.state, game::State::kAvoid);
   EXPECT_GT(std::hypot(previous.vx, previous.vy), 5 * params.limits.max_linear_accel * w.dt);
+}
+
+// The face shows the hold as paused, not as a fault: a fault right after the release waits its own delay.
+TEST(Controller, AFaultRightAfterAHoldShowsOnlyAfterItsDelay) {
+  const ControllerParams params;
+  World w{params};
+  w.run(1.0);
+  hold_for(w, 2.0);
+  w.cup_ok = false;
+  w.tick();
+  EXPECT_EQ(w.out.stop_reasons, kStopCupStale);
+  EXPECT_NE(w.out.face.situation, face::Situation::kFault);
+  w.run(params.face.fault_delay_ms / 1000.0);
+  EXPECT_EQ(w.out.face.situation, face::Situation::kFault);
 }
 
 // A hold in Evaluate longer than the evaluation period: no period expires, no case is touched, and after
