@@ -130,9 +130,10 @@ TEST(ServiceLoopOperator, PauseAndStopGiveZeroVelocityOnTheSameTick) {
 }
 
 // The pause is the core's hold: the robot roaming at speed stops on the tick it is paused and on every
-// tick after, the game waits, and on resume the command rises from the zero that was sent, within the
-// acceleration limit, never straight back to the speed it had. The same for stop.
-TEST(ServiceLoopOperator, ResumeRampsUpFromZeroAndTheGameWaitedMeanwhile) {
+// tick after, with the hold as the only stop reason and the face paused, and on resume the command rises
+// from the zero that was sent, within the acceleration limit, never straight back to the speed it had.
+// The same for stop. (What the hold does to the game: test/unit/game and test/unit/controller.)
+TEST(ServiceLoopOperator, PauseAndStopHoldTheRobotAndResumeRampsUpFromZero) {
   const controller::ControllerParams params;
   BuiltinWorld world;
   OperatorState state;
