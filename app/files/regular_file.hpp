@@ -9,9 +9,10 @@
 namespace robogame::files {
 
 // The caps of the inputs read this way: far above any real file, far below what would hurt.
-inline constexpr std::size_t kMaxConfigBytes = 1024 * 1024;     // robogame.toml, rig configurations
-inline constexpr std::size_t kMaxSceneBytes = 4 * 1024 * 1024;  // robogame-sim scene files
-inline constexpr std::size_t kMaxFaceFileBytes = 1024 * 1024;   // the head's face file
+inline constexpr std::size_t kMaxConfigBytes = 1024 * 1024;        // robogame.toml, rig configurations
+inline constexpr std::size_t kMaxSceneBytes = 4 * 1024 * 1024;     // robogame-sim scene files
+inline constexpr std::size_t kMaxFaceFileBytes = 1024 * 1024;      // the head's face file
+inline constexpr std::size_t kMaxLegModelBytes = 4 * 1024 * 1024;  // the leg classifier (about 160 kB)
 
 // Reads all of `path` into `text` when it is a regular file (symbolic links followed) of at most
 // `max_bytes`. Never blocks on a FIFO or device: those are refused before they are read. Returns false with

@@ -1,13 +1,11 @@
 #include "app/leg_model/leg_model_file.hpp"
 
-#include <sys/stat.h>
+#include "app/files/regular_file.hpp"
 
-#include <cerrno>
 #include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -16,7 +14,6 @@ namespace robogame::leg_model {
 namespace {
 
 constexpr std::string_view kHeader = "robogame-leg-model";
-constexpr std::size_t kMaxFileBytes = 4U << 20U;
 
 // Splits on spaces (one or more).
 std::vector<std::string_view> words_of(std::string_view line) {
@@ -204,30 +201,10 @@ bool parse_leg_model(std::string_view text, std::string_view origin, perception:
 }
 
 bool load_leg_model(const std::string& path, perception::LegModel& out, std::string& error) {
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) {
-    error = "cannot read leg model " + path + ": " + std::strerror(errno);
-    return false;
-  }
-  if (!S_ISREG(info.st_mode)) {
-    error = "cannot read leg model " + path + ": not a regular file";
-    return false;
-  }
-  if (static_cast<std::size_t>(info.st_size) > kMaxFileBytes) {
-    error = "cannot read leg model " + path + ": larger than 4 MiB, not a leg model";
-    return false;
-  }
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) {
-    error = "cannot read leg model " + path + ": " + std::strerror(errno);
-    return false;
-  }
-  std::string text(static_cast<std::size_t>(info.st_size), '\0');
-  const std::size_t got = std::fread(text.data(), 1, text.size(), file);
-  const bool read_error = std::ferror(file) != 0;
-  std::fclose(file);
-  if (read_error || got != text.size()) {
-    error = "cannot read leg model " + path + ": short read";
+  std::string text;
+  std::string why;
+  if (!files::read_regular_file(path, "leg model", files::kMaxLegModelBytes, text, why)) {
+    error = "cannot read leg model " + path + ": " + why;
     return false;
   }
   return parse_leg_model(text, path, out, error);

@@ -32,8 +32,8 @@ std::uint64_t fnv1a64(std::string_view bytes);
 bool parse_leg_model(std::string_view text, std::string_view origin, perception::LegModel& out,
                      std::string& error);
 
-// Reads and parses the file at `path` (at most 4 MiB, a regular file). Errors as parse_leg_model, or
-// "cannot read leg model PATH: reason".
+// Reads and parses the file at `path` (a regular file of at most files::kMaxLegModelBytes). Errors as
+// parse_leg_model, or "cannot read leg model PATH: reason".
 bool load_leg_model(const std::string& path, perception::LegModel& out, std::string& error);
 
 // The text of a model file for `model`, with `comment` lines (each prefixed with "# ") and the checksum.
