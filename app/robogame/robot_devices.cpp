@@ -78,12 +78,7 @@ bool RobotDevices::open(core::TimePoint now) {
   }
   // The head: a missing one is a warning, the robot plays with a dark face.
   if (params_.head.enabled && !head_.open()) {
-    spdlog::warn(
-        "{} (check [head] device = \"{}\", address); the face stays dark, the robot plays on; "
-        "retrying with back-off",
-        head_.error(), params_.head.device);
-    head_failure_logged_ = true;
-    schedule_retry(now, head_backoff_);
+    head_open_failed(now);
   }
   return bus_ != nullptr && cup_ != nullptr && laser_.state() != hal::urg::UrgState::kClosed;
 }
@@ -269,6 +264,18 @@ void RobotDevices::read_laser(core::TimePoint now, controller::Inputs& in) {
   laser_state_ = state;
 }
 
+void RobotDevices::head_open_failed(core::TimePoint now) {
+  // Said once until the head is back: a head left unplugged must not fill the journal.
+  if (!head_failure_logged_) {
+    spdlog::warn(
+        "{} (check [head] device = \"{}\", address); the face stays dark, the robot plays on; "
+        "retrying with back-off",
+        head_.error(), params_.head.device);
+    head_failure_logged_ = true;
+  }
+  schedule_retry(now, head_backoff_);
+}
+
 void RobotDevices::write_head(core::TimePoint now, const face::FaceOutput& face) {
   if (!params_.head.enabled) {
     return;
@@ -278,14 +285,7 @@ void RobotDevices::write_head(core::TimePoint now, const face::FaceOutput& face)
       return;
     }
     if (!head_.open()) {
-      if (!head_failure_logged_) {
-        spdlog::warn(
-            "{} (check [head] device = \"{}\", address); the face stays dark, the robot plays on; "
-            "retrying with back-off",
-            head_.error(), params_.head.device);
-        head_failure_logged_ = true;
-      }
-      schedule_retry(now, head_backoff_);
+      head_open_failed(now);
       return;
     }
     if (head_failure_logged_) {

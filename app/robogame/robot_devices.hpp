@@ -130,6 +130,7 @@ class RobotDevices final : public Devices {
     core::Duration delay{};
   };
   void schedule_retry(core::TimePoint now, Backoff& b) const;
+  void head_open_failed(core::TimePoint now);  // warns once, schedules the next try
 
   RobotDevicesParams params_;
   std::unique_ptr<hal::can::CanTransport> transport_;
