@@ -1,6 +1,7 @@
 #include "app/face/face_file.hpp"
 
 #include "app/files/regular_file.hpp"
+#include "app/text/trim.hpp"
 
 #include <charconv>
 
@@ -11,15 +12,7 @@ using face::FaceTable;
 
 constexpr std::uint32_t kFormatVersion = 1;
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) {
-    s.remove_prefix(1);
-  }
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
+using text::trim;
 
 std::vector<std::string_view> words(std::string_view s) {
   std::vector<std::string_view> out;

@@ -1,20 +1,14 @@
 #include "app/robogame/control_protocol.hpp"
 
+#include "app/text/trim.hpp"
+
 #include <charconv>
 #include <cstdio>
 
 namespace robogame::app {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) {
-    s.remove_prefix(1);
-  }
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
+using text::trim;
 
 std::string status_json(const StatusSnapshot& s) {
   char buf[320];
