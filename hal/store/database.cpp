@@ -669,12 +669,25 @@ Status Database::migrate(OpenReport& report) {
   return commit("commit migration");
 }
 
-Status Database::mark_running_abandoned(std::uint64_t& n) {
+Status Database::running_games(std::vector<GameId>& ids) {
+  ids.clear();
+  return for_each_game(0, [&](const StoredGame& g) {
+    if (g.result == GameResult::kRunning) {
+      ids.push_back(g.id);
+    }
+  });
+}
+
+Status Database::mark_games_abandoned(std::span<const GameId> ids, std::uint64_t& n) {
   n = 0;
+  if (ids.empty()) {
+    return Status::ok();
+  }
   std::vector<StoredGame> running;
   if (Status s = for_each_game(0,
                                [&](const StoredGame& g) {
-                                 if (g.result == GameResult::kRunning) {
+                                 if (g.result == GameResult::kRunning &&
+                                     std::find(ids.begin(), ids.end(), g.id) != ids.end()) {
                                    running.push_back(g);
                                  }
                                });
@@ -700,8 +713,11 @@ Status Database::mark_running_abandoned(std::uint64_t& n) {
     }
     st.reset();
   }
+  if (Status s = commit("commit marking interrupted games"); !s.is_ok()) {
+    return s;
+  }
   n = running.size();
-  return commit("commit marking interrupted games");
+  return Status::ok();
 }
 
 namespace {
@@ -718,6 +734,23 @@ Status open_handle(const DatabaseParams& params, sqlite3*& db) {
     return Status::error(StatusCode::kIoError, message);
   }
   return Status::ok();
+}
+
+// SQLite opens a file it may not write read-only without a word, and every commit then fails with "attempt
+// to write a readonly database". Returns the refusal, naming who we are and whose the file is.
+Status read_only_error(const std::string& path) {
+  struct stat st {};
+  std::string owner = "unknown owner";
+  if (::stat(path.c_str(), &st) == 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    owner = "owner uid " + std::to_string(st.st_uid) + " gid " + std::to_string(st.st_gid) + ", mode " + mode;
+  }
+  return Status::error(StatusCode::kIoError,
+                       path + " is read-only for this process (uid " + std::to_string(::geteuid()) +
+                           ", gid " + std::to_string(::getegid()) + "; the file: " + owner +
+                           "): no game could be stored; give the file to the service's user or make it "
+                           "writable");
 }
 
 }  // namespace
@@ -752,6 +785,9 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
       return s;
     }
     db.reset(new Database(handle));
+    if (sqlite3_db_readonly(handle, "main") == 1) {
+      return read_only_error(params.path);
+    }
     if (Status s = db->configure(params); !s.is_ok()) {
       return s;
     }
@@ -761,18 +797,50 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
     if (Status s = db->check(); !s.is_ok()) {
       return s;
     }
-    return db->mark_running_abandoned(report.games_marked_abandoned);
+    std::vector<GameId> running;
+    if (Status s = db->running_games(running); !s.is_ok()) {
+      return s;
+    }
+    Status marked = db->mark_games_abandoned(running, report.games_marked_abandoned);
+    if (!marked.is_ok() && marked.code != StatusCode::kCorrupt) {
+      // The file is sound and was read; only this write failed (a full disk, EIO): the games stay running
+      // in the file, and the store marks them with its first commit that gets through.
+      spdlog::error(
+          "store: {}: {}; the file is kept, and {} interrupted game(s) will be marked abandoned "
+          "with the next commit that succeeds",
+          params.path, marked.message, running.size());
+      report.games_to_mark_abandoned = std::move(running);
+      return Status::ok();
+    }
+    return marked;
   };
 
+  if (file_exists(params.path) && file_is_empty_or_missing(params.path)) {
+    report.was_empty_file = true;
+    spdlog::warn(
+        "store: {} exists but is empty (0 bytes): starting a new database in it; whatever it held "
+        "was gone before this start",
+        params.path);
+  }
   std::unique_ptr<Database> db;
   Status first = attempt(db);
   if (first.is_ok()) {
     return finish(std::move(db), first);
   }
   db.reset();
-  if (first.code == StatusCode::kUnsupported || first.code == StatusCode::kBusy ||
-      first.code == StatusCode::kInvalid) {
-    spdlog::error("store: cannot use {}: {}", params.path, first.message);
+  if (first.code != StatusCode::kCorrupt) {
+    // Only damage inside the file is a reason to move it aside. A full disk, an I/O error, a read-only file
+    // or missing permissions say nothing about its content: it stays where it is, untouched, for the next
+    // start (or a person) to use once the cause is gone.
+    if (first.code == StatusCode::kUnsupported || first.code == StatusCode::kBusy ||
+        first.code == StatusCode::kInvalid) {
+      spdlog::error("store: cannot use {}: {}", params.path, first.message);
+    } else {
+      spdlog::error(
+          "store: cannot use {}: {}; the file is left in place and persistence is disabled "
+          "until the next start",
+          params.path, first.message);
+    }
     return finish(nullptr, first);
   }
   // One error line for the whole move-aside (the operator's one place to look), written once its outcome

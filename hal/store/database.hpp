@@ -62,6 +62,10 @@ struct OpenReport {
   std::uint64_t rows_salvaged = 0;  // rows copied back from the moved-aside file (checksums verified)
   int schema_version_found = 0;     // user_version before migrations
   std::uint64_t games_marked_abandoned = 0;  // games left "running" by a crash
+  // Games left "running" that could not be marked abandoned at open (the write failed: a full disk, EIO);
+  // the store marks them with its next commit that succeeds.
+  std::vector<GameId> games_to_mark_abandoned;
+  bool was_empty_file = false;  // PATH existed with 0 bytes (warned: taken as a new file)
 };
 
 class Database {
@@ -71,12 +75,15 @@ class Database {
   Database& operator=(const Database&) = delete;
 
   // Opens `params.path` for writing: checks integrity (quick_check plus every row's checksum), migrates the
-  // schema, and turns games left running into abandoned ones. A corrupt or unreadable file is renamed to
+  // schema, and turns games left running into abandoned ones (when that write fails for want of space or
+  // an I/O error, the ids are left in report.games_to_mark_abandoned and open succeeds). A corrupt file
+  // (SQLite's CORRUPT or NOTADB, a failed quick_check or row checksum, a broken schema) is renamed to
   // PATH.corrupt-YYYYmmddTHHMMSSZ (with its -wal), logged at error level, its verifiable rows are copied into
-  // a fresh file, and that fresh file is opened. Returns ok with `out` set; kUnsupported when the file has a
-  // newer schema (left untouched); kBusy when another process has the file open for writing (it holds
-  // PATH.lock, see below); kIoError when moving aside or creating the fresh file fails (then `out` is null).
-  // Never throws.
+  // a fresh file, and that fresh file is opened. Any other failure (ENOSPC, EIO, EROFS, EACCES, a read-only
+  // file) leaves the file in place and returns the error. Returns ok with `out` set; kUnsupported when the
+  // file has a newer schema (left untouched); kBusy when another process has the file open for writing (it
+  // holds PATH.lock, see below); kIoError for a file that cannot be opened, read or written, or when moving
+  // aside or creating the fresh file fails (then `out` is null). Never throws.
   //
   // One writer: a writing Database holds an exclusive flock(2) on PATH.lock (created beside the file, never
   // written) for its lifetime, so a second service or simulator on the same file is refused instead of
@@ -140,6 +147,10 @@ class Database {
   // The path of one game (empty when none was stored). Returns ok, kCorrupt for a malformed blob, or the
   // error.
   Status path(GameId game, std::vector<PathSample>& out);
+  // The ids of the games in state running. Returns ok or the error.
+  Status running_games(std::vector<GameId>& ids);
+  // One transaction: those of `ids` still running become abandoned (`n` of them). Returns ok or the error.
+  Status mark_games_abandoned(std::span<const GameId> ids, std::uint64_t& n);
   // Whether a game with this id is stored. Returns ok or the error.
   Status has_game(GameId game, bool& out);
 
@@ -150,7 +161,6 @@ class Database {
   Status exec(const char* sql, const char* what);
   Status configure(const DatabaseParams& params);
   Status migrate(OpenReport& report);
-  Status mark_running_abandoned(std::uint64_t& n);
   Status error(const char* what, int rc);
   // error() as a function, for the row readers. Returns it; never fails.
   std::function<Status(const char*, int)> fail_with_sqlite_error();

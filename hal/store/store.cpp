@@ -41,6 +41,7 @@ std::unique_ptr<Store> Store::open(StoreParams params, Status& status, OpenRepor
     return store;
   }
   store->next_game_id_.store(max_id + 1, std::memory_order_relaxed);
+  store->games_to_mark_abandoned_ = report.games_to_mark_abandoned;
   store->pending_cases_.reserve(store->params_.max_cases_per_evaluation);
   store->pending_removed_.reserve(store->params_.max_cases_per_evaluation);
   store->pending_path_.reserve(store->params_.max_path_samples_per_game);
@@ -264,6 +265,15 @@ bool Store::run_transaction(const char* what, const std::function<Status(Databas
     if (db_ == nullptr || reopen_) {
       reopen_ = false;
       s = Database::reopen(params_.database, db_);  // keeps the writer lock of the old connection
+    }
+    if (s.is_ok() && !games_to_mark_abandoned_.empty()) {
+      // Left over from a start on a full disk (Database::open): the same write, before the event's own.
+      std::uint64_t marked = 0;
+      s = db_->mark_games_abandoned(games_to_mark_abandoned_, marked);
+      if (s.is_ok()) {
+        spdlog::info("store: {} game(s) interrupted by a stop were marked abandoned", marked);
+        games_to_mark_abandoned_.clear();
+      }
     }
     if (s.is_ok()) {
       s = body(*db_);

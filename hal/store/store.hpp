@@ -176,6 +176,7 @@ class Store {
 
   StoreParams params_;
   std::unique_ptr<Database> db_;
+  std::vector<GameId> games_to_mark_abandoned_;  // writer side; see OpenReport
   bool reopen_ = false;  // the last try failed: replace db_'s connection before the next one
   bool disabled_ = false;
   bool started_ = false;

@@ -2,12 +2,19 @@
 // error is reported, nothing acknowledged is lost.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "hal/store/io_vfs.hpp"
 #include "hal/store/store.hpp"
@@ -223,6 +230,145 @@ TEST_P(RenameFault, CorruptFileThatCannotBeMovedAsideDisablesPersistenceWithARea
 }
 
 INSTANTIATE_TEST_SUITE_P(Errors, RenameFault, ::testing::Values(EIO, ENOSPC));
+
+// Names in `dir` that contain ".corrupt-": the files a start moved aside.
+std::vector<std::string> moved_aside_files(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().filename().string().find(".corrupt-") != std::string::npos) {
+      out.push_back(entry.path().string());
+    }
+  }
+  return out;
+}
+
+// A file with one finished game and one game whose end never came (state running), closed cleanly.
+// Returns the running game's id; `cases` gets the number of cases the file holds.
+GameId make_file_with_a_running_game(const std::string& path, std::size_t& cases) {
+  StoreParams p;
+  p.database.path = path;
+  Status status;
+  OpenReport report;
+  auto store = Store::open(p, status, report);
+  EXPECT_TRUE(status.is_ok()) << status.message;
+  store->start();
+  testing::play_game(*store, 1, small_game());
+  const GameId running = store->reserve_game_id();
+  StoredGame game;
+  game.id = running;
+  game.player = 1;
+  game.psi_start = 0.5F;
+  EXPECT_EQ(store->submit_game_start(game), SubmitResult::kQueued);
+  const std::vector<CaseUpdate> updates = {testing::make_case(1, 900, running, 0)};
+  EXPECT_EQ(store->submit_evaluation(running, PsiSample{0, 60'000, 0.6F}, updates), SubmitResult::kQueued);
+  EXPECT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  store.reset();
+  std::unique_ptr<Database> db;
+  EXPECT_TRUE(Database::open_read_only(path, db).is_ok());
+  cases = 0;
+  EXPECT_TRUE(db->for_each_case([&](const CaseUpdate&) { ++cases; }).is_ok());
+  return running;
+}
+
+// Issue 19, case 2: a start on a full disk used to move the sound file aside (the failed write marking the
+// interrupted game abandoned was taken for damage), and the next start began from nothing.
+TEST(StartUp, AFullDiskAtStartKeepsTheFileAndItsCasesAndMarksTheGameLater) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  std::size_t cases = 0;
+  const GameId running = make_file_with_a_running_game(path, cases);
+  ASSERT_GT(cases, 1U);
+
+  Acks acks;
+  FaultPlan full;
+  full.write = {0, 1'000'000, ENOSPC};
+  IoVfs::fault().set_plan(full);
+  Status status;
+  OpenReport report;
+  auto store = Store::open(fault_params(path, acks), status, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  EXPECT_FALSE(report.moved_aside) << report.problem;
+  EXPECT_TRUE(moved_aside_files(dir.path()).empty());
+  EXPECT_EQ(report.games_to_mark_abandoned, std::vector<GameId>{running});
+  EXPECT_FALSE(store->counters().disabled);
+  std::vector<cbr::Case> arena(cases + 10);
+  std::size_t count = 0;
+  std::size_t total = 0;
+  ASSERT_TRUE(store->load_cases(0, arena, count, total).is_ok());
+  EXPECT_EQ(count, cases);  // the case base survives the start
+  EXPECT_EQ(store->reserve_game_id(), running + 1);
+
+  // Space again: the next game is stored, and with it the interrupted one is marked abandoned.
+  IoVfs::fault().clear_faults();
+  store->start();
+  const GameId next = testing::play_game(*store, 1, small_game());
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(acks.snapshot(), std::set<GameId>{next});
+  store.reset();
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::open_read_only(path, db).is_ok());
+  std::map<GameId, GameResult> results;
+  ASSERT_TRUE(db->for_each_game(0, [&](const StoredGame& g) { results[g.id] = g.result; }).is_ok());
+  EXPECT_EQ(results.size(), 3U);
+  EXPECT_EQ(results[running], GameResult::kAbandoned);
+  EXPECT_NE(results[next], GameResult::kRunning);
+}
+
+// Issue 19, case 3: a database the service's user cannot write (root's, mode 0644) was opened read-only by
+// SQLite without a word; start-up looked fine and every game was then lost. Now open() refuses it, naming
+// the cause, and leaves the file alone. As root (CI) file modes do not apply to the test process, so the
+// open runs in a child that has given up root for the unprivileged uid 65534; otherwise the file is made
+// 0444 for the test's own user.
+TEST(StartUp, ADatabaseThisProcessCannotWriteIsRefusedAtOpenAndLeftInPlace) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  std::size_t cases = 0;
+  make_file_with_a_running_game(path, cases);
+  const auto size_before = std::filesystem::file_size(path);
+  const bool root = ::geteuid() == 0;
+  if (root) {
+    ASSERT_EQ(::chown(dir.path().c_str(), 65534, 65534), 0) << std::strerror(errno);  // the service's dir
+    ASSERT_EQ(::chmod(dir.path().c_str(), 0755), 0);
+    ASSERT_EQ(::chown((path + ".lock").c_str(), 65534, 65534), 0);  // the service's, as it left it
+    ASSERT_EQ(::chmod(path.c_str(), 0644), 0);                      // root's file
+  } else {
+    ASSERT_EQ(::chmod(path.c_str(), 0444), 0);
+  }
+  int pipe_fds[2];
+  ASSERT_EQ(::pipe(pipe_fds), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(pipe_fds[0]);
+    if (root && (::setgid(65534) != 0 || ::setuid(65534) != 0)) {
+      ::_exit(3);
+    }
+    DatabaseParams params;
+    params.path = path;
+    std::unique_ptr<Database> db;
+    OpenReport report;
+    const Status s = Database::open(params, db, report);
+    const std::string text = std::string(status_code_name(s.code)) + "|" +
+                             (report.moved_aside ? "moved" : "kept") + "|" + s.message;
+    const ssize_t written = ::write(pipe_fds[1], text.data(), text.size());
+    ::_exit(written == static_cast<ssize_t>(text.size()) ? 0 : 4);
+  }
+  ::close(pipe_fds[1]);
+  std::string text;
+  char buffer[512];
+  for (ssize_t n = 0; (n = ::read(pipe_fds[0], buffer, sizeof buffer)) > 0;) {
+    text.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(pipe_fds[0]);
+  int wait_status = 0;
+  ASSERT_EQ(::waitpid(child, &wait_status, 0), child);
+  ASSERT_TRUE(WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0) << wait_status;
+  EXPECT_EQ(text.substr(0, text.find('|', text.find('|') + 1)), "io-error|kept") << text;
+  EXPECT_NE(text.find("is read-only for this process"), std::string::npos) << text;
+  EXPECT_TRUE(moved_aside_files(dir.path()).empty());
+  EXPECT_EQ(std::filesystem::file_size(path), size_before);
+  ::chmod(path.c_str(), 0644);
+}
 
 }  // namespace
 }  // namespace robogame::store
