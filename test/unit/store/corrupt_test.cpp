@@ -5,9 +5,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <sqlite3.h>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "hal/store/store.hpp"
@@ -137,6 +139,113 @@ TEST(Corrupt, AFileThatIsNoDatabaseIsMovedAside) {
   write_all(path, garbage);
   const OpenReport report = expect_moved_aside_and_fresh_store_works(path);
   EXPECT_NE(report.problem.find("not a database"), std::string::npos) << report.problem;
+}
+
+// What a file holds, table by table, as read through the store's own readers.
+struct Contents {
+  std::size_t players = 0;
+  std::size_t cases = 0;
+  std::set<GameId> games;
+  std::size_t psi_samples = 0;
+  std::size_t paths = 0;
+};
+Contents contents_of(const std::string& path) {
+  Contents c;
+  std::unique_ptr<Database> db;
+  const Status open = Database::open_read_only(path, db);
+  EXPECT_TRUE(open.is_ok()) << open.message;
+  if (!open.is_ok()) {
+    return c;
+  }
+  std::vector<PlayerRecord> players;
+  EXPECT_TRUE(db->players(players).is_ok());
+  c.players = players.size();
+  // The cases of the player make_database plays (not those of the game played on the fresh store).
+  EXPECT_TRUE(
+      db->for_each_case([&](const CaseUpdate& u) { c.cases += u.value.player == 5 ? 1 : 0; }).is_ok());
+  EXPECT_TRUE(db->for_each_game(0, [&](const StoredGame& g) { c.games.insert(g.id); }).is_ok());
+  for (const GameId id : c.games) {
+    std::vector<PsiSample> psi;
+    std::vector<PathSample> samples;
+    EXPECT_TRUE(db->psi_history(id, psi).is_ok());
+    EXPECT_TRUE(db->path(id, samples).is_ok());
+    c.psi_samples += psi.size();
+    c.paths += samples.empty() ? 0 : 1;
+  }
+  return c;
+}
+
+// Issue 19, case 5: one flipped bit in a table's CREATE statement made the schema unparsable, and the
+// salvage copied "0 verified rows" although every b-tree under it was intact. Now the salvage puts the
+// schema text back in a scratch copy and reads every table.
+TEST(Corrupt, AFlippedBitInTheSchemaTextCostsNoRow) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  make_database(path, 6);
+  const Contents before = contents_of(path);
+  ASSERT_EQ(before.games.size(), 6U);
+  std::vector<char> bytes = read_all(path);
+  const std::string create = "CREATE TABLE games(";
+  const auto at = std::search(bytes.begin(), bytes.end(), create.begin(), create.end());
+  ASSERT_NE(at, bytes.end());
+  *(at + static_cast<std::ptrdiff_t>(create.size()) - 1) ^= 0x01;  // '(' -> ')'
+  write_all(path, bytes);
+
+  const OpenReport report = expect_moved_aside_and_fresh_store_works(path);
+  EXPECT_NE(report.problem.find("malformed database schema"), std::string::npos) << report.problem;
+  const Contents after = contents_of(path);
+  EXPECT_EQ(after.players, before.players);
+  EXPECT_EQ(after.cases, before.cases);
+  EXPECT_EQ(after.games.size(), before.games.size() + 1);  // + the game played on the fresh store
+  EXPECT_TRUE(
+      std::includes(after.games.begin(), after.games.end(), before.games.begin(), before.games.end()));
+  EXPECT_GE(after.psi_samples, before.psi_samples);
+  EXPECT_EQ(after.paths, before.paths + 1);
+  EXPECT_GT(report.rows_salvaged, before.players + before.games.size() + before.psi_samples + before.paths);
+}
+
+// Salvage reads row by row: a damaged leaf page in the middle of a table costs the rows on that page, not
+// the rows after it.
+TEST(Corrupt, ADamagedPageInTheMiddleOfATableCostsOnlyItsRows) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  make_database(path, 120);
+  const Contents before = contents_of(path);
+  ASSERT_EQ(before.games.size(), 120U);
+  // The leaf pages of the games table, from SQLite's own page statistics.
+  std::vector<std::pair<std::int64_t, std::int64_t>> leaves;  // page number, rows on it
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db,
+                                 "SELECT pageno, ncell FROM dbstat WHERE name = 'games' AND pagetype = 'leaf'"
+                                 " ORDER BY path",
+                                 -1, &st, nullptr),
+              SQLITE_OK)
+        << sqlite3_errmsg(db);
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      leaves.emplace_back(sqlite3_column_int64(st, 0), sqlite3_column_int64(st, 1));
+    }
+    sqlite3_finalize(st);
+    sqlite3_close_v2(db);
+  }
+  ASSERT_GE(leaves.size(), 5U);
+  const auto [page, rows_on_page] = leaves[leaves.size() / 2];
+  std::vector<char> bytes = read_all(path);
+  const std::size_t page_start = static_cast<std::size_t>(page - 1) * 512;
+  ASSERT_LT(page_start + 512, bytes.size());
+  bytes[page_start] = static_cast<char>(0x6B);  // no valid b-tree page type
+  write_all(path, bytes);
+
+  const OpenReport report = expect_moved_aside_and_fresh_store_works(path);
+  const Contents after = contents_of(path);
+  // Every game but those on the damaged page, + the one played on the fresh store.
+  EXPECT_EQ(after.games.size(), before.games.size() - static_cast<std::size_t>(rows_on_page) + 1)
+      << report.problem;
+  EXPECT_TRUE(after.games.count(*before.games.rbegin()) == 1);  // a game after the damage
+  EXPECT_EQ(after.cases, before.cases);
+  EXPECT_EQ(after.players, before.players);
 }
 
 // Random single-bit flips anywhere: the store either finds the file sound (the flip hit unused space) or
