@@ -11,11 +11,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -126,15 +129,27 @@ int run_stats(const std::string& path) {
   std::printf("%-8s %-20s %8s %9s %7s\n", "player", "name", "cases", "mean_psi", "games");
   std::size_t total_cases = 0;
   double total_psi = 0.0;
+  // A mean over no cases is no number: "-" rather than "nan".
+  const auto mean_text = [](double sum, std::size_t n) {
+    char text[32] = "-";
+    if (n > 0) {
+      std::snprintf(text, sizeof text, "%.3f", sum / static_cast<double>(n));
+    }
+    return std::string(text);
+  };
+  std::size_t total_games = 0;
   for (const auto& [id, p] : players) {
-    const double mean = p.cases > 0 ? p.psi_sum / static_cast<double>(p.cases) : std::nan("");
-    std::printf("%-8u %-20s %8zu %9.3f %7zu\n", id, names.count(id) ? names[id].c_str() : "-", p.cases, mean,
-                p.games);
+    std::printf("%-8u %-20s %8zu %9s %7zu\n", id, names.count(id) ? names[id].c_str() : "-", p.cases,
+                mean_text(p.psi_sum, p.cases).c_str(), p.games);
     total_cases += p.cases;
     total_psi += p.psi_sum;
+    total_games += p.games;
   }
-  std::printf("all: %zu cases, mean PSI %.3f\n", total_cases,
-              total_cases > 0 ? total_psi / static_cast<double>(total_cases) : std::nan(""));
+  if (total_cases == 0) {
+    std::printf("all: 0 cases, no PSI yet, %zu games\n", total_games);
+  } else {
+    std::printf("all: %zu cases, mean PSI %s\n", total_cases, mean_text(total_psi, total_cases).c_str());
+  }
   return 0;
 }
 
@@ -196,17 +211,49 @@ int run_figure(const std::string& script, const std::string& games_csv, const st
   std::vector<const char*> argv = {python.c_str(),   script.c_str(), games_csv.c_str(),
                                    path_csv.c_str(), out.c_str(),    title.c_str(),
                                    nullptr};
-  pid_t pid = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(argv.data()), environ) !=
-      0) {
-    std::fprintf(stderr, "robogame-tool db report: cannot run %s\n", python.c_str());
+  // The script's stderr goes to a pipe: on failure its last line (the exception, not the traceback) is
+  // the one line the tool prints.
+  int err_pipe[2];
+  if (::pipe(err_pipe) != 0) {
+    std::fprintf(stderr, "robogame-tool db report: cannot run %s: %s\n", python.c_str(),
+                 std::strerror(errno));
     return 3;
   }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, err_pipe[0]);
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawn(&pid, python.c_str(), &actions, nullptr, const_cast<char* const*>(argv.data()), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(err_pipe[1]);
+  if (spawned != 0) {
+    ::close(err_pipe[0]);
+    std::fprintf(stderr, "robogame-tool db report: cannot run %s: %s\n", python.c_str(),
+                 std::strerror(spawned));
+    return 3;
+  }
+  std::string errors;
+  char buffer[4096];
+  for (ssize_t n = 0; (n = ::read(err_pipe[0], buffer, sizeof buffer)) > 0;) {
+    errors.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(err_pipe[0]);
   int status = 0;
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "robogame-tool db report: %s %s failed (status %d)\n", python.c_str(),
-                 script.c_str(), status);
+    std::string last;
+    std::istringstream lines(errors);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find_first_not_of(" \t\r") != std::string::npos) {
+        last = line.substr(line.find_first_not_of(" \t"));
+      }
+    }
+    const std::string how = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
+                                              : "signal " + std::to_string(WTERMSIG(status));
+    std::fprintf(stderr, "robogame-tool db report: the figure %s was not drawn: %s (%s, %s)\n", out.c_str(),
+                 last.empty() ? "the script said nothing" : last.c_str(), script.c_str(), how.c_str());
     return 3;
   }
   std::printf("figure: %s\n", out.c_str());
@@ -221,15 +268,15 @@ int run_report(const std::string& path, std::span<const std::string_view> args) 
   cbr::PlayerId player = 0;
   const auto [end, ec] =
       std::from_chars(player_text->data(), player_text->data() + player_text->size(), player);
-  if (ec != std::errc() || end != player_text->data() + player_text->size() || player == 0) {
-    return usage_error("--player needs a positive integer id");
+  if (ec != std::errc() || end != player_text->data() + player_text->size()) {
+    return usage_error("--player needs a player id (0 or more; 0 is the unknown player)");
   }
   std::unique_ptr<Database> db;
   if (int rc = open_or_fail(path, db); rc != 0) {
     return rc;
   }
   std::vector<StoredGame> games;
-  Status s = db->for_each_game(player, [&](const StoredGame& g) { games.push_back(g); });
+  Status s = db->for_each_game_of_player(player, [&](const StoredGame& g) { games.push_back(g); });
   if (!s.is_ok()) {
     std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
     return 1;

@@ -1675,12 +1675,23 @@ Status Database::for_each_case(const std::function<void(const CaseUpdate&)>& vis
 }
 
 Status Database::for_each_game(cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit) {
-  const std::string sql = std::string(kSelectGames) + " WHERE ?1 = 0 OR player = ?1 ORDER BY id";
+  return games_where(player == 0, player, visit);
+}
+
+Status Database::for_each_game_of_player(cbr::PlayerId player,
+                                         const std::function<void(const StoredGame&)>& visit) {
+  return games_where(false, player, visit);
+}
+
+Status Database::games_where(bool all, cbr::PlayerId player,
+                             const std::function<void(const StoredGame&)>& visit) {
+  const std::string sql = std::string(kSelectGames) + " WHERE ?1 OR player = ?2 ORDER BY id";
   Statement st(db_, sql.c_str());
   if (st.prepare_rc() != SQLITE_OK) {
     return error("read games", st.prepare_rc());
   }
-  st.bind(1, static_cast<std::int64_t>(player));
+  st.bind(1, std::int64_t{all ? 1 : 0});
+  st.bind(2, static_cast<std::int64_t>(player));
   return verified_rows(
       st, "games",
       [&](const Statement& row, std::string& what) {

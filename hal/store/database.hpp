@@ -140,6 +140,9 @@ class Database {
   Status for_each_case(const std::function<void(const CaseUpdate&)>& visit);
   // Calls `visit` for every game of `player` (0 = all), ordered by id. Returns ok or the error.
   Status for_each_game(cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit);
+  // Calls `visit` for every game of exactly `player` (0 included: the unknown player's games), ordered by
+  // id. Returns ok or the error.
+  Status for_each_game_of_player(cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit);
   // All players, ordered by id. Returns ok or the error.
   Status players(std::vector<PlayerRecord>& out);
   // The PSI samples of one game, ordered by period. Returns ok or the error.
@@ -164,6 +167,8 @@ class Database {
   Status error(const char* what, int rc);
   // error() as a function, for the row readers. Returns it; never fails.
   std::function<Status(const char*, int)> fail_with_sqlite_error();
+  // for_each_game and for_each_game_of_player: `all` ignores `player`.
+  Status games_where(bool all, cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit);
   Status begin(const char* what);
   Status commit(const char* what);
   void rollback();

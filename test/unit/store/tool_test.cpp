@@ -11,6 +11,7 @@
 #include <fstream>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -145,6 +146,82 @@ TEST(DbTool, StatsAndReportGiveTheCaregiversNumbers) {
   png.read(magic.data(), magic.size());
   EXPECT_EQ(std::string(magic.data() + 1, 3), "PNG");
   EXPECT_EQ(run_tool("db report " + path).exit_code, 2);
+}
+
+// Issue 19, case 12: stats on an empty file printed "mean PSI nan".
+TEST(DbTool, StatsOnAnEmptyDatabaseSaysThereIsNoPsiYet) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  {
+    Status status;
+    OpenReport report;
+    StoreParams params;
+    params.database.path = path;
+    auto store = Store::open(params, status, report);
+    ASSERT_TRUE(status.is_ok()) << status.message;
+  }
+  const ToolRun stats = run_tool("db stats " + path);
+  ASSERT_EQ(stats.exit_code, 0) << stats.output;
+  EXPECT_EQ(stats.output.find("nan"), std::string::npos) << stats.output;
+  EXPECT_NE(stats.output.find("all: 0 cases, no PSI yet, 0 games"), std::string::npos) << stats.output;
+}
+
+// Issue 19, case 12: player 0 is the unknown player (no operator set one), and its games were refused
+// with "--player needs a positive integer id".
+TEST(DbTool, ReportForPlayerZeroCoversTheUnknownPlayersGamesOnly) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  {
+    Status status;
+    OpenReport report;
+    StoreParams params;
+    params.database.path = path;
+    auto store = Store::open(params, status, report);
+    ASSERT_TRUE(status.is_ok()) << status.message;
+    store->start();
+    testing::GameShape shape;
+    shape.path_samples = 20;
+    testing::play_game(*store, 0, shape);
+    testing::play_game(*store, 0, shape);
+    testing::play_game(*store, 3, shape);
+    ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  }
+  const ToolRun report = run_tool("db report " + path + " --player 0");
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  EXPECT_NE(report.output.find("Session report for player 0"), std::string::npos) << report.output;
+  EXPECT_NE(report.output.find("games played:     2 ("), std::string::npos) << report.output;
+  EXPECT_EQ(run_tool("db report " + path + " --player x").exit_code, 2);
+}
+
+// Issue 19, case 12: a figure script that fails printed Python's whole traceback and "status 256"; now one
+// line says which figure, why (the exception's own line) and how the script ended.
+TEST(DbTool, AFailingFigureIsOneLineNamingTheCause) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  make_database(path);
+  const std::string script = dir.file("broken.py");
+  {
+    std::ofstream out(script);
+    out << "import sys\n\ndef draw():\n    raise RuntimeError('no display for the figure')\n\ndraw()\n";
+  }
+  const std::string figure = dir.file("report.png");
+  const ToolRun report =
+      run_tool("db report " + path + " --player 4 --figure " + figure + " --script " + script);
+  EXPECT_EQ(report.exit_code, 3) << report.output;
+  EXPECT_EQ(report.output.find("Traceback"), std::string::npos) << report.output;
+  EXPECT_EQ(report.output.find("status 256"), std::string::npos) << report.output;
+  std::size_t error_lines = 0;
+  std::istringstream lines(report.output);
+  for (std::string line; std::getline(lines, line);) {
+    error_lines += line.rfind("robogame-tool db report:", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(error_lines, 1U) << report.output;
+  EXPECT_NE(
+      report.output.find("the figure " + figure + " was not drawn: RuntimeError: no display for the figure"),
+      std::string::npos)
+      << report.output;
+  EXPECT_NE(report.output.find("exit code 1"), std::string::npos) << report.output;
+  EXPECT_FALSE(std::filesystem::exists(figure));
 }
 
 // The service keeps writing while a caregiver runs the tool: every command works on the live file, and each
