@@ -285,14 +285,25 @@ store::StoreCounters GameRecorder::store_counters() const {
   return store_ ? store_->counters() : store::StoreCounters{};
 }
 
+const char* GameRecorder::health() const {
+  if (disabled_) {
+    return "disabled";
+  }
+  // Anything the store did not keep since the start: a line that says "ok" must mean nothing was lost.
+  const store::StoreCounters c = store_counters();
+  const bool lost = c.events_lost > 0 || c.queue_full > 0 || c.cases_dropped > 0 ||
+                    c.path_samples_dropped > 0 || counters_.refused > 0;
+  return lost ? "degraded" : "ok";
+}
+
 void GameRecorder::log_health() const {
   const store::StoreCounters c = store_counters();
   spdlog::info(
       "store: {} games_started={} games_durable={} evaluations={} case_updates={} path_samples={} refused={} "
       "queue_full={} commit_failures={} events_lost={} cases_dropped={} path_dropped={} bytes_written={}",
-      disabled_ ? "disabled" : "ok", counters_.games_started, c.games_durable, counters_.evaluations,
-      counters_.case_updates, counters_.path_samples, counters_.refused, c.queue_full, c.commit_failures,
-      c.events_lost, c.cases_dropped, c.path_samples_dropped, c.bytes_written);
+      health(), counters_.games_started, c.games_durable, counters_.evaluations, counters_.case_updates,
+      counters_.path_samples, counters_.refused, c.queue_full, c.commit_failures, c.events_lost,
+      c.cases_dropped, c.path_samples_dropped, c.bytes_written);
 }
 
 }  // namespace robogame::app

@@ -95,7 +95,11 @@ class GameRecorder {
   // Store counters (zeros after close()). Any thread.
   store::StoreCounters store_counters() const;
   const GameRecorderCounters& counters() const { return counters_; }
-  // One `store:` log line: games, evaluations, queue refusals, commit failures, lost events. Async log.
+  // "disabled" (no persistence), "degraded" (persisting, but something was lost since the start: an event
+  // given up or refused, cases or path samples dropped) or "ok". Never fails.
+  const char* health() const;
+  // One `store:` log line: health(), games, evaluations, queue refusals, commit failures, lost events.
+  // Async log.
   void log_health() const;
 
  private:

@@ -6,13 +6,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <spdlog/sinks/ostream_sink.h>
@@ -22,6 +26,7 @@
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/service_loop.hpp"
 #include "hal/store/database.hpp"
+#include "hal/store/io_vfs.hpp"
 #include "test/support/alloc_counter.hpp"
 
 namespace robogame::app {
@@ -78,9 +83,13 @@ Stored read_back(const std::string& path) {
 // The service's loop with the scripted player and a recorder, stepped with a synthetic clock.
 class RecordedService {
  public:
-  explicit RecordedService(const std::string& db_path) {
+  explicit RecordedService(const std::string& db_path,
+                           const std::function<void(GameRecorderParams&)>& adjust = {}) {
     GameRecorderParams params;
     params.store.database.path = db_path;
+    if (adjust) {
+      adjust(params);
+    }
     recorder_ = GameRecorder::open(params, 1'700'000'000'000'000'000, [this](store::GameId id) {
       std::lock_guard lock(mutex_);
       committed_.push_back(id);
@@ -259,6 +268,84 @@ TEST(GameRecorder, ADamagedFileIsMovedAsideWithOneLogLineAndTheGameStartsEmpty) 
   }
   EXPECT_EQ(aside, 1U);
   EXPECT_EQ(read_back(path).games.size(), 1U);
+}
+
+// Captures the default logger's lines for its lifetime.
+class LogCapture {
+ public:
+  LogCapture() : previous_(spdlog::default_logger()) {
+    spdlog::set_default_logger(
+        std::make_shared<spdlog::logger>("capture", std::make_shared<spdlog::sinks::ostream_sink_mt>(log_)));
+  }
+  ~LogCapture() { spdlog::set_default_logger(previous_); }
+  LogCapture(const LogCapture&) = delete;
+  LogCapture& operator=(const LogCapture&) = delete;
+  std::string text() const { return log_.str(); }
+  // The lines that contain `needle`.
+  std::vector<std::string> lines_with(const std::string& needle) const {
+    std::vector<std::string> out;
+    std::istringstream lines(log_.str());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find(needle) != std::string::npos) {
+        out.push_back(line);
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::ostringstream log_;
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+// Issue 19, case 12: the health line said "store: ok" while events_lost was 1.
+TEST(GameRecorder, TheHealthLineSaysDegradedOnceAnEventWasLost) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  store::IoVfs::fault().clear_faults();
+  RecordedService service(path, [](GameRecorderParams& p) {
+    p.store.database.vfs = store::IoVfs::fault().name();
+    p.store.commit_attempts = 1;
+    p.store.retry_backoff = std::chrono::milliseconds(1);
+  });
+  service.recorder_->start();
+  LogCapture log;
+  service.recorder_->log_health();
+  EXPECT_EQ(std::string(service.recorder_->health()), "ok");
+  store::FaultPlan failing;
+  failing.write = {0, 1'000'000, EIO};
+  store::IoVfs::fault().set_plan(failing);
+  ASSERT_TRUE(service.play_games(1));
+  for (int i = 0; i < 1000 && service.recorder_->store_counters().events_lost == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  store::IoVfs::fault().clear_faults();
+  ASSERT_GT(service.recorder_->store_counters().events_lost, 0U);
+  service.recorder_->log_health();
+  const std::vector<std::string> health = log.lines_with("games_started=");
+  ASSERT_EQ(health.size(), 2U) << log.text();
+  EXPECT_NE(health[0].find("store: ok "), std::string::npos) << health[0];
+  EXPECT_NE(health[1].find("store: degraded "), std::string::npos) << health[1];
+  EXPECT_EQ(health[1].find("events_lost=0 "), std::string::npos) << health[1];
+}
+
+// Issue 19, case 12: an existing file of 0 bytes (a failed copy, a truncation) was taken as a new
+// database without a word.
+TEST(GameRecorder, AnEmptyExistingFileIsTakenAsNewWithAWarning) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  std::ofstream(path, std::ios::binary).close();
+  ASSERT_EQ(fs::file_size(path), 0U);
+  LogCapture log;
+  {
+    RecordedService service(path);
+    EXPECT_TRUE(service.recorder_->enabled());
+    EXPECT_EQ(service.loaded_, 0U);
+  }
+  const std::vector<std::string> warnings = log.lines_with("exists but is empty");
+  ASSERT_EQ(warnings.size(), 1U) << log.text();
+  EXPECT_NE(warnings[0].find("[warning]"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find(path), std::string::npos) << warnings[0];
 }
 
 TEST(GameRecorder, RecordingAGameAllocatesNothing) {
