@@ -792,9 +792,21 @@ Status Database::exec(const char* sql, const char* what) {
   return rc == SQLITE_OK ? Status::ok() : error(what, rc);
 }
 
-Status Database::begin(const char* what) {
+Database::Transaction::Transaction(Database& db, const char* what) : db_(db) {
   IoVfs::clear_last_errno();
-  return exec("BEGIN IMMEDIATE", what);
+  begun_ = db_.exec("BEGIN IMMEDIATE", what);
+  open_ = begun_.is_ok();
+}
+
+Database::Transaction::~Transaction() {
+  if (open_) {
+    db_.rollback();
+  }
+}
+
+Status Database::Transaction::commit(const char* what) {
+  open_ = false;  // a failed COMMIT is rolled back by Database::commit
+  return db_.commit(what);
 }
 
 Status Database::commit(const char* what) {
@@ -885,21 +897,20 @@ Status Database::migrate(OpenReport& report) {
   if (version == kSchemaVersion) {
     return Status::ok();
   }
-  if (Status s = begin("begin migration"); !s.is_ok()) {
-    return s;
+  Transaction transaction(*this, "begin migration");
+  if (!transaction.begun().is_ok()) {
+    return transaction.begun();
   }
   for (auto v = version; v < kSchemaVersion; ++v) {
     if (Status s = exec(kMigrations[v], "migrate schema"); !s.is_ok()) {
-      rollback();
       return s;
     }
   }
   const std::string set_version = "PRAGMA user_version=" + std::to_string(kSchemaVersion);
   if (Status s = exec(set_version.c_str(), "set schema version"); !s.is_ok()) {
-    rollback();
     return s;
   }
-  return commit("commit migration");
+  return transaction.commit("commit migration");
 }
 
 Status Database::running_games(std::vector<GameId>& ids) {
@@ -930,8 +941,9 @@ Status Database::mark_games_abandoned(std::span<const GameId> ids, std::uint64_t
   if (running.empty()) {
     return Status::ok();
   }
-  if (Status s = begin("begin marking interrupted games"); !s.is_ok()) {
-    return s;
+  Transaction transaction(*this, "begin marking interrupted games");
+  if (!transaction.begun().is_ok()) {
+    return transaction.begun();
   }
   Statement st(db_, "UPDATE games SET result = ?, crc = ? WHERE id = ?");
   for (StoredGame g : running) {
@@ -940,13 +952,11 @@ Status Database::mark_games_abandoned(std::span<const GameId> ids, std::uint64_t
     st.bind(2, static_cast<std::int64_t>(crc_of(g)));
     st.bind(3, static_cast<std::int64_t>(g.id));
     if (const int rc = st.step(); rc != SQLITE_DONE) {
-      Status s = error("mark interrupted game abandoned", rc);
-      rollback();
-      return s;
+      return error("mark interrupted game abandoned", rc);
     }
     st.reset();
   }
-  if (Status s = commit("commit marking interrupted games"); !s.is_ok()) {
+  if (Status s = transaction.commit("commit marking interrupted games"); !s.is_ok()) {
     return s;
   }
   n = running.size();
@@ -1441,15 +1451,14 @@ int insert_path(sqlite3* db, GameId game, std::int64_t samples, std::span<const 
 }  // namespace
 
 Status Database::upsert_player(const PlayerRecord& player) {
-  if (Status s = begin("begin player"); !s.is_ok()) {
-    return s;
+  Transaction transaction(*this, "begin player");
+  if (!transaction.begun().is_ok()) {
+    return transaction.begun();
   }
   if (const int rc = insert_player(db_, player); rc != SQLITE_DONE) {
-    Status s = error("store player", rc);
-    rollback();
-    return s;
+    return error("store player", rc);
   }
-  return commit("commit player");
+  return transaction.commit("commit player");
 }
 
 Status Database::write_period(GameId game, const PsiSample* psi, std::span<const CaseUpdate> cases,
@@ -1505,23 +1514,21 @@ Status Database::commit_evaluation(GameId game, const PsiSample& psi, std::span<
   if (started != nullptr && started->id == 0) {
     return Status::error(StatusCode::kInvalid, "game id 0 is reserved");
   }
-  if (Status s = begin("begin evaluation"); !s.is_ok()) {
-    return s;
+  Transaction transaction(*this, "begin evaluation");
+  if (!transaction.begun().is_ok()) {
+    return transaction.begun();
   }
   if (started != nullptr) {
     StoredGame running = *started;
     running.result = GameResult::kRunning;
     if (const int rc = insert_game(db_, running); rc != SQLITE_DONE) {
-      Status s = error("store game start", rc);
-      rollback();
-      return s;
+      return error("store game start", rc);
     }
   }
   if (Status s = write_period(game, &psi, cases, removed); !s.is_ok()) {
-    rollback();
     return s;
   }
-  return commit("commit evaluation");
+  return transaction.commit("commit evaluation");
 }
 
 Status Database::commit_game_end(const StoredGame& game, std::span<const PathSample> path,
@@ -1532,33 +1539,30 @@ Status Database::commit_game_end(const StoredGame& game, std::span<const PathSam
   }
   std::vector<std::byte> blob;
   encode_path(path, blob);
-  if (Status s = begin("begin game end"); !s.is_ok()) {
-    return s;
+  Transaction transaction(*this, "begin game end");
+  if (!transaction.begun().is_ok()) {
+    return transaction.begun();
   }
   if (last_psi != nullptr) {
     if (Status s = write_period(game.id, last_psi, last_cases, removed); !s.is_ok()) {
-      rollback();
       return s;
     }
   }
   if (const int rc = insert_game(db_, game); rc != SQLITE_DONE) {
-    Status s = error("store game result", rc);
-    rollback();
-    return s;
+    return error("store game result", rc);
   }
   if (const int rc = insert_path(db_, game.id, static_cast<std::int64_t>(path.size()), blob);
       rc != SQLITE_DONE) {
-    Status s = error("store path", rc);
-    rollback();
-    return s;
+    return error("store path", rc);
   }
-  return commit("commit game end");
+  return transaction.commit("commit game end");
 }
 
 Status Database::copy_verified_rows_from(Database& source, std::uint64_t& rows) {
   rows = 0;
-  if (Status s = begin("begin salvage"); !s.is_ok()) {
-    return s;
+  Transaction transaction(*this, "begin salvage");
+  if (!transaction.begun().is_ok()) {
+    return transaction.begun();
   }
   std::vector<PathSample> decoded;
   std::vector<CaseUpdate> log_cases;
@@ -1610,12 +1614,11 @@ Status Database::copy_verified_rows_from(Database& source, std::uint64_t& rows) 
             salvage_table(source.db_, table, [&](const Statement& st) { return copy_row(table, st); });
         rc != SQLITE_OK) {
       Status s = error("salvage", rc);
-      rollback();
       rows = 0;
       return s;
     }
   }
-  return commit("commit salvage");
+  return transaction.commit("commit salvage");
 }
 
 Status Database::max_game_id(GameId& out) {

@@ -169,7 +169,24 @@ class Database {
   std::function<Status(const char*, int)> fail_with_sqlite_error();
   // for_each_game and for_each_game_of_player: `all` ignores `player`.
   Status games_where(bool all, cbr::PlayerId player, const std::function<void(const StoredGame&)>& visit);
-  Status begin(const char* what);
+  // A write transaction: BEGIN IMMEDIATE when constructed (begun() says whether it did), ROLLBACK when
+  // destroyed unless commit() was called. Every write goes through one, so that no early return can leave a
+  // transaction open.
+  class Transaction {
+   public:
+    Transaction(Database& db, const char* what);
+    ~Transaction();
+    Transaction(const Transaction&) = delete;
+    Transaction& operator=(const Transaction&) = delete;
+    const Status& begun() const { return begun_; }
+    // COMMIT; on failure the transaction is rolled back. Returns ok or the error.
+    Status commit(const char* what);
+
+   private:
+    Database& db_;
+    Status begun_;
+    bool open_ = false;
+  };
   Status commit(const char* what);
   void rollback();
   Status copy_verified_rows_from(Database& source, std::uint64_t& rows);
