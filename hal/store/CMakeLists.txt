@@ -7,6 +7,11 @@ add_library(robogame_store STATIC
   path_codec.cpp
   io_vfs.cpp
   database.cpp
+  database_schema.cpp
+  database_writes.cpp
+  database_case_log.cpp
+  database_check.cpp
+  database_reads.cpp
   store.cpp)
 target_link_libraries(robogame_store PUBLIC SQLite::SQLite3 spdlog::spdlog Threads::Threads
                       PRIVATE robogame_warnings)
