@@ -173,7 +173,6 @@ Status lock_writer(const std::string& path, int& fd) {
 
 void register_vfs() {
   IoVfs::counting();
-  IoVfs::fault();
 }
 
 Database::~Database() {

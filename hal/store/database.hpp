@@ -27,13 +27,14 @@ constexpr int kSchemaVersion = 2;
 // rename(2)-compatible hook: tests inject rename faults through it. Returns 0 or -1 with errno set.
 using RenameFunction = int (*)(const char* from, const char* to);
 
-// Registers the wrapping VFS instances (io_vfs.hpp) with SQLite, once; open() and open_read_only() call
+// Registers the counting VFS (io_vfs.hpp) with SQLite, once; open() and open_read_only() call
 // it. Returns nothing; never fails.
 void register_vfs();
 
 struct DatabaseParams {
   std::string path = "/var/lib/robogame/robogame.db";  // in the unit's StateDirectory; -wal beside it
-  // SQLite VFS name (io_vfs.hpp): "robogame-count", or "robogame-fault" in tests; both keep the WAL index
+  // SQLite VFS name (io_vfs.hpp): "robogame-count", or in tests "robogame-fault" (test/support/fault_vfs.hpp,
+  // which wraps it); both keep the WAL index
   // on tmpfs, which readers (open_read_only) share. "" = SQLite's own, with PATH-shm as the index: only for
   // a file that no other connection of this code has open (it would be refused: busy).
   std::string vfs = "robogame-count";

@@ -20,22 +20,10 @@
 
 namespace robogame::store {
 
-namespace {
-
-// What a write or truncate replaced, so a power cut can put it back.
-struct UndoEntry {
-  sqlite3_int64 offset = 0;
-  std::vector<unsigned char> old_bytes;  // the bytes that were below the old end of file
-  sqlite3_int64 old_size = 0;
-};
-
-}  // namespace
-
 struct IoVfs::State {
   sqlite3_vfs vfs{};
   sqlite3_vfs* root = nullptr;
   std::string name;
-  bool injects = false;
 
   std::atomic<std::uint64_t> writes{0};
   std::atomic<std::uint64_t> bytes_written{0};
@@ -44,16 +32,6 @@ struct IoVfs::State {
   std::atomic<std::uint64_t> blocks_dirtied{0};
   std::atomic<std::uint64_t> syncs{0};
   std::atomic<std::uint64_t> truncates{0};
-  std::atomic<std::uint64_t> faults_injected{0};
-
-  // Fault state (only used when `injects`), guarded by `mutex`.
-  std::mutex mutex;
-  FaultPlan plan;
-  std::uint64_t plan_writes = 0;
-  std::uint64_t plan_syncs = 0;
-  std::uint64_t plan_truncates = 0;
-  bool power_off = false;
-  std::map<std::string, std::vector<UndoEntry>> undo;  // by file path, entries since its last sync
 };
 
 namespace {
@@ -83,7 +61,7 @@ struct WalIndex {
 
 // What the wrapper keeps per open file beside SQLite's own state.
 struct FileExtra {
-  std::string path;  // empty for files without a name (temporary files): not tracked for power cuts
+  std::string path;  // empty for files without a name (temporary files)
   FileKind kind = FileKind::kOther;
   bool read_only = false;
   // Indices of the kernel-page-sized blocks written since the file's last xSync (clean before that).
@@ -100,32 +78,6 @@ struct IoFile {
 
 IoFile* as_io(sqlite3_file* f) {
   return reinterpret_cast<IoFile*>(f);
-}
-
-// Decides whether the next operation of one kind fails. Returns the errno to inject, or 0.
-int take_fault(const FaultSpec& spec, std::uint64_t& seen) {
-  const std::uint64_t index = seen++;
-  if (spec.count > 0 && index >= spec.after && index < spec.after + spec.count) {
-    return spec.error;
-  }
-  return 0;
-}
-
-// Under the state mutex: whether an operation of one kind fails now. A cut power fails everything with EIO;
-// an armed FaultSpec fails with its errno (ENOSPC as `enospc_code`, anything else as `io_code`). Returns
-// SQLITE_OK to go ahead, or the code to return with errno set.
-int injected_failure(IoVfs::State& s, const FaultSpec& spec, std::uint64_t& seen, int io_code,
-                     int enospc_code) {
-  if (s.power_off) {
-    errno = EIO;
-    return failed(io_code);
-  }
-  if (const int error = take_fault(spec, seen); error != 0) {
-    s.faults_injected.fetch_add(1, std::memory_order_relaxed);
-    errno = error;
-    return failed(error == ENOSPC ? enospc_code : io_code);
-  }
-  return SQLITE_OK;
 }
 
 // Counts the blocks of [offset, offset + amount) that were clean, as the kernel's write_bytes would
@@ -146,47 +98,6 @@ void note_dirty(IoFile& f, sqlite3_int64 offset, int amount) {
   }
 }
 
-// Puts every tracked file back to its content at its last sync. Called with the state mutex held.
-void cut_power(IoVfs::State& s) {
-  s.power_off = true;
-  for (auto& [path, entries] : s.undo) {
-    if (entries.empty()) {
-      continue;
-    }
-    const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-    if (fd < 0) {
-      continue;  // deleted since: nothing to put back
-    }
-    for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
-      if (!it->old_bytes.empty()) {
-        [[maybe_unused]] const ssize_t n =
-            ::pwrite(fd, it->old_bytes.data(), it->old_bytes.size(), static_cast<off_t>(it->offset));
-      }
-      [[maybe_unused]] const int rc = ::ftruncate(fd, static_cast<off_t>(it->old_size));
-    }
-    ::fsync(fd);
-    ::close(fd);
-    entries.clear();
-  }
-}
-
-// Records what [offset, offset + amount) currently holds before it is overwritten or truncated away.
-void record_undo(IoFile& f, sqlite3_int64 offset, sqlite3_int64 amount) {
-  sqlite3_int64 size = 0;
-  if (f.real->pMethods->xFileSize(f.real, &size) != SQLITE_OK) {
-    size = 0;
-  }
-  UndoEntry entry;
-  entry.offset = offset;
-  entry.old_size = size;
-  const sqlite3_int64 end = std::min(offset + amount, size);
-  if (end > offset) {
-    entry.old_bytes.resize(static_cast<std::size_t>(end - offset));
-    f.real->pMethods->xRead(f.real, entry.old_bytes.data(), static_cast<int>(end - offset), offset);
-  }
-  f.state->undo[f.extra->path].push_back(std::move(entry));
-}
-
 void close_index(WalIndex& index, bool remove);
 
 int io_close(sqlite3_file* file) {
@@ -202,13 +113,6 @@ int io_close(sqlite3_file* file) {
 
 int io_read(sqlite3_file* file, void* buffer, int amount, sqlite3_int64 offset) {
   IoFile* f = as_io(file);
-  if (f->state->injects) {
-    std::lock_guard lock(f->state->mutex);
-    if (f->state->power_off) {
-      errno = EIO;
-      return failed(SQLITE_IOERR_READ);
-    }
-  }
   const int rc = f->real->pMethods->xRead(f->real, buffer, amount, offset);
   return rc == SQLITE_IOERR_SHORT_READ ? rc : failed(rc);
 }
@@ -216,20 +120,6 @@ int io_read(sqlite3_file* file, void* buffer, int amount, sqlite3_int64 offset) 
 int io_write(sqlite3_file* file, const void* data, int amount, sqlite3_int64 offset) {
   IoFile* f = as_io(file);
   IoVfs::State& s = *f->state;
-  if (s.injects) {
-    std::lock_guard lock(s.mutex);
-    if (!s.power_off && s.plan.power_cut_after_writes > 0 && s.plan_writes >= s.plan.power_cut_after_writes) {
-      s.faults_injected.fetch_add(1, std::memory_order_relaxed);
-      cut_power(s);  // this write and every later operation fail below
-    }
-    if (const int rc = injected_failure(s, s.plan.write, s.plan_writes, SQLITE_IOERR_WRITE, SQLITE_FULL);
-        rc != SQLITE_OK) {
-      return rc;
-    }
-    if (s.plan.power_cut_after_writes > 0 && !f->extra->path.empty()) {
-      record_undo(*f, offset, amount);
-    }
-  }
   const int rc = f->real->pMethods->xWrite(f->real, data, amount, offset);
   if (rc == SQLITE_OK) {
     const auto bytes = static_cast<std::uint64_t>(amount);
@@ -248,20 +138,6 @@ int io_write(sqlite3_file* file, const void* data, int amount, sqlite3_int64 off
 int io_truncate(sqlite3_file* file, sqlite3_int64 size) {
   IoFile* f = as_io(file);
   IoVfs::State& s = *f->state;
-  if (s.injects) {
-    std::lock_guard lock(s.mutex);
-    if (const int rc = injected_failure(s, s.plan.truncate, s.plan_truncates, SQLITE_IOERR_TRUNCATE,
-                                        SQLITE_IOERR_TRUNCATE);
-        rc != SQLITE_OK) {
-      return rc;
-    }
-    if (s.plan.power_cut_after_writes > 0 && !f->extra->path.empty()) {
-      sqlite3_int64 old_size = 0;
-      if (f->real->pMethods->xFileSize(f->real, &old_size) == SQLITE_OK && old_size > size) {
-        record_undo(*f, size, old_size - size);
-      }
-    }
-  }
   s.truncates.fetch_add(1, std::memory_order_relaxed);
   return failed(f->real->pMethods->xTruncate(f->real, size));
 }
@@ -269,21 +145,10 @@ int io_truncate(sqlite3_file* file, sqlite3_int64 size) {
 int io_sync(sqlite3_file* file, int flags) {
   IoFile* f = as_io(file);
   IoVfs::State& s = *f->state;
-  std::unique_lock<std::mutex> lock;
-  if (s.injects) {
-    lock = std::unique_lock(s.mutex);
-    if (const int rc = injected_failure(s, s.plan.sync, s.plan_syncs, SQLITE_IOERR_FSYNC, SQLITE_IOERR_FSYNC);
-        rc != SQLITE_OK) {
-      return rc;
-    }
-  }
   const int rc = f->real->pMethods->xSync(f->real, flags);
   s.syncs.fetch_add(1, std::memory_order_relaxed);
   if (rc == SQLITE_OK) {
     f->extra->dirty_blocks.clear();  // written back: the next write dirties them again
-    if (s.injects && !f->extra->path.empty()) {
-      s.undo[f->extra->path].clear();  // durable from here on
-    }
   }
   return failed(rc);
 }
@@ -546,13 +411,6 @@ int vfs_open(sqlite3_vfs* vfs, const char* name, sqlite3_file* file, int flags, 
   f->state = s;
   f->real = reinterpret_cast<sqlite3_file*>(f + 1);
   f->extra = nullptr;
-  if (s->injects) {
-    std::lock_guard lock(s->mutex);
-    if (s->power_off) {
-      errno = EIO;
-      return SQLITE_CANTOPEN;
-    }
-  }
   const int rc = s->root->xOpen(s->root, name, f->real, flags, out_flags);
   if (rc != SQLITE_OK) {
     return rc;
@@ -578,14 +436,6 @@ int vfs_open(sqlite3_vfs* vfs, const char* name, sqlite3_file* file, int flags, 
 
 int vfs_delete(sqlite3_vfs* vfs, const char* name, int sync_dir) {
   IoVfs::State* s = state_of(vfs);
-  if (s->injects) {
-    std::lock_guard lock(s->mutex);
-    if (s->power_off) {
-      errno = EIO;
-      return SQLITE_IOERR_DELETE;
-    }
-    s->undo.erase(name);
-  }
   return s->root->xDelete(s->root, name, sync_dir);
 }
 
@@ -624,14 +474,13 @@ int vfs_current_time_int64(sqlite3_vfs* vfs, sqlite3_int64* out) {
   return state_of(vfs)->root->xCurrentTimeInt64(state_of(vfs)->root, out);
 }
 
-IoVfs::State* make_state(const char* name, bool injects) {
+IoVfs::State* make_state(const char* name) {
   auto* s = new IoVfs::State();  // lives for the process: SQLite keeps a pointer to it
   s->root = sqlite3_vfs_find(nullptr);
   if (s->root == nullptr) {
     std::abort();
   }
   s->name = name;
-  s->injects = injects;
   sqlite3_vfs& v = s->vfs;
   v.iVersion = 2;
   v.szOsFile = static_cast<int>(sizeof(IoFile)) + s->root->szOsFile;
@@ -658,12 +507,7 @@ IoVfs::State* make_state(const char* name, bool injects) {
 }  // namespace
 
 IoVfs& IoVfs::counting() {
-  static IoVfs instance(make_state("robogame-count", false));
-  return instance;
-}
-
-IoVfs& IoVfs::fault() {
-  static IoVfs instance(make_state("robogame-fault", true));
+  static IoVfs instance(make_state("robogame-count"));
   return instance;
 }
 
@@ -695,6 +539,10 @@ void IoVfs::clear_last_errno() {
   t_last_errno = 0;
 }
 
+void IoVfs::note_errno(int error) {
+  t_last_errno = error;
+}
+
 const char* IoVfs::name() const {
   return state_->name.c_str();
 }
@@ -708,7 +556,6 @@ IoCounters IoVfs::counters() const {
   c.blocks_dirtied = state_->blocks_dirtied.load(std::memory_order_relaxed);
   c.syncs = state_->syncs.load(std::memory_order_relaxed);
   c.truncates = state_->truncates.load(std::memory_order_relaxed);
-  c.faults_injected = state_->faults_injected.load(std::memory_order_relaxed);
   return c;
 }
 
@@ -720,22 +567,6 @@ void IoVfs::reset_counters() {
   state_->blocks_dirtied = 0;
   state_->syncs = 0;
   state_->truncates = 0;
-  state_->faults_injected = 0;
-}
-
-void IoVfs::set_plan(const FaultPlan& plan) {
-  std::lock_guard lock(state_->mutex);
-  state_->plan = plan;
-  state_->plan_writes = 0;
-  state_->plan_syncs = 0;
-  state_->plan_truncates = 0;
-  state_->power_off = false;
-  state_->undo.clear();
-}
-
-bool IoVfs::power_was_cut() const {
-  std::lock_guard lock(state_->mutex);
-  return state_->power_off;
 }
 
 }  // namespace robogame::store

@@ -1,17 +1,13 @@
 #pragma once
-// A SQLite VFS that wraps the platform's default one, counting what reaches the file system and, in its
-// fault-injecting instance, failing operations on request.
+// A SQLite VFS that wraps the platform's default one, counting what reaches the file system.
 //
-// Two instances are registered on first use: "robogame-count" (pass-through with counters; the store uses it
-// by default so bytes written per game can be reported in production) and "robogame-fault" (the same plus
-// the knobs of FaultPlan; only tests arm it). Power cut emulation: after N writes, every file is put back to
-// the content it had at its last successful xSync (everything not synced is dropped) and every later
-// operation fails, as if the power had gone and the process were still trying. Directory entries are not
-// modelled: a created or deleted file stays created or deleted.
+// Registered on first use as "robogame-count" (pass-through with counters; the store uses it by default so
+// bytes written per game can be reported in production). The tests' fault and power-cut VFS
+// (test/support/fault_vfs.hpp) wraps this one; none of that machinery is in production code.
 //
-// Both instances keep SQLite's WAL index (normally PATH-shm, memory-mapped beside the database, whose
+// It keeps SQLite's WAL index (normally PATH-shm, memory-mapped beside the database, whose
 // dirty pages the kernel writes back to the flash after each commit) in a file on tmpfs instead:
-// wal_index_path(). Every process that opens the database through either instance (the service,
+// wal_index_path(). Every process that opens the database through it (the service,
 // robogame-tool) derives the same name and shares the index, with SQLite's locking protocol on it. PATH-shm
 // itself stays empty; it is only locked, so that a program using SQLite's own VFS cannot write the file
 // behind that index (docs/storage.md, "The WAL index on tmpfs").
@@ -40,23 +36,6 @@ struct IoCounters {
   std::uint64_t blocks_dirtied = 0;
   std::uint64_t syncs = 0;
   std::uint64_t truncates = 0;
-  std::uint64_t faults_injected = 0;
-};
-
-// One kind of failure: after `after` successful operations of that kind (counted since set_plan), the next
-// `count` operations fail with `error` (EIO, ENOSPC, ...). count == 0 disables the fault.
-struct FaultSpec {
-  std::uint64_t after = 0;
-  std::uint64_t count = 0;
-  int error = 0;
-};
-
-struct FaultPlan {
-  FaultSpec write;
-  FaultSpec sync;
-  FaultSpec truncate;
-  // When > 0: the write after this many writes cuts the power (see above). 0 = never.
-  std::uint64_t power_cut_after_writes = 0;
 };
 
 class IoVfs {
@@ -64,8 +43,6 @@ class IoVfs {
   // The pass-through instance. Registered with SQLite on first call. Never fails (aborts only if SQLite
   // has no default VFS, which a working SQLite build always has).
   static IoVfs& counting();
-  // The fault-injecting instance, for tests. Same contract as counting().
-  static IoVfs& fault();
 
   // Name to pass to sqlite3_open_v2. Never null.
   const char* name() const;
@@ -73,22 +50,18 @@ class IoVfs {
   IoCounters counters() const;
   void reset_counters();
 
-  // Arms `plan`, resetting the operation counts the plan is measured against and restoring power.
-  void set_plan(const FaultPlan& plan);
-  // Disarms every fault and restores power (files stay as the cut left them).
-  void clear_faults() { set_plan(FaultPlan{}); }
-  // Returns true once an armed power cut has happened (until the next set_plan).
-  bool power_was_cut() const;
-
   // The WAL index of the database at `database_path`: kWalIndexDirectory/NAME-HASH-shm, NAME the file's
   // name, HASH a 64-bit FNV-1a of its absolute path (symbolic links resolved, as SQLite names it). Returns
   // the path; never fails.
   static std::string wal_index_path(const std::string& database_path);
 
-  // errno of the last failed file operation on the calling thread through either instance (injected or
-  // real), 0 when none since clear_last_errno(). SQLite itself keeps it only for some error codes.
+  // errno of the last failed file operation on the calling thread through this VFS (or noted by a VFS
+  // that wraps it), 0 when none since clear_last_errno(). SQLite itself keeps it only for some codes.
   static int last_errno();
   static void clear_last_errno();
+  // Records `error` as the calling thread's last_errno(): for a VFS that wraps this one and fails an
+  // operation itself (the tests' fault VFS). Never fails.
+  static void note_errno(int error);
 
   struct State;  // implementation detail, shared with the C callbacks
 

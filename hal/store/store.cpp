@@ -210,10 +210,9 @@ StoreCounters Store::counters() const {
   c.path_samples_dropped = path_samples_dropped_.load(std::memory_order_relaxed);
   c.cases_dropped = cases_dropped_.load(std::memory_order_relaxed);
   const std::string& vfs = params_.database.vfs;
-  if (vfs == IoVfs::counting().name()) {
+  if (!vfs.empty()) {
+    // Every VFS of ours ends in the counting one (the tests' fault VFS wraps it).
     c.bytes_written = IoVfs::counting().counters().bytes_written;
-  } else if (vfs == IoVfs::fault().name()) {
-    c.bytes_written = IoVfs::fault().counters().bytes_written;
   }
   c.disabled = disabled_;
   return c;

@@ -2,4 +2,8 @@
 add_library(robogame_alloc_counter STATIC alloc_counter.cpp)
 target_link_libraries(robogame_alloc_counter PRIVATE robogame_warnings)
 
+# The store tests' fault and power-cut VFS (wraps hal/store's counting VFS).
+add_library(robogame_fault_vfs STATIC fault_vfs.cpp)
+target_link_libraries(robogame_fault_vfs PUBLIC robogame_store PRIVATE robogame_warnings)
+
 robogame_add_test(alloc_counter_test SOURCES alloc_counter_test.cpp LIBS robogame_alloc_counter)

@@ -28,6 +28,7 @@
 #include "hal/store/database.hpp"
 #include "hal/store/io_vfs.hpp"
 #include "test/support/alloc_counter.hpp"
+#include "test/support/fault_vfs.hpp"
 
 namespace robogame::app {
 namespace {
@@ -302,9 +303,9 @@ class LogCapture {
 TEST(GameRecorder, TheHealthLineSaysDegradedOnceAnEventWasLost) {
   TempDir dir;
   const std::string path = dir.file("robogame.db");
-  store::IoVfs::fault().clear_faults();
+  store::testing::FaultVfs::instance().clear_faults();
   RecordedService service(path, [](GameRecorderParams& p) {
-    p.store.database.vfs = store::IoVfs::fault().name();
+    p.store.database.vfs = store::testing::FaultVfs::instance().name();
     p.store.commit_attempts = 1;
     p.store.retry_backoff = std::chrono::milliseconds(1);
   });
@@ -312,14 +313,14 @@ TEST(GameRecorder, TheHealthLineSaysDegradedOnceAnEventWasLost) {
   LogCapture log;
   service.recorder_->log_health();
   EXPECT_EQ(std::string(service.recorder_->health()), "ok");
-  store::FaultPlan failing;
+  store::testing::FaultPlan failing;
   failing.write = {0, 1'000'000, EIO};
-  store::IoVfs::fault().set_plan(failing);
+  store::testing::FaultVfs::instance().set_plan(failing);
   ASSERT_TRUE(service.play_games(1));
   for (int i = 0; i < 1000 && service.recorder_->store_counters().events_lost == 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  store::IoVfs::fault().clear_faults();
+  store::testing::FaultVfs::instance().clear_faults();
   ASSERT_GT(service.recorder_->store_counters().events_lost, 0U);
   service.recorder_->log_health();
   const std::vector<std::string> health = log.lines_with("games_started=");

@@ -18,12 +18,16 @@
 
 #include "hal/store/io_vfs.hpp"
 #include "hal/store/store.hpp"
+#include "test/support/fault_vfs.hpp"
 #include "test/unit/store/store_fixture.hpp"
 #include "test/unit/store/verify.hpp"
 
 namespace robogame::store {
 namespace {
 
+using testing::FaultPlan;
+using testing::FaultSpec;
+using testing::FaultVfs;
 using testing::GameShape;
 using testing::TempDir;
 
@@ -40,7 +44,7 @@ struct Acks {
 StoreParams fault_params(const std::string& path, Acks& acks) {
   StoreParams p;
   p.database.path = path;
-  p.database.vfs = IoVfs::fault().name();
+  p.database.vfs = FaultVfs::instance().name();
   p.retry_backoff = std::chrono::milliseconds(1);
   p.on_game_durable = [&acks](GameId id) {
     std::lock_guard lock(acks.mutex);
@@ -67,7 +71,7 @@ struct FaultCase {
 class InjectedFault : public ::testing::TestWithParam<FaultCase> {
  protected:
   void SetUp() override {
-    IoVfs::fault().clear_faults();
+    FaultVfs::instance().clear_faults();
     auto status = Status::ok();
     OpenReport report;
     store_ = Store::open(fault_params(path(), acks_), status, report);
@@ -76,7 +80,7 @@ class InjectedFault : public ::testing::TestWithParam<FaultCase> {
   }
   void TearDown() override {
     store_.reset();
-    IoVfs::fault().clear_faults();
+    FaultVfs::instance().clear_faults();
   }
   std::string path() const { return dir_.file("game.db"); }
   // Plays `games` small games and waits until the writer has handled them all.
@@ -102,11 +106,11 @@ FaultPlan plan_for(const FaultCase& c, std::uint64_t after, std::uint64_t count)
 // A single failed operation: the transaction is retried on a reopened connection and commits.
 TEST_P(InjectedFault, OneFailureIsRetriedAndReportedAndLosesNothing) {
   play(3);
-  const std::uint64_t injected_before = IoVfs::fault().counters().faults_injected;
-  IoVfs::fault().set_plan(plan_for(GetParam(), 3, 1));
+  const std::uint64_t injected_before = FaultVfs::instance().faults_injected();
+  FaultVfs::instance().set_plan(plan_for(GetParam(), 3, 1));
   play(3);
   const StoreCounters c = store_->counters();
-  EXPECT_EQ(IoVfs::fault().counters().faults_injected - injected_before, 1U);
+  EXPECT_EQ(FaultVfs::instance().faults_injected() - injected_before, 1U);
   EXPECT_EQ(c.commit_failures, 1U);
   EXPECT_EQ(c.events_lost, 0U);
   EXPECT_EQ(c.games_durable, 6U);
@@ -116,7 +120,7 @@ TEST_P(InjectedFault, OneFailureIsRetriedAndReportedAndLosesNothing) {
       << error;
   EXPECT_NE(error.find("errno " + std::to_string(GetParam().error)), std::string::npos) << error;
   store_.reset();
-  IoVfs::fault().clear_faults();
+  FaultVfs::instance().clear_faults();
   EXPECT_EQ(testing::expect_acknowledged_present(path(), acks_.snapshot()), 6U);
 }
 
@@ -126,12 +130,12 @@ TEST_P(InjectedFault, LastingFailureLosesOnlyUnacknowledgedEventsAndRecovers) {
   play(2);
   const std::set<GameId> before = acks_.snapshot();
   ASSERT_EQ(before.size(), 2U);
-  IoVfs::fault().set_plan(plan_for(GetParam(), 0, 1'000'000));
+  FaultVfs::instance().set_plan(plan_for(GetParam(), 0, 1'000'000));
   play(2);
   EXPECT_EQ(acks_.snapshot(), before);  // nothing acknowledged while the disk refuses
   EXPECT_GT(store_->counters().events_lost, 0U);
   EXPECT_FALSE(store_->last_error().empty());
-  IoVfs::fault().clear_faults();
+  FaultVfs::instance().clear_faults();
   play(2);
   EXPECT_EQ(acks_.snapshot().size(), 4U);
   store_.reset();
@@ -154,20 +158,20 @@ TEST(PowerCut, EveryAcknowledgedGameSurvivesACutAfterAnyNumberOfWrites) {
     Acks acks;
     FaultPlan plan;
     plan.power_cut_after_writes = n;
-    IoVfs::fault().set_plan(plan);
+    FaultVfs::instance().set_plan(plan);
     {
       auto status = Status::ok();
       OpenReport report;
       auto store = Store::open(fault_params(dir.file("game.db"), acks), status, report);
       store->start();
-      for (int i = 0; i < 20 && !IoVfs::fault().power_was_cut(); ++i) {  // until the cut, mostly
+      for (int i = 0; i < 20 && !FaultVfs::instance().power_was_cut(); ++i) {  // until the cut, mostly
         testing::play_game(*store, 2, small_game());
         store->wait_idle(std::chrono::seconds(30));
       }
       store->wait_idle(std::chrono::seconds(30));
     }
-    cuts += IoVfs::fault().power_was_cut() ? 1 : 0;
-    IoVfs::fault().clear_faults();
+    cuts += FaultVfs::instance().power_was_cut() ? 1 : 0;
+    FaultVfs::instance().clear_faults();
     const std::set<GameId> acked = acks.snapshot();
     acked_total += acked.size();
     SCOPED_TRACE("power cut after " + std::to_string(n) + " writes");
@@ -282,7 +286,7 @@ TEST(StartUp, AFullDiskAtStartKeepsTheFileAndItsCasesAndMarksTheGameLater) {
   Acks acks;
   FaultPlan full;
   full.write = {0, 1'000'000, ENOSPC};
-  IoVfs::fault().set_plan(full);
+  FaultVfs::instance().set_plan(full);
   Status status;
   OpenReport report;
   auto store = Store::open(fault_params(path, acks), status, report);
@@ -299,7 +303,7 @@ TEST(StartUp, AFullDiskAtStartKeepsTheFileAndItsCasesAndMarksTheGameLater) {
   EXPECT_EQ(store->reserve_game_id(), running + 1);
 
   // Space again: the next game is stored, and with it the interrupted one is marked abandoned.
-  IoVfs::fault().clear_faults();
+  FaultVfs::instance().clear_faults();
   store->start();
   const GameId next = testing::play_game(*store, 1, small_game());
   ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
