@@ -69,6 +69,7 @@ void load_gait(ConfigSection s, perception::GaitModelParams& out) {
       s.number("sigma_swing_acceleration", out.sigma_swing_acceleration, 0.0, 100.0);
   out.width_smoothing = s.number("width_smoothing", out.width_smoothing, 0.0, 1.0);
   out.min_pairs = count(s, "min_pairs", out.min_pairs, 1, 1000);
+  out.min_speed = s.number("min_speed", out.min_speed, 0.0, 5.0);
   out.sigma_measurement_single =
       s.number("sigma_measurement_single", out.sigma_measurement_single, 0.001, 2.0);
 }
