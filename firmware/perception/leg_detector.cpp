@@ -43,7 +43,7 @@ bool adjacent_beams(const ScanPoint& a, const ScanPoint& b, int max_gap) {
 }  // namespace
 
 std::size_t segment_points(std::span<const ScanPoint> points, const SegmentationParams& params,
-                           core::IFixedVector<Segment>& segments) {
+                           core::IFixedVector<Segment>& segments, std::size_t beam_count) {
   segments.clear();
   if (points.empty()) {
     return 0;
@@ -59,6 +59,11 @@ std::size_t segment_points(std::span<const ScanPoint> points, const Segmentation
     }
     if (last + 1 < points.size() && adjacent_beams(points[last], points[last + 1], params.max_gap_beams)) {
       s.occluded_after = points[last + 1].range < points[last].range;
+    }
+    if (beam_count > 0) {
+      const auto edge = static_cast<std::size_t>(params.max_gap_beams);
+      s.occluded_before = s.occluded_before || points[start].beam <= edge;
+      s.occluded_after = s.occluded_after || points[last].beam + edge + 1 >= beam_count;
     }
     if (!segments.push_back(s)) {
       ++dropped;

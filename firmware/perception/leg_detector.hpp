@@ -66,9 +66,11 @@ double jump_threshold(const SegmentationParams& params, double range);
 
 // Splits the points into segments where consecutive returns are farther apart than the jump threshold or
 // separated by more than max_gap_beams beams without a return. Returns the number of segments that did not
-// fit into `segments` (dropped; the rest is valid).
+// fit into `segments` (dropped; the rest is valid). With the scan's `beam_count`, a segment that reaches
+// within max_gap_beams of the scan's first or last beam counts as occluded on that side: it may go on
+// beyond the field of view (a wall cut by the edge of a narrow view looked like a leg there); 0 = unknown.
 std::size_t segment_points(std::span<const ScanPoint> points, const SegmentationParams& params,
-                           core::IFixedVector<Segment>& segments);
+                           core::IFixedVector<Segment>& segments, std::size_t beam_count = 0);
 
 // Inscribed angles L-P-R over the interior points of [first, last], the ends L and R being the first and
 // last point (or the second and second-to-last when the run has more than drop_ends_above points).

@@ -181,7 +181,7 @@ ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2
     points_odom_[i] = {laser_pose_.position.x + c * p.x - s * p.y,
                        laser_pose_.position.y + s * p.x + c * p.y};
   }
-  counters_.segments_dropped += segment_points(points_.span(), params_.segmentation, segments_);
+  counters_.segments_dropped += segment_points(points_.span(), params_.segmentation, segments_, scan.count);
   counters_.legs_dropped += detect_legs(points_.span(), segments_.span(), params_.legs,
                                         params_.segmentation.max_gap_beams, params_.leg_model, legs_);
 

@@ -38,6 +38,39 @@ void detect(const sim::Scene& scene, Detection& d, const Params& params = {}) {
             0U);
 }
 
+TEST(Segmentation, ASegmentCutByTheEdgeOfTheViewCountsAsOccludedThere) {
+  // A narrow view (+-0.6 rad, 196 beams): a wall piece at 2 m seen in its first 5 beams, a leg-sized arc in
+  // the middle and another wall piece in the last 4 beams. The edge pieces may go on beyond the view.
+  core::LaserScan scan;
+  scan.count = 196;
+  scan.angle_min = -0.6;
+  scan.angle_increment = 1.2 / 195.0;
+  scan.range_min = 0.02F;
+  scan.range_max = 5.6F;
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    scan.ranges[i] = (i < 5 || i >= 192) ? 2.0F : (i >= 95 && i <= 105 ? 1.0F : 0.0F);
+  }
+  BeamTrigTable trig;
+  ASSERT_TRUE(trig.prepare(scan));
+  const Params params;
+  core::FixedVector<ScanPoint, core::kMaxBeams> points;
+  core::FixedVector<Segment, kMaxSegments> segments;
+  extract_points(scan, trig, params.segmentation, points);
+  ASSERT_EQ(segment_points(points.span(), params.segmentation, segments), 0U);
+  ASSERT_EQ(segments.size(), 3U);
+  EXPECT_FALSE(segments[0].occluded_before);  // without the beam count nothing is known of the edge
+  EXPECT_FALSE(segments[2].occluded_after);
+
+  ASSERT_EQ(segment_points(points.span(), params.segmentation, segments, scan.count), 0U);
+  ASSERT_EQ(segments.size(), 3U);
+  EXPECT_TRUE(segments[0].occluded_before);
+  EXPECT_FALSE(segments[0].occluded_after);
+  EXPECT_FALSE(segments[1].occluded_before);  // the middle one is free on both sides
+  EXPECT_FALSE(segments[1].occluded_after);
+  EXPECT_FALSE(segments[2].occluded_before);
+  EXPECT_TRUE(segments[2].occluded_after);
+}
+
 TEST(InscribedAngles, ArcOfACircleHasAConstantAngleAndALineHasPi) {
   // Points on a half circle: every inscribed angle over the diameter is 90 degrees.
   core::FixedVector<ScanPoint, 32> arc;
