@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 #include "app/robogame-sim/world/gait.hpp"
 #include "app/robogame-sim/world/laser_model.hpp"
@@ -36,6 +39,30 @@ void detect(const sim::Scene& scene, Detection& d, const Params& params = {}) {
   EXPECT_EQ(detect_legs(d.points.span(), d.segments.span(), params.legs, params.segmentation.max_gap_beams,
                         nullptr, d.legs),
             0U);
+}
+
+TEST(Points, ARangeOfExactlyRangeMaxIsNoReturn) {
+  // Outdoors, some drivers write range_max for a beam that saw nothing: such beams must not become a row
+  // of points. Just below range_max is a return; below range_min, inf and NaN are none.
+  core::LaserScan scan;
+  scan.count = 6;
+  scan.angle_min = -0.1;
+  scan.angle_increment = 0.04;
+  scan.range_min = 0.02F;
+  scan.range_max = 5.6F;
+  const float ranges[] = {5.6F,
+                          5.59F,
+                          0.01F,
+                          1.0F,
+                          std::numeric_limits<float>::infinity(),
+                          std::numeric_limits<float>::quiet_NaN()};
+  std::copy(std::begin(ranges), std::end(ranges), scan.ranges.begin());
+  BeamTrigTable trig;
+  ASSERT_TRUE(trig.prepare(scan));
+  core::FixedVector<ScanPoint, core::kMaxBeams> points;
+  ASSERT_EQ(extract_points(scan, trig, SegmentationParams{}, points), 2U);
+  EXPECT_EQ(points[0].beam, 1U);
+  EXPECT_EQ(points[1].beam, 3U);
 }
 
 TEST(Segmentation, ASegmentCutByTheEdgeOfTheViewCountsAsOccludedThere) {
