@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <utility>
@@ -479,6 +481,90 @@ TEST(TrackerSim, FigureEightAtOneMetrePerSecondWithOcclusions) {
   shipped.leg_model = &leg_model::builtin_leg_model();
   figure_eight(shipped, "shipped classifier");
   figure_eight(Params{}, "hand-written legs");
+}
+
+// The shape of an outdoor following run: a robot follows one person at about 1 m with a narrow view
+// (+-0.6 rad, 196 URG-04LX beams), no odometry, nothing else in front of it but a far wall now and then.
+// The person walks a rounded square at 1 m/s (with a stop), so the laser frame moves and turns under the
+// tracker; it must find them by the evidence of their legs and keep one id.
+TEST(TrackerSim, AFollowedPersonIsKeptInANarrowViewWithoutOdometry) {
+  Params params;
+  params.leg_model = &leg_model::builtin_leg_model();
+  auto tracker = std::make_unique<PersonTracker>(params);
+  sim::LaserParams laser;
+  laser.steps = 196;
+  laser.angle_min = -0.6;
+  laser.sigma_near = 0.01;
+  laser.sigma_relative = 0.0;
+  laser.dropout = 0.02;
+  sim::LaserModel caster(laser, 11);
+  // A rounded square of 3 m sides in a 10 m x 8 m room, walked by arc length at 1 m/s, standing 2 s at 8 s.
+  std::vector<double> arc_s;
+  std::vector<core::Vec2> arc_p;
+  double length = 0.0;
+  core::Vec2 prev;
+  for (int i = 0; i <= 4000; ++i) {
+    const double u = core::kTwoPi * i / 4000.0;
+    const double c = std::cos(u);
+    const double sn = std::sin(u);
+    // A superellipse |x|^4 + |y|^4 = 1: straight sides joined by turns of about 0.5 m radius.
+    const core::Vec2 p{3.0 + 1.5 * std::copysign(std::sqrt(std::abs(c)), c),
+                       1.5 * std::copysign(std::sqrt(std::abs(sn)), sn)};
+    if (i > 0) {
+      length += core::distance(p, prev);
+    }
+    prev = p;
+    arc_s.push_back(length);
+    arc_p.push_back(p);
+  }
+  const auto at_arc = [&](double s_along) {
+    const double wrapped = std::fmod(std::max(s_along, 0.0), length);
+    const auto it = std::lower_bound(arc_s.begin(), arc_s.end(), wrapped);
+    return arc_p[std::min<std::size_t>(static_cast<std::size_t>(it - arc_s.begin()), arc_p.size() - 1)];
+  };
+  const auto walked = [](double t) { return t < 8.0 ? t : (t < 10.0 ? 8.0 : t - 2.0); };
+  sim::WalkingPerson body;
+  auto scan = std::make_unique<core::LaserScan>();
+  int scored = 0;
+  int matched = 0;
+  int others = 0;
+  int switches = 0;
+  std::uint32_t id = 0;
+  for (double t = 0.0; t < 30.0; t += kScanPeriod) {
+    const double s_along = walked(t) + 1.0;  // the robot starts 1 m behind on the path
+    const core::Vec2 person = at_arc(s_along);
+    const core::Vec2 ahead = at_arc(s_along + 0.05) - at_arc(s_along - 0.05);
+    const bool standing = t >= 8.0 && t < 10.0;
+    body.set_state(person, ahead.angle(), standing ? 0.0 : 1.0);
+    const core::Vec2 robot = at_arc(s_along - 1.0);
+    const core::Pose2 laser_pose{robot.x, robot.y, (person - robot).angle()};
+    sim::Scene scene;
+    add_room(scene);
+    body.add_to(scene);
+    caster.scan_from(laser_pose, scene.segments, scene.circles,
+                     core::time_from_ns(static_cast<std::int64_t>(1e9 + t * 1e9)), *scan);
+    ASSERT_EQ(tracker->process(*scan, core::Pose2{}), ScanStatus::kOk);  // no odometry: the laser frame
+    if (t < 1.5) {
+      continue;
+    }
+    ++scored;
+    const core::Vec2 truth = laser_pose.inverse_transform(person);
+    const PersonEstimate* e = nearest({tracker->people().begin(), tracker->people().end()}, truth, 0.3);
+    others += static_cast<int>(tracker->people().size()) - (e != nullptr ? 1 : 0);
+    if (e == nullptr) {
+      continue;
+    }
+    ++matched;
+    if (id != 0 && e->track_id != id) {
+      ++switches;
+    }
+    id = e->track_id;
+  }
+  std::printf("followed in a narrow view: %d of %d scans matched, %d switches, %d other people reported\n",
+              matched, scored, switches, others);
+  EXPECT_GE(matched, scored * 97 / 100);
+  EXPECT_EQ(switches, 0);
+  EXPECT_LE(others, scored / 20);
 }
 
 TEST(TrackerSim, ProcessingAScanAllocatesNothing) {
