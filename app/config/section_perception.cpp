@@ -70,6 +70,7 @@ void load_gait(ConfigSection s, perception::GaitModelParams& out) {
   out.width_smoothing = s.number("width_smoothing", out.width_smoothing, 0.0, 1.0);
   out.min_pairs = count(s, "min_pairs", out.min_pairs, 1, 1000);
   out.min_speed = s.number("min_speed", out.min_speed, 0.0, 5.0);
+  out.max_heading_change = s.number("max_heading_change", out.max_heading_change, 0.0, 3.15);
   out.sigma_measurement_single =
       s.number("sigma_measurement_single", out.sigma_measurement_single, 0.001, 2.0);
 }

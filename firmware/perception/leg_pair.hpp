@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "firmware/core/angles.hpp"
 #include "firmware/core/vec2.hpp"
 #include "firmware/perception/params.hpp"
 
@@ -74,6 +75,7 @@ class LegPairModel {
       half_width_ = std::clamp(half_width_, -p.max_half_width, p.max_half_width);
     }
     ++pairs_;
+    pair_heading_ = heading;
     return leg1_is_a;
   }
 
@@ -93,7 +95,12 @@ class LegPairModel {
   }
 
   // True once enough pairs have been seen for the offsets to mean something.
-  bool usable(const GaitModelParams& p) const { return pairs_ >= p.min_pairs; }
+  // Enough pairs seen, and the body has not turned by more than max_heading_change since the latest: the
+  // half width and which leg is A were learnt in a body frame that a turn on the spot has mirrored.
+  bool usable(const GaitModelParams& p, double heading) const {
+    return pairs_ >= p.min_pairs &&
+           std::abs(core::angle_difference(heading, pair_heading_)) <= p.max_heading_change;
+  }
   double swing() const { return x_(0); }
   double swing_variance() const { return P_(0, 0); }
   double half_width() const { return half_width_; }
@@ -105,6 +112,7 @@ class LegPairModel {
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();  // swing (m), swing rate (m/s)
   Eigen::Matrix2d P_ = Eigen::Matrix2d::Identity();
   double half_width_ = 0.0;
+  double pair_heading_ = 0.0;  // body heading at the latest pair
   int pairs_ = 0;
 };
 

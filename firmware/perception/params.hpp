@@ -97,12 +97,15 @@ struct GaitModelParams {
   double sigma_swing_acceleration = 3.0;  // m/s^2, how far the swing may depart from a harmonic motion
   double width_smoothing = 0.2;  // share of a new pair's lateral half distance taken into the estimate
   int min_pairs = 3;             // pairs seen before one leg is completed with the model
-  // m/s: slower, one seen leg is not completed with the model. Someone turning round on the spot (the
-  // followed person setting off away from the robot) shows one leg hiding the other while the held heading
-  // is half a turn off, and the model put the centre beside the person: the track lost them (synthetic
-  // following, seeds 2 and 3: 3 identity switches each with 0, 1 and 2 with 0.4). 0.5 was better still on
-  // seed 3 (1) but brought a ghost into the corridor recording with the hand-written legs (3.8 % of scans).
-  double min_speed = 0.4;
+  // rad: once the body has turned more than this since the latest pair, one seen leg is not completed
+  // with the model until the next pair. Someone turning round on the spot (the followed person setting off
+  // away from the robot) shows one leg hiding the other, and the half width and leg identities learnt
+  // facing the other way put the centre 0.1-0.2 m beside them: the track lost them (synthetic following,
+  // seeds 2 and 3: 3 identity switches each without, 0 and 1 with it).
+  double max_heading_change = 1.57;
+  // m/s: slower tracks use the seen leg itself (0 = off). Tried against the same failure before the
+  // heading rule: 0.4 helped following less and put a track on a chair in lab seed 2 (65 false positives).
+  double min_speed = 0.0;
   // m, sigma of the centre from one leg and the model (the swing's own variance is added to it).
   double sigma_measurement_single = 0.05;
 

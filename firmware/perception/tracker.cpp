@@ -337,7 +337,7 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
       // it is not clear which leg was seen, the leg itself with the larger single-leg sigma.
       const core::Vec2 leg = legs_odom_[static_cast<std::size_t>(got[0])];
       core::Vec2 centre;
-      if (gp.enabled && t.leg_pair.usable(gp) && t.filter.velocity().norm() >= gp.min_speed &&
+      if (gp.enabled && t.leg_pair.usable(gp, heading) && t.filter.velocity().norm() >= gp.min_speed &&
           t.leg_pair.centre_from_leg(leg, predicted, heading, gp.identity_margin, centre)) {
         const double sigma = std::sqrt(gp.sigma_measurement_single * gp.sigma_measurement_single +
                                        t.leg_pair.swing_variance());

@@ -243,7 +243,8 @@ TEST(LegPair, OneLegAndThePredictedOtherGiveTheCentre) {
       (void)model.update_pair(legs[0].centre, legs[1].centre, 0.0, p);
       continue;
     }
-    ASSERT_TRUE(model.usable(p));
+    ASSERT_TRUE(model.usable(p, 0.0));
+    ASSERT_FALSE(model.usable(p, core::kPi));  // turned round since the latest pair: not usable
     // Only the right leg is seen from now on; the prediction of the centre is the truth plus 0.05 m.
     core::Vec2 centre;
     if (model.centre_from_leg(legs[1].centre, body.position + core::Vec2{0.05, 0.0}, 0.0, 0.5, centre)) {
