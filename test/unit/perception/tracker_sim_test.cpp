@@ -549,8 +549,9 @@ TEST(TrackerSim, AFollowedPersonIsKeptInANarrowViewWithoutOdometry) {
     }
     ++scored;
     const core::Vec2 truth = laser_pose.inverse_transform(person);
-    const PersonEstimate* e = nearest({tracker->people().begin(), tracker->people().end()}, truth, 0.3);
-    others += static_cast<int>(tracker->people().size()) - (e != nullptr ? 1 : 0);
+    const std::vector<PersonEstimate> people(tracker->people().begin(), tracker->people().end());
+    const PersonEstimate* e = nearest(people, truth, 0.3);
+    others += static_cast<int>(people.size()) - (e != nullptr ? 1 : 0);
     if (e == nullptr) {
       continue;
     }
