@@ -13,8 +13,9 @@ std::size_t extract_points(const core::LaserScan& scan, const BeamTrigTable& tri
   const double max_range = std::min(static_cast<double>(scan.range_max), params.max_range);
   for (std::size_t i = 0; i < scan.count; ++i) {
     const float r = scan.ranges[i];
-    // NaN fails both comparisons; +inf fails the second.
-    if (!(r >= scan.range_min) || !(static_cast<double>(r) <= max_range)) {
+    // NaN fails every comparison; +inf fails the second. A range of exactly range_max is how some drivers
+    // write "no echo" (outdoors, open space): a row of them would be an arc of points that is not there.
+    if (!(r >= scan.range_min) || !(static_cast<double>(r) <= max_range) || !(r < scan.range_max)) {
       continue;
     }
     const double rd = r;
@@ -43,7 +44,7 @@ bool adjacent_beams(const ScanPoint& a, const ScanPoint& b, int max_gap) {
 }  // namespace
 
 std::size_t segment_points(std::span<const ScanPoint> points, const SegmentationParams& params,
-                           core::IFixedVector<Segment>& segments) {
+                           core::IFixedVector<Segment>& segments, std::size_t beam_count) {
   segments.clear();
   if (points.empty()) {
     return 0;
@@ -59,6 +60,11 @@ std::size_t segment_points(std::span<const ScanPoint> points, const Segmentation
     }
     if (last + 1 < points.size() && adjacent_beams(points[last], points[last + 1], params.max_gap_beams)) {
       s.occluded_after = points[last + 1].range < points[last].range;
+    }
+    if (beam_count > 0) {
+      const auto edge = static_cast<std::size_t>(params.max_gap_beams);
+      s.occluded_before = s.occluded_before || points[start].beam <= edge;
+      s.occluded_after = s.occluded_after || points[last].beam + edge + 1 >= beam_count;
     }
     if (!segments.push_back(s)) {
       ++dropped;

@@ -181,7 +181,7 @@ ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2
     points_odom_[i] = {laser_pose_.position.x + c * p.x - s * p.y,
                        laser_pose_.position.y + s * p.x + c * p.y};
   }
-  counters_.segments_dropped += segment_points(points_.span(), params_.segmentation, segments_);
+  counters_.segments_dropped += segment_points(points_.span(), params_.segmentation, segments_, scan.count);
   counters_.legs_dropped += detect_legs(points_.span(), segments_.span(), params_.legs,
                                         params_.segmentation.max_gap_beams, params_.leg_model, legs_);
 
@@ -337,7 +337,7 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
       // it is not clear which leg was seen, the leg itself with the larger single-leg sigma.
       const core::Vec2 leg = legs_odom_[static_cast<std::size_t>(got[0])];
       core::Vec2 centre;
-      if (gp.enabled && t.leg_pair.usable(gp) &&
+      if (gp.enabled && t.leg_pair.usable(gp, heading) && t.filter.velocity().norm() >= gp.min_speed &&
           t.leg_pair.centre_from_leg(leg, predicted, heading, gp.identity_margin, centre)) {
         const double sigma = std::sqrt(gp.sigma_measurement_single * gp.sigma_measurement_single +
                                        t.leg_pair.swing_variance());

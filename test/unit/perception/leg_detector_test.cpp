@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 #include "app/robogame-sim/world/gait.hpp"
 #include "app/robogame-sim/world/laser_model.hpp"
@@ -36,6 +39,63 @@ void detect(const sim::Scene& scene, Detection& d, const Params& params = {}) {
   EXPECT_EQ(detect_legs(d.points.span(), d.segments.span(), params.legs, params.segmentation.max_gap_beams,
                         nullptr, d.legs),
             0U);
+}
+
+TEST(Points, ARangeOfExactlyRangeMaxIsNoReturn) {
+  // Outdoors, some drivers write range_max for a beam that saw nothing: such beams must not become a row
+  // of points. Just below range_max is a return; below range_min, inf and NaN are none.
+  core::LaserScan scan;
+  scan.count = 6;
+  scan.angle_min = -0.1;
+  scan.angle_increment = 0.04;
+  scan.range_min = 0.02F;
+  scan.range_max = 5.6F;
+  const float ranges[] = {5.6F,
+                          5.59F,
+                          0.01F,
+                          1.0F,
+                          std::numeric_limits<float>::infinity(),
+                          std::numeric_limits<float>::quiet_NaN()};
+  std::copy(std::begin(ranges), std::end(ranges), scan.ranges.begin());
+  BeamTrigTable trig;
+  ASSERT_TRUE(trig.prepare(scan));
+  core::FixedVector<ScanPoint, core::kMaxBeams> points;
+  ASSERT_EQ(extract_points(scan, trig, SegmentationParams{}, points), 2U);
+  EXPECT_EQ(points[0].beam, 1U);
+  EXPECT_EQ(points[1].beam, 3U);
+}
+
+TEST(Segmentation, ASegmentCutByTheEdgeOfTheViewCountsAsOccludedThere) {
+  // A narrow view (+-0.6 rad, 196 beams): a wall piece at 2 m seen in its first 5 beams, a leg-sized arc in
+  // the middle and another wall piece in the last 4 beams. The edge pieces may go on beyond the view.
+  core::LaserScan scan;
+  scan.count = 196;
+  scan.angle_min = -0.6;
+  scan.angle_increment = 1.2 / 195.0;
+  scan.range_min = 0.02F;
+  scan.range_max = 5.6F;
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    scan.ranges[i] = (i < 5 || i >= 192) ? 2.0F : (i >= 95 && i <= 105 ? 1.0F : 0.0F);
+  }
+  BeamTrigTable trig;
+  ASSERT_TRUE(trig.prepare(scan));
+  const Params params;
+  core::FixedVector<ScanPoint, core::kMaxBeams> points;
+  core::FixedVector<Segment, kMaxSegments> segments;
+  extract_points(scan, trig, params.segmentation, points);
+  ASSERT_EQ(segment_points(points.span(), params.segmentation, segments), 0U);
+  ASSERT_EQ(segments.size(), 3U);
+  EXPECT_FALSE(segments[0].occluded_before);  // without the beam count nothing is known of the edge
+  EXPECT_FALSE(segments[2].occluded_after);
+
+  ASSERT_EQ(segment_points(points.span(), params.segmentation, segments, scan.count), 0U);
+  ASSERT_EQ(segments.size(), 3U);
+  EXPECT_TRUE(segments[0].occluded_before);
+  EXPECT_FALSE(segments[0].occluded_after);
+  EXPECT_FALSE(segments[1].occluded_before);  // the middle one is free on both sides
+  EXPECT_FALSE(segments[1].occluded_after);
+  EXPECT_FALSE(segments[2].occluded_before);
+  EXPECT_TRUE(segments[2].occluded_after);
 }
 
 TEST(InscribedAngles, ArcOfACircleHasAConstantAngleAndALineHasPi) {
@@ -183,7 +243,8 @@ TEST(LegPair, OneLegAndThePredictedOtherGiveTheCentre) {
       (void)model.update_pair(legs[0].centre, legs[1].centre, 0.0, p);
       continue;
     }
-    ASSERT_TRUE(model.usable(p));
+    ASSERT_TRUE(model.usable(p, 0.0));
+    ASSERT_FALSE(model.usable(p, core::kPi));  // turned round since the latest pair: not usable
     // Only the right leg is seen from now on; the prediction of the centre is the truth plus 0.05 m.
     core::Vec2 centre;
     if (model.centre_from_leg(legs[1].centre, body.position + core::Vec2{0.05, 0.0}, 0.0, 0.5, centre)) {
