@@ -2,10 +2,14 @@
 
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <sys/time.h>
+
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -16,7 +20,7 @@ namespace robogame::tool {
 namespace {
 
 constexpr const char* kDefaultSocket = "/run/robogame/control.sock";
-constexpr int kReplyTimeoutMs = 3000;
+constexpr std::chrono::milliseconds kReplyTimeout{3000};
 
 void usage(std::FILE* out) {
   std::fprintf(out,
@@ -63,13 +67,20 @@ int run_ctl(std::span<const std::string_view> args) {
     return 2;
   }
   std::memcpy(addr.sun_path, socket_path.c_str(), socket_path.size());
+  // One deadline for the whole exchange: connecting (a full backlog waits), sending and the reply.
+  const auto deadline = std::chrono::steady_clock::now() + kReplyTimeout;
   const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0 || connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+  if (fd < 0) {
+    std::fprintf(stderr, "ctl: socket: %s\n", std::strerror(errno));
+    return 1;
+  }
+  // A Unix socket's connect waits for room in the listen backlog for at most the send timeout.
+  const timeval connect_limit{kReplyTimeout.count() / 1000, (kReplyTimeout.count() % 1000) * 1000};
+  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &connect_limit, sizeof connect_limit);
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
     std::fprintf(stderr, "ctl: cannot reach the service at %s: %s\n", socket_path.c_str(),
-                 std::strerror(errno));
-    if (fd >= 0) {
-      close(fd);
-    }
+                 errno == EAGAIN ? "it accepts no connection (backlog full)" : std::strerror(errno));
+    close(fd);
     return 1;
   }
   request += '\n';
@@ -80,10 +91,25 @@ int run_ctl(std::span<const std::string_view> args) {
   }
   std::string reply;
   char buf[512];
-  for (;;) {
+  bool complete = false;
+  while (!complete) {
+    const auto left =
+        std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     pollfd pfd{fd, POLLIN, 0};
-    if (poll(&pfd, 1, kReplyTimeoutMs) <= 0) {
-      std::fprintf(stderr, "ctl: no reply from the service within %d ms\n", kReplyTimeoutMs);
+    if (left.count() <= 0 || poll(&pfd, 1, static_cast<int>(left.count())) <= 0) {
+      // Give up: shutting the connection down tells the service that this request is withdrawn (it runs no
+      // request whose client has closed). A reply already sent is still read, so a request that did run
+      // is reported as done, not as failed.
+      shutdown(fd, SHUT_RDWR);
+      ssize_t n = 0;
+      while ((n = recv(fd, buf, sizeof buf, MSG_DONTWAIT)) > 0) {
+        reply.append(buf, static_cast<std::size_t>(n));
+      }
+      if (reply.find('\n') != std::string::npos) {
+        break;
+      }
+      std::fprintf(stderr, "ctl: no reply from the service within %lld ms; the request was withdrawn\n",
+                   static_cast<long long>(kReplyTimeout.count()));
       close(fd);
       return 1;
     }
@@ -92,6 +118,7 @@ int run_ctl(std::span<const std::string_view> args) {
       break;
     }
     reply.append(buf, static_cast<std::size_t>(n));
+    complete = reply.find('\n') != std::string::npos;
   }
   close(fd);
   while (!reply.empty() && reply.back() == '\n') {

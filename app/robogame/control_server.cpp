@@ -8,6 +8,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -15,8 +16,6 @@
 
 namespace robogame::app {
 namespace {
-
-constexpr int kClientTimeoutMs = 1000;
 
 std::string errno_text() {
   return std::strerror(errno);
@@ -100,7 +99,7 @@ ControlStart ControlServer::start(const ControlServerParams& params, std::string
     error = "control socket " + path + ": " + errno_text();
     return ControlStart::kFailed;
   }
-  listen_fd_ = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  listen_fd_ = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);  // accept never blocks
   if (listen_fd_ < 0) {
     error = "control socket: " + errno_text();
     return ControlStart::kFailed;
@@ -121,7 +120,7 @@ ControlStart ControlServer::start(const ControlServerParams& params, std::string
     bound_dev_ = st.st_dev;
     bound_ino_ = st.st_ino;
   }
-  if (listen(listen_fd_, 4) != 0) {
+  if (listen(listen_fd_, kListenBacklog) != 0) {
     error = "control socket " + path + ": " + errno_text();
     stop();
     return ControlStart::kFailed;
@@ -176,61 +175,136 @@ void ControlServer::stop() {
 }
 
 void ControlServer::serve() {
+  using Clock = std::chrono::steady_clock;
   for (;;) {
-    pollfd fds[2] = {{listen_fd_, POLLIN, 0}, {wake_pipe_[0], POLLIN, 0}};
-    if (poll(fds, 2, -1) < 0) {
+    // Slot 0: the stop pipe, slot 1: the listening socket (only while a client slot is free), then clients.
+    std::array<pollfd, kMaxClients + 2> fds{};
+    std::array<Client*, kMaxClients + 2> owner{};
+    std::size_t count = 0;
+    fds[count++] = {wake_pipe_[0], POLLIN, 0};
+    bool slot_free = false;
+    Clock::time_point earliest = Clock::time_point::max();
+    for (Client& c : clients_) {
+      if (c.fd < 0) {
+        slot_free = true;
+        continue;
+      }
+      owner[count] = &c;
+      fds[count++] = {c.fd, POLLIN, 0};
+      earliest = std::min(earliest, c.deadline);
+    }
+    const std::size_t listen_slot = count;
+    if (slot_free) {
+      fds[count++] = {listen_fd_, POLLIN, 0};
+    }
+    int timeout_ms = -1;
+    if (earliest != Clock::time_point::max()) {
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(earliest - Clock::now()).count();
+      timeout_ms = static_cast<int>(std::max<long long>(left, 0));
+    }
+    if (poll(fds.data(), static_cast<nfds_t>(count), timeout_ms) < 0) {
       if (errno == EINTR) {
         continue;
       }
-      return;
-    }
-    if ((fds[1].revents & POLLIN) != 0) {
-      return;
+      break;
     }
     if ((fds[0].revents & POLLIN) != 0) {
-      const int client = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-      if (client >= 0) {
-        handle_client(client);
-        close(client);
+      break;
+    }
+    for (std::size_t i = 1; i < listen_slot; ++i) {
+      if (fds[i].revents != 0) {
+        read_client(*owner[i]);
       }
     }
+    const Clock::time_point now = Clock::now();
+    for (Client& c : clients_) {
+      if (c.fd >= 0 && now >= c.deadline) {
+        finish(c,
+               "error: no complete request line within " + std::to_string(kRequestTimeout.count()) + " ms");
+      }
+    }
+    if (slot_free && (fds[listen_slot].revents & POLLIN) != 0) {
+      accept_clients(now);
+    }
+  }
+  for (Client& c : clients_) {
+    drop(c);
   }
 }
 
-void ControlServer::handle_client(int client) {
-  // Read one line; a slow or silent client is dropped after the timeout, a long line is refused.
-  char buf[kMaxControlRequest + 1];
-  std::size_t used = 0;
-  std::string reply;
-  for (;;) {
-    pollfd pfd{client, POLLIN, 0};
-    if (poll(&pfd, 1, kClientTimeoutMs) <= 0) {
-      reply = "error: no complete request line within 1 s";
-      break;
+void ControlServer::accept_clients(std::chrono::steady_clock::time_point now) {
+  for (Client& c : clients_) {
+    if (c.fd >= 0) {
+      continue;
     }
-    const ssize_t n = read(client, buf + used, sizeof buf - used);
-    if (n <= 0) {
-      reply = used == 0 ? "" : handle_control_request(std::string_view(buf, used), state_);
-      break;
+    const int fd = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
+    if (fd < 0) {
+      return;  // EAGAIN: nobody else waiting (or a transient error; poll reports the next one)
     }
-    used += static_cast<std::size_t>(n);
-    const void* newline = std::memchr(buf, '\n', used);
-    if (newline != nullptr) {
-      const auto len = static_cast<std::size_t>(static_cast<const char*>(newline) - buf);
-      reply = handle_control_request(std::string_view(buf, len), state_);
-      break;
-    }
-    if (used == sizeof buf) {
-      reply = "error: request longer than " + std::to_string(kMaxControlRequest) + " bytes";
-      break;
-    }
+    c.fd = fd;
+    c.used = 0;
+    // One deadline per request, fixed here: bytes arriving slowly do not extend it.
+    c.deadline = now + kRequestTimeout;
   }
-  if (reply.empty()) {
+}
+
+void ControlServer::read_client(Client& c) {
+  const ssize_t n = read(c.fd, c.buf.data() + c.used, c.buf.size() - c.used);
+  if (n < 0) {
+    if (errno != EAGAIN && errno != EINTR) {
+      drop(c);
+    }
     return;
   }
-  ++served_;
-  reply += '\n';
-  [[maybe_unused]] const ssize_t n = send(client, reply.data(), reply.size(), MSG_NOSIGNAL);
+  if (n == 0) {
+    // End of input without a newline: the request is what came (a client that shut down its write side).
+    if (c.used == 0) {
+      drop(c);
+    } else {
+      apply(c, std::string_view(c.buf.data(), c.used));
+    }
+    return;
+  }
+  c.used += static_cast<std::size_t>(n);
+  const void* newline = std::memchr(c.buf.data(), '\n', c.used);
+  if (newline != nullptr) {
+    const auto len = static_cast<std::size_t>(static_cast<const char*>(newline) - c.buf.data());
+    apply(c, std::string_view(c.buf.data(), len));
+  } else if (c.used == c.buf.size()) {
+    finish(c, "error: request longer than " + std::to_string(kMaxControlRequest) + " bytes");
+  }
+}
+
+void ControlServer::apply(Client& c, std::string_view request) {
+  // A client that closed its connection (ctl after its deadline) has given up: its request is not run.
+  // POLLHUP means both directions are shut; a client that only shut its write side still wants the reply.
+  pollfd pfd{c.fd, POLLIN, 0};
+  if (poll(&pfd, 1, 0) > 0 && (pfd.revents & (POLLHUP | POLLERR)) != 0) {
+    abandoned_.fetch_add(1, std::memory_order_relaxed);
+    drop(c);
+    return;
+  }
+  finish(c, handle_control_request(request, state_));
+}
+
+void ControlServer::finish(Client& c, const std::string& reply) {
+  served_.fetch_add(1, std::memory_order_relaxed);
+  std::string line = reply;
+  line += '\n';
+  // Non-blocking: a reply line is far below the socket buffer; a client that is gone loses it.
+  if (send(c.fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT) !=
+      static_cast<ssize_t>(line.size())) {
+    replies_lost_.fetch_add(1, std::memory_order_relaxed);
+  }
+  drop(c);
+}
+
+void ControlServer::drop(Client& c) {
+  if (c.fd >= 0) {
+    close(c.fd);
+    c.fd = -1;
+  }
+  c.used = 0;
 }
 
 }  // namespace robogame::app

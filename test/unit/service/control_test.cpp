@@ -1,13 +1,17 @@
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "app/robogame/builtin_world.hpp"
 #include "app/robogame/control_protocol.hpp"
@@ -193,6 +197,133 @@ TEST_F(ControlServerTest, StopLeavesAloneASocketThatIsNotItsOwn) {
   EXPECT_EQ(lstat(path_.c_str(), &st), 0) << "the other process's socket was removed";
   close(other);
   unlink(path_.c_str());
+}
+
+int connect_to(const std::string& path) {
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Reads until the server closes or `limit` passes; returns what came.
+std::string read_reply(int fd, std::chrono::milliseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  std::string reply;
+  char buf[512];
+  for (;;) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    pollfd pfd{fd, POLLIN, 0};
+    if (left.count() <= 0 || poll(&pfd, 1, static_cast<int>(left.count())) <= 0) {
+      return reply;
+    }
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n <= 0) {
+      return reply;
+    }
+    reply.append(buf, static_cast<std::size_t>(n));
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Issue 19 case 6: a client sending a byte every 0.2 s used to restart the server's timeout with every
+// byte and hold it for as long as it kept sending. The request's deadline is fixed when it is accepted.
+TEST_F(ControlServerTest, ARequestHasOneDeadlineHoweverSlowlyItsBytesCome) {
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  ASSERT_EQ(server.start({path_, "", 0660}, error), ControlStart::kListening) << error;
+  const int fd = connect_to(path_);
+  ASSERT_GE(fd, 0);
+  const auto start = std::chrono::steady_clock::now();
+  std::string reply;
+  while (reply.empty() && seconds_since(start) < 4.0) {
+    [[maybe_unused]] const ssize_t sent = send(fd, "s", 1, MSG_NOSIGNAL);
+    reply = read_reply(fd, std::chrono::milliseconds(200));
+  }
+  const double held_s = seconds_since(start);
+  close(fd);
+  EXPECT_EQ(reply, "error: no complete request line within 1000 ms\n");
+  EXPECT_LT(held_s, 1.6) << "the slow client held the server for " << held_s << " s";
+}
+
+// Silent clients take a slot each but do not delay the others: a status is answered at once.
+TEST_F(ControlServerTest, SilentClientsDoNotDelayAnother) {
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  ASSERT_EQ(server.start({path_, "", 0660}, error), ControlStart::kListening) << error;
+  std::vector<int> silent;
+  for (std::size_t i = 0; i + 1 < ControlServer::kMaxClients; ++i) {
+    silent.push_back(connect_to(path_));
+    ASSERT_GE(silent.back(), 0);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // all of them accepted
+  const auto start = std::chrono::steady_clock::now();
+  const std::string reply = ask(path_, "status\n");
+  const double waited_s = seconds_since(start);
+  EXPECT_EQ(reply.rfind("{\"ticks\":", 0), 0U) << reply;
+  EXPECT_LT(waited_s, 0.5) << "status waited " << waited_s << " s behind silent clients";
+  for (const int fd : silent) {
+    close(fd);
+  }
+}
+
+// A client that gave up (closed its connection) before its request was read does not have it run later,
+// while a client still waiting in the backlog is served once a slot frees, within its own deadline.
+TEST_F(ControlServerTest, ARequestWhoseClientHasGoneIsNotExecuted) {
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  ASSERT_EQ(server.start({path_, "", 0660}, error), ControlStart::kListening) << error;
+  std::vector<int> silent;
+  for (std::size_t i = 0; i < ControlServer::kMaxClients; ++i) {
+    silent.push_back(connect_to(path_));
+    ASSERT_GE(silent.back(), 0);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every slot taken
+  const int gave_up = connect_to(path_);
+  ASSERT_GE(gave_up, 0);  // waits in the backlog
+  ASSERT_EQ(send(gave_up, "pause\n", 6, MSG_NOSIGNAL), 6);
+  close(gave_up);
+  const int waiting = connect_to(path_);
+  ASSERT_GE(waiting, 0);
+  ASSERT_EQ(send(waiting, "player 9\n", 9, MSG_NOSIGNAL), 9);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(read_reply(waiting, std::chrono::milliseconds(3000)), "ok\n");
+  EXPECT_LT(seconds_since(start), 1.6);
+  close(waiting);
+  EXPECT_EQ(state.player_id.load(), 9U);
+  EXPECT_FALSE(state.paused.load()) << "the abandoned pause was executed";
+  EXPECT_EQ(server.requests_abandoned(), 1U);
+  for (const int fd : silent) {
+    close(fd);
+  }
+}
+
+// A client that shuts down only its sending side (echo status | nc -U -N) still gets its reply.
+TEST_F(ControlServerTest, AHalfClosedClientIsStillAnswered) {
+  OperatorState state;
+  ControlServer server(state);
+  std::string error;
+  ASSERT_EQ(server.start({path_, "", 0660}, error), ControlStart::kListening) << error;
+  const int fd = connect_to(path_);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(send(fd, "pause", 5, MSG_NOSIGNAL), 5);
+  ASSERT_EQ(shutdown(fd, SHUT_WR), 0);
+  EXPECT_EQ(read_reply(fd, std::chrono::milliseconds(2000)), "ok\n");
+  close(fd);
+  EXPECT_TRUE(state.paused.load());
+  EXPECT_EQ(server.requests_abandoned(), 0U);
 }
 
 TEST(ServiceLoopOperator, PauseAndStopGiveZeroVelocityOnTheSameTick) {
