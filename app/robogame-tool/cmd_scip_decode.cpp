@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/json/scip_reply_json.hpp"
 #include "app/robogame-tool/command.hpp"
 #include "firmware/protocol/scip/decoder.hpp"
 
@@ -25,89 +26,9 @@ constexpr const char* kUsage =
     "  or cut short has \"error\" (and \"error_line\", 0 = echo). Exit 0 when the file was read, 1 when "
     "not.\n";
 
-// Appends `s` as a JSON string (bytes >= 0x80 and controls escaped as \u00XX, so any input is valid JSON).
-void json_string(std::string& out, std::string_view s) {
-  out += '"';
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20 || u >= 0x7F) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
-}
-
 void print_reply(const scip::Reply& r, std::string& out) {
-  out.clear();
-  out += "{\"echo\":";
-  json_string(out, r.echo());
-  out += ",\"command\":";
-  json_string(out, r.command());
-  if (r.status_len != 0) {
-    out += ",\"status\":";
-    json_string(out, r.status());
-    out += ",\"status_class\":";
-    json_string(out, scip::to_string(r.status_class));
-  }
-  if (r.has_timestamp) {
-    out += ",\"timestamp\":" + std::to_string(r.timestamp);
-  }
-  if (r.kind == scip::CommandKind::kInfo && r.info_count > 0) {
-    out += ",\"info\":{";
-    for (std::size_t i = 0; i < r.info_count; ++i) {
-      if (i != 0) {
-        out += ',';
-      }
-      json_string(out, r.info[i].key());
-      out += ':';
-      json_string(out, r.info[i].value());
-    }
-    out += '}';
-    if (r.info_warnings != 0) {
-      out += ",\"info_warnings\":[";
-      bool first = true;
-      for (std::size_t i = 0; i < r.info_count; ++i) {
-        if (!r.info[i].checksum_ok) {
-          if (!first) {
-            out += ',';
-          }
-          first = false;
-          json_string(out, r.info[i].key());
-        }
-      }
-      out += ']';
-    }
-  }
-  if (r.kind == scip::CommandKind::kScan && r.scan.valid) {
-    out += ",\"first_step\":" + std::to_string(r.scan.first) +
-           ",\"last_step\":" + std::to_string(r.scan.last) + ",\"cluster\":" + std::to_string(r.scan.cluster);
-    if (r.scan.has_remaining) {
-      out += ",\"remaining\":" + std::to_string(r.scan.remaining);
-    }
-  }
-  if (r.is_scan()) {
-    out += ",\"ranges\":[";
-    for (std::size_t i = 0; i < r.range_count; ++i) {
-      if (i != 0) {
-        out += ',';
-      }
-      out += std::to_string(r.ranges_mm[i]);
-    }
-    out += ']';
-  }
-  if (!r.ok()) {
-    out += ",\"error\":";
-    json_string(out, scip::to_string(r.error));
-    out += ",\"error_line\":" + std::to_string(r.error_line);
-  }
-  out += "}\n";
+  out = json::json_text(json::scip_reply_json(r));
+  out += '\n';
   std::fputs(out.c_str(), stdout);
 }
 

@@ -1,24 +1,32 @@
 #include "app/robogame/control_protocol.hpp"
 
-#include "app/text/trim.hpp"
-
 #include <charconv>
-#include <cstdio>
+#include <cmath>
+
+#include "app/json/json_text.hpp"
+#include "app/text/trim.hpp"
 
 namespace robogame::app {
 namespace {
 
 using text::trim;
 
+// Velocities to the millimetre (or milliradian) per second: the status is for people and scripts.
+double rounded(double v) {
+  return std::round(v * 1000.0) / 1000.0;
+}
+
 std::string status_json(const StatusSnapshot& s) {
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "{\"ticks\":%llu,\"overruns\":%llu,\"stop_reasons\":%u,\"player\":%u,\"paused\":%s,"
-                "\"stopped\":%s,\"command\":{\"vx\":%.3f,\"vy\":%.3f,\"omega\":%.3f}}",
-                static_cast<unsigned long long>(s.ticks), static_cast<unsigned long long>(s.overruns),
-                s.stop_reasons, s.player_id, s.paused ? "true" : "false", s.stopped ? "true" : "false",
-                s.command_vx, s.command_vy, s.command_omega);
-  return buf;
+  json::Object status;
+  status["ticks"] = s.ticks;
+  status["overruns"] = s.overruns;
+  status["stop_reasons"] = s.stop_reasons;
+  status["player"] = s.player_id;
+  status["paused"] = s.paused;
+  status["stopped"] = s.stopped;
+  status["command"] = {
+      {"vx", rounded(s.command_vx)}, {"vy", rounded(s.command_vy)}, {"omega", rounded(s.command_omega)}};
+  return json::json_text(status);
 }
 
 }  // namespace

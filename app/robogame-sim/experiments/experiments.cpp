@@ -219,18 +219,18 @@ int run_train(const Options& o) {
   MeanPsiTrace trace;
   const TrainResult r =
       play_on(o, scene, preset, games, o.seed, *cases, o.learning_rate, &trace, "train " + name);
-  JsonObject j;
-  j.string("player", name)
-      .integer("seed", static_cast<long long>(o.seed))
-      .integer("games", r.session.games_done)
-      .integer("learning_rate", o.learning_rate)
-      .number("mean_psi", r.mean_psi)
-      .integer("cases", static_cast<long long>(r.cases))
-      .number("sigma", psi_sigma(*cases))
-      .number("paper_mean_psi", preset == PlayerPreset::kUnskilled ? 0.25 : 0.74)
-      .number("simulated_s", r.session.sim_s)
-      .number("speed_factor", r.session.speed_factor);
-  if (!write(o.out + "/train_" + name + ".json", j.str()) ||
+  json::Object j;
+  j["player"] = name;
+  j["seed"] = o.seed;
+  j["games"] = r.session.games_done;
+  j["learning_rate"] = o.learning_rate;
+  j["mean_psi"] = r.mean_psi;
+  j["cases"] = r.cases;
+  j["sigma"] = psi_sigma(*cases);
+  j["paper_mean_psi"] = preset == PlayerPreset::kUnskilled ? 0.25 : 0.74;
+  j["simulated_s"] = r.session.sim_s;
+  j["speed_factor"] = r.session.speed_factor;
+  if (!write(o.out + "/train_" + name + ".json", json_file_text(j)) ||
       !write(o.out + "/train_" + name + "_cases.csv", cases_csv(*cases))) {
     return 1;
   }
@@ -255,8 +255,9 @@ int run_adapt(const Options& o) {
               static_cast<unsigned long long>(o.seed), games, o.learning_rate);
   std::ostringstream trace_csv;
   trace_csv << "run,lookup,phase,mean_psi\n";
-  JsonObject j;
-  j.integer("seed", static_cast<long long>(o.seed)).integer("games_per_phase", games);
+  json::Object j;
+  j["seed"] = o.seed;
+  j["games_per_phase"] = games;
   struct Run {
     const char* name;
     PlayerPreset first;
@@ -279,14 +280,15 @@ int run_adapt(const Options& o) {
     }
     if (!write(o.out + "/adapt_" + run.name + "_after_cases.csv", cases_csv(*cases)))
       return 1;
-    j.number(std::string(run.name) + "_mean_psi_before", a.mean_psi)
-        .number(std::string(run.name) + "_mean_psi_after", b.mean_psi)
-        .integer(std::string(run.name) + "_cases_after", static_cast<long long>(b.cases));
+    j[std::string(run.name) + "_mean_psi_before"] = a.mean_psi;
+    j[std::string(run.name) + "_mean_psi_after"] = b.mean_psi;
+    j[std::string(run.name) + "_cases_after"] = b.cases;
     std::printf("%s: mean PSI %.3f after training, %.3f after the other player (%zu cases)\n", run.name,
                 a.mean_psi, b.mean_psi, b.cases);
     print_speed(b.session);
   }
-  if (!write(o.out + "/adapt_mean_psi.csv", trace_csv.str()) || !write(o.out + "/adapt.json", j.str()))
+  if (!write(o.out + "/adapt_mean_psi.csv", trace_csv.str()) ||
+      !write(o.out + "/adapt.json", json_file_text(j)))
     return 1;
   figures(o, "plot_adapt.py");
   std::printf("data and figures in %s\n", o.out.c_str());
@@ -591,20 +593,20 @@ int run_play(const Options& o) {
     std::fprintf(stderr, "robogame-sim: %s: not every game could be committed\n", o.db.c_str());
     return 1;
   }
-  JsonObject j;
-  j.string("player", std::string(preset_name(preset)))
-      .integer("seed", static_cast<long long>(o.seed))
-      .integer("games_planned", games)
-      .integer("games_done", r.games_done)
-      .integer("games_positive", r.games_positive)
-      .integer("learning_rate", o.learning_rate)
-      .number("mean_psi", cases->mean_psi())
-      .integer("cases", static_cast<long long>(cases->size()))
-      .number("simulated_s", r.sim_s)
-      .number("speed_factor", r.speed_factor);
+  json::Object j;
+  j["player"] = std::string(preset_name(preset));
+  j["seed"] = o.seed;
+  j["games_planned"] = games;
+  j["games_done"] = r.games_done;
+  j["games_positive"] = r.games_positive;
+  j["learning_rate"] = o.learning_rate;
+  j["mean_psi"] = cases->mean_psi();
+  j["cases"] = cases->size();
+  j["simulated_s"] = r.sim_s;
+  j["speed_factor"] = r.speed_factor;
   if (!write(o.out + "/play_trajectory.csv", csv.str()) ||
       !write(o.out + "/play_games.csv", games_csv.str()) ||
-      !write(o.out + "/play_face.csv", face_csv.str()) || !write(o.out + "/play.json", j.str()) ||
+      !write(o.out + "/play_face.csv", face_csv.str()) || !write(o.out + "/play.json", json_file_text(j)) ||
       !write(o.out + "/play_cases.csv", cases_csv(*cases))) {
     return 1;
   }

@@ -50,44 +50,8 @@ std::string fmt_num(double v) {
   return buf;
 }
 
-void JsonObject::key(const std::string& k) {
-  out_ << (first_ ? "{\n  \"" : ",\n  \"") << k << "\": ";
-  first_ = false;
-}
-
-JsonObject& JsonObject::number(const std::string& k, double value) {
-  key(k);
-  out_ << fmt_num(value);
-  return *this;
-}
-
-JsonObject& JsonObject::integer(const std::string& k, long long value) {
-  key(k);
-  out_ << value;
-  return *this;
-}
-
-JsonObject& JsonObject::string(const std::string& k, const std::string& value) {
-  key(k);
-  out_ << '"';
-  for (const char c : value) {
-    if (c == '"' || c == '\\') {
-      out_ << '\\';
-    }
-    out_ << c;
-  }
-  out_ << '"';
-  return *this;
-}
-
-JsonObject& JsonObject::raw(const std::string& k, const std::string& json) {
-  key(k);
-  out_ << json;
-  return *this;
-}
-
-std::string JsonObject::str() const {
-  return first_ ? std::string("{}\n") : out_.str() + "\n}\n";
+std::string json_file_text(const json::Object& value) {
+  return json::json_text(value, 2) + "\n";
 }
 
 bool draw_figures(const std::string& script, const std::string& folder, std::string& error) {

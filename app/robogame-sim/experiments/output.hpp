@@ -1,10 +1,13 @@
 #pragma once
-// Small writers for the experiments' data files: CSV rows and a flat JSON object, and the figure scripts'
-// invocation. Everything is written to a temporary name and renamed, so a reader never sees half a file.
+// Small writers for the experiments' data files: CSV rows and JSON summaries (nlohmann-json), and the figure
+// scripts' invocation. Everything is written to a temporary name and renamed, so a reader never sees half a
+// file.
 
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "app/json/json_text.hpp"
 
 namespace robogame::sim {
 
@@ -14,20 +17,9 @@ bool write_file(const std::string& path, const std::string& text, std::string& e
 // Creates the folder and its parents. Returns false with a message on failure.
 bool make_folder(const std::string& path, std::string& error);
 
-// A JSON object built key by key (numbers, strings, raw JSON values), for the experiments' summaries.
-class JsonObject {
- public:
-  JsonObject& number(const std::string& key, double value);
-  JsonObject& integer(const std::string& key, long long value);
-  JsonObject& string(const std::string& key, const std::string& value);
-  JsonObject& raw(const std::string& key, const std::string& json);
-  std::string str() const;
-
- private:
-  void key(const std::string& k);
-  std::ostringstream out_;
-  bool first_ = true;
-};
+// A summary's text for a .json file: pretty-printed (two spaces), newline-terminated, with the project's
+// one escaping policy (app/json/json_text.hpp).
+std::string json_file_text(const json::Object& value);
 
 // Formats a double for data files (up to 6 significant digits, no locale). Returns the text.
 std::string fmt_num(double v);

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -60,6 +61,31 @@ TEST(ControlProtocol, StatusReportsThePublishedSnapshot) {
   EXPECT_NE(json.find("\"ticks\":12"), std::string::npos) << json;
   EXPECT_NE(json.find("\"player\":3"), std::string::npos) << json;
   EXPECT_NE(json.find("\"paused\":true"), std::string::npos) << json;
+}
+
+// The status is JSON a script can parse (nlohmann-json writes it), velocities to 3 decimals.
+TEST(ControlProtocol, StatusIsValidJsonWithEveryField) {
+  OperatorState state;
+  StatusSnapshot s;
+  s.ticks = 18446744073709551615ULL;
+  s.overruns = 2;
+  s.stop_reasons = 0x80;
+  s.player_id = 4294967295U;
+  s.stopped = true;
+  s.command_vx = 0.12349;
+  s.command_vy = -0.5;
+  s.command_omega = 1.0 / 3.0;
+  state.publish(s);
+  const auto status = nlohmann::json::parse(handle_control_request("status", state));
+  EXPECT_EQ(status.at("ticks").get<std::uint64_t>(), 18446744073709551615ULL);
+  EXPECT_EQ(status.at("overruns").get<std::uint64_t>(), 2U);
+  EXPECT_EQ(status.at("stop_reasons").get<unsigned>(), 0x80U);
+  EXPECT_EQ(status.at("player").get<std::uint32_t>(), 4294967295U);
+  EXPECT_FALSE(status.at("paused").get<bool>());
+  EXPECT_TRUE(status.at("stopped").get<bool>());
+  EXPECT_DOUBLE_EQ(status.at("command").at("vx").get<double>(), 0.123);
+  EXPECT_DOUBLE_EQ(status.at("command").at("vy").get<double>(), -0.5);
+  EXPECT_DOUBLE_EQ(status.at("command").at("omega").get<double>(), 0.333);
 }
 
 std::string ask(const std::string& path, const std::string& request) {

@@ -1,0 +1,1 @@
+robogame_add_test(json_test SOURCES json_test.cpp LIBS robogame_json robogame_sim_experiments)
