@@ -38,6 +38,7 @@ find_package(Threads REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(ZLIB REQUIRED)  # the gzip-compressed recordings (app/recordings/line_reader.cpp)
 find_package(nlohmann_json 3.10 REQUIRED)  # header only: every JSON the project writes or reads (app/json)
+find_package(Boost 1.74 REQUIRED)  # header only: Boost.Lockfree under hal/queue/spsc_queue.hpp
 # System libraries found once here, as global imported targets every folder can link.
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET GLOBAL tomlplusplus)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET GLOBAL libsystemd)

@@ -52,12 +52,15 @@ std::unique_ptr<CandumpLog> CandumpLog::open(const std::string& path, const std:
 }
 
 CandumpLog::CandumpLog(std::FILE* file, std::string interface_name)
-    : file_(file), interface_name_(std::move(interface_name)), ring_(new Entry[kCapacity]) {
+    : file_(file),
+      interface_name_(std::move(interface_name)),
+      queue_(std::make_unique<hal::SpscQueue<Entry, kCapacity>>()) {
   writer_ = std::thread([this] { run(); });
 }
 
 CandumpLog::~CandumpLog() {
   stop_.store(true, std::memory_order_release);
+  queue_->notify_consumer();
   writer_.join();
   drain();
   std::fflush(file_);
@@ -65,32 +68,31 @@ CandumpLog::~CandumpLog() {
 }
 
 bool CandumpLog::record(core::TimePoint stamp, const struct can_frame& frame) {
-  const std::size_t head = head_.load(std::memory_order_relaxed);
-  const std::size_t tail = tail_.load(std::memory_order_acquire);
-  if (head - tail >= kCapacity) {
+  // Only the first frame into an empty queue wakes the writer: one wake-up per burst. A frame pushed while
+  // the writer takes the last one out may wait for the next burst's wake-up (or flush()): late, not lost.
+  const bool was_empty = queue_->free_slots() == kCapacity;
+  if (!queue_->push(Entry{core::to_ns(stamp), frame})) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
-  ring_[head % kCapacity] = Entry{core::to_ns(stamp), frame};
-  head_.store(head + 1, std::memory_order_release);
+  if (was_empty) {
+    queue_->notify_consumer();
+  }
   return true;
 }
 
 std::size_t CandumpLog::drain() {
-  std::size_t tail = tail_.load(std::memory_order_relaxed);
-  const std::size_t head = head_.load(std::memory_order_acquire);
   std::size_t count = 0;
   char line[96];
-  for (; tail != head; ++tail, ++count) {
-    const Entry& e = ring_[tail % kCapacity];
+  Entry e{};
+  while (queue_->pop(e)) {
     const std::size_t n =
         format_candump_line(line, sizeof line - 1, e.stamp_ns, interface_name_.c_str(), e.frame);
     line[n] = '\n';
     if (std::fwrite(line, 1, n + 1, file_) != n + 1) {
       write_failed_.store(true, std::memory_order_relaxed);
     }
-    // Release the slot only after it was copied out.
-    tail_.store(tail + 1, std::memory_order_release);
+    ++count;
   }
   if (count > 0) {
     if (std::fflush(file_) != 0) {
@@ -102,9 +104,16 @@ std::size_t CandumpLog::drain() {
 }
 
 void CandumpLog::run() {
+  // Sleeps until record() or the destructor notifies; the token is taken before draining, so a frame
+  // queued after the last pop makes wait() return at once. Woken by the first frame of a burst (a tick
+  // sends several), the writer lets the rest of it arrive first: while it is not waiting, record()'s
+  // notification costs no system call, so a tick pays for one wake-up instead of one per frame.
+  constexpr auto kBurst = std::chrono::milliseconds(2);
   while (!stop_.load(std::memory_order_acquire)) {
-    if (drain() == 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const std::uint32_t token = queue_->wake_token();
+    if (drain() == 0 && !stop_.load(std::memory_order_acquire)) {
+      queue_->wait(token);
+      std::this_thread::sleep_for(kBurst);
     }
   }
 }
@@ -112,7 +121,8 @@ void CandumpLog::run() {
 bool CandumpLog::flush() {
   // written_ grows only after a batch is flushed to the file, so reaching the number queued so far means it
   // is all on disk (as far as the C library knows).
-  const std::size_t target = head_.load(std::memory_order_acquire);
+  const std::uint64_t target = queue_->pushed();
+  queue_->notify_consumer();  // frames that came without a wake-up of their own
   while (written_.load(std::memory_order_acquire) < target) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }

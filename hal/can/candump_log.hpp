@@ -4,9 +4,10 @@
 // so a run can be read with the standard can-utils (log2asc, canplayer). The time is the `now` the loop
 // passed in (the host's monotonic clock), not the wall clock.
 //
-// The control loop only copies the frame into a fixed-capacity single-producer/single-consumer ring; a writer
-// thread formats and writes it. Overflow policy: when the ring is full the frame is not logged and
-// dropped() counts it; the loop never waits for the disk.
+// The control loop only copies the frame into the fixed-capacity single-producer/single-consumer queue
+// (hal/queue/spsc_queue.hpp); a writer thread, asleep until frames come, formats and writes them. Overflow
+// policy: when the queue is full the frame is not logged and dropped() counts it; the loop never waits for
+// the disk.
 
 #include <atomic>
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include <linux/can.h>
 
 #include "firmware/core/time.hpp"
+#include "hal/queue/spsc_queue.hpp"
 
 namespace robogame::hal::can {
 
@@ -35,7 +37,8 @@ class CandumpLog {
   CandumpLog& operator=(const CandumpLog&) = delete;
 
   // Queues one frame (data or error frame, the kernel's layout). Real-time safe: no allocation, no lock, no
-  // system call. Returns false (and counts it) when the ring is full.
+  // wait; a system call (a futex wake) only when the writer sleeps. Returns false (and counts it) when the
+  // queue is full.
   bool record(core::TimePoint stamp, const struct can_frame& frame);
 
   // Blocks until every frame queued so far is written and flushed (tests, shutdown). Returns false when a
@@ -58,9 +61,7 @@ class CandumpLog {
 
   std::FILE* file_;
   std::string interface_name_;
-  std::unique_ptr<Entry[]> ring_;
-  std::atomic<std::size_t> head_{0};  // next slot the producer writes
-  std::atomic<std::size_t> tail_{0};  // next slot the consumer reads
+  std::unique_ptr<hal::SpscQueue<Entry, kCapacity>> queue_;  // 96 KiB: on the heap, allocated at open
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> written_{0};
   std::atomic<bool> write_failed_{false};

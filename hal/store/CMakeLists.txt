@@ -8,5 +8,5 @@ add_library(robogame_store STATIC
   io_vfs.cpp
   database.cpp
   store.cpp)
-target_link_libraries(robogame_store PUBLIC SQLite::SQLite3 spdlog::spdlog Threads::Threads
+target_link_libraries(robogame_store PUBLIC SQLite::SQLite3 spdlog::spdlog robogame_queue Threads::Threads
                       PRIVATE robogame_warnings)

@@ -97,8 +97,7 @@ SubmitResult Store::admit(std::size_t messages) {
 }
 
 void Store::notify_writer() {
-  wake_.fetch_add(1, std::memory_order_release);
-  wake_.notify_one();
+  queue_.notify_consumer();
 }
 
 SubmitResult Store::submit_player(const PlayerRecord& player) {
@@ -242,7 +241,7 @@ void Store::record_error(const std::string& message) {
 void Store::writer_main() {
   Message message;
   for (;;) {
-    const std::uint32_t seen = wake_.load(std::memory_order_acquire);
+    const std::uint32_t seen = queue_.wake_token();
     while (queue_.pop(message)) {
       handle(message);
       processed_.fetch_add(1, std::memory_order_release);
@@ -253,7 +252,7 @@ void Store::writer_main() {
       }
       continue;
     }
-    wake_.wait(seen, std::memory_order_acquire);
+    queue_.wait(seen);
   }
 }
 

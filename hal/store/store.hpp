@@ -33,9 +33,9 @@
 #include <variant>
 #include <vector>
 
+#include "hal/queue/spsc_queue.hpp"
 #include "hal/store/database.hpp"
 #include "hal/store/records.hpp"
-#include "hal/store/spsc_queue.hpp"
 #include "hal/store/status.hpp"
 
 namespace robogame::store {
@@ -179,9 +179,8 @@ class Store {
   bool reopen_ = false;  // the last try failed: replace db_'s connection before the next one
   bool disabled_ = false;
   bool started_ = false;
-  SpscQueue<Message, kQueueCapacity> queue_;
+  hal::SpscQueue<Message, kQueueCapacity> queue_;
   std::atomic<GameId> next_game_id_{1};
-  std::atomic<std::uint32_t> wake_{0};
   std::atomic<std::uint64_t> processed_{0};
   std::atomic<bool> stop_{false};
   std::thread writer_;

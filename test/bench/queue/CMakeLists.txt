@@ -1,0 +1,1 @@
+robogame_add_bench(bench_queue SOURCES bench_queue.cpp LIBS robogame_can robogame_queue)

@@ -1,0 +1,1 @@
+robogame_add_test(queue_test SOURCES queue_test.cpp LIBS robogame_queue robogame_alloc_counter)
