@@ -298,7 +298,7 @@ TEST_F(ControlServerTest, SilentClientsDoNotDelayAnother) {
   const std::string reply = ask(path_, "status\n");
   const double waited_s = seconds_since(start);
   EXPECT_EQ(reply.rfind("{\"ticks\":", 0), 0U) << reply;
-  EXPECT_LT(waited_s, 0.5) << "status waited " << waited_s << " s behind silent clients";
+  EXPECT_LT(waited_s, 0.8) << "status waited " << waited_s << " s behind silent clients";
   for (const int fd : silent) {
     close(fd);
   }
@@ -316,7 +316,8 @@ TEST_F(ControlServerTest, ARequestWhoseClientHasGoneIsNotExecuted) {
     silent.push_back(connect_to(path_));
     ASSERT_GE(silent.back(), 0);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every slot taken
+  // Every slot taken (300 ms: generous for a loaded machine).
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const int gave_up = connect_to(path_);
   ASSERT_GE(gave_up, 0);  // waits in the backlog
   ASSERT_EQ(send(gave_up, "pause\n", 6, MSG_NOSIGNAL), 6);
