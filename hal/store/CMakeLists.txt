@@ -13,5 +13,5 @@ add_library(robogame_store STATIC
   database_check.cpp
   database_reads.cpp
   store.cpp)
-target_link_libraries(robogame_store PUBLIC SQLite::SQLite3 spdlog::spdlog Threads::Threads
+target_link_libraries(robogame_store PUBLIC SQLite::SQLite3 spdlog::spdlog robogame_queue Threads::Threads
                       PRIVATE robogame_warnings)
