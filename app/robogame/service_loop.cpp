@@ -4,8 +4,17 @@
 
 #include "hal/clock/monotonic_clock.hpp"
 #include "hal/clock/periodic_timer.hpp"
+#include "hal/realtime/realtime.hpp"
 
 namespace robogame::app {
+
+namespace {
+// The core's acceleration limit counts at most one loop period per tick (see ControllerParams).
+controller::ControllerParams at_loop_period(controller::ControllerParams params, core::Duration period) {
+  params.tick_period = period;
+  return params;
+}
+}  // namespace
 
 ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
                          const controller::ControllerParams& controller_params, Devices& devices,
@@ -13,7 +22,7 @@ ServiceLoop::ServiceLoop(const ServiceLoopParams& params,
     : params_(params),
       period_(core::from_seconds(1.0 / params.rate_hz)),
       health_interval_(core::from_seconds(params.health_interval_s)),
-      controller_(controller_params),
+      controller_(at_loop_period(controller_params, period_)),
       devices_(devices),
       notifier_(links.notifier),
       operator_state_(links.operator_state),
@@ -83,6 +92,19 @@ void ServiceLoop::log_health() const {
 
 int ServiceLoop::run(const std::atomic<bool>& stop, std::optional<core::Duration> duration,
                      std::string& error) {
+  if (params_.realtime) {
+    // This thread only: the helpers keep SCHED_OTHER (main() reset it before starting them), and a thread
+    // created from here on starts as SCHED_OTHER too (SCHED_RESET_ON_FORK).
+    std::string refused;
+    if (!hal::lock_memory(refused)) {
+      spdlog::warn("loop: {}; memory is not locked ([loop] realtime)", refused);
+    }
+    if (hal::make_this_thread_realtime(params_.realtime_priority, refused)) {
+      spdlog::info("loop: SCHED_FIFO priority {} for the loop thread", params_.realtime_priority);
+    } else {
+      spdlog::warn("loop: {}; running without ([loop] realtime_priority)", refused);
+    }
+  }
   hal::PeriodicTimer timer;
   const core::TimePoint start = hal::monotonic_now();
   if (!timer.start(period_, start, error)) {

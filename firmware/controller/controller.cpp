@@ -127,7 +127,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   double dt = 0.0;
   if (started_) {
     if (in.now >= last_now_) {
-      dt = std::min(core::to_seconds(in.now - last_now_), params_.max_tick_s);
+      dt = core::to_seconds(std::min(in.now - last_now_, params_.tick_period));
       last_now_ = in.now;
     } else {
       out.stop_reasons |= kStopBadInput;  // time went backwards: keep the old time, stop this tick

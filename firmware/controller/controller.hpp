@@ -32,8 +32,10 @@ struct ControllerParams {
   // A person estimate not updated by a scan for this long counts as no person (the game's own lost
   // timeout then decides when the game ends).
   core::Duration person_timeout = core::from_seconds(1.0);
-  // Ticks longer than this (a pause) are treated as this long for the acceleration limit.
-  double max_tick_s = 0.1;
+  // The loop's nominal period. The acceleration limit allows at most max_accel * min(elapsed, tick_period)
+  // per tick: a late tick does not catch up the time it lost, so its setpoint, followed soon by the next
+  // on-time one, cannot step the drives faster than the limit per second of real time.
+  core::Duration tick_period = core::from_seconds(0.02);
 
   motion::OmniModel model;  // Robotino 3 by default; motion::robotino2() for the older base
   motion::MotionLimits limits;

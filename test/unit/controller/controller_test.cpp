@@ -569,6 +569,46 @@ TEST(Controller, AHoldInEvaluateLearnsNothingAndThePeriodGoesOn) {
   }
 }
 
+// A loop on a busy machine: ticks wake late (13.7 ms, then 80 ms with missed deadlines) and the next one
+// follows on its own deadline, soon after. Each tick's setpoint reaches the drives right after the tick's
+// time, so between two setpoints only the time between the two ticks has passed: the command may change
+// by at most max_accel * that time, and a late tick does not catch up the time it lost (at most one
+// period's worth), else it and the on-time tick after it step the drives faster than the limit.
+TEST(Controller, ALateTickDoesNotCatchUpTheRampItMissed) {
+  const ControllerParams params;
+  World w{params};
+  w.play_until_evaluate();
+  w.ball_in_cup = true;
+  w.run(0.3);        // Avoid after the return: backing away
+  hold_for(w, 0.5);  // standing: the release ramps up at the limit for a while
+  const double period_s = core::to_seconds(params.tick_period);
+  // Lateness of each tick against its deadline (deadline k = start + k * period).
+  const std::vector<double> lateness_s = {0.0, 0.0137, 0.0, 0.002, 0.080, 0.0, 0.0, 0.0137, 0.0, 0.0};
+  core::TimePoint deadline = w.now;
+  core::TimePoint previous_now = w.now - params.tick_period;
+  core::Twist2 previous;  // the held zero
+  double largest_step = 0.0;
+  for (std::size_t i = 0; i < lateness_s.size(); ++i) {
+    w.now = deadline + core::from_seconds(lateness_s[i]);
+    const double since_previous_s = core::to_seconds(w.now - previous_now);
+    previous_now = w.now;
+    w.tick();
+    const core::Twist2& c = w.out.command;
+    ASSERT_EQ(w.out.stop_reasons, kStopNone) << "tick " << i;
+    const double step = std::hypot(c.vx - previous.vx, c.vy - previous.vy);
+    EXPECT_LE(step, params.limits.max_linear_accel * std::min(since_previous_s, period_s) + 1e-9)
+        << "tick " << i << " after " << since_previous_s << " s";
+    largest_step = std::max(largest_step, step);
+    previous = c;
+    // The next deadline: the first one after this tick (missed ones are skipped, as the timer does).
+    do {
+      deadline += params.tick_period;
+    } while (deadline <= w.now);
+  }
+  // The ramp was binding: the test would see a late tick that catches up.
+  EXPECT_GT(largest_step, 0.9 * params.limits.max_linear_accel * period_s);
+}
+
 TEST(Controller, BadOdometryAndTimeGoingBackwardsStop) {
   Controller c{ControllerParams{}};
   Outputs out;
