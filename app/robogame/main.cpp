@@ -3,9 +3,6 @@
 // Exit codes: 0 clean stop (SIGINT/SIGTERM, or --duration elapsed) or valid configuration with
 // --check-config; 1 a runtime failure (timer, device); 2 a usage error or an invalid configuration.
 
-#include <sched.h>
-#include <sys/mman.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +27,7 @@
 #include "hal/clock/monotonic_clock.hpp"
 #include "hal/clock/periodic_timer.hpp"
 #include "hal/clock/wall_clock.hpp"
+#include "hal/realtime/realtime.hpp"
 #include "hal/systemd/service_notifier.hpp"
 
 namespace {
@@ -37,25 +35,6 @@ namespace {
 using robogame::process::kExitOk;
 using robogame::process::kExitRuntime;
 using robogame::process::kExitUsage;
-
-// SCHED_FIFO for the (single) loop thread and every page locked in memory. A refusal is a warning: the
-// service runs as well, only with more jitter. Returns nothing; never fails.
-void apply_realtime(const robogame::config::LoopConfig& loop) {
-  if (!loop.realtime) {
-    return;
-  }
-  if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    spdlog::warn("loop: mlockall refused ({}); memory is not locked ([loop] realtime)", std::strerror(errno));
-  }
-  sched_param sp{};
-  sp.sched_priority = static_cast<int>(loop.realtime_priority);
-  if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-    spdlog::warn("loop: SCHED_FIFO priority {} refused ({}); running without ([loop] realtime_priority)",
-                 loop.realtime_priority, std::strerror(errno));
-  } else {
-    spdlog::info("loop: SCHED_FIFO priority {}", loop.realtime_priority);
-  }
-}
 
 void print_usage(std::FILE* out) {
   std::fprintf(
@@ -211,10 +190,17 @@ int main(int argc, char** argv) {
   }
   const config::Config& cfg = loaded.config;
 
+  // Before the first helper thread (the logger's) exists: they all inherit SCHED_OTHER, whatever the
+  // process was started with; only the loop's thread goes real time, in ServiceLoop::run.
+  std::string sched_error;
+  const bool sched_normal = hal::make_this_thread_normal(sched_error);
   std::string error;
   if (!logging::setup_logging(opt.log_level.value_or(cfg.log.level), logging::detect_destination(), error)) {
     std::fprintf(stderr, "robogame: %s\n", error.c_str());
     return kExitUsage;
+  }
+  if (!sched_normal) {
+    spdlog::warn("loop: {}; the helper threads keep the policy the service was started with", sched_error);
   }
 
   // No SA_RESTART: the timer's read() returns EINTR so the loop sees the stop flag.
@@ -296,15 +282,15 @@ int main(int argc, char** argv) {
     }
     devices = &robot;
   }
-  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s}, cfg.controller, *devices,
-                        {&notifier, &operator_state, recorder.get()});
+  app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s, cfg.loop.realtime,
+                         static_cast<int>(cfg.loop.realtime_priority)},
+                        cfg.controller, *devices, {&notifier, &operator_state, recorder.get()});
   recorder->load(loop.controller());
   recorder->start();
   spdlog::info("robogame {}: model {}, {}", ROBOGAME_VERSION, cfg.robot.model,
                opt.builtin_player  ? "built-in world with a scripted player"
                : opt.builtin_world ? "built-in world"
                                    : "robot devices");
-  apply_realtime(cfg.loop);
   // The devices are up: from here systemd counts the service as started (Type=notify).
   notifier.notify_ready();
   std::optional<core::Duration> duration;

@@ -26,6 +26,10 @@ struct ServiceLoopLinks {
 struct ServiceLoopParams {
   double rate_hz = 50.0;
   double health_interval_s = 10.0;
+  // [loop] realtime: run() puts its own thread (only that one) under SCHED_FIFO at realtime_priority and
+  // locks the process's memory; a refusal is a warning and the loop runs without.
+  bool realtime = false;
+  int realtime_priority = 50;
 };
 
 class ServiceLoop {

@@ -8,3 +8,9 @@ if(TARGET service_hardening_test)
                              ROBOGAME_SIM_BIN="$<TARGET_FILE:robogame-sim>")
   add_dependencies(service_hardening_test robogame robogame-sim)
 endif()
+
+# Item 4 of issue 16: only the loop's thread is SCHED_FIFO in a running service, the helpers SCHED_OTHER.
+add_test(NAME service_thread_policy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thread_policy_test.py $<TARGET_FILE:robogame>
+                 ${CMAKE_CURRENT_BINARY_DIR}/thread_policy)
+set_tests_properties(service_thread_policy PROPERTIES LABELS "unit;host" SKIP_RETURN_CODE 77 TIMEOUT 90)
