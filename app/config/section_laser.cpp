@@ -13,7 +13,11 @@ void load_laser_section(ConfigReader& reader, hal::urg::UrgParams& out) {
   out.drain_quiet = s.seconds("drain_quiet_s", out.drain_quiet, 0.01, 1.0);
   out.drain_max = s.seconds("drain_max_s", out.drain_max, 0.1, 10.0);
   out.scan_timeout = s.seconds("scan_timeout_s", out.scan_timeout, 0.15, 5.0);
-  out.stale_after = s.seconds("stale_after_s", out.stale_after, 0.1, 2.0);
+  // One judge per fact: the core alone decides that the laser is stale.
+  if (s.has("stale_after_s")) {
+    (void)s.number("stale_after_s", 0.0, -1e300, 1e300);  // read, so it is not reported as unknown as well
+    s.error("stale_after_s", "removed: the core alone judges the laser stale, [safety] laser_timeout_s");
+  }
   // The laser's reopen back-off is the one of every device ([devices] reopen_initial_s, reopen_max_s).
   struct Moved {
     const char* old_key;

@@ -7,18 +7,11 @@
 
 #include <spdlog/spdlog.h>
 
-#include "firmware/protocol/cia402/cia301.hpp"
-#include "firmware/protocol/cia402/cia402.hpp"
 #include "hal/clock/monotonic_clock.hpp"
 
 namespace robogame::app {
 
 namespace {
-
-// CiA 402 controlwords for the orderly stop: "disable operation" (operation enabled -> switched on), then
-// "shutdown" (-> ready to switch on, the power stage off).
-constexpr std::uint16_t kControlwordDisableOperation = 0x0007;
-constexpr std::uint16_t kControlwordShutdown = 0x0006;
 
 // True when the peer of the transport's socket hung up (the rig's bus went away). Never fails.
 bool peer_hung_up(int fd) {
@@ -184,7 +177,9 @@ void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
   if (bus_) {
     bus_->read(now);
     odometry_.update(bus_->feedback());
-    odometry_.fill(*bus_, in);
+    in.odometry = odometry_.pose();
+    in.measured_twist = odometry_.twist();
+    in.drives = bus_->status();
   } else {
     in.drives = {false, {}};
     in.odometry = odometry_.pose();
@@ -212,7 +207,7 @@ void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
   read_laser(now, in);
 }
 
-DeviceState RobotDevices::laser_state(core::TimePoint now) const {
+DeviceState RobotDevices::laser_state() const {
   using hal::urg::UrgFault;
   if (laser_.state() == hal::urg::UrgState::kClosed) {
     // Gone (unplugged, never there): missing. Closed after a protocol or sensor fault: fault.
@@ -222,8 +217,9 @@ DeviceState RobotDevices::laser_state(core::TimePoint now) const {
                ? DeviceState::kMissing
                : DeviceState::kFault;
   }
-  // Connecting, or streaming with a scan too old for the core.
-  return laser_.stale(now) ? DeviceState::kFault : DeviceState::kOk;
+  // Connecting: fault. Streaming with a scan the core found too old: fault, by the core's verdict of the
+  // previous tick (write() keeps it), the one judgement of staleness.
+  return !laser_.streaming() || laser_judged_stale_ ? DeviceState::kFault : DeviceState::kOk;
 }
 
 void RobotDevices::read_laser(core::TimePoint now, controller::Inputs& in) {
@@ -247,12 +243,13 @@ void RobotDevices::read_laser(core::TimePoint now, controller::Inputs& in) {
     // At most one poll(2) and a few read(2)s. A fault closes the port; the reopen goes to the helper.
     const hal::urg::PollResult r = laser_.poll(now);
     in.new_scan = r.status == hal::urg::PollStatus::kScan ? r.scan : nullptr;
-    const bool fresh = !laser_.stale(now);
-    in.laser = {fresh, fresh ? laser_.last_scan().stamp : core::TimePoint{}};
+    // What the adapter saw: streaming or not, and the newest scan's stamp; the core judges its age.
+    const bool streaming = laser_.streaming();
+    in.laser = {streaming, streaming ? laser_.last_scan().stamp : core::TimePoint{}};
   }
   laser_counters_ = laser_.counters();
 
-  const DeviceState state = laser_state(now);
+  const DeviceState state = laser_state();
   if (state == DeviceState::kMissing && laser_state_ != DeviceState::kMissing && !laser_missing_logged_) {
     spdlog::error("laser: {} is gone ({}; check [laser] device); retrying with back-off",
                   params_.laser.device, hal::urg::to_string(laser_.last_fault()));
@@ -314,6 +311,7 @@ void RobotDevices::write_head(core::TimePoint now, const face::FaceOutput& face)
 }
 
 void RobotDevices::write(core::TimePoint now, const controller::Outputs& out) {
+  laser_judged_stale_ = (out.stop_reasons & controller::kStopLaserStale) != 0U;
   write_head(now, out.face);
   if (!bus_) {
     return;
@@ -355,17 +353,9 @@ bool RobotDevices::shutdown_step(core::TimePoint now) {
       stop_phase_ = StopPhase::kDisable;
       [[fallthrough]];
     }
-    case StopPhase::kDisable:
-    case StopPhase::kShutdown: {
-      // Each controlword goes as RPDO1 (target 0) and takes effect on the SYNC that follows.
-      const std::uint16_t cw =
-          stop_phase_ == StopPhase::kDisable ? kControlwordDisableOperation : kControlwordShutdown;
-      for (const std::uint8_t node : params_.drives.node_ids) {
-        transport_->write(now, protocol::cia402::encode_rpdo1(node, {cw, 0}));
-      }
-      transport_->write(now, protocol::cia301::encode_sync());
-      if (stop_phase_ == StopPhase::kDisable) {
-        stop_phase_ = StopPhase::kShutdown;
+    case StopPhase::kDisable: {
+      // The drive bus owns the disable sequence: one step per period (disable operation, then shutdown).
+      if (!bus_->disable_step(now)) {
         return false;
       }
       drives_disabled_ = true;

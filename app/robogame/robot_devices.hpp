@@ -94,9 +94,9 @@ class RobotDevices final : public Devices {
   void log_health() const override;
 
   // One step of the orderly stop for SIGTERM, called every period after the loop has ended: zero setpoints
-  // until the wheels stand (at most params.stop_ramp), then "disable operation" and then "shutdown" to every
-  // drive (RPDO1 + SYNC), then the CAN log is flushed. Returns true when the stop is complete (at once when
-  // the drives are missing); never fails.
+  // until the wheels stand (at most params.stop_ramp), then the drive bus's disable sequence
+  // (DriveBus::disable_step, two periods), then the CAN log is flushed. Returns true when the stop is
+  // complete (at once when the drives are missing); never fails.
   bool shutdown_step(core::TimePoint now);
   // True when the drives were running at the start of the stop and were sent disable and shutdown.
   bool drives_disabled() const { return drives_disabled_; }
@@ -123,7 +123,7 @@ class RobotDevices final : public Devices {
   void read_laser(core::TimePoint now, controller::Inputs& in);
   // The face's frame to the head: at most one write per tick, only when the frame changed.
   void write_head(core::TimePoint now, const face::FaceOutput& face);
-  DeviceState laser_state(core::TimePoint now) const;
+  DeviceState laser_state() const;
 
   struct Backoff {
     core::TimePoint next{};
@@ -153,6 +153,7 @@ class RobotDevices final : public Devices {
   bool cup_ok_ = false;  // the cup's status at the latest read
   hal::urg::UrgDriver laser_;
   DeviceState laser_state_ = DeviceState::kMissing;  // at the latest read
+  bool laser_judged_stale_ = false;                  // the core's verdict on the latest tick written
   bool laser_missing_logged_ = false;
   bool laser_with_opener_ = false;        // the helper is opening the laser's port: hands off laser_
   hal::urg::UrgCounters laser_counters_;  // as of the latest tick the loop owned laser_
@@ -163,7 +164,7 @@ class RobotDevices final : public Devices {
   std::uint64_t old_tx_ = 0;
   std::uint64_t old_rx_ = 0;
 
-  enum class StopPhase : std::uint8_t { kIdle, kRamp, kDisable, kShutdown, kDone };
+  enum class StopPhase : std::uint8_t { kIdle, kRamp, kDisable, kDone };
   StopPhase stop_phase_ = StopPhase::kIdle;
   core::TimePoint stop_started_{};
   bool drives_disabled_ = false;

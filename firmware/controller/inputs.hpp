@@ -3,6 +3,7 @@
 // decides what is stale (DESIGN rule: every input can be missing or stale).
 
 #include "firmware/cbr/case.hpp"
+#include "firmware/core/device_status.hpp"
 #include "firmware/core/laser_scan.hpp"
 #include "firmware/core/pose2.hpp"
 #include "firmware/core/time.hpp"
@@ -10,10 +11,7 @@
 
 namespace robogame::controller {
 
-struct DeviceStatus {
-  bool ok = false;          // the adapter is connected and reports no fault
-  core::TimePoint stamp{};  // when the latest sample was measured (host monotonic)
-};
+using DeviceStatus = core::DeviceStatus;
 
 struct Inputs {
   core::TimePoint now{};

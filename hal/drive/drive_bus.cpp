@@ -584,8 +584,23 @@ void DriveBus::write(core::TimePoint now, const std::array<double, kDrives>& mot
   }
 }
 
-controller::DeviceStatus DriveBus::status() const {
-  controller::DeviceStatus s;
+bool DriveBus::disable_step(core::TimePoint now) {
+  if (disable_cycles_ >= 2) {
+    return true;
+  }
+  // "disable operation" is 0x0007, the same word as "switch on" (CiA 402 device control commands).
+  const std::uint16_t cw = disable_cycles_ == 0 ? controlword::kSwitchOn : controlword::kShutdown;
+  for (Drive& d : drives_) {
+    send(now, encode_rpdo1(d.report.node, Rpdo1{cw, 0}));
+    d.controlword = cw;
+  }
+  send(now, encode_sync());
+  ++disable_cycles_;
+  return disable_cycles_ >= 2;
+}
+
+core::DeviceStatus DriveBus::status() const {
+  core::DeviceStatus s;
   s.ok = bus_phase_ == BusPhase::kRunning;
   s.stamp = drives_[0].report.last_tpdo;
   for (const Drive& d : drives_) {
@@ -598,7 +613,7 @@ controller::DeviceStatus DriveBus::status() const {
 
 WheelFeedback DriveBus::feedback() const {
   WheelFeedback f;
-  const controller::DeviceStatus s = status();
+  const core::DeviceStatus s = status();
   f.valid = s.ok;
   f.stamp = s.stamp;
   f.positions_valid = params_.map_position;

@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "firmware/controller/inputs.hpp"
+#include "firmware/core/device_status.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
 #include "firmware/protocol/cia402/cia301.hpp"
@@ -147,10 +147,18 @@ class DriveBus {
   // 0 on this tick. Never fails; send failures are counted.
   void write(core::TimePoint now, const std::array<double, kDrives>& motor_rpm);
 
+  // One cycle of the orderly stop, after the wheels stand (zero setpoints through write() until then):
+  // the first call sends "disable operation" (operation enabled -> switched on), the second "shutdown"
+  // (-> ready to switch on, the power stage off), each as RPDO1 with target 0 to every drive and a SYNC,
+  // on which they take effect. Call it once per period instead of write(). Returns true once both were
+  // sent; never fails (send failures are counted). Drives stopped by a fault are left in their quick stop:
+  // call it only while running().
+  bool disable_step(core::TimePoint now);
+
   BusPhase phase() const { return bus_phase_; }
   bool running() const { return bus_phase_ == BusPhase::kRunning; }
   // The core's view: ok while running; stamp = the oldest of the latest TPDO1s.
-  controller::DeviceStatus status() const;
+  core::DeviceStatus status() const;
   WheelFeedback feedback() const;
   const DriveReport& report(std::size_t i) const { return drives_[i].report; }
   const DriveCounters& counters() const { return counters_; }
@@ -213,6 +221,7 @@ class DriveBus {
   core::TimePoint last_master_heartbeat_{};
   bool master_heartbeat_sent_ = false;
   bool started_ = false;
+  unsigned disable_cycles_ = 0;  // disable_step() calls so far: 0, 1 (disable operation sent), 2 (done)
   DriveCounters counters_;
   char error_[200] = "";
 };

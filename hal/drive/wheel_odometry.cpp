@@ -35,11 +35,4 @@ void WheelOdometry::update(const WheelFeedback& feedback) {
   previous_ = feedback;
 }
 
-void WheelOdometry::fill(const DriveBus& bus, controller::Inputs& in) {
-  update(bus.feedback());
-  in.odometry = pose_;
-  in.measured_twist = twist_;
-  in.drives = bus.status();
-}
-
 }  // namespace robogame::hal::drive

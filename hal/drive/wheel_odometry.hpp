@@ -1,9 +1,8 @@
 #pragma once
-// Wheel odometry from the drives' feedback, for controller::Inputs: the pose integrated from the encoder
+// Wheel odometry from the drives' feedback: the pose integrated from the encoder
 // positions (TPDO2; exact over any number of missed samples) or, without positions, from the velocities, and
 // the measured body velocity from velocity actual. Kinematics are firmware/motion's.
 
-#include "firmware/controller/inputs.hpp"
 #include "firmware/motion/kinematics.hpp"
 #include "hal/drive/drive_bus.hpp"
 
@@ -17,9 +16,6 @@ class WheelOdometry {
   // one zeroes the measured twist and makes the next valid sample a fresh start (no jump over the gap).
   // Returns nothing; never fails.
   void update(const WheelFeedback& feedback);
-
-  // Fills in.odometry, in.measured_twist and in.drives from the latest sample and the bus status.
-  void fill(const DriveBus& bus, controller::Inputs& in);
 
   const core::Pose2& pose() const { return pose_; }
   const core::Twist2& twist() const { return twist_; }

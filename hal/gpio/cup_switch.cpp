@@ -183,8 +183,8 @@ void CupSwitch::poll(core::TimePoint now) {
   }
 }
 
-controller::DeviceStatus CupSwitch::status(core::TimePoint now) const {
-  controller::DeviceStatus s;
+core::DeviceStatus CupSwitch::status(core::TimePoint now) const {
+  core::DeviceStatus s;
   s.ok = source_ok_ && !debouncer_.flapping() && !debouncer_.stuck(now);
   s.stamp = last_good_poll_;
   return s;

@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "firmware/controller/inputs.hpp"
+#include "firmware/core/device_status.hpp"
 #include "firmware/core/time.hpp"
 #include "hal/gpio/debounce.hpp"
 
@@ -66,7 +66,7 @@ class CupSwitch {
   bool stuck(core::TimePoint now) const { return debouncer_.stuck(now); }
   // The core's view: ok unless flapping, stuck or the source failed; stamp = the latest poll that read the
   // source successfully.
-  controller::DeviceStatus status(core::TimePoint now) const;
+  core::DeviceStatus status(core::TimePoint now) const;
   const Debouncer& debouncer() const { return debouncer_; }
   const CupSwitchCounters& counters() const { return counters_; }
   int fd() const { return fd_; }

@@ -90,10 +90,6 @@ std::string_view to_string(UrgFault f) {
 
 UrgDriver::UrgDriver(UrgParams params) : params_(std::move(params)), backoff_(params_.backoff_initial) {}
 
-bool UrgDriver::stale(core::TimePoint now) const {
-  return state_ != UrgState::kStreaming || !have_scan_ || core::age(now, last_scan_rx_) > params_.stale_after;
-}
-
 void UrgDriver::close() {
   if (port_.is_open()) {
     send("QT");

@@ -34,7 +34,6 @@ struct UrgParams {
   core::Duration drain_quiet = 100ms;          // silence that ends the drain after QT
   core::Duration drain_max = 1500ms;           // a sensor that will not go quiet is a fault
   core::Duration scan_timeout = 300ms;         // no scan for this long while streaming: close and reopen
-  core::Duration stale_after = 250ms;  // the laser is stale for the core when its newest scan is older
   core::Duration backoff_initial = 100ms;
   core::Duration backoff_max = 1000ms;
   int max_consecutive_errors = 4;   // bad replies in a row before a reconnect (urg_node uses 4 too)
@@ -124,8 +123,10 @@ class UrgDriver {
   core::TimePoint next_deadline() const { return deadline_; }
   // The port's fd to wait on (POLLIN), -1 while closed.
   int fd() const { return port_.fd(); }
-  // True when the core must not use the laser: not streaming, or the newest scan is older than stale_after.
-  bool stale(core::TimePoint now) const;
+  // True while streaming with at least one scan since the connect. Whether the newest scan is too old for
+  // the core is the core's judgement alone (ControllerParams::laser_timeout against last_scan().stamp).
+  // Never fails.
+  bool streaming() const { return state_ == UrgState::kStreaming && have_scan_; }
   // Closes the port (stops streaming with QT first if possible). Returns nothing; cannot fail.
   void close();
 

@@ -5,11 +5,11 @@ For each fault, once the robot is moving: the rig applies it (its log gives the 
 t + detection bound + one tick until the fault is cleared, every wheel setpoint (RPDO1 target) in the
 service's candump log is zero; afterwards every device is ok again and the robot moves again. Detection
 bounds (service defaults): laser unplug, bus-off: 0 (the hang-up / error frame is read on the next tick);
-laser stall: stale_after_s 0.25 s; a drive's heartbeat: heartbeat_timeout_s 0.15 s; a silent drive (no TPDO1
+laser stall: the core's laser_timeout_s 0.3 s, counted from the newest scan's stamp (before the stall); a drive's heartbeat: heartbeat_timeout_s 0.15 s; a silent drive (no TPDO1
 or heartbeat): tpdo_timeout_s 0.1 s; a drive fault (EMCY): 0, and the service's fault reset brings drive 2
 back to operation enabled (seen by the rig); cup bounce: 6 bursts of
 the 30 ms chatter within the flap window, 0.25 s. Laser garbage (junk and 3 scans with a wrong checksum)
-must not be taken for data: the robot stops within stale_after + 3 scan periods + one tick of the junk and
+must not be taken for data: the robot stops within laser_timeout + 3 scan periods + one tick of the junk and
 moves again. SIGKILL of the service: the drives stop on their own consumer heartbeat timeout (0.15 s), seen
 by the rig, and a restarted service plays again; with --tool, every game acknowledged by either run is in
 the database afterwards (nothing acknowledged is lost).
@@ -29,7 +29,7 @@ ALL_OK = {"laser": "ok", "drives": "ok", "cup": "ok"}
 # name, inject, clear, detection bound (s), how long the fault is held (s)
 FAULTS = [
     ("laser unplug", "laser unplug", "laser replug", 0.0, 1.5),
-    ("laser stall", "laser stall 1500", None, 0.25, 1.2),
+    ("laser stall", "laser stall 1500", None, 0.3, 1.2),
     ("drive heartbeat lost", "drive 2 heartbeat-off", "drive 2 heartbeat-on", 0.15, 1.0),
     # Nothing from drive 2 (no TPDO1, no heartbeat): its TPDO1 is tpdo_timeout_s (0.1 s) old first.
     ("drive silent", "drive 2 silent", "drive 2 ok", 0.1, 1.0),
@@ -81,14 +81,14 @@ def main():
                              str([(round(s - t, 3), n) for s, n in states]))
 
         # Garbage: junk between replies and three corrupt scans are dropped, never taken for ranges; with no
-        # good scan for longer than stale_after the robot stops, and moves again once good scans return.
+        # good scan for longer than laser_timeout the robot stops, and moves again once good scans return.
         if checks.check("laser garbage: the robot moves before", h.wait_moving(can_log, 30.0) is not None):
             t = rig.command("laser garbage")
             lines_at_clear = service.devices_lines()
             time.sleep(2.0)
             first = h.first_zero_after(can_log, t)
-            ticks = h.tick_stamps(can_log, t + 0.25 + 3 * 0.1)
-            by = ticks[1] if len(ticks) > 1 else t + 0.25 + 3 * 0.1 + TICK
+            ticks = h.tick_stamps(can_log, t + 0.3 + 3 * 0.1)
+            by = ticks[1] if len(ticks) > 1 else t + 0.3 + 3 * 0.1 + TICK
             checks.check("laser garbage: the robot stops", first is not None and first <= by,
                          "first stopped tick %.3f s after the junk (bound %.3f s)" % ((first or 0) - t, by - t))
             checks.check("laser garbage: every device ok again", service.wait_devices(ALL_OK, 15.0, lines_at_clear),

@@ -138,6 +138,19 @@ TEST(Config, EveryDeviceReopensOnTheOneBackoffOfTheDevicesSection) {
   EXPECT_NE(old.errors[0].message.find("[devices] reopen_max_s"), std::string::npos) << old.errors[0].message;
 }
 
+// One judge per fact (issue 16): the laser driver no longer has a staleness threshold of its own, which
+// masked the core's laser_timeout_s; a file that still sets it is told where the one threshold is.
+TEST(Config, TheLaserDriversOwnStalenessKeyIsRefusedNamingTheCoresTimeout) {
+  const LoadResult old = load_config_text("[laser]\nstale_after_s = 0.25\n", "t");
+  ASSERT_EQ(old.errors.size(), 1U);
+  EXPECT_EQ(old.errors[0].key, "laser.stale_after_s");
+  EXPECT_NE(old.errors[0].message.find("[safety] laser_timeout_s"), std::string::npos)
+      << old.errors[0].message;
+  const LoadResult core = load_config_text("[safety]\nlaser_timeout_s = 0.6\n", "t");
+  EXPECT_TRUE(core.ok());
+  EXPECT_EQ(core.config.controller.laser_timeout, core::from_seconds(0.6));
+}
+
 TEST(Config, PerceptionSectionIsReadAndChecked) {
   const LoadResult r = load_config_text(
       "[perception]\nlaser_x_m = 0.12\nlaser_heading_deg = 90\n"

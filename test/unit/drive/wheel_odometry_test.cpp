@@ -16,19 +16,18 @@ TEST(WheelOdometry, StraightAheadOnTheEmulatedDrives) {
   const motion::OmniModel model = motion::robotino3();
   WheelOdometry odo(model);
   rig.setpoints = motion::wheels_from_twist(model, core::Twist2{0.2, 0.0, 0.0});
-  controller::Inputs in;
   for (int i = 0; i < 100; ++i) {  // 2 s
     rig.tick();
-    odo.fill(*rig.bus, in);
+    odo.update(rig.bus->feedback());
   }
-  EXPECT_TRUE(in.drives.ok);
-  EXPECT_NEAR(in.measured_twist.vx, 0.2, 0.002);
-  EXPECT_NEAR(in.measured_twist.vy, 0.0, 0.002);
+  EXPECT_TRUE(rig.bus->status().ok);
+  EXPECT_NEAR(odo.twist().vx, 0.2, 0.002);
+  EXPECT_NEAR(odo.twist().vy, 0.0, 0.002);
   // 2 s at 0.2 m/s less the ramp and the motor lag (about 0.1 s), less one tick of feedback delay.
-  EXPECT_GT(in.odometry.position.x, 0.35);
-  EXPECT_LT(in.odometry.position.x, 0.40);
-  EXPECT_NEAR(in.odometry.position.y, 0.0, 0.002);
-  EXPECT_NEAR(in.odometry.heading, 0.0, 0.005);
+  EXPECT_GT(odo.pose().position.x, 0.35);
+  EXPECT_LT(odo.pose().position.x, 0.40);
+  EXPECT_NEAR(odo.pose().position.y, 0.0, 0.002);
+  EXPECT_NEAR(odo.pose().heading, 0.0, 0.005);
 }
 
 TEST(WheelOdometry, TurningOnTheSpot) {
@@ -38,16 +37,15 @@ TEST(WheelOdometry, TurningOnTheSpot) {
   const motion::OmniModel model = motion::robotino3();
   WheelOdometry odo(model);
   rig.setpoints = motion::wheels_from_twist(model, core::Twist2{0.0, 0.0, 0.5});
-  controller::Inputs in;
   for (int i = 0; i < 100; ++i) {
     rig.tick();
-    odo.fill(*rig.bus, in);
+    odo.update(rig.bus->feedback());
   }
-  EXPECT_NEAR(in.measured_twist.omega, 0.5, 0.005);
-  EXPECT_GT(in.odometry.heading, 0.9);
-  EXPECT_LT(in.odometry.heading, 1.0);
-  EXPECT_NEAR(in.odometry.position.x, 0.0, 0.002);
-  EXPECT_NEAR(in.odometry.position.y, 0.0, 0.002);
+  EXPECT_NEAR(odo.twist().omega, 0.5, 0.005);
+  EXPECT_GT(odo.pose().heading, 0.9);
+  EXPECT_LT(odo.pose().heading, 1.0);
+  EXPECT_NEAR(odo.pose().position.x, 0.0, 0.002);
+  EXPECT_NEAR(odo.pose().position.y, 0.0, 0.002);
 }
 
 TEST(WheelOdometry, CountersWrapAndGapsDoNotJump) {

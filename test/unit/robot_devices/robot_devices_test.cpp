@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -296,6 +297,45 @@ TEST_F(RobotDevicesTest, LaserScansReachTheInputsAndAnUnplugStopsTheRobotOnThatT
   EXPECT_EQ(devices_->health().laser, DeviceState::kOk);
   EXPECT_EQ(devices_->health().laser_connects, 2U);
   EXPECT_GT(devices_->health().laser_scans, static_cast<std::uint64_t>(scans));
+}
+
+// One judge per fact: while the laser stalls, RobotDevices reports what it saw (still streaming, the
+// newest scan's stamp) and the core alone decides that the scan is too old, at its own laser_timeout.
+// With a timeout the driver's old stale_after (0.25 s) would have masked, 0.6 s here, the robot keeps
+// moving until the scan is 0.6 s old.
+TEST_F(RobotDevicesTest, OnlyTheCoreJudgesTheLaserStaleAtItsOwnTimeout) {
+  params_.laser.scan_timeout = std::chrono::milliseconds(1500);  // the driver closes the port later still
+  start_emulators();
+  start_laser();
+  ASSERT_TRUE(open_devices());
+  controller::ControllerParams core_params;
+  core_params.laser_timeout = std::chrono::milliseconds(600);
+  core_ = std::make_unique<controller::Controller>(core_params);
+  out_.wheel_rpm = {300.0, -300.0, 300.0};
+  out_.stop_reasons = controller::kStopNotStarted;
+  ASSERT_TRUE(run_until([&] { return out_.stop_reasons == controller::kStopNone; }, 250));
+  ASSERT_TRUE(run_until([&] { return in_.new_scan != nullptr; }, 50));
+
+  laser_->stall(std::chrono::milliseconds(2000));
+  bool judged = false;
+  double oldest_moving_s = 0.0;  // the oldest scan age seen on a tick without a laser stop
+  for (int i = 0; i < 100 && !judged; ++i) {
+    tick();
+    const double age_s = core::to_seconds(core::age(now_, in_.laser.stamp));
+    if ((out_.stop_reasons & controller::kStopLaserStale) != 0U) {
+      judged = true;
+      EXPECT_TRUE(in_.laser.ok) << "the adapter reports streaming; the stop is the core's judgement";
+      EXPECT_GT(age_s, 0.6);
+      EXPECT_EQ(devices_->health().laser, DeviceState::kOk) << "the health follows on the next read";
+    } else if (in_.laser.ok) {
+      oldest_moving_s = std::max(oldest_moving_s, age_s);
+    }
+  }
+  ASSERT_TRUE(judged);
+  EXPECT_GT(oldest_moving_s, 0.4) << "a scan older than the driver's old 0.25 s did not stop the robot";
+  tick();
+  EXPECT_EQ(devices_->health().laser, DeviceState::kFault) << "the core's verdict shows in the health";
+  EXPECT_TRUE(all_targets(0));
 }
 
 // Every device missing at first, then there, then gone, then back: the opens, the closes and the CAN log's

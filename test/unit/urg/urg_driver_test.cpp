@@ -175,7 +175,7 @@ TEST_F(UrgDriverTest, ConnectsFromScip11AndStreams100Scans) {
   for (std::size_t i = 1; i < loop.scans.size(); ++i) {
     EXPECT_GT(loop.scans[i].stamp, loop.scans[i - 1].stamp) << i;
   }
-  EXPECT_FALSE(driver_->stale(host_now()));
+  EXPECT_TRUE(driver_->streaming());
   // At most 4 system calls per scan on the receive path (poll + read per wake-up, counted by the port).
   std::printf("wake-ups per scan %.2f, reads per scan %.2f\n", static_cast<double>(loop.wakeups) / 100.0,
               static_cast<double>(c.reads) / 100.0);
@@ -222,7 +222,7 @@ TEST_F(UrgDriverTest, RecoversFromAStall) {
   Loop loop(*driver_);
   ASSERT_TRUE(stream(loop, 5));
   emulator_->stall(1500ms);
-  ASSERT_TRUE(loop.run_until([&] { return driver_->stale(host_now()); }, 2s));
+  ASSERT_TRUE(loop.run_until([&] { return !driver_->streaming(); }, 2s));
   ASSERT_TRUE(stream(loop, 5));
   EXPECT_GE(driver_->counters().timeouts, 1U);
   EXPECT_GE(driver_->counters().connects, 2U);
@@ -246,9 +246,9 @@ TEST_F(UrgDriverTest, UnplugIsStaleAtOnceIdlesAndReplugResumes) {
   const std::string first_pty = emulator_->slave_path();
   const core::TimePoint unplugged_at = host_now();
   emulator_->unplug();
-  // The hang-up wakes the loop: one wake-up later the laser is stale.
+  // The hang-up wakes the loop: one wake-up later the laser is no longer streaming.
   const std::uint64_t w0 = loop.wakeups;
-  ASSERT_TRUE(loop.run_until([&] { return driver_->stale(host_now()); }, 1s));
+  ASSERT_TRUE(loop.run_until([&] { return !driver_->streaming(); }, 1s));
   EXPECT_LE(loop.wakeups - w0, 1U);
   EXPECT_EQ(driver_->counters().hangups, 1U);
   const double stale_ms = core::to_seconds(host_now() - unplugged_at) * 1e3;
@@ -259,7 +259,7 @@ TEST_F(UrgDriverTest, UnplugIsStaleAtOnceIdlesAndReplugResumes) {
   const std::uint64_t idle_wakeups = loop.wakeups - w1;
   EXPECT_LE(idle_wakeups, 10U);
   EXPECT_LE(driver_->syscalls() - s1, 10U);
-  EXPECT_TRUE(driver_->stale(host_now()));
+  EXPECT_FALSE(driver_->streaming());
   // Replug (a new pty behind the same symlink): streaming resumes by itself.
   emulator_->unplug();  // no-op when already unplugged
   // Keep the old pty number busy so the new one differs, as a re-enumerated USB device may.
