@@ -88,11 +88,12 @@ class CanTransport {
   // Sends a raw record as it is (the rig's emulated bus uses this for error frames). Returns as write().
   IoStatus write_raw(core::TimePoint now, const struct can_frame& frame);
 
+  // The bus state from the latest error frames, and the frame counters. Never fail.
   BusState bus_state() const { return bus_state_; }
   CanCounters counters() const;
-  // The fd to poll for input (POLLIN).
+  // The fd to poll for input (POLLIN). Never fails.
   int fd() const { return fd_; }
-  // The last system error as text, for reports (not updated on kOk).
+  // The last system error as text, for reports (not updated on kOk; empty when none). Never fails.
   const char* last_error() const { return last_error_; }
   // Flushes the candump log (tests, shutdown). Returns false if writing it failed; true without a log.
   bool flush_log();

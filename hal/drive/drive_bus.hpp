@@ -133,7 +133,8 @@ enum class BusPhase : std::uint8_t {
 
 class DriveBus {
  public:
-  // Start-up only (allocates the configuration list). The transport must outlive the bus.
+  // Start-up only (allocates the configuration list). The transport must outlive the bus. Never fails:
+  // bring-up problems show in phase(), error() and the counters.
   DriveBus(const DriveParams& params, can::CanTransport& transport);
 
   // The receive filters to open the transport with: EMCY, TPDO1, TPDO2, SDO reply and heartbeat of our
@@ -155,18 +156,23 @@ class DriveBus {
   // call it only while running().
   bool disable_step(core::TimePoint now);
 
+  // The bus's phase, and whether setpoints go out (all three enabled and fresh). Never fail.
   BusPhase phase() const { return bus_phase_; }
   bool running() const { return bus_phase_ == BusPhase::kRunning; }
-  // The core's view: ok while running; stamp = the oldest of the latest TPDO1s.
+  // What the bus saw, for the core to judge: ok while running; stamp = the oldest of the latest TPDO1s.
+  // Never fails.
   core::DeviceStatus status() const;
+  // The motor speeds and positions for the odometry (valid only while running). Never fails.
   WheelFeedback feedback() const;
+  // Drive i (0..kDrives-1; i out of range is undefined) and the bus's counters. Never fail.
   const DriveReport& report(std::size_t i) const { return drives_[i].report; }
   const DriveCounters& counters() const { return counters_; }
-  // Causes of the current (or latest) stop, bus-wide.
+  // Causes of the current (or latest) stop, bus-wide. Never fails.
   std::uint32_t stop_causes() const { return stop_causes_; }
-  // The latest error as one line naming the node, e.g. "drive node 2: no boot-up ...". Empty when none.
+  // The latest error as one line naming the node, e.g. "drive node 2: no boot-up ...". Empty when none;
+  // never fails.
   const char* error() const { return error_; }
-  // Per drive, the latest error; empty when none.
+  // Per drive (i < kDrives), the latest error; empty when none; never fails.
   const char* drive_error(std::size_t i) const { return drives_[i].error; }
 
  private:

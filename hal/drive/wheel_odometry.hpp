@@ -10,6 +10,7 @@ namespace robogame::hal::drive {
 
 class WheelOdometry {
  public:
+  // At the origin, no sample yet. Never fails.
   explicit WheelOdometry(const motion::OmniModel& model) : model_(model) {}
 
   // Takes one feedback sample. A sample with the same stamp as the previous one changes nothing; an invalid
@@ -17,6 +18,7 @@ class WheelOdometry {
   // Returns nothing; never fails.
   void update(const WheelFeedback& feedback);
 
+  // The integrated pose and the latest measured body velocity (zero after an invalid sample). Never fail.
   const core::Pose2& pose() const { return pose_; }
   const core::Twist2& twist() const { return twist_; }
 

@@ -60,13 +60,15 @@ class CupSwitch {
   // and make status() not ok.
   void poll(core::TimePoint now);
 
-  // Debounced: true while the ball sits in the cup.
+  // Debounced: true while the ball sits in the cup. Never fails.
   bool ball_in_cup() const { return debouncer_.level(); }
+  // The debouncer's health verdicts (docs/gpio.md). Never fail.
   bool flapping() const { return debouncer_.flapping(); }
   bool stuck(core::TimePoint now) const { return debouncer_.stuck(now); }
-  // The core's view: ok unless flapping, stuck or the source failed; stamp = the latest poll that read the
-  // source successfully.
+  // What the switch saw, for the core to judge: ok unless flapping, stuck or the source failed; stamp =
+  // the latest poll that read the source successfully. Never fails.
   core::DeviceStatus status(core::TimePoint now) const;
+  // The debouncer, the counters and the event fd (to poll for POLLIN). Never fail.
   const Debouncer& debouncer() const { return debouncer_; }
   const CupSwitchCounters& counters() const { return counters_; }
   int fd() const { return fd_; }

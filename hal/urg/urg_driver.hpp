@@ -111,6 +111,7 @@ class UrgDriver {
  public:
   static constexpr short kNoEvents = -1;
 
+  // Closed until the first poll() opens the port. Never fails.
   explicit UrgDriver(UrgParams params);
   UrgDriver(const UrgDriver&) = delete;
   UrgDriver& operator=(const UrgDriver&) = delete;
@@ -119,9 +120,9 @@ class UrgDriver {
   // polled it, kNoEvents to let the driver look (one poll(2) with zero timeout). Returns kScan with the new
   // scan, kFault when the port was just closed, else kIdle; never blocks, never throws.
   PollResult poll(core::TimePoint now, short revents = kNoEvents);
-  // The latest time at which poll() must be called again even without input.
+  // The latest time at which poll() must be called again even without input. Never fails.
   core::TimePoint next_deadline() const { return deadline_; }
-  // The port's fd to wait on (POLLIN), -1 while closed.
+  // The port's fd to wait on (POLLIN), -1 while closed. Never fails.
   int fd() const { return port_.fd(); }
   // True while streaming with at least one scan since the connect. Whether the newest scan is too old for
   // the core is the core's judgement alone (ControllerParams::laser_timeout against last_scan().stamp).
@@ -130,6 +131,9 @@ class UrgDriver {
   // Closes the port (stops streaming with QT first if possible). Returns nothing; cannot fail.
   void close();
 
+  // The state, the latest fault (kNone when none), the counters, the sensor's identity (empty before the
+  // first connect), the newest scan (count 0 before the first), the clock mapping, the system calls made
+  // and the port's latest error text (empty when none). Never fail.
   UrgState state() const { return state_; }
   UrgFault last_fault() const { return last_fault_; }
   const UrgCounters& counters() const { return counters_; }
