@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
       stream_cpu / n * 1e6, static_cast<unsigned long long>(driver.counters().checksum_errors));
   if (unplugged_s > 0) {
     command('u');
-    while (!driver.stale(host_now())) {
+    while (driver.streaming()) {
       receive_once(driver);
     }
     const std::uint64_t polls0 = loop_polls;
