@@ -217,8 +217,8 @@ DeviceState RobotDevices::laser_state() const {
                ? DeviceState::kMissing
                : DeviceState::kFault;
   }
-  // Connecting: fault. Streaming with a scan the core found too old: fault, by the core's verdict of the
-  // previous tick (write() keeps it), the one judgement of staleness.
+  // Connecting: fault. Streaming with a scan the core found too old: fault, by the core's latest verdict
+  // (kept by write()), the one judgement of staleness.
   return !laser_.streaming() || laser_judged_stale_ ? DeviceState::kFault : DeviceState::kOk;
 }
 
@@ -311,7 +311,11 @@ void RobotDevices::write_head(core::TimePoint now, const face::FaceOutput& face)
 }
 
 void RobotDevices::write(core::TimePoint now, const controller::Outputs& out) {
+  // The health shows the core's verdict of this tick (the one judgement of the laser's staleness).
   laser_judged_stale_ = (out.stop_reasons & controller::kStopLaserStale) != 0U;
+  if (laser_state_ != DeviceState::kMissing && !laser_with_opener_) {
+    laser_state_ = laser_state();
+  }
   write_head(now, out.face);
   if (!bus_) {
     return;

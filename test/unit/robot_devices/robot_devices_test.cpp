@@ -326,7 +326,7 @@ TEST_F(RobotDevicesTest, OnlyTheCoreJudgesTheLaserStaleAtItsOwnTimeout) {
       judged = true;
       EXPECT_TRUE(in_.laser.ok) << "the adapter reports streaming; the stop is the core's judgement";
       EXPECT_GT(age_s, 0.6);
-      EXPECT_EQ(devices_->health().laser, DeviceState::kOk) << "the health follows on the next read";
+      EXPECT_EQ(devices_->health().laser, DeviceState::kFault) << "the core's verdict shows in the health";
     } else if (in_.laser.ok) {
       oldest_moving_s = std::max(oldest_moving_s, age_s);
     }
@@ -334,7 +334,7 @@ TEST_F(RobotDevicesTest, OnlyTheCoreJudgesTheLaserStaleAtItsOwnTimeout) {
   ASSERT_TRUE(judged);
   EXPECT_GT(oldest_moving_s, 0.4) << "a scan older than the driver's old 0.25 s did not stop the robot";
   tick();
-  EXPECT_EQ(devices_->health().laser, DeviceState::kFault) << "the core's verdict shows in the health";
+  EXPECT_EQ(devices_->health().laser, DeviceState::kFault);
   EXPECT_TRUE(all_targets(0));
 }
 
