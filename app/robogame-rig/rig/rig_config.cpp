@@ -81,6 +81,9 @@ RigConfigResult parse_rig_config(std::string_view toml_text, std::string_view so
     p.service_config = s.string("config", p.service_config);
     p.service_rate_hz = s.number("rate_hz", p.service_rate_hz, 1.0, 1000.0);
     p.service_health_interval_s = s.number("health_interval_s", p.service_health_interval_s, 0.5, 3600.0);
+    p.service_realtime = s.boolean("realtime", p.service_realtime);
+    p.service_realtime_priority =
+        static_cast<int>(s.integer("realtime_priority", p.service_realtime_priority, 1, 99));
     p.can_log = s.string("can_log", p.can_log);
     p.store_path = s.string("store_path", p.store_path);
     p.control_socket = s.string("control_socket", p.control_socket);
@@ -120,6 +123,8 @@ std::string service_config_text(const RigParams& p) {
   const motion::OmniModel& k = p.robot.kinematics;
   o << "# Written by robogame-rig: the service's devices are the rig's emulated ones under " << p.dir << ".\n"
     << "[loop]\nrate_hz = " << p.service_rate_hz << "\nhealth_interval_s = " << p.service_health_interval_s
+    << "\nrealtime = " << (p.service_realtime ? "true" : "false")
+    << "\nrealtime_priority = " << p.service_realtime_priority
     << "\n\n# The robot the rig simulates.\n[robot]\nmodel = " << quoted(p.robot.model)
     << "\nbase_radius_m = " << exact(k.base_radius_m) << "\nwheel_radius_m = " << exact(k.wheel_radius_m)
     << "\ngear_ratio = " << exact(k.gear_ratio)

@@ -53,6 +53,10 @@ struct RigParams {
   std::string service_config;  // empty = DIR/robogame.toml
   double service_rate_hz = 50.0;
   double service_health_interval_s = 1.0;
+  // The service's [loop] realtime: its loop thread (only that one) under SCHED_FIFO, so that the rig's
+  // timing checks do not depend on the machine being idle (a refusal is the service's warning, no more).
+  bool service_realtime = true;
+  int service_realtime_priority = 10;
   std::string can_log;         // the service's [can] log; empty = none
   std::string store_path;      // the service's [store] path; empty = DIR/robogame.db
   std::string control_socket;  // the service's [control] socket; empty = DIR/control.sock

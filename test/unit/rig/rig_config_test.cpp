@@ -65,6 +65,19 @@ TEST(RigConfig, ServiceConfigurationPointsAtTheRigsDevicesAndIsValidForTheServic
   EXPECT_TRUE(service.config.cup.rig_initial_active);
   EXPECT_DOUBLE_EQ(service.config.loop.rate_hz, 40.0);
   EXPECT_EQ(service.config.store.database.path, "/tmp/rig x/robogame.db");
+  // The service's loop thread runs real time on the rig by default, at a low priority.
+  EXPECT_TRUE(service.config.loop.realtime);
+  EXPECT_EQ(service.config.loop.realtime_priority, 10);
+  const RigConfigResult off = parse_rig_config(
+      "[rig]\ndir = \"/tmp/rig\"\n[service]\nrealtime = false\nrealtime_priority = 30\n", "x");
+  ASSERT_TRUE(off.ok());
+  const config::LoadResult plain = config::load_config_text(service_config_text(off.params), "service.toml");
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain.config.loop.realtime);
+  EXPECT_EQ(plain.config.loop.realtime_priority, 30);
+  EXPECT_TRUE(
+      has_error(parse_rig_config("[rig]\ndir = \"/tmp/rig\"\n[service]\nrealtime_priority = 0\n", "x"),
+                "service.realtime_priority", ""));
 }
 
 TEST(RigConfig, TheServiceSeesTheWorldFromWhereTheRigsLaserIs) {
