@@ -10,7 +10,11 @@ if(TARGET service_hardening_test)
 endif()
 
 # Item 4 of issue 16: only the loop's thread is SCHED_FIFO in a running service, the helpers SCHED_OTHER.
+set(thread_policy_flags)
+if(ROBOGAME_SANITIZE)
+  set(thread_policy_flags --sanitized)  # the sanitizer runtime makes mlockall a no-op
+endif()
 add_test(NAME service_thread_policy
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thread_policy_test.py $<TARGET_FILE:robogame>
-                 ${CMAKE_CURRENT_BINARY_DIR}/thread_policy)
+                 ${CMAKE_CURRENT_BINARY_DIR}/thread_policy ${thread_policy_flags})
 set_tests_properties(service_thread_policy PROPERTIES LABELS "unit;host" SKIP_RETURN_CODE 77 TIMEOUT 90)

@@ -6,9 +6,11 @@ Runs `robogame --builtin-player` with [loop] realtime = true, started the way th
 loop's thread (the main thread) must be SCHED_FIFO at [loop] realtime_priority, every other thread
 (logger, store writer, device opener, control server, signal reporter) SCHED_OTHER, and the memory locked
 (VmLck > 0). A second run with realtime = false: every thread SCHED_OTHER, nothing locked.
-Exit 77 (skipped) when this machine refuses SCHED_FIFO to the test itself.
+Exit 77 (skipped) when this machine refuses SCHED_FIFO to the test itself. With --sanitized (an
+AddressSanitizer build, whose runtime makes mlockall a no-op because of its shadow memory) VmLck is not
+checked.
 
-    thread_policy_test.py ROBOGAME_BINARY WORK_DIR
+    thread_policy_test.py ROBOGAME_BINARY WORK_DIR [--sanitized]
 """
 import os
 import shutil
@@ -111,6 +113,7 @@ def run_service(binary, work, realtime, start_fifo):
 
 def main():
     binary, work = sys.argv[1], sys.argv[2]
+    sanitized = "--sanitized" in sys.argv[3:]
     if not fifo_allowed():
         print("SKIP: this machine refuses SCHED_FIFO (no CAP_SYS_NICE, RLIMIT_RTPRIO 0)")
         return 77
@@ -133,8 +136,10 @@ def main():
     for tid, (name, policy, prio) in helpers.items():
         if policy != SCHED_OTHER:
             failures.append("helper %d (%s): policy %d priority %d, wanted SCHED_OTHER" % (tid, name, policy, prio))
-    if locked <= 0:
+    if locked <= 0 and not sanitized:
         failures.append("memory not locked (VmLck %d kB)" % locked)
+    elif sanitized:
+        print("sanitized build: VmLck not checked (the sanitizer runtime ignores mlockall)")
 
     pid, code, seen, locked, log = run_service(binary, os.path.join(work, "normal"), False, False)
     print("realtime = false: exit %d, %d threads, VmLck %d kB" % (code, len(seen), locked))
