@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "firmware/controller/inputs.hpp"
+#include "firmware/core/device_status.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
 #include "firmware/protocol/cia402/cia301.hpp"
@@ -133,7 +133,8 @@ enum class BusPhase : std::uint8_t {
 
 class DriveBus {
  public:
-  // Start-up only (allocates the configuration list). The transport must outlive the bus.
+  // Start-up only (allocates the configuration list). The transport must outlive the bus. Never fails:
+  // bring-up problems show in phase(), error() and the counters.
   DriveBus(const DriveParams& params, can::CanTransport& transport);
 
   // The receive filters to open the transport with: EMCY, TPDO1, TPDO2, SDO reply and heartbeat of our
@@ -147,18 +148,31 @@ class DriveBus {
   // 0 on this tick. Never fails; send failures are counted.
   void write(core::TimePoint now, const std::array<double, kDrives>& motor_rpm);
 
+  // One cycle of the orderly stop, after the wheels stand (zero setpoints through write() until then):
+  // the first call sends "disable operation" (operation enabled -> switched on), the second "shutdown"
+  // (-> ready to switch on, the power stage off), each as RPDO1 with target 0 to every drive and a SYNC,
+  // on which they take effect. Call it once per period instead of write(). Returns true once both were
+  // sent; never fails (send failures are counted). Drives stopped by a fault are left in their quick stop:
+  // call it only while running().
+  bool disable_step(core::TimePoint now);
+
+  // The bus's phase, and whether setpoints go out (all three enabled and fresh). Never fail.
   BusPhase phase() const { return bus_phase_; }
   bool running() const { return bus_phase_ == BusPhase::kRunning; }
-  // The core's view: ok while running; stamp = the oldest of the latest TPDO1s.
-  controller::DeviceStatus status() const;
+  // What the bus saw, for the core to judge: ok while running; stamp = the oldest of the latest TPDO1s.
+  // Never fails.
+  core::DeviceStatus status() const;
+  // The motor speeds and positions for the odometry (valid only while running). Never fails.
   WheelFeedback feedback() const;
+  // Drive i (0..kDrives-1; i out of range is undefined) and the bus's counters. Never fail.
   const DriveReport& report(std::size_t i) const { return drives_[i].report; }
   const DriveCounters& counters() const { return counters_; }
-  // Causes of the current (or latest) stop, bus-wide.
+  // Causes of the current (or latest) stop, bus-wide. Never fails.
   std::uint32_t stop_causes() const { return stop_causes_; }
-  // The latest error as one line naming the node, e.g. "drive node 2: no boot-up ...". Empty when none.
+  // The latest error as one line naming the node, e.g. "drive node 2: no boot-up ...". Empty when none;
+  // never fails.
   const char* error() const { return error_; }
-  // Per drive, the latest error; empty when none.
+  // Per drive (i < kDrives), the latest error; empty when none; never fails.
   const char* drive_error(std::size_t i) const { return drives_[i].error; }
 
  private:
@@ -213,6 +227,7 @@ class DriveBus {
   core::TimePoint last_master_heartbeat_{};
   bool master_heartbeat_sent_ = false;
   bool started_ = false;
+  unsigned disable_cycles_ = 0;  // disable_step() calls so far: 0, 1 (disable operation sent), 2 (done)
   DriveCounters counters_;
   char error_[200] = "";
 };

@@ -1,9 +1,8 @@
 #pragma once
-// Wheel odometry from the drives' feedback, for controller::Inputs: the pose integrated from the encoder
+// Wheel odometry from the drives' feedback: the pose integrated from the encoder
 // positions (TPDO2; exact over any number of missed samples) or, without positions, from the velocities, and
 // the measured body velocity from velocity actual. Kinematics are firmware/motion's.
 
-#include "firmware/controller/inputs.hpp"
 #include "firmware/motion/kinematics.hpp"
 #include "hal/drive/drive_bus.hpp"
 
@@ -11,6 +10,7 @@ namespace robogame::hal::drive {
 
 class WheelOdometry {
  public:
+  // At the origin, no sample yet. Never fails.
   explicit WheelOdometry(const motion::OmniModel& model) : model_(model) {}
 
   // Takes one feedback sample. A sample with the same stamp as the previous one changes nothing; an invalid
@@ -18,9 +18,7 @@ class WheelOdometry {
   // Returns nothing; never fails.
   void update(const WheelFeedback& feedback);
 
-  // Fills in.odometry, in.measured_twist and in.drives from the latest sample and the bus status.
-  void fill(const DriveBus& bus, controller::Inputs& in);
-
+  // The integrated pose and the latest measured body velocity (zero after an invalid sample). Never fail.
   const core::Pose2& pose() const { return pose_; }
   const core::Twist2& twist() const { return twist_; }
 
