@@ -2,6 +2,7 @@
 #include <array>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "app/config/config.hpp"
 
@@ -61,6 +62,20 @@ void load_game_section(ConfigReader& reader, game::GameParams& out) {
   out.max_face_rate = s.number("max_face_rate", out.max_face_rate, 0.0, 6.0);
   out.max_periods_per_game =
       static_cast<std::uint32_t>(s.integer("max_periods_per_game", out.max_periods_per_game, 0, 1000));
+  const std::string rule = s.choice("psi_rule", game::to_string(out.psi_rule), {"paper", "success_band"});
+  out.psi_rule = rule == "success_band" ? game::PsiRule::kSuccessBand : game::PsiRule::kPaper;
+  const game::GameParams defaults;
+  out.success_band_low =
+      static_cast<float>(s.number("success_band_low", static_cast<double>(out.success_band_low), 0.0, 1.0));
+  out.success_band_high =
+      static_cast<float>(s.number("success_band_high", static_cast<double>(out.success_band_high), 0.0, 1.0));
+  out.success_band_step = static_cast<float>(
+      s.number("success_band_step", static_cast<double>(out.success_band_step), 0.001, 1.0));
+  if (!(out.success_band_low < out.success_band_high)) {
+    s.error("success_band_high", "must be larger than success_band_low (the band of wanted success rates)");
+    out.success_band_low = defaults.success_band_low;
+    out.success_band_high = defaults.success_band_high;
+  }
 }
 
 void load_cbr_section(ConfigReader& reader, cbr::CbrParams& out) {

@@ -354,6 +354,23 @@ std::size_t CaseBase::end_period(Outcome outcome, int learning_rate, core::TimeP
   return n;
 }
 
+std::size_t CaseBase::end_period_shift(float delta, core::TimePoint now) {
+  const std::size_t n = visited_count_;
+  const float shift = std::isfinite(delta) ? delta : 0.0F;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t s = visited_slots_[i];
+    Case& c = cases_[s];
+    const float before = c.psi;
+    c.psi = std::clamp(before + shift, 0.0F, 1.0F);
+    psi_sum_ += static_cast<double>(c.psi) - static_cast<double>(before);
+    ++c.visits;
+    c.updated_ns = core::to_ns(now);
+    mark_dirty(s);
+  }
+  begin_period();
+  return n;
+}
+
 std::size_t CaseBase::discard_period() {
   const std::size_t n = visited_count_;
   begin_period();

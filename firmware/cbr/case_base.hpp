@@ -120,6 +120,10 @@ class CaseBase {
   // increments their visit count, stamps them with now and marks them changed. Returns how many cases
   // were updated. The visited set is then empty.
   std::size_t end_period(Outcome outcome, int learning_rate, core::TimePoint now);
+  // Ends the period as end_period does, but moves every visited case's PSI by `delta` (the result clamped
+  // to [0, 1]) instead of by the update rule: the second PSI rule of the game (docs/game.md). Returns how
+  // many cases were updated.
+  std::size_t end_period_shift(float delta, core::TimePoint now);
   // Ends the period without an outcome (game abandoned): nothing is updated. Returns the number discarded.
   std::size_t discard_period();
   std::size_t visited_count() const { return visited_count_; }

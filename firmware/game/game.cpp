@@ -35,6 +35,16 @@ const char* to_string(Result r) {
   return "?";
 }
 
+const char* to_string(PsiRule r) {
+  switch (r) {
+    case PsiRule::kPaper:
+      return "paper";
+    case PsiRule::kSuccessBand:
+      return "success_band";
+  }
+  return "?";
+}
+
 const char* to_string(EventKind k) {
   switch (k) {
     case EventKind::kStateChanged:
@@ -57,7 +67,12 @@ const char* to_string(EventKind k) {
 
 Game::Game(const GameParams& params, const field::FieldParams& field, const motion::RoamParams& roam,
            cbr::CaseBase& cases)
-    : params_(params), field_(field), roamer_(roam), cases_(cases), psi_(params.initial_psi) {}
+    : params_(params),
+      field_(field),
+      roamer_(roam),
+      cases_(cases),
+      psi_(params.initial_psi),
+      recent_success_(0.5F * (params.success_band_low + params.success_band_high)) {}
 
 double Game::period_elapsed_s(core::TimePoint now) const {
   return state_ == State::kEvaluate ? core::to_seconds(core::age(now - held_for_, period_start_)) : 0.0;
@@ -161,6 +176,10 @@ void Game::start_game(const GameInputs& in, core::TimePoint now, core::IFixedVec
   game_id_ = next_game_id_++;
   lost_reference_ = now;
   player_ = in.player_id;
+  if (player_ != success_of_) {
+    success_of_ = player_;
+    recent_success_ = 0.5F * (params_.success_band_low + params_.success_band_high);
+  }
   period_ = 0;
   ++counters_.games_started;
   push(events, make(EventKind::kGameStarted));
@@ -176,8 +195,23 @@ void Game::start_period(core::TimePoint now) {
   cases_.begin_period();
 }
 
+std::size_t Game::apply_period(cbr::Outcome outcome) {
+  if (params_.psi_rule == PsiRule::kPaper) {
+    return cases_.end_period(outcome, params_.learning_rate, stamp_);
+  }
+  const float won = outcome == cbr::Outcome::kPositive ? 1.0F : 0.0F;
+  const float middle = 0.5F * (params_.success_band_low + params_.success_band_high);
+  const bool in_band =
+      recent_success_ >= params_.success_band_low && recent_success_ <= params_.success_band_high;
+  const float step = in_band ? 0.5F * params_.success_band_step : params_.success_band_step;
+  // The moving average over about the player's last five periods.
+  constexpr float kAverageWeight = 0.2F;
+  recent_success_ += kAverageWeight * (won - recent_success_);
+  return cases_.end_period_shift(step * (won - middle), stamp_);
+}
+
 void Game::finish_period(cbr::Outcome outcome, core::IFixedVector<GameEvent>& events) {
-  const std::size_t updated = cases_.end_period(outcome, params_.learning_rate, stamp_);
+  const std::size_t updated = apply_period(outcome);
   GameEvent e = make(EventKind::kPeriodEnded);
   e.result = outcome == cbr::Outcome::kPositive ? Result::kPositive : Result::kNegative;
   e.count = static_cast<std::uint32_t>(updated);

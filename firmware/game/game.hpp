@@ -57,6 +57,16 @@ struct GameEvent {
 inline constexpr std::size_t kMaxEventsPerTick = 12;
 using EventList = core::FixedVector<GameEvent, kMaxEventsPerTick>;
 
+// How a period's result changes the visited cases' PSI (docs/game.md).
+//   kPaper: psi <- psi + (L/100)(T - psi) (facts.md section 1): PSI settles near the share of periods won.
+//   kSuccessBand: psi <- psi + step (T - c), c the middle of [success_band_low, success_band_high]: a won
+//     period raises PSI (the robot keeps farther away, the game gets harder) and a lost one lowers it, so
+//     PSI settles where the player wins a share c of the periods. The step is halved while the player's
+//     recent success rate (a moving average over their periods) lies inside the band, to hold PSI steady
+//     once the challenge fits. L is not used by this rule.
+enum class PsiRule : std::uint8_t { kPaper, kSuccessBand };
+const char* to_string(PsiRule r);
+
 struct GameParams {
   double avoid_duration_s = 3.0;           // paper: backs away fast for 3 s
   double avoid_speed = 0.6;                // m/s desired (the envelope slows it near the person)
@@ -76,6 +86,10 @@ struct GameParams {
   double face_gain = 2.0;                  // rad/s per rad: the robot turns to face the person
   double max_face_rate = 1.2;              // rad/s
   std::uint32_t max_periods_per_game = 0;  // 0 = unlimited (the paper's loop); else Negative ends the game
+  PsiRule psi_rule = PsiRule::kPaper;
+  float success_band_low = 0.4F;   // kSuccessBand: the wanted share of periods won, low end
+  float success_band_high = 0.8F;  // and high end
+  float success_band_step = 0.1F;  // PSI moved per period by step (T - band middle)
 };
 
 struct GameInputs {
@@ -132,6 +146,9 @@ class Game {
   cbr::CaseId current_case() const { return current_case_; }
   const GameCounters& counters() const { return counters_; }
   const GameParams& params() const { return params_; }
+  // The current player's recent share of periods won (a moving average, kSuccessBand's input); starts at
+  // the band's middle for every new player.
+  float recent_success() const { return recent_success_; }
   // Game ids continue from here (the store sets it from its history at start-up).
   void set_next_game_id(std::uint32_t id) { next_game_id_ = id; }
 
@@ -146,6 +163,8 @@ class Game {
   GameEvent make(EventKind kind) const;
   void start_game(const GameInputs& in, core::TimePoint now, core::IFixedVector<GameEvent>& events);
   void start_period(core::TimePoint now);
+  // Applies the period's result to the visited cases by params_.psi_rule. Returns how many were updated.
+  std::size_t apply_period(cbr::Outcome outcome);
   void finish_period(cbr::Outcome outcome, core::IFixedVector<GameEvent>& events);
   void end_game(Result result, core::TimePoint now, core::IFixedVector<GameEvent>& events);
   void unexpected(bool level, core::IFixedVector<GameEvent>& events);
@@ -184,6 +203,8 @@ class Game {
   std::uint32_t period_ = 0;
   cbr::PlayerId player_ = 0;
   cbr::CaseId current_case_ = 0;
+  cbr::PlayerId success_of_ = 0;  // whose periods recent_success_ averages
+  float recent_success_ = 0.6F;
 
   bool cup_known_ = false;
   bool cup_level_ = false;

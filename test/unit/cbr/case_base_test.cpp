@@ -220,6 +220,33 @@ TEST(CaseBase, ManyCasesInOneBlockStayExact) {
   EXPECT_EQ(base->nearest(obs(3.1F, 3.0F, 0.0F))->id, 5000U);
 }
 
+TEST(CaseBase, PeriodShiftMovesOnlyVisitedCasesAndClamps) {
+  auto base = std::make_unique<CaseBaseStorage<64>>();
+  const std::array<float, 3> psis = {0.05F, 0.5F, 0.97F};
+  for (CaseId i = 0; i < 3; ++i) {
+    Case c;
+    c.id = i + 1;
+    c.player = 1;
+    c.x = static_cast<float>(2 * i);
+    c.psi = psis[i];
+    ASSERT_EQ(base->load(c), LoadStatus::kOk);
+  }
+  base->begin_period();
+  ASSERT_TRUE(base->observe(obs(0.0F, 0.0F, 0.0F), 0.5F, kT0).ok);
+  ASSERT_TRUE(base->observe(obs(4.0F, 0.0F, 0.0F), 0.5F, kT0).ok);
+  EXPECT_EQ(base->end_period_shift(0.06F, kT0 + core::from_seconds(1.0)), 2U);
+  EXPECT_FLOAT_EQ(base->cases()[0].psi, 0.11F);
+  EXPECT_EQ(base->cases()[1].psi, 0.5F);  // not visited
+  EXPECT_EQ(base->cases()[2].psi, 1.0F);  // clamped
+  EXPECT_EQ(base->cases()[0].visits, 1U);
+  EXPECT_EQ(base->cases()[0].updated_ns, core::to_ns(kT0 + core::from_seconds(1.0)));
+  EXPECT_NEAR(base->mean_psi(), (0.11 + 0.5 + 1.0) / 3.0, 1e-6);
+  base->begin_period();
+  ASSERT_TRUE(base->observe(obs(0.0F, 0.0F, 0.0F), 0.5F, kT0).ok);
+  EXPECT_EQ(base->end_period_shift(-0.5F, kT0), 1U);
+  EXPECT_EQ(base->cases()[0].psi, 0.0F);  // clamped at 0
+}
+
 TEST(CaseBase, PeriodResultMovesVisitedCasesExactlyByTheRule) {
   auto base = std::make_unique<CaseBaseStorage<64>>();
   // Three cases with different PSI, loaded; one more that is not visited.

@@ -94,6 +94,24 @@ TEST(Config, RobotPresetAndOverride) {
   EXPECT_DOUBLE_EQ(r.config.robot.wheel_radius_m, 0.04);
 }
 
+TEST(Config, PsiRuleAndItsSuccessBandAreRead) {
+  const LoadResult d = load_config_text("", "t");
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d.config.controller.game.psi_rule, game::PsiRule::kPaper);
+  const LoadResult r = load_config_text(
+      "[game]\npsi_rule = \"success_band\"\nsuccess_band_low = 0.3\nsuccess_band_high = 0.7\n"
+      "success_band_step = 0.05\n",
+      "t");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.config.controller.game.psi_rule, game::PsiRule::kSuccessBand);
+  EXPECT_FLOAT_EQ(r.config.controller.game.success_band_low, 0.3F);
+  EXPECT_FLOAT_EQ(r.config.controller.game.success_band_high, 0.7F);
+  EXPECT_FLOAT_EQ(r.config.controller.game.success_band_step, 0.05F);
+  EXPECT_TRUE(has_error(load_config_text("[game]\npsi_rule = \"fastest\"\n", "t"), "game.psi_rule"));
+  EXPECT_TRUE(has_error(load_config_text("[game]\nsuccess_band_low = 0.8\nsuccess_band_high = 0.4\n", "t"),
+                        "game.success_band_high"));
+}
+
 TEST(Config, SyntaxErrorIsReported) {
   const LoadResult r = load_config_text("[loop\nrate_hz = 3\n", "t");
   ASSERT_EQ(r.errors.size(), 1U);

@@ -211,6 +211,51 @@ TEST_F(GameTest, ExpiredPeriodIsNegativeAndTheNextPeriodStartsAtInitialPsi) {
   EXPECT_EQ(take(EventKind::kGameEnded)[0].count, 2U);
 }
 
+// The second PSI rule: a period moves the visited cases by step (T - band middle), by half the step while
+// the player's recent success rate lies in the band; the learning rate plays no part.
+TEST_F(GameTest, SuccessBandRuleMovesPsiTowardTheBandsMiddle) {
+  GameParams p;
+  p.psi_rule = PsiRule::kSuccessBand;
+  p.success_band_low = 0.4F;
+  p.success_band_high = 0.8F;
+  p.success_band_step = 0.1F;
+  p.learning_rate = 100;  // would set every case to 0 after a lost period under the paper's rule
+  make(p);
+  reach_evaluate();
+  // The recent success rate starts at the middle (0.6, in the band): half a step, 0.05 (0 - 0.6).
+  EXPECT_FLOAT_EQ(game->recent_success(), 0.6F);
+  run_s(20.0);
+  ASSERT_EQ(take(EventKind::kPeriodEnded).size(), 1U);
+  ASSERT_GT(cases->size(), 0U);
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, 0.5F - 0.05F * 0.6F);
+  }
+  EXPECT_FLOAT_EQ(game->recent_success(), 0.6F + 0.2F * (0.0F - 0.6F));  // 0.48, still in the band
+  run_s(20.0);                                                           // lost again
+  const float after_two = 0.5F - 0.03F - 0.03F;
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, after_two);
+  }
+  // 0.384: below the band, so the next period moves by the whole step; a won one raises PSI by 0.1 * 0.4.
+  EXPECT_LT(game->recent_success(), 0.4F);
+  ball = true;
+  run_s(0.2);
+  ASSERT_EQ(take(EventKind::kPeriodEnded).back().result, Result::kPositive);
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, after_two + 0.1F * 0.4F);
+  }
+}
+
+// The default rule is the paper's: the same periods as above under kPaper give (L/100)(T - psi).
+TEST_F(GameTest, DefaultRuleIsThePapers) {
+  EXPECT_EQ(GameParams{}.psi_rule, PsiRule::kPaper);
+  reach_evaluate();
+  run_s(20.0);
+  for (const cbr::Case& c : cases->cases()) {
+    EXPECT_FLOAT_EQ(c.psi, 0.3F);
+  }
+}
+
 TEST_F(GameTest, LearningRateZeroNeverChangesPsi) {
   GameParams p;
   p.learning_rate = 0;
