@@ -12,6 +12,14 @@ constexpr double kCuriousAfterS = 6.0;
 // A waiting player takes the robot's offer once it has lasted this long.
 constexpr double kWaitingAcceptAfterS = 1.0;
 
+// The hand-back time of the two ends of the scale: median in evaluation periods and the spread of its
+// logarithm. Set so that training an empty base ends near the paper's mean PSI (0.25 unskilled, 0.74
+// skilled: docs/experiments.md): a base's PSI settles near the share of periods won.
+constexpr double kUnskilledPeriods = 1.1;
+constexpr double kUnskilledSpread = 0.6;
+constexpr double kSkilledPeriods = 0.45;
+constexpr double kSkilledSpread = 0.8;
+
 double lerp(double a, double b, double s) {
   return a + (b - a) * s;
 }
@@ -24,7 +32,9 @@ SkillParts unskilled_parts() {
   p.reaction_time = 0.8;
   p.reach_m = 0.40;
   p.persistence = 0.6;
-  p.periods_needed = 3.5;  // hands the ball back in the fourth period
+  p.periods_needed = kUnskilledPeriods;
+  p.handback_spread = kUnskilledSpread;
+  p.pickup_s = 2.0;
   return p;
 }
 
@@ -34,7 +44,9 @@ SkillParts skilled_parts() {
   p.reaction_time = 0.25;
   p.reach_m = 0.55;
   p.persistence = 0.95;
-  p.periods_needed = 0.3;  // within the first period
+  p.periods_needed = kSkilledPeriods;
+  p.handback_spread = kSkilledSpread;
+  p.pickup_s = 0.5;
   return p;
 }
 
@@ -68,7 +80,10 @@ SkillParts parts_at(double skill) {
   p.reaction_time = lerp(a.reaction_time, b.reaction_time, s);
   p.reach_m = lerp(a.reach_m, b.reach_m, s);
   p.persistence = lerp(a.persistence, b.persistence, s);
-  p.periods_needed = lerp(a.periods_needed, b.periods_needed, s);
+  // The hand-back time interpolates on the log scale (a skill of 0.5 needs the geometric mean).
+  p.periods_needed = std::exp(lerp(std::log(a.periods_needed), std::log(b.periods_needed), s));
+  p.handback_spread = lerp(a.handback_spread, b.handback_spread, s);
+  p.pickup_s = lerp(a.pickup_s, b.pickup_s, s);
   return p;
 }
 
@@ -131,6 +146,8 @@ SkillParts parts_for_game(PlayerPreset preset, int game, int games) {
       // periods, the rest 1. Only the scripted part changes, so the change of behaviour is the paper's.
       SkillParts p = skilled_parts();
       p.periods_needed = game < std::max(1, games / 5) ? 3.5 : 0.3;
+      p.handback_spread = 0.0;
+      p.pickup_s = 0.0;
       return p;
     }
     case PlayerPreset::kWaiting:
@@ -158,6 +175,9 @@ std::string_view phase_name(PlayerPhase p) {
 PlayerModel::PlayerModel(const SkillParts& parts, std::uint64_t seed) : parts_(parts), rng_(seed) {}
 
 void PlayerModel::on_ball_taken(double t) {
+  // Drawn only when there is a spread, so that a fixed schedule leaves the random stream as it was.
+  handback_factor_ = parts_.handback_spread > 0.0 ? std::exp(rng_.normal(parts_.handback_spread)) : 1.0;
+  at_cup_since_ = -1.0;
   phase_ = PlayerPhase::kRetreating;
   phase_since_ = t;
   taken_at_ = t;
@@ -320,7 +340,15 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
       if (robot_distance <= hand_distance) {
         a.facing = (view.robot.position - view.self.position).angle();
       }
-      a.offer_hand = robot_distance <= hand_distance;
+      // At the cup the player takes a moment (pickup_s) before the ball comes out.
+      const bool at_cup = robot_distance <= hand_distance;
+      if (!at_cup) {
+        at_cup_since_ = -1.0;
+      } else if (at_cup_since_ < 0.0) {
+        at_cup_since_ = view.t;
+        pickup_wait_ = parts_.pickup_s > 0.0 ? parts_.pickup_s * rng_.uniform(0.5, 1.5) : 0.0;
+      }
+      a.offer_hand = at_cup && view.t - at_cup_since_ >= pickup_wait_;
       if (view.robot_offers) {
         offered_last_ = view.t;
       }
@@ -348,7 +376,8 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
       break;
     }
     case PlayerPhase::kChasing: {
-      const double able_at = taken_at_ + view.avoid_s + parts_.periods_needed * view.evaluation_period_s;
+      const double able_at =
+          taken_at_ + view.avoid_s + parts_.periods_needed * handback_factor_ * view.evaluation_period_s;
       if (putting_back_) {
         // The robot gave up: no more play, the ball goes back.
         a = walk_to(view, robot_seen, parts_.walking_speed, hand_distance * 0.7);

@@ -1,12 +1,15 @@
 #pragma once
 // Simulated players. A player's skill is made of parts: how fast they walk, how late they react to the
-// robot's moves, how far they reach, how persistently they chase, and (the scripted part the paper's own
-// simulation used, section 4.4) after how many evaluation periods of a game they manage to hand the ball
-// back at the earliest. Presets: unskilled (about 4 periods), skilled (within one), improving and declining
-// (skill moving between the two over the session), sideways (a skilled player who circles the robot before
-// closing in, section 5.3), the learning-rate schedule of section 4.4 (10 games needing 4 periods, then
-// 40 needing 1) and waiting (a skilled player who stands still where they are until the robot comes and
-// offers the ball).
+// robot's moves, how far they reach, how persistently they chase (attention), how long they take at the cup
+// to pick the ball up, and how long into a game they need before they are up to handing it back. That last
+// time is drawn anew for every game from a log-normal distribution (a median in evaluation periods and a
+// spread), so a skilled player sometimes fails a period and an unskilled one sometimes makes it in the
+// first; whether the ball comes back in a period then depends on the chase: catching a robot that keeps
+// its distance by PSI. A spread of 0 gives the fixed schedule the paper's own simulation used (section 4.4).
+// Presets: unskilled, skilled, improving and declining (skill moving between the two over the session),
+// sideways (a skilled player who circles the robot before closing in, section 5.3), the learning-rate
+// schedule of section 4.4 (10 games needing 4 periods, then 40 needing 1, no spread) and waiting (a skilled
+// player who stands still where they are until the robot comes and offers the ball).
 
 #include <cstdint>
 #include <deque>
@@ -21,12 +24,16 @@
 namespace robogame::sim {
 
 struct SkillParts {
-  double walking_speed = 0.7;   // m/s while chasing
-  double reaction_time = 0.5;   // s: the player steers towards where the robot was this long ago
-  double reach_m = 0.45;        // from the body's centre to the cup beyond the robot's rim
-  double persistence = 0.8;     // 0..1: share of time spent chasing (the rest in short pauses)
-  double periods_needed = 2.0;  // evaluation periods into a game before the ball can be handed back
-  bool sideways = false;        // circles the robot sideways before closing in
+  double walking_speed = 0.7;  // m/s while chasing
+  double reaction_time = 0.5;  // s: the player steers towards where the robot was this long ago
+  double reach_m = 0.45;       // from the body's centre to the cup beyond the robot's rim
+  double persistence = 0.8;    // 0..1: share of time spent chasing (the rest in short pauses)
+  // The median time, in evaluation periods after the robot's first escape, before the player is up to
+  // handing the ball back, and the standard deviation of its logarithm (each game draws its own time).
+  double periods_needed = 2.0;
+  double handback_spread = 0.0;
+  double pickup_s = 0.0;  // mean time at the cup before the ball comes out (each take: 0.5 to 1.5 times it)
+  bool sideways = false;  // circles the robot sideways before closing in
   // Stands motionless where they are (legs side by side, a sway of 1 cm) until the robot has offered the
   // ball within 1.6 m for 1 s; not drawn to a robot that stands elsewhere.
   bool waits = false;
@@ -107,6 +114,8 @@ class PlayerModel {
   double reach() const { return parts_.reach_m; }
   // True while the last decision was a sideways step around the robot (the sideways preset, section 5.3).
   bool stepping_sideways() const { return stepping_sideways_; }
+  // This game's drawn time before the player can hand the ball back, in evaluation periods.
+  double periods_needed_this_game() const { return parts_.periods_needed * handback_factor_; }
 
  private:
   core::Vec2 delayed_robot(const PlayerView& view);
@@ -125,6 +134,9 @@ class PlayerModel {
   core::Vec2 waypoint_;
   bool have_waypoint_ = false;
   double taken_at_ = 0.0;
+  double handback_factor_ = 1.0;  // this game's draw: the time needed is periods_needed times this
+  double pickup_wait_ = 0.0;      // this take's time at the cup
+  double at_cup_since_ = -1.0;    // since when the player has stood within reach of the cup
   double phase_since_ = 0.0;
   double offered_last_ = 0.0;        // when the robot last offered the ball while the player went to take it
   double robot_still_since_ = -1.0;  // since when the robot has stood within reach of curiosity
