@@ -56,17 +56,38 @@ def moving_average(v, w=15):
     return out
 
 
+def per_lookup(L):
+    path = os.path.join(folder, "learning_rate_L%d_lookups.csv" % L)
+    if not os.path.exists(path):
+        return None
+    return simplot.read_csv(path)
+
+
+# Figure 11: the paper's quantity, PSI as the game read it at each lookup (the data keep a row whenever the
+# case looked up or its PSI changed), beside the cases' final PSI in the order they were made.
 psi40 = per_case(40)
-if psi40:
-    fig, ax = simplot.plt.subplots(figsize=(8, 3.5))
-    ax.plot(range(1, len(psi40) + 1), psi40, ".-", lw=0.6, ms=3, color="tab:blue", label="PSI of case")
-    ax.plot(range(1, len(psi40) + 1), moving_average(psi40), lw=2, color="tab:red", label="moving average (15)")
-    ax.set_ylim(0, 1)
-    ax.set_xlabel("case (in the order first observed)")
-    ax.set_ylabel("PSI")
-    ax.set_title("Figure 11: PSI per case, L = 40, %d cases (paper: 249)" % len(psi40))
-    ax.grid(alpha=0.3)
-    ax.legend()
+lookups40 = per_lookup(40)
+if psi40 or lookups40:
+    fig, (b1, b2) = simplot.plt.subplots(2, 1, figsize=(9, 6.5))
+    if lookups40:
+        v = [float(r["psi"]) for r in lookups40]
+        x = [int(r["lookup"]) for r in lookups40]
+        b1.plot(x, v, ".", ms=1.5, color="tab:blue", label="PSI at the lookup")
+        b1.plot(x, moving_average(v, 101), lw=2, color="tab:red", label="moving average (101 rows)")
+        b1.set_xlabel("lookup (Algorithm I, line 20)")
+        b1.set_title("Figure 11: PSI at each lookup, L = 40 (the paper's quantity)")
+    if psi40:
+        b2.plot(range(1, len(psi40) + 1), psi40, ".-", lw=0.6, ms=3, color="tab:blue", label="PSI of case")
+        b2.plot(range(1, len(psi40) + 1), moving_average(psi40), lw=2, color="tab:red",
+                label="moving average (15)")
+        b2.set_xlabel("case (in the order first observed)")
+        b2.set_title("each case's PSI at the end, %d cases (paper: 249)" % len(psi40))
+    for b in (b1, b2):
+        b.set_ylim(0, 1)
+        b.set_ylabel("PSI")
+        b.grid(alpha=0.3)
+        b.legend(loc="best", fontsize=8)
+    fig.tight_layout()
     simplot.save(fig, folder, "fig11_psi_per_case_L40")
 
 fig, ax = simplot.plt.subplots(figsize=(8, 3.5))

@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
     return run_learning_rate(*opts);
   if (c == "field")
     return run_field(*opts);
+  if (c == "population")
+    return run_population(*opts);
   if (c == "record")
     return run_record(opts->out, opts->scenario, opts->seed, opts->duration_s);
   if (c == "all")

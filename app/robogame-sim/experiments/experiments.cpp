@@ -30,6 +30,7 @@ constexpr int kAdaptGames = 40;
 constexpr int kScheduleGames = 50;  // section 4.4: 10 + 40
 // Runs per learning rate: one closed-loop run orders neighbouring rates by chance (docs/experiments.md).
 constexpr int kLearningRateSeeds = 5;
+constexpr int kTrainSeeds = 5;  // train: bases per player, seeds seed .. seed + 4
 constexpr double kMaxSessionS = 4.0 * 3600.0;
 // An unusable --scene file is a usage error, as a bad option or --config is in main().
 constexpr int kExitBadInput = 2;
@@ -89,6 +90,21 @@ void figures(const Options& o, const std::string& script) {
   }
 }
 
+// Sample standard deviation. Returns 0 for fewer than two values.
+double sample_stddev(const std::vector<double>& v) {
+  if (v.size() < 2) {
+    return 0.0;
+  }
+  double mean = 0.0;
+  for (const double x : v)
+    mean += x;
+  mean /= static_cast<double>(v.size());
+  double ss = 0.0;
+  for (const double x : v)
+    ss += (x - mean) * (x - mean);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
 double psi_sigma(const cbr::CaseBase& cases) {
   const std::size_t n = cases.size();
   if (n < 2) {
@@ -104,10 +120,8 @@ double psi_sigma(const cbr::CaseBase& cases) {
   return std::sqrt(ss / static_cast<double>(n - 1));
 }
 
-// Cases in id order (the order they were first observed), as CSV.
-std::string cases_csv(const cbr::CaseBase& cases) {
-  std::vector<cbr::Case> sorted(cases.cases().begin(), cases.cases().end());
-  std::sort(sorted.begin(), sorted.end(), [](const cbr::Case& a, const cbr::Case& b) { return a.id < b.id; });
+// Cases as CSV, in the order given.
+std::string cases_csv_of(const std::vector<cbr::Case>& sorted) {
   std::ostringstream s;
   s << "id,x,y,heading,psi,visits\n";
   for (const cbr::Case& c : sorted) {
@@ -117,18 +131,52 @@ std::string cases_csv(const cbr::CaseBase& cases) {
   return s.str();
 }
 
-// Mean PSI of the base after every lookup (figure 8), kept at most every `stride`-th.
+// Cases in id order (the order they were first observed), as CSV.
+std::string cases_csv(const cbr::CaseBase& cases) {
+  std::vector<cbr::Case> sorted(cases.cases().begin(), cases.cases().end());
+  std::sort(sorted.begin(), sorted.end(), [](const cbr::Case& a, const cbr::Case& b) { return a.id < b.id; });
+  return cases_csv_of(sorted);
+}
+
+// Mean PSI of the base after every lookup (figure 8), and of the looking-up person's own cases.
 struct MeanPsiTrace {
+  struct Sample {
+    std::uint64_t lookup;
+    double mean_psi;         // every case of the base
+    double person_mean_psi;  // the cases of the person playing
+  };
   std::uint64_t last_lookups = 0;
   std::uint64_t index = 0;
-  std::vector<std::pair<std::uint64_t, double>> samples;
-  void tick(const GameSnapshot& g) {
+  std::vector<Sample> samples;
+  void tick(const GameSnapshot& g, cbr::PlayerId person) {
     if (g.cases == nullptr || g.lookups == last_lookups) {
       return;
     }
     index += g.lookups - last_lookups;
     last_lookups = g.lookups;
-    samples.emplace_back(index, g.cases->mean_psi());
+    samples.push_back(Sample{index, g.cases->mean_psi(), mean_psi_of(*g.cases, person)});
+  }
+};
+
+// PSI as observed at each lookup (the paper's figure 11 quantity): one row whenever the looked-up case or
+// its PSI changes (a person standing in one case gives the same value on every tick of the period).
+struct LookupHistory {
+  std::uint64_t last_lookups = 0;
+  cbr::CaseId last_case = 0;
+  double last_psi = -1.0;
+  std::ostringstream csv;
+  LookupHistory() { csv << "lookup,case,psi\n"; }
+  void tick(const GameSnapshot& g) {
+    if (g.cases == nullptr || g.lookups == last_lookups) {
+      return;
+    }
+    last_lookups = g.lookups;
+    if (g.case_id == last_case && g.psi == last_psi) {
+      return;
+    }
+    last_case = g.case_id;
+    last_psi = g.psi;
+    csv << g.lookups << ',' << g.case_id << ',' << fmt_num(g.psi) << '\n';
   }
 };
 
@@ -143,16 +191,19 @@ void print_progress(const Options& o, const std::string& label, int games, doubl
 
 // train_case_base with progress lines and a warning when the session was cut short.
 TrainResult play_on(const Options& o, const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
-                    cbr::CaseBase& cases, int learning_rate, MeanPsiTrace* trace, const std::string& label) {
+                    cbr::CaseBase& cases, int learning_rate, MeanPsiTrace* trace, const std::string& label,
+                    cbr::PlayerId player_id = 1, LookupHistory* history = nullptr) {
   double next = 600.0;
   const TrainResult r = train_case_base(
       scene, preset, games, seed, learning_rate, cases,
       [&](const TickView& v) {
         print_progress(o, label, games, next, v);
         if (trace != nullptr)
-          trace->tick(v.game);
+          trace->tick(v.game, player_id);
+        if (history != nullptr)
+          history->tick(v.game);
       },
-      o.controller);
+      o.controller, player_id);
   if (r.session.cut_short) {
     std::fprintf(stderr, "robogame-sim: %s: only %d of %d games were completed in %.0f simulated minutes\n",
                  label.c_str(), r.session.games_done, games, kMaxSessionS / 60.0);
@@ -168,25 +219,60 @@ void print_speed(const SessionResult& r) {
       static_cast<unsigned long long>(r.scans));
 }
 
+// Evaluation periods the controller ended over a session (a given-up game's last period is not one).
+long long periods_played(const SessionResult& r) {
+  long long n = 0;
+  for (const ControllerGame& g : r.controller_games) {
+    const long long periods = g.periods;
+    n += g.result == game::Result::kAbandoned ? std::max(0LL, periods - 1) : periods;
+  }
+  return n;
+}
+
 }  // namespace
 
 double stddev_psi(const cbr::CaseBase& cases) {
   return psi_sigma(cases);
 }
 
+double mean_psi_of(const cbr::CaseBase& cases, cbr::PlayerId player) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const cbr::Case& c : cases.cases()) {
+    if (c.player == player) {
+      sum += c.psi;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.5;
+}
+
+std::vector<cbr::Case> cases_of(const cbr::CaseBase& cases, cbr::PlayerId player) {
+  std::vector<cbr::Case> out;
+  for (const cbr::Case& c : cases.cases()) {
+    if (c.player == player) {
+      out.push_back(c);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const cbr::Case& a, const cbr::Case& b) { return a.id < b.id; });
+  return out;
+}
+
 TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                             int learning_rate, cbr::CaseBase& cases,
                             const std::function<void(const TickView&)>& on_tick,
-                            const controller::ControllerParams& base) {
+                            const controller::ControllerParams& base, cbr::PlayerId player_id) {
   SimGameSettings g;
   g.base = base;
   g.learning_rate = learning_rate;
   g.seed = seed;
+  g.player = player_id;
   auto ctrl = make_controller(g, cases);
   SessionPlan plan;
   plan.preset = preset;
   plan.games = games;
   plan.seed = seed;
+  plan.player_id = player_id;
   plan.max_sim_s = kMaxSessionS;
   Session session(scene, world_params(g), plan, *ctrl);
   TrainResult r;
@@ -211,14 +297,41 @@ int run_train(const Options& o) {
     return 1;
   }
   const int games = o.games.value_or(scaled(o, kTrainGames));
+  const int seeds = o.seeds.value_or(kTrainSeeds);
   const std::string name(preset_name(preset));
-  std::printf("robogame-sim train: seed %llu, player %s, %d games, L = %d, scene %s\n",
-              static_cast<unsigned long long>(o.seed), name.c_str(), games, o.learning_rate,
-              scene.name.c_str());
-  auto cases = std::make_unique<CaseStore>(o.controller.cbr);
-  MeanPsiTrace trace;
-  const TrainResult r =
-      play_on(o, scene, preset, games, o.seed, *cases, o.learning_rate, &trace, "train " + name);
+  std::printf("robogame-sim train: seeds %llu..%llu, player %s, %d games, L = %d, scene %s\n",
+              static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.seed + seeds - 1),
+              name.c_str(), games, o.learning_rate, scene.name.c_str());
+  const double paper = preset == PlayerPreset::kUnskilled ? 0.25 : 0.74;
+  // The first seed's base is the one drawn (figure 6); the means over every seed's base say what the
+  // player trains, since one closed-loop run of 40 games spreads by about 0.1 from seed to seed.
+  TrainResult first;
+  double mean_sum = 0.0;
+  double mean_min = 1.0;
+  double mean_max = 0.0;
+  std::ostringstream runs_csv;
+  runs_csv << "seed,mean_psi,cases,sigma,games,games_positive,periods\n";
+  for (int k = 0; k < seeds; ++k) {
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
+    auto cases = std::make_unique<CaseStore>(o.controller.cbr);
+    const TrainResult r = play_on(o, scene, preset, games, seed, *cases, o.learning_rate, nullptr,
+                                  "train " + name + ", seed " + std::to_string(seed));
+    runs_csv << seed << ',' << fmt_num(r.mean_psi) << ',' << r.cases << ',' << fmt_num(r.sigma) << ','
+             << r.session.games_done << ',' << r.session.games_positive << ',' << periods_played(r.session)
+             << '\n';
+    std::printf("train %s, seed %llu: mean PSI %.3f over %zu cases\n", name.c_str(),
+                static_cast<unsigned long long>(seed), r.mean_psi, r.cases);
+    mean_sum += r.mean_psi;
+    mean_min = std::min(mean_min, r.mean_psi);
+    mean_max = std::max(mean_max, r.mean_psi);
+    if (k == 0) {
+      first = r;
+      if (!write(o.out + "/train_" + name + "_cases.csv", cases_csv(*cases)))
+        return 1;
+    }
+  }
+  const TrainResult& r = first;
+  const double mean_runs = mean_sum / seeds;
   JsonObject j;
   j.string("player", name)
       .integer("seed", static_cast<long long>(o.seed))
@@ -226,16 +339,25 @@ int run_train(const Options& o) {
       .integer("learning_rate", o.learning_rate)
       .number("mean_psi", r.mean_psi)
       .integer("cases", static_cast<long long>(r.cases))
-      .number("sigma", psi_sigma(*cases))
-      .number("paper_mean_psi", preset == PlayerPreset::kUnskilled ? 0.25 : 0.74)
+      .number("sigma", r.sigma)
+      .integer("games_positive", r.session.games_positive)
+      .integer("periods", periods_played(r.session))
+      .integer("runs", seeds)
+      .number("mean_psi_runs", mean_runs)
+      .number("mean_psi_min", mean_min)
+      .number("mean_psi_max", mean_max)
+      .number("paper_mean_psi", paper)
       .number("simulated_s", r.session.sim_s)
       .number("speed_factor", r.session.speed_factor);
   if (!write(o.out + "/train_" + name + ".json", j.str()) ||
-      !write(o.out + "/train_" + name + "_cases.csv", cases_csv(*cases))) {
+      !write(o.out + "/train_" + name + "_runs.csv", runs_csv.str())) {
     return 1;
   }
-  std::printf("train %s: mean PSI %.3f over %zu cases (paper: %.2f)\n", name.c_str(), r.mean_psi, r.cases,
-              preset == PlayerPreset::kUnskilled ? 0.25 : 0.74);
+  std::printf(
+      "train %s: mean PSI %.3f over %zu cases (seed %llu), %.3f over %d seeds (%.3f .. %.3f; paper: "
+      "%.2f)\n",
+      name.c_str(), r.mean_psi, r.cases, static_cast<unsigned long long>(o.seed), mean_runs, seeds, mean_min,
+      mean_max, paper);
   print_speed(r.session);
   figures(o, "plot_cases.py");
   std::printf("data and figures in %s\n", o.out.c_str());
@@ -254,7 +376,7 @@ int run_adapt(const Options& o) {
   std::printf("robogame-sim adapt: seed %llu, %d games per phase, L = %d\n",
               static_cast<unsigned long long>(o.seed), games, o.learning_rate);
   std::ostringstream trace_csv;
-  trace_csv << "run,lookup,phase,mean_psi\n";
+  trace_csv << "run,lookup,phase,mean_psi,person_mean_psi\n";
   JsonObject j;
   j.integer("seed", static_cast<long long>(o.seed)).integer("games_per_phase", games);
   struct Run {
@@ -262,29 +384,63 @@ int run_adapt(const Options& o) {
     PlayerPreset first;
     PlayerPreset second;
   };
+  constexpr cbr::PlayerId kFirst = 1;
+  constexpr cbr::PlayerId kSecond = 2;
   for (const Run run : {Run{"unskilled_then_skilled", PlayerPreset::kUnskilled, PlayerPreset::kSkilled},
                         Run{"skilled_then_unskilled", PlayerPreset::kSkilled, PlayerPreset::kUnskilled}}) {
     auto cases = std::make_unique<CaseStore>(o.controller.cbr);
     MeanPsiTrace trace;
     const TrainResult a = play_on(o, scene, run.first, games, o.seed, *cases, o.learning_rate, &trace,
-                                  std::string(run.name) + " (training)");
+                                  std::string(run.name) + " (training)", kFirst);
     const std::size_t phase1 = trace.samples.size();
     if (!write(o.out + "/adapt_" + run.name + "_before_cases.csv", cases_csv(*cases)))
       return 1;
+    // The same base twice: the second player filed under the first one's id (the paper's figure 8: one
+    // case base that adapts), and under an id of their own (retrieval by person id: their own cases).
+    auto own = std::make_unique<CaseStore>(o.controller.cbr);
+    copy_cases(*cases, *own);
+    const std::vector<cbr::Case> first_before = cases_of(*own, kFirst);
+    MeanPsiTrace own_trace;
+    own_trace.samples = trace.samples;
+    own_trace.index = trace.index;
     const TrainResult b = play_on(o, scene, run.second, games, o.seed + 1000, *cases, o.learning_rate, &trace,
-                                  std::string(run.name) + " (new player)");
-    for (std::size_t i = 0; i < trace.samples.size(); ++i) {
-      trace_csv << run.name << ',' << trace.samples[i].first << ',' << (i < phase1 ? 1 : 2) << ','
-                << fmt_num(trace.samples[i].second) << '\n';
+                                  std::string(run.name) + " (new player, same id)", kFirst);
+    const TrainResult c = play_on(o, scene, run.second, games, o.seed + 1000, *own, o.learning_rate,
+                                  &own_trace, std::string(run.name) + " (new player, own id)", kSecond);
+    const std::vector<cbr::Case> first_after = cases_of(*own, kFirst);
+    const bool untouched = first_before.size() == first_after.size() &&
+                           std::equal(first_before.begin(), first_before.end(), first_after.begin(),
+                                      [](const cbr::Case& x, const cbr::Case& y) {
+                                        return x.id == y.id && x.psi == y.psi && x.visits == y.visits;
+                                      });
+    const std::string own_name = std::string(run.name) + "_two_ids";
+    for (const auto& [name, samples] :
+         {std::pair{std::string(run.name), &trace.samples}, std::pair{own_name, &own_trace.samples}}) {
+      for (std::size_t i = 0; i < samples->size(); ++i) {
+        const MeanPsiTrace::Sample& t = (*samples)[i];
+        trace_csv << name << ',' << t.lookup << ',' << (i < phase1 ? 1 : 2) << ',' << fmt_num(t.mean_psi)
+                  << ',' << fmt_num(t.person_mean_psi) << '\n';
+      }
     }
-    if (!write(o.out + "/adapt_" + run.name + "_after_cases.csv", cases_csv(*cases)))
+    if (!write(o.out + "/adapt_" + run.name + "_after_cases.csv", cases_csv(*cases)) ||
+        !write(o.out + "/adapt_" + own_name + "_before_cases.csv", cases_csv_of(first_before)) ||
+        !write(o.out + "/adapt_" + own_name + "_after_cases.csv", cases_csv_of(cases_of(*own, kSecond))))
       return 1;
     j.number(std::string(run.name) + "_mean_psi_before", a.mean_psi)
         .number(std::string(run.name) + "_mean_psi_after", b.mean_psi)
-        .integer(std::string(run.name) + "_cases_after", static_cast<long long>(b.cases));
+        .integer(std::string(run.name) + "_cases_after", static_cast<long long>(b.cases))
+        .number(own_name + "_second_person_mean_psi", mean_psi_of(*own, kSecond))
+        .integer(own_name + "_second_person_cases", static_cast<long long>(cases_of(*own, kSecond).size()))
+        .raw(own_name + "_first_person_untouched", untouched ? "true" : "false");
     std::printf("%s: mean PSI %.3f after training, %.3f after the other player (%zu cases)\n", run.name,
                 a.mean_psi, b.mean_psi, b.cases);
+    std::printf(
+        "%s: with an id of their own the second person's %zu cases average %.3f; the first person's "
+        "%zu cases %s\n",
+        own_name.c_str(), cases_of(*own, kSecond).size(), mean_psi_of(*own, kSecond), first_after.size(),
+        untouched ? "are untouched" : "CHANGED");
     print_speed(b.session);
+    print_speed(c.session);
   }
   if (!write(o.out + "/adapt_mean_psi.csv", trace_csv.str()) || !write(o.out + "/adapt.json", j.str()))
     return 1;
@@ -383,8 +539,10 @@ int run_learning_rate(const Options& o) {
     for (int k = 0; k < seeds; ++k) {
       const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
       auto cases = std::make_unique<CaseStore>(o.controller.cbr);
+      LookupHistory history;
       const TrainResult r = play_on(o, scene, PlayerPreset::kSchedule, games, seed, *cases, L, nullptr,
-                                    "L = " + std::to_string(L) + ", seed " + std::to_string(seed));
+                                    "L = " + std::to_string(L) + ", seed " + std::to_string(seed), 1,
+                                    k == 0 ? &history : nullptr);
       const double sigma = psi_sigma(*cases);
       std::uint32_t negative = 0;
       for (const ControllerGame& g : r.session.controller_games) {
@@ -398,7 +556,8 @@ int run_learning_rate(const Options& o) {
       sigma_max = std::max(sigma_max, sigma);
       // The first seed's cases for figures 11 and 12.
       if (k == 0 &&
-          !write(o.out + "/learning_rate_L" + std::to_string(L) + "_cases.csv", cases_csv(*cases))) {
+          (!write(o.out + "/learning_rate_L" + std::to_string(L) + "_cases.csv", cases_csv(*cases)) ||
+           !write(o.out + "/learning_rate_L" + std::to_string(L) + "_lookups.csv", history.csv.str()))) {
         return 1;
       }
       sim_s += r.session.sim_s;
@@ -417,6 +576,227 @@ int run_learning_rate(const Options& o) {
   std::printf("speed: %.0f simulated s in %.2f s of CPU time: %.0fx real time on one core\n", sim_s, cpu_s,
               cpu_s > 0 ? sim_s / cpu_s : 0.0);
   figures(o, "plot_learning_rate.py");
+  std::printf("data and figures in %s\n", o.out.c_str());
+  return 0;
+}
+
+namespace {
+
+// The population (docs/experiments.md, "Flow"): players of skill 0.1 to 0.9, each first at their skill for
+// kPopulationGames games, then at a skill kSkillChange higher (below 0.5) or lower (from 0.5) for
+// kPopulationChangeGames games.
+constexpr int kPopulationPlayers = 20;
+constexpr int kPopulationGames = 20;
+constexpr int kPopulationChangeGames = 10;
+constexpr double kSkillChange = 0.4;
+// The levels before and after the change are the means over this many games; the crossing is judged on a
+// moving average over kMidwayAverage games.
+constexpr int kLevelGames = 5;
+constexpr int kMidwayAverage = 3;
+
+struct PlayedGame {
+  int won = 0;     // evaluation periods that ended with the ball back
+  int lost = 0;    // that expired
+  double psi = 0;  // mean PSI over the game's Evaluate ticks (the challenge the robot set)
+};
+
+struct PopulationPlayer {
+  double skill = 0.0;
+  double changed_skill = 0.0;
+  std::vector<PlayedGame> games;
+  double sigma = 0.0;  // of the person's cases' PSI when the games at their own skill are done
+  std::size_t cases = 0;
+  bool cut_short = false;
+};
+
+double success_share(const std::vector<PlayedGame>& games, std::size_t from, std::size_t to) {
+  int won = 0;
+  int played = 0;
+  for (std::size_t i = from; i < std::min(to, games.size()); ++i) {
+    won += games[i].won;
+    played += games[i].won + games[i].lost;
+  }
+  return played > 0 ? static_cast<double>(won) / played : 0.0;
+}
+
+double mean_game_psi(const std::vector<PlayedGame>& games, std::size_t from, std::size_t to) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = from; i < std::min(to, games.size()); ++i) {
+    sum += games[i].psi;
+    ++n;
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.5;
+}
+
+}  // namespace
+
+int games_to_midway(const std::vector<double>& game_psi, int change_at, int level_games, int average) {
+  const int n = static_cast<int>(game_psi.size());
+  if (change_at < level_games || n - change_at < level_games) {
+    return -1;
+  }
+  auto mean = [&](int from, int to) {
+    double sum = 0.0;
+    for (int i = from; i < to; ++i)
+      sum += game_psi[static_cast<std::size_t>(i)];
+    return sum / (to - from);
+  };
+  const double before = mean(change_at - level_games, change_at);
+  const double after = mean(n - level_games, n);
+  // Less than this between the levels is no change to follow.
+  constexpr double kMinChange = 0.05;
+  if (std::abs(after - before) < kMinChange) {
+    return -1;
+  }
+  const double midway = 0.5 * (before + after);
+  for (int g = change_at; g < n; ++g) {
+    const double avg = mean(std::max(0, g - average + 1), g + 1);
+    if ((after > before && avg >= midway) || (after < before && avg <= midway)) {
+      return g - change_at + 1;
+    }
+  }
+  return -1;
+}
+
+int run_population(const Options& o) {
+  Scene scene;
+  if (!load_scene(o, scene)) {
+    return kExitBadInput;
+  }
+  if (!prepare_out(o)) {
+    return 1;
+  }
+  const int players = std::max(2, static_cast<int>(std::lround(kPopulationPlayers * o.scale)));
+  const int games = o.games.value_or(std::max(kLevelGames, scaled(o, kPopulationGames)));
+  const int change_games = std::max(kLevelGames, scaled(o, kPopulationChangeGames));
+  std::printf(
+      "robogame-sim population: seed %llu, %d players of skill 0.1 to 0.9, %d games each, then %d "
+      "after a skill change of %.1f, L = %d, PSI rules paper and success_band\n",
+      static_cast<unsigned long long>(o.seed), players, games, change_games, kSkillChange, o.learning_rate);
+  std::ostringstream table;
+  table << "player,skill,rule,success_rate,games_to_midway,sigma\n";
+  std::ostringstream per_game;
+  per_game << "player,skill,rule,game,skill_played,periods_won,periods_lost,mean_psi\n";
+  JsonObject j;
+  j.integer("seed", static_cast<long long>(o.seed))
+      .integer("players", players)
+      .integer("games", games)
+      .integer("games_after_change", change_games)
+      .integer("learning_rate", o.learning_rate);
+  double sim_s = 0.0;
+  double cpu_s = 0.0;
+  for (const game::PsiRule rule : {game::PsiRule::kPaper, game::PsiRule::kSuccessBand}) {
+    const std::string rule_name = game::to_string(rule);
+    controller::ControllerParams params = o.controller;
+    params.game.psi_rule = rule;
+    int in_band = 0;
+    int followed = 0;
+    int stable = 0;
+    for (int k = 0; k < players; ++k) {
+      PopulationPlayer p;
+      p.skill = 0.1 + 0.8 * k / (players - 1);
+      p.changed_skill = p.skill < 0.5 ? p.skill + kSkillChange : p.skill - kSkillChange;
+      const auto id = static_cast<cbr::PlayerId>(k + 1);
+      // The same player (seed) under both rules, so that the rules are compared on the same people.
+      const std::uint64_t seed = o.seed * 1000 + static_cast<std::uint64_t>(k);
+      auto cases = std::make_unique<CaseStore>(o.controller.cbr);
+      SimGameSettings g;
+      g.base = params;
+      g.learning_rate = o.learning_rate;
+      g.seed = seed;
+      g.player = id;
+      auto ctrl = make_controller(g, *cases);
+      SessionPlan plan;
+      plan.games = games + change_games;
+      plan.seed = seed;
+      plan.player_id = id;
+      plan.max_sim_s = kMaxSessionS;
+      plan.parts_of_game = [&p, games](int index) {
+        return parts_at(index < games ? p.skill : p.changed_skill);
+      };
+      Session session(scene, world_params(g), plan, *ctrl);
+      double psi_sum = 0.0;
+      std::uint64_t psi_ticks = 0;
+      std::uint32_t won_before = 0;
+      std::uint32_t lost_before = 0;
+      const std::string label = rule_name + " player " + std::to_string(k + 1);
+      double next = 600.0;
+      const SessionResult r = session.run([&](const TickView& v) {
+        print_progress(o, label, plan.games, next, v);
+        if (v.game.state == std::string_view("evaluate")) {
+          psi_sum += v.game.psi;
+          ++psi_ticks;
+        }
+        for (const game::GameEvent& e : v.out.events) {
+          if (e.kind != game::EventKind::kGameEnded) {
+            continue;
+          }
+          PlayedGame pg;
+          pg.won = static_cast<int>(v.game.periods_won - won_before);
+          pg.lost = static_cast<int>(v.game.periods_lost - lost_before);
+          // A game handed back before Evaluate began keeps the previous game's challenge.
+          pg.psi = psi_ticks > 0 ? psi_sum / static_cast<double>(psi_ticks)
+                                 : (p.games.empty() ? 0.5 : p.games.back().psi);
+          won_before = v.game.periods_won;
+          lost_before = v.game.periods_lost;
+          psi_sum = 0.0;
+          psi_ticks = 0;
+          p.games.push_back(pg);
+          if (static_cast<int>(p.games.size()) == games) {
+            std::vector<double> own;
+            for (const cbr::Case& c : cases_of(*cases, id))
+              own.push_back(c.psi);
+            p.cases = own.size();
+            p.sigma = sample_stddev(own);
+          }
+        }
+      });
+      p.cut_short = r.cut_short;
+      sim_s += r.sim_s;
+      cpu_s += r.cpu_s;
+      std::vector<double> game_psi;
+      for (const PlayedGame& pg : p.games)
+        game_psi.push_back(pg.psi);
+      // The success rate after adapting: the second half of the games at the player's own skill.
+      const double success =
+          success_share(p.games, static_cast<std::size_t>(games / 2), static_cast<std::size_t>(games));
+      const int midway = games_to_midway(game_psi, games, kLevelGames, kMidwayAverage);
+      table << k + 1 << ',' << fmt_num(p.skill) << ',' << rule_name << ',' << fmt_num(success) << ','
+            << midway << ',' << fmt_num(p.sigma) << '\n';
+      for (std::size_t i = 0; i < p.games.size(); ++i) {
+        const PlayedGame& pg = p.games[i];
+        per_game << k + 1 << ',' << fmt_num(p.skill) << ',' << rule_name << ',' << i + 1 << ','
+                 << fmt_num(static_cast<int>(i) < games ? p.skill : p.changed_skill) << ',' << pg.won << ','
+                 << pg.lost << ',' << fmt_num(pg.psi) << '\n';
+      }
+      in_band += success >= 0.4 && success <= 0.8 ? 1 : 0;
+      followed += midway >= 1 && midway <= 5 ? 1 : 0;
+      stable += p.sigma <= 0.15 ? 1 : 0;
+      std::printf(
+          "%-12s player %2d skill %.2f: success %.2f (games %d-%d), PSI %.2f -> %.2f, midway after %d "
+          "game(s), sigma %.2f over %zu cases%s\n",
+          rule_name.c_str(), k + 1, p.skill, success, games / 2 + 1, games,
+          mean_game_psi(p.games, static_cast<std::size_t>(games - kLevelGames),
+                        static_cast<std::size_t>(games)),
+          mean_game_psi(p.games, p.games.size() - static_cast<std::size_t>(kLevelGames), p.games.size()),
+          midway, p.sigma, p.cases, p.cut_short ? " (cut short)" : "");
+    }
+    j.integer(rule_name + "_success_in_band", in_band)
+        .integer(rule_name + "_midway_within_5", followed)
+        .integer(rule_name + "_sigma_at_most_0_15", stable);
+    std::printf(
+        "%s: %d of %d players with a success rate in [0.4, 0.8], %d followed the change within 5 "
+        "games, %d with sigma <= 0.15\n",
+        rule_name.c_str(), in_band, players, followed, stable);
+  }
+  j.number("simulated_s", sim_s).number("cpu_s", cpu_s);
+  if (!write(o.out + "/population.csv", table.str()) ||
+      !write(o.out + "/population_games.csv", per_game.str()) || !write(o.out + "/population.json", j.str()))
+    return 1;
+  std::printf("speed: %.0f simulated s in %.2f s of CPU time: %.0fx real time on one core\n", sim_s, cpu_s,
+              cpu_s > 0 ? sim_s / cpu_s : 0.0);
+  figures(o, "plot_population.py");
   std::printf("data and figures in %s\n", o.out.c_str());
   return 0;
 }
@@ -526,7 +906,7 @@ int run_play(const Options& o) {
   plan.max_sim_s = kMaxSessionS;
   Session session(scene, world_params(g), plan, *ctrl);
   std::ostringstream csv;
-  csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game,face\n";
+  csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game,face,period\n";
   // Every change of the head's expression, at the tick it happened (the trajectory is sampled).
   std::ostringstream face_csv;
   face_csv << "t,expression,situation,game\n";
@@ -574,7 +954,7 @@ int run_play(const Options& o) {
           << fmt_num(v.world.robot().pose().position.y) << ',' << fmt_num(v.world.person().pose().position.x)
           << ',' << fmt_num(v.world.person().pose().position.y) << ',' << (v.world.ball_in_cup() ? 1 : 0)
           << ',' << fmt_num(v.game.psi) << ',' << v.game.state << ',' << v.games_done + 1 << ','
-          << (face_name.empty() ? "-" : face_name) << '\n';
+          << (face_name.empty() ? "-" : face_name) << ',' << v.game.period << '\n';
     }
     if (!o.quiet && t >= next_status) {
       next_status += 1.0;

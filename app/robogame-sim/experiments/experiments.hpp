@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "app/robogame-sim/experiments/options.hpp"
 #include "app/robogame-sim/experiments/session.hpp"
@@ -24,10 +25,17 @@ struct TrainResult {
 // seeded by `seed`, its other parameters from `base`; `on_tick` (may be empty) sees every tick. Returns the
 // result; never fails (a session that cannot finish is cut short after four simulated hours and says so in
 // session.cut_short).
+// `player_id` is the id the controller files the person's cases under.
 TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                             int learning_rate, cbr::CaseBase& cases,
                             const std::function<void(const TickView&)>& on_tick = {},
-                            const controller::ControllerParams& base = controller::ControllerParams{});
+                            const controller::ControllerParams& base = controller::ControllerParams{},
+                            cbr::PlayerId player_id = 1);
+
+// Mean PSI of one person's cases; 0.5 when they have none.
+double mean_psi_of(const cbr::CaseBase& cases, cbr::PlayerId player);
+// The cases of `player`, in id order. Returns them.
+std::vector<cbr::Case> cases_of(const cbr::CaseBase& cases, cbr::PlayerId player);
 
 // Sample standard deviation of the cases' PSI. Returns 0 for fewer than two cases.
 double stddev_psi(const cbr::CaseBase& cases);
@@ -38,6 +46,13 @@ int run_adapt(const Options& opts);
 int run_trajectories(const Options& opts);
 int run_learning_rate(const Options& opts);
 int run_field(const Options& opts);
+// Flow, beyond the paper: players of skill 0.1 to 0.9 under both PSI rules (docs/experiments.md).
+int run_population(const Options& opts);
+// Of per-game PSI values with the skill changed before game `change_at` (0-based): the games after the
+// change until the moving average over `average` games crosses midway between the mean of the
+// `level_games` games before the change and that of the last `level_games`. Returns -1 when the two levels
+// differ by less than 0.05, there are too few games, or the average never crosses.
+int games_to_midway(const std::vector<double>& game_psi, int change_at, int level_games, int average);
 // Every experiment above into one folder (field at PSI 0 and 1, both trainings). Returns the first failure.
 int run_all(const Options& opts);
 

@@ -15,6 +15,8 @@ GameSnapshot probe_game(const controller::Controller& controller, const controll
   g.periods_won = static_cast<std::uint32_t>(controller.game().counters().periods_positive);
   g.periods_lost = static_cast<std::uint32_t>(controller.game().counters().periods_negative);
   g.has_person = out.telemetry.person_present;
+  g.case_id = controller.game().current_case();
+  g.period = controller.game().period();
   return g;
 }
 

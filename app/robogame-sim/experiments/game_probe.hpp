@@ -19,6 +19,8 @@ struct GameSnapshot {
   std::uint32_t periods_won = 0;   // evaluation periods that ended with the ball back
   std::uint32_t periods_lost = 0;  // evaluation periods that expired
   bool has_person = false;
+  cbr::CaseId case_id = 0;   // the case looked up on this tick's Evaluate (0: none)
+  std::uint32_t period = 0;  // the game's evaluation period (1-based; 0 before the first)
 };
 
 // Reads the snapshot after a step that produced `out`. Returns it; never fails.

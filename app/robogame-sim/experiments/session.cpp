@@ -5,12 +5,17 @@
 #include <ctime>
 
 namespace robogame::sim {
+namespace {
+
+SkillParts parts_of(const SessionPlan& plan, int game) {
+  return plan.parts_of_game ? plan.parts_of_game(game) : parts_for_game(plan.preset, game, plan.games);
+}
+
+}  // namespace
 
 Session::Session(const Scene& scene, const WorldParams& params, const SessionPlan& plan,
                  controller::Controller& controller)
-    : plan_(plan),
-      world_(scene, params, parts_for_game(plan.preset, 0, plan.games), plan.seed),
-      controller_(controller) {}
+    : plan_(plan), world_(scene, params, parts_of(plan, 0), plan.seed), controller_(controller) {}
 
 namespace {
 
@@ -103,7 +108,7 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
       if (ended.result != game::Result::kPositive) {
         world_.robot_ended_game();  // the robot walks off: the player puts the ball back
       }
-      world_.player().set_parts(parts_for_game(plan_.preset, r.games_done, plan_.games));
+      world_.player().set_parts(parts_of(plan_, r.games_done));
     }
     if (on_tick) {
       const GameSnapshot game = probe_game(controller_, out);

@@ -28,6 +28,8 @@ struct SessionPlan {
   double max_sim_s = 3600.0;  // simulated seconds before the session is cut short
   std::uint64_t seed = 1;
   cbr::PlayerId player_id = 1;  // the id the controller files the person's cases under
+  // When set, the skill parts of game N (0-based) instead of the preset's.
+  std::function<SkillParts(int)> parts_of_game;
 };
 
 // One game as the world saw it: the ball taken, then back in the cup (handed back, or put back after the

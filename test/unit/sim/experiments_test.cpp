@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/robogame-sim/experiments/experiments.hpp"
 #include "firmware/cbr/case_base.hpp"
@@ -91,6 +93,90 @@ TEST(SimExperiments, SameSeedGivesTheSameCaseBase) {
   for (std::size_t i = 0; i < a->cases().size(); ++i) {
     EXPECT_EQ(a->cases()[i].x, b->cases()[i].x);
     EXPECT_EQ(a->cases()[i].psi, b->cases()[i].psi);
+  }
+}
+
+// Section 4.2 with two person ids: a second person playing on a base trained by the first is filed under
+// their own id, so retrieval by person id gives them cases of their own and leaves every case of the first
+// person as it was (PSI, visits, position), however the second person plays.
+TEST(SimExperiments, SecondPersonOnATrainedBaseLeavesTheFirstPersonsCasesUntouched) {
+  auto cases = std::make_unique<Cases>();
+  const TrainResult first = train_case_base(default_scene(), PlayerPreset::kUnskilled, 2, 3, 40, *cases, {},
+                                            controller::ControllerParams{}, 1);
+  ASSERT_EQ(first.session.games_done, 2);
+  const std::vector<cbr::Case> before = cases_of(*cases, 1);
+  ASSERT_FALSE(before.empty());
+  const TrainResult second = train_case_base(default_scene(), PlayerPreset::kSkilled, 3, 1003, 40, *cases, {},
+                                             controller::ControllerParams{}, 2);
+  ASSERT_EQ(second.session.games_done, 3);
+  const std::vector<cbr::Case> after = cases_of(*cases, 1);
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(after[i].id, before[i].id);
+    EXPECT_EQ(after[i].psi, before[i].psi);
+    EXPECT_EQ(after[i].visits, before[i].visits);
+    EXPECT_EQ(after[i].x, before[i].x);
+  }
+  const std::vector<cbr::Case> own = cases_of(*cases, 2);
+  EXPECT_FALSE(own.empty());
+  EXPECT_EQ(own.size() + before.size(), cases->size());
+  // Their cases learnt from their own periods: some moved away from the 0.5 they started at.
+  EXPECT_TRUE(std::any_of(own.begin(), own.end(), [](const cbr::Case& c) { return c.visits > 0; }));
+}
+
+// The same person under one id on the same base does change the first person's cases (the paper's 4.2).
+TEST(SimExperiments, SecondPlayerUnderTheSameIdAdaptsTheFirstPersonsCases) {
+  auto cases = std::make_unique<Cases>();
+  train_case_base(default_scene(), PlayerPreset::kUnskilled, 2, 3, 40, *cases);
+  const std::vector<cbr::Case> before = cases_of(*cases, 1);
+  train_case_base(default_scene(), PlayerPreset::kSkilled, 3, 1003, 40, *cases);
+  const std::vector<cbr::Case> after = cases_of(*cases, 1);
+  ASSERT_GE(after.size(), before.size());
+  int changed = 0;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    changed += after[i].visits != before[i].visits ? 1 : 0;
+  }
+  EXPECT_GT(changed, 0);
+}
+
+TEST(SimExperiments, GamesToMidwayCountsGamesUntilTheMovingAverageCrosses) {
+  // Five games at 0.2, then PSI climbing to 0.8: midway is 0.5; the 3-game average crosses it at the
+  // third game after the change ((0.5 + 0.7 + 0.8) / 3 > 0.5, (0.2 + 0.5 + 0.7) / 3 < 0.5).
+  const std::vector<double> rising = {0.2, 0.2, 0.2, 0.2, 0.2, 0.5, 0.7, 0.8, 0.8, 0.8, 0.8, 0.8};
+  EXPECT_EQ(games_to_midway(rising, 5, 5, 3), 3);
+  EXPECT_EQ(games_to_midway(rising, 5, 5, 1), 1);
+  std::vector<double> falling;
+  for (const double v : rising)
+    falling.push_back(1.0 - v);
+  EXPECT_EQ(games_to_midway(falling, 5, 5, 3), 3);
+  // No change of level, or too few games: -1.
+  EXPECT_EQ(games_to_midway(std::vector<double>(12, 0.4), 5, 5, 3), -1);
+  EXPECT_EQ(games_to_midway(rising, 5, 8, 3), -1);
+}
+
+// The hand-back time is drawn per game: a skilled player sometimes needs more than one period and an
+// unskilled one sometimes less, while their medians stay apart; the schedule of section 4.4 draws nothing.
+TEST(SimPlayers, HandBackTimeIsDrawnPerGame) {
+  auto shares = [](const SkillParts& parts, std::uint64_t seed) {
+    PlayerModel player(parts, seed);
+    int over_one = 0;
+    constexpr int kGames = 400;
+    for (int g = 0; g < kGames; ++g) {
+      player.on_ball_taken(10.0 * g);
+      over_one += player.periods_needed_this_game() > 1.0 ? 1 : 0;
+    }
+    return static_cast<double>(over_one) / kGames;
+  };
+  const double skilled = shares(skilled_parts(), 7);
+  const double unskilled = shares(unskilled_parts(), 7);
+  EXPECT_GT(skilled, 0.05);
+  EXPECT_LT(skilled, 0.5);
+  EXPECT_GT(unskilled, 0.7);
+  EXPECT_LT(unskilled, 1.0);
+  PlayerModel scripted(parts_for_game(PlayerPreset::kSchedule, 0, 50), 7);
+  for (int g = 0; g < 10; ++g) {
+    scripted.on_ball_taken(10.0 * g);
+    EXPECT_DOUBLE_EQ(scripted.periods_needed_this_game(), 3.5);
   }
 }
 
