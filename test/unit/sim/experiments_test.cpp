@@ -169,10 +169,11 @@ TEST(SimPlayers, HandBackTimeIsDrawnPerGame) {
   };
   const double skilled = shares(skilled_parts(), 7);
   const double unskilled = shares(unskilled_parts(), 7);
-  EXPECT_GT(skilled, 0.05);
-  EXPECT_LT(skilled, 0.5);
-  EXPECT_GT(unskilled, 0.7);
-  EXPECT_LT(unskilled, 1.0);
+  // Log-normal: skilled P(> 1) = P(Z > ln(1 / 0.45) / 0.8) = 0.16, unskilled P(Z > ln(1 / 1.1) / 0.6) = 0.56.
+  EXPECT_GT(skilled, 0.08);
+  EXPECT_LT(skilled, 0.25);
+  EXPECT_GT(unskilled, 0.45);
+  EXPECT_LT(unskilled, 0.67);
   PlayerModel scripted(parts_for_game(PlayerPreset::kSchedule, 0, 50), 7);
   for (int g = 0; g < 10; ++g) {
     scripted.on_ball_taken(10.0 * g);

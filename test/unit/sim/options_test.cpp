@@ -69,8 +69,12 @@ TEST(SimOptions, PresetsRoundTripAndScheduleFollowsSection44) {
   EXPECT_GT(parts_for_game(PlayerPreset::kDeclining, 0, 10).walking_speed,
             parts_for_game(PlayerPreset::kDeclining, 9, 10).walking_speed);
   EXPECT_TRUE(parts_for_game(PlayerPreset::kSideways, 0, 1).sideways);
-  EXPECT_GT(unskilled_parts().periods_needed, 3.0);  // about four periods
-  EXPECT_LT(skilled_parts().periods_needed, 1.0);    // within one
+  // The schedule is fixed (no spread); the two presets' medians lie on either side of one period.
+  EXPECT_EQ(parts_for_game(PlayerPreset::kSchedule, 0, 50).handback_spread, 0.0);
+  EXPECT_GT(unskilled_parts().periods_needed, 1.0);
+  EXPECT_LT(skilled_parts().periods_needed, 1.0);
+  EXPECT_GT(unskilled_parts().handback_spread, 0.0);
+  EXPECT_GT(skilled_parts().handback_spread, 0.0);
 }
 
 // --config takes the game core's parameters from a robogame.toml: the simulated games then run with them

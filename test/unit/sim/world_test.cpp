@@ -277,7 +277,8 @@ TEST(SimWorld, TheBallStaysWithAPlayerWhoIsNotYetAble) {
   WorldParams wp;
   wp.evaluation_period_s = 10.0;
   SkillParts parts = skilled_parts();
-  parts.periods_needed = 2.0;  // not before 3 + 20 s after taking it
+  parts.periods_needed = 2.0;   // not before 3 + 20 s after taking it
+  parts.handback_spread = 0.0;  // the same time in every game
   World world(room, wp, parts, 5);
   double taken_at = -1.0;
   double returned_at = -1.0;
