@@ -16,12 +16,17 @@ for ax, run in zip(axes[:, 0], runs):
     for phase, colour, label in (("1", "tab:blue", "first player trains"), ("2", "tab:red", "second player plays")):
         pts = [r for r in sel if r["phase"] == phase]
         ax.plot([int(r["lookup"]) for r in pts], [float(r["mean_psi"]) for r in pts], color=colour, lw=1, label=label)
+        # Under an id of their own the second player's cases are a base of their own within the base.
+        if phase == "2" and run.endswith("_two_ids") and pts and "person_mean_psi" in pts[0]:
+            ax.plot([int(r["lookup"]) for r in pts], [float(r["person_mean_psi"]) for r in pts], color="tab:orange",
+                    lw=1, ls="--", label="second player's own cases")
     ax.set_ylim(0, 1)
     ax.set_xlabel("lookup in the case base")
     ax.set_ylabel("mean PSI of the base")
-    ax.set_title(run.replace("_", " "))
+    ax.set_title(run.replace("_two_ids", ": second player under an id of their own").replace("_", " "))
     ax.grid(alpha=0.3)
     ax.legend(loc="best")
+fig.subplots_adjust(hspace=0.5)
 fig.suptitle("Figure 8: mean PSI after every lookup (paper: 0.5 -> 0.25 with the unskilled player, then rising)")
 simplot.save(fig, folder, "fig8_adapt_mean_psi")
 

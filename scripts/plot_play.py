@@ -19,6 +19,8 @@ for r in rows:
     if not games or games[-1][0] != r["game"]:
         games.append((r["game"], []))
     games[-1][1].append(r)
+games = [g for g in games if len(g[1]) > 1]  # the row after the last game ends is no game
+longest = max(float(sel[-1]["t"]) - float(sel[0]["t"]) for _, sel in games) if games else 1.0
 xs_all = [float(r[p + "_x"]) for r in rows for p in ("robot", "person")]
 ys_all = [float(r[p + "_y"]) for r in rows for p in ("robot", "person")]
 lims = ((min(xs_all) - 0.2, max(xs_all) + 0.2), (min(ys_all) - 0.2, max(ys_all) + 0.2))
@@ -34,6 +36,7 @@ for ax, (game, sel) in zip(axes.flat, games):
         lc = LineCollection([[(xs[i], ys[i]), (xs[i + 1], ys[i + 1])] for i in range(len(xs) - 1)], cmap="jet",
                             linewidths=width, linestyles="solid" if prefix == "person" else "dashed")
         lc.set_array([x - gt[0] for x in gt[:-1]])
+        lc.set_clim(0.0, longest)
         ax.add_collection(lc)
     ax.set_xlim(*lims[0])
     ax.set_ylim(*lims[1])
@@ -44,7 +47,7 @@ for ax, (game, sel) in zip(axes.flat, games):
 for ax in list(axes.flat)[len(games):]:
     ax.set_visible(False)
 if lc is not None:
-    fig.colorbar(lc, ax=axes.ravel().tolist(), label="time into the game's rows (s)", shrink=0.8)
+    fig.colorbar(lc, ax=axes.ravel().tolist(), label="time into the game (s)", shrink=0.8)
 fig.suptitle("Paths per game (person solid, robot dashed), coloured by time")
 simplot.save(fig, folder, "play_paths")
 
