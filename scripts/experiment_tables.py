@@ -83,7 +83,7 @@ def population_tables(folder):
         if r["rule"] not in rules:
             rules.append(r["rule"])
     summary = ["| rule | success rate in [0.4, 0.8] | median success rate | midway within 5 games | "
-               "median games to midway | sigma <= 0.15 | median sigma |", "|---|---|---|---|---|---|---|"]
+               "median games to midway (of those crossing) | sigma <= 0.15 | median sigma |", "|---|---|---|---|---|---|---|"]
     for rule in rules:
         sel = [r for r in rows if r["rule"] == rule]
         succ = [float(r["success_rate"]) for r in sel]
@@ -122,7 +122,7 @@ def main():
     a = ap.parse_args()
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     stamp = "(scripts/experiments, %s, commit %s, seed %s%s)" % (
-        when, a.commit, a.seed, ", %s s wall for every run" % a.wall_s if a.wall_s else "")
+        when, a.commit, a.seed, ", %s s wall for all the runs" % a.wall_s if a.wall_s else "")
     summary, detail = population_tables(os.path.join(a.data, "population"))
     tables = {
         "train": train_table(a.data),
