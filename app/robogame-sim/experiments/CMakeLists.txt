@@ -1,6 +1,7 @@
 # The experiments of robogame-sim: sessions of the simulated world with the real controller, data files and
 # the figure scripts' invocation (docs/experiments.md).
-add_library(robogame_sim_experiments STATIC game_probe.cpp session.cpp output.cpp options.cpp experiments.cpp)
+add_library(robogame_sim_experiments STATIC game_probe.cpp session.cpp output.cpp options.cpp experiments.cpp
+            player_file.cpp)
 target_link_libraries(robogame_sim_experiments PUBLIC robogame_sim robogame_controller robogame_cbr
                       robogame_game_store robogame_hal_clock robogame_leg_model
                       PRIVATE robogame_config robogame_face_file robogame_warnings)

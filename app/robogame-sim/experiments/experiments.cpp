@@ -882,9 +882,10 @@ int run_play(const Options& o) {
   }
   const PlayerPreset preset = o.player.value_or(PlayerPreset::kImproving);
   const int games = o.games.value_or(10);
+  const std::string player = o.player_parts ? o.player_name : std::string(preset_name(preset));
   std::printf("robogame-sim play: seed %llu, %s player, %d games, L = %d, scene %s\n",
-              static_cast<unsigned long long>(o.seed), std::string(preset_name(preset)).c_str(), games,
-              o.learning_rate, scene.name.c_str());
+              static_cast<unsigned long long>(o.seed), player.c_str(), games, o.learning_rate,
+              scene.name.c_str());
   auto cases = std::make_unique<CaseStore>(o.controller.cbr);
   SimGameSettings g;
   g.base = o.controller;
@@ -904,6 +905,10 @@ int run_play(const Options& o) {
   plan.games = games;
   plan.seed = o.seed;
   plan.max_sim_s = kMaxSessionS;
+  if (o.player_parts) {
+    const SkillParts parts = *o.player_parts;
+    plan.parts_of_game = [parts](int) { return parts; };
+  }
   Session session(scene, world_params(g), plan, *ctrl);
   std::ostringstream csv;
   csv << "t,robot_x,robot_y,person_x,person_y,ball_in_cup,psi,state,game,face,period\n";
@@ -972,7 +977,7 @@ int run_play(const Options& o) {
     return 1;
   }
   JsonObject j;
-  j.string("player", std::string(preset_name(preset)))
+  j.string("player", player)
       .integer("seed", static_cast<long long>(o.seed))
       .integer("games_planned", games)
       .integer("games_done", r.games_done)

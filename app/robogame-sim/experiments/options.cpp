@@ -3,6 +3,7 @@
 #include "app/config/config.hpp"
 #include "app/face/face_file.hpp"
 #include "app/leg_model/leg_model_file.hpp"
+#include "app/robogame-sim/experiments/player_file.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -45,6 +46,7 @@ std::string usage() {
          "  --seed N           random seed (default 1); every run is the same for a seed\n"
          "  --scene FILE       scene file (default: the built-in lab, as config/scenes/lab.toml)\n"
          "  --player NAME      unskilled, skilled, improving, declining, sideways, schedule, waiting\n"
+         "  --player-file FILE play: players as [player.NAME] tables of skill parts (docs/simulator.md)\n"
          "  --games N          games to play (each command has its default)\n"
          "  --seeds N          learning-rate, train: runs from --seed on, averaged (default 5)\n"
          "  --db PATH          play: keep the case base and game history in this SQLite file\n"
@@ -66,6 +68,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     return std::nullopt;
   }
   o.command = args[0];
+  std::string player_name;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](std::string& v) {
@@ -154,15 +157,34 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
       if (!value(v))
         return std::nullopt;
       o.player = parse_preset(v);
-      if (!o.player) {
-        error = "--player: '" + v +
-                "' is not one of unskilled, skilled, improving, declining, sideways, schedule, waiting";
+      player_name = v;
+    } else if (a == "--player-file") {
+      if (!value(o.player_file))
         return std::nullopt;
-      }
     } else {
       error = "unknown option '" + a + "'";
       return std::nullopt;
     }
+  }
+  // A name that is no preset may be a table of --player-file.
+  if (!player_name.empty() && !o.player && o.player_file.empty()) {
+    error = "--player: '" + player_name +
+            "' is not one of unskilled, skilled, improving, declining, sideways, schedule, waiting (or a "
+            "[player.NAME] table of --player-file)";
+    return std::nullopt;
+  }
+  if (!o.player_file.empty()) {
+    SkillParts parts;
+    std::vector<std::string> problems;
+    if (player_name.empty() || !load_player_file(o.player_file, player_name, parts, problems)) {
+      error = player_name.empty() ? "--player-file needs --player NAME" : problems.front();
+      for (std::size_t k = 1; k < problems.size(); ++k)
+        error += "\n" + problems[k];
+      return std::nullopt;
+    }
+    o.player.reset();
+    o.player_parts = parts;
+    o.player_name = player_name;
   }
   return o;
 }

@@ -19,9 +19,13 @@ struct Options {
   std::optional<int> games;            // --games N (each experiment has its own default)
   std::optional<int> seeds;            // --seeds N (learning-rate: runs per L, seeds seed .. seed + N - 1)
   std::optional<PlayerPreset> player;  // --player NAME
-  std::string db;                      // --db PATH (play)
-  double psi = 0.0;                    // --psi X (field)
-  int learning_rate = 40;              // --learning-rate L (else the --config file's game.learning_rate)
+  // --player-file FILE with --player NAME naming one of its [player.NAME] tables (play)
+  std::string player_file;
+  std::optional<SkillParts> player_parts;
+  std::string player_name;  // --player NAME as given
+  std::string db;           // --db PATH (play)
+  double psi = 0.0;         // --psi X (field)
+  int learning_rate = 40;   // --learning-rate L (else the --config file's game.learning_rate)
   bool learning_rate_given = false;
   std::string config;  // --config FILE: the game core's parameters from a robogame.toml
   // The game core's parameters: the defaults, or those of --config once apply_config_file() has read it.

@@ -77,6 +77,40 @@ TEST(SimOptions, PresetsRoundTripAndScheduleFollowsSection44) {
   EXPECT_GT(skilled_parts().handback_spread, 0.0);
 }
 
+// --player-file defines players as [player.NAME] tables: the named one is used, every table is checked, and
+// a missing name, a bad value or an unknown key is refused naming the file, line and key.
+TEST(SimOptions, PlayerFileDefinesMorePlayers) {
+  const std::string path = ::testing::TempDir() + "/sim_players.toml";
+  {
+    std::ofstream f(path);
+    f << "[player.slow]\nskill = 0.2\nwalking_speed = 0.3\nhandback_spread = 0.0\n"
+         "[player.quick]\nskill = 0.9\nsideways = true\n";
+  }
+  std::string error;
+  const auto o = parse_options({"play", "--player-file", path, "--player", "slow"}, error);
+  ASSERT_TRUE(o) << error;
+  ASSERT_TRUE(o->player_parts);
+  EXPECT_FALSE(o->player);
+  EXPECT_EQ(o->player_name, "slow");
+  EXPECT_DOUBLE_EQ(o->player_parts->walking_speed, 0.3);
+  EXPECT_DOUBLE_EQ(o->player_parts->handback_spread, 0.0);
+  EXPECT_DOUBLE_EQ(o->player_parts->reach_m, parts_at(0.2).reach_m);  // the rest from the skill
+  const auto q = parse_options({"play", "--player", "quick", "--player-file", path}, error);
+  ASSERT_TRUE(q) << error;
+  EXPECT_TRUE(q->player_parts->sideways);
+  EXPECT_FALSE(parse_options({"play", "--player-file", path, "--player", "nobody"}, error));
+  EXPECT_NE(error.find("player.nobody: no such table"), std::string::npos) << error;
+  EXPECT_FALSE(parse_options({"play", "--player-file", path}, error));
+  EXPECT_NE(error.find("--player NAME"), std::string::npos) << error;
+  {
+    std::ofstream f(path);
+    f << "[player.slow]\nwalking_speed = 9\n[player.other]\nspeed = 1\n";
+  }
+  EXPECT_FALSE(parse_options({"play", "--player-file", path, "--player", "slow"}, error));
+  EXPECT_NE(error.find(":2: player.slow.walking_speed"), std::string::npos) << error;
+  EXPECT_NE(error.find("player.other.speed"), std::string::npos) << error;
+}
+
 // --config takes the game core's parameters from a robogame.toml: the simulated games then run with them
 // (the world's evaluation period too), --learning-rate still wins, and a bad file is refused line by line.
 TEST(SimOptions, ConfigFileSetsTheGameCoreAndBadFilesSayWhy) {
