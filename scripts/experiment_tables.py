@@ -30,7 +30,7 @@ def f2(v):
 
 
 def train_table(data):
-    lines = ["| player | mean PSI, ours (seed 1) | mean PSI, paper | cases | sigma | games with the ball back / games | "
+    lines = ["| player | mean PSI, ours (first seed) | mean PSI, paper | cases | sigma | games with the ball back / games | "
              "periods |", "|---|---|---|---|---|---|---|"]
     for name in ("unskilled", "skilled"):
         j = read_json(os.path.join(data, "train_%s.json" % name))
