@@ -448,7 +448,7 @@ void PersonTracker::birth_tracks(core::TimePoint stamp) {
   // exception is a far leg partly hidden by the near leg right beside it in the scan: someone walking
   // along the beams (towards the robot, or away) shows their legs like that most of the time.
   const bool hidden_pairs = tp.birth_from_leg_hidden_by_its_pair;
-  auto free_leg = [this, &tp, hidden_pairs](std::size_t l) {
+  auto free_leg = [this, hidden_pairs](std::size_t l) {
     return leg_owner_[l] < 0 && (!leg_static_[l] || by_evidence()) && (hidden_pairs || !legs_[l].occluded) &&
            !legs_[l].from_split;
   };
