@@ -21,6 +21,24 @@ std::string status_json(const StatusSnapshot& s) {
   return buf;
 }
 
+// `s` for quoting in a reply: bytes outside printable ASCII as \xHH, so that the reply stays one clean line
+// whatever the request held (a form feed or carriage return echoed as it is would break the client's line).
+std::string printable(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7F) {
+      out += c;
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", u);
+      out += hex;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string handle_control_request(std::string_view request, OperatorState& state) {
@@ -38,7 +56,7 @@ std::string handle_control_request(std::string_view request, OperatorState& stat
     std::uint32_t id = 0;
     const auto [end, ec] = std::from_chars(arg.data(), arg.data() + arg.size(), id);
     if (!has_arg || ec != std::errc{} || end != arg.data() + arg.size()) {
-      return "error: player needs an id from 0 to 4294967295, got '" + std::string(arg) + "'";
+      return "error: player needs an id from 0 to 4294967295, got '" + printable(arg) + "'";
     }
     state.player_id.store(id);
     return "ok";
@@ -58,9 +76,9 @@ std::string handle_control_request(std::string_view request, OperatorState& stat
     return "error: empty request; one of status, player ID, pause, resume, stop";
   }
   if (verb == "status" || verb == "pause" || verb == "resume" || verb == "stop") {
-    return "error: " + std::string(verb) + " takes no argument";
+    return "error: " + printable(verb) + " takes no argument";
   }
-  return "error: unknown request '" + std::string(verb) + "'; one of status, player ID, pause, resume, stop";
+  return "error: unknown request '" + printable(verb) + "'; one of status, player ID, pause, resume, stop";
 }
 
 }  // namespace robogame::app

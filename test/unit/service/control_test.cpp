@@ -45,6 +45,20 @@ TEST(ControlProtocol, MalformedRequestsAreRefusedWithAReason) {
   EXPECT_EQ(handle_control_request("", state).rfind("error: empty request", 0), 0U);
 }
 
+// Found by fuzz_control: a refused request's bytes were echoed as they were, so a form feed or carriage
+// return in it broke the reply line.
+TEST(ControlProtocol, ARefusalQuotesOnlyPrintableBytes) {
+  OperatorState state;
+  EXPECT_EQ(handle_control_request("stat\x0c\rus", state),
+            "error: unknown request 'stat\\x0C\\x0Dus'; one of status, player ID, pause, resume, stop");
+  EXPECT_EQ(handle_control_request("player 4\x01", state),
+            "error: player needs an id from 0 to 4294967295, got '4\\x01'");
+  EXPECT_EQ(handle_control_request(std::string_view("pa\0se", 5), state)
+                .rfind("error: unknown request 'pa\\x00se'", 0),
+            0U);
+  EXPECT_EQ(state.player_id.load(), 0U);
+}
+
 TEST(ControlProtocol, StatusReportsThePublishedSnapshot) {
   OperatorState state;
   StatusSnapshot s;
