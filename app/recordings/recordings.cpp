@@ -59,6 +59,12 @@ bool is_comment_or_blank(const std::string& line) {
   return first == std::string::npos || line[first] == '#';
 }
 
+// Limits of what a recording may say: longer ranges than any laser here measures (the float in LaserScan
+// would turn 1e100 into inf), times beyond the nanosecond clock's +-292 years, wheel counters beyond 2^50.
+constexpr double kMaxRecordedRange = 1000.0;  // metres
+constexpr double kMaxRecordedTime = 9.0e9;    // seconds
+constexpr double kMaxWheelTicks = 1.0e15;
+
 std::string line_error(int line, const std::string& what) {
   return "line " + std::to_string(line) + ": " + what;
 }
@@ -132,13 +138,23 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
   double range_min = 0.0;
   double range_max = 0.0;
   double n = 0.0;
-  if (!to_double(f[0], t) || !std::isfinite(t)) {
+  if (!to_double(f[0], t) || !std::isfinite(t) || std::abs(t) > kMaxRecordedTime) {
     error = line_error(line_number(), "bad t '" + f[0] + "'");
     return false;
   }
   if (!to_double(f[3], angle_min) || !to_double(f[4], increment) || !to_double(f[5], range_min) ||
       !to_double(f[6], range_max) || !to_double(f[7], n)) {
     error = line_error(line_number(), "bad scan geometry fields 4-8");
+    return false;
+  }
+  if (!std::isfinite(angle_min) || !std::isfinite(increment) || std::abs(angle_min) > core::kTwoPi ||
+      std::abs(increment) > core::kTwoPi) {
+    error = line_error(line_number(), "angle_min and angle_increment must be finite angles (|a| <= 2 pi)");
+    return false;
+  }
+  if (!(range_min >= 0.0 && range_min <= range_max && range_max <= kMaxRecordedRange)) {
+    error = line_error(line_number(), "range_min and range_max must satisfy 0 <= range_min <= range_max <= " +
+                                          std::to_string(static_cast<int>(kMaxRecordedRange)) + " m");
     return false;
   }
   if (n < 1 || n > static_cast<double>(core::kMaxBeams) || n != std::floor(n)) {
@@ -165,11 +181,12 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
   s.count = static_cast<std::uint16_t>(count);
   for (std::size_t i = 0; i < count; ++i) {
     double r = 0.0;
-    if (!to_double(f[8 + i], r)) {
+    if (!to_double(f[8 + i], r) || (std::isfinite(r) && r > kMaxRecordedRange)) {
       error = line_error(line_number(), "bad range '" + f[8 + i] + "' at beam " + std::to_string(i));
       return false;
     }
-    s.ranges[i] = std::isfinite(r) ? static_cast<float>(r) : 0.0F;
+    // inf, nan, 0 and (as in the .dat layout) negative values are "no return".
+    s.ranges[i] = std::isfinite(r) && r > 0.0 ? static_cast<float>(r) : 0.0F;
   }
   return true;
 }
@@ -187,7 +204,9 @@ bool RecordingReader::parse_dat(const std::string& line, RecordedScan& out, std:
   double t_us = 0.0;
   double left = 0.0;
   double right = 0.0;
-  if (!to_double(f[0], t_us) || !to_double(f[2], left) || !to_double(f[3], right)) {
+  if (!to_double(f[0], t_us) || !to_double(f[2], left) || !to_double(f[3], right) || !std::isfinite(t_us) ||
+      std::abs(t_us) > kMaxRecordedTime * 1e6 || !std::isfinite(left) || !std::isfinite(right) ||
+      std::abs(left) > kMaxWheelTicks || std::abs(right) > kMaxWheelTicks) {
     error = line_error(line_number(), "bad timestamp or wheel ticks");
     return false;
   }
@@ -221,7 +240,7 @@ bool RecordingReader::parse_dat(const std::string& line, RecordedScan& out, std:
   s.count = kBeams;
   for (std::size_t i = 0; i < kBeams; ++i) {
     double mm = 0.0;
-    if (!to_double(f[kHeader + i], mm)) {
+    if (!to_double(f[kHeader + i], mm) || !std::isfinite(mm) || mm > kMaxRecordedRange * 1e3) {
       error = line_error(line_number(), "bad range '" + f[kHeader + i] + "' at beam " + std::to_string(i));
       return false;
     }

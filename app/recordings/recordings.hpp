@@ -23,11 +23,13 @@ struct RecordedScan {
 
 // Reads one recording scan by scan. Two layouts, chosen by open():
 //  - laser CSV (test/data/laser/README.md): t,t_header,frame,angle_min,angle_increment,range_min,
-//    range_max,n,r_0..r_{n-1}; inf/nan/0 become "no return" (0);
+//    range_max,n,r_0..r_{n-1}; inf/nan/0 and negative ranges become "no return" (0); a line with
+//    non-finite angles, range limits outside 0 <= range_min <= range_max <= 1000 m or a range beyond
+//    1000 m is refused;
 //  - BreezySLAM .dat (file name ending in .dat or .dat.gz): timestamp_us, 24 odometry/header fields
 //    (3rd and 4th are left/right wheel ticks), 682 ranges in mm (0 = no return), beam 0 at -120 deg,
 //    counter-clockwise (checked against the rotation seen while the robot turns); odometry integrated
-//    from the wheel ticks.
+//    from the wheel ticks. A non-finite time, wheel counter or range (or one beyond 1000 m) is refused.
 class RecordingReader {
  public:
   RecordingReader() = default;
