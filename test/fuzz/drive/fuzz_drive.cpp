@@ -97,7 +97,8 @@ struct Bench {
     }
   }
 
-  void inject(std::uint16_t id_and_flags, std::uint8_t length, std::span<const std::uint8_t, 8> bytes) {
+  // Returns whether the frame went onto the bus (a full socket drops it, as a full kernel queue would).
+  bool inject(std::uint16_t id_and_flags, std::uint8_t length, std::span<const std::uint8_t, 8> bytes) {
     struct can_frame raw {};
     raw.can_id = id_and_flags & CAN_SFF_MASK;
     if ((id_and_flags & 0x2000U) != 0) {
@@ -111,8 +112,7 @@ struct Bench {
     }
     raw.len = length;
     std::memcpy(raw.data, bytes.data(), 8);
-    // A full socket drops the frame, as a full kernel queue would.
-    (void)!::write(inject_fd, &raw, sizeof raw);
+    return ::write(inject_fd, &raw, sizeof raw) == static_cast<ssize_t>(sizeof raw);
   }
 
   bool all_enabled() const {
@@ -130,9 +130,12 @@ struct Bench {
   void tick(bool drives_silent, bool emcy_injected) {
     const bool was_running = bus->running();
     const drive::DriveCounters before = bus->counters();
+    const std::uint64_t overflows = transport->counters().rx_overflow;
     bus->read(now);
     const bool running = bus->running();
-    if (emcy_injected && was_running) {
+    // Only when this read took in every pending frame: beyond max_frames_per_read the EMCY waits in the
+    // socket for the next tick, as on the real bus.
+    if (emcy_injected && was_running && transport->counters().rx_overflow == overflows) {
       FUZZ_CHECK(!running);
     }
     if (running) {
@@ -219,8 +222,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto id = static_cast<std::uint16_t>(rest[0] | (rest[1] << 8U));
     const std::uint8_t length = rest[2];
     const std::span<const std::uint8_t, 8> bytes = rest.subspan(3).first<8>();
-    emcy_pending = emcy_pending || is_our_emcy(bench.params, id, length, bytes);
-    bench.inject(id, length, bytes);
+    const bool sent = bench.inject(id, length, bytes);
+    emcy_pending = emcy_pending || (sent && is_our_emcy(bench.params, id, length, bytes));
     rest = rest.subspan(kFrameRecord);
   }
   bench.tick(false, emcy_pending);
