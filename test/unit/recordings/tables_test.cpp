@@ -102,4 +102,89 @@ TEST(Positions, RefusesAHeaderAfterTheFirstLineAndShortRows) {
 }
 
 }  // namespace
+// Found by the recordings fuzz target: a scan line whose geometry or ranges are out of limits was read as a
+// scan (a range of 1e100 became inf in the float array, an infinite wheel counter a NaN pose).
+TEST(RecordingReader, RefusesScansOutsideTheGeometryLimits) {
+  struct Case {
+    std::string line;
+    const char* fragment;
+  };
+  const std::vector<Case> cases = {
+      {"1.0,1.0,laser,-1.5,0.5,0.02,10.0,3,1.0,1e100,2.0", "line 1: bad range '1e100' at beam 1"},
+      {"1.0,1.0,laser,nan,0.5,0.02,10.0,3,1.0,1.5,2.0",
+       "line 1: angle_min and angle_increment must be finite"},
+      {"1.0,1.0,laser,-1.5,inf,0.02,10.0,3,1.0,1.5,2.0",
+       "line 1: angle_min and angle_increment must be finite"},
+      {"1.0,1.0,laser,-1.5,0.5,5.0,1.0,3,1.0,1.5,2.0", "line 1: range_min and range_max must satisfy"},
+      {"1.0,1.0,laser,-1.5,0.5,0.02,inf,3,1.0,1.5,2.0", "line 1: range_min and range_max must satisfy"},
+      {"1e300,1.0,laser,-1.5,0.5,0.02,10.0,3,1.0,1.5,2.0", "line 1: bad t"},
+  };
+  for (const Case& c : cases) {
+    const TempCsv csv(c.line + "\n");
+    RecordingReader reader;
+    std::string error;
+    ASSERT_TRUE(reader.open(csv.path(), error)) << error;
+    RecordedScan scan;
+    EXPECT_FALSE(reader.next(scan, error)) << c.line;
+    EXPECT_NE(error.find(c.fragment), std::string::npos) << error;
+  }
+  // Inf, nan, 0 and negative ranges are "no return"; the line is read.
+  const TempCsv good("1.0,1.0,laser,-1.5,0.5,0.02,10.0,4,inf,nan,-1.0,2.5\n");
+  RecordingReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(good.path(), error)) << error;
+  RecordedScan scan;
+  ASSERT_TRUE(reader.next(scan, error)) << error;
+  EXPECT_EQ(scan.scan.count, 4);
+  EXPECT_EQ(scan.scan.ranges[0], 0.0F);
+  EXPECT_EQ(scan.scan.ranges[1], 0.0F);
+  EXPECT_EQ(scan.scan.ranges[2], 0.0F);
+  EXPECT_FLOAT_EQ(scan.scan.ranges[3], 2.5F);
+}
+
+TEST(RecordingReader, RefusesBreezySlamLinesWithNonFiniteTimesCountersOrRanges) {
+  // 25 header fields (time, then the wheel counters as fields 3 and 4) and 682 ranges in mm.
+  const auto line = [](const std::string& t, const std::string& left, const std::string& range) {
+    std::string l = t + " 0 " + left + " 100";
+    for (int i = 4; i < 25; ++i) {
+      l += " 0";
+    }
+    for (int i = 0; i < 682; ++i) {
+      l += i == 7 ? " " + range : " 1000";
+    }
+    return l + "\n";
+  };
+  const std::string path = "/tmp/robogame-table-" + std::to_string(getpid()) + ".dat";
+  struct Case {
+    std::string text;
+    const char* fragment;
+  };
+  const std::vector<Case> cases = {
+      {line("1000", "100", "1000") + line("inf", "100", "1000"), "line 2: bad timestamp or wheel ticks"},
+      {line("1000", "100", "1000") + line("2000", "-inf", "1000"), "line 2: bad timestamp or wheel ticks"},
+      {line("1000", "100", "1e100"), "line 1: bad range '1e100' at beam 7"},
+      {line("1000", "100", "nan"), "line 1: bad range 'nan' at beam 7"},
+  };
+  for (const Case& c : cases) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(std::fwrite(c.text.data(), 1, c.text.size(), f), c.text.size());
+    std::fclose(f);
+    RecordingReader reader;
+    std::string error;
+    ASSERT_TRUE(reader.open(path, error)) << error;
+    RecordedScan scan;
+    std::string last_error;
+    while (reader.next(scan, error) || !error.empty()) {
+      if (!error.empty()) {
+        last_error = error;
+        break;
+      }
+      EXPECT_TRUE(std::isfinite(scan.odometry.position.x) && std::isfinite(scan.odometry.heading));
+    }
+    EXPECT_NE(last_error.find(c.fragment), std::string::npos) << last_error;
+  }
+  std::remove(path.c_str());
+}
+
 }  // namespace robogame::recordings
