@@ -38,19 +38,32 @@ std::vector<std::uint8_t> slurp(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// SQLite rewrites four fields of the file header when open() switches a rollback-journal file to WAL
+// SQLite rewrites five fields of the file header when open() switches a rollback-journal file to WAL
 // (before the checks find it corrupt): the file format versions (bytes 18, 19), the change counter
-// (24-27) and the version-valid-for number (92-95). Every other byte must be the input's.
+// (24-27), the version-valid-for number (92-95) and the number of the SQLite version that wrote it
+// (96-99). Every other byte must be the input's.
 bool same_apart_from_journal_switch(std::vector<std::uint8_t> kept, std::vector<std::uint8_t> input) {
   if (kept.size() != input.size()) {
     return false;
   }
-  for (std::size_t i : {18U, 19U, 24U, 25U, 26U, 27U, 92U, 93U, 94U, 95U}) {
+  for (std::size_t i : {18U, 19U, 24U, 25U, 26U, 27U, 92U, 93U, 94U, 95U, 96U, 97U, 98U, 99U}) {
     if (i < kept.size()) {
       kept[i] = input[i] = 0;
     }
   }
-  return kept == input;
+  if (kept == input) {
+    return true;
+  }
+  // Which bytes changed, for the finding's report.
+  int shown = 0;
+  for (std::size_t i = 0; i < kept.size() && shown < 24; ++i) {
+    if (kept[i] != input[i]) {
+      std::fprintf(stderr, "moved-aside file: byte %zu (page %zu) %02x -> %02x\n", i, i / 512 + 1, input[i],
+                   kept[i]);
+      ++shown;
+    }
+  }
+  return false;
 }
 
 void check_consistent(store::Database& db) {
