@@ -37,6 +37,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(ZLIB REQUIRED)  # the gzip-compressed recordings (app/recordings/line_reader.cpp)
+# Header-only, in /usr/share/cmake/CLI11 (the cross toolchain searches the host prefix too, PACKAGE BOTH).
+find_package(CLI11 2.1 REQUIRED CONFIG)  # every command line (app/cli)
 # System libraries found once here, as global imported targets every folder can link.
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET GLOBAL tomlplusplus)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET GLOBAL libsystemd)

@@ -8,5 +8,5 @@ target_link_libraries(robogame_service PUBLIC robogame_controller robogame_hal_c
 
 add_executable(robogame main.cpp)
 target_compile_definitions(robogame PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")
-target_link_libraries(robogame PRIVATE robogame_service robogame_config robogame_face_file robogame_leg_model robogame_logging robogame_process
+target_link_libraries(robogame PRIVATE robogame_cli robogame_service robogame_config robogame_face_file robogame_leg_model robogame_logging robogame_process
                                        robogame_warnings)

@@ -16,6 +16,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "app/cli/cli.hpp"
 #include "app/config/config.hpp"
 #include "app/face/face_file.hpp"
 #include "app/game_store/game_recorder.hpp"
@@ -57,25 +58,6 @@ void apply_realtime(const robogame::config::LoopConfig& loop) {
   }
 }
 
-void print_usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: robogame --config FILE [options]\n"
-      "\n"
-      "  --config FILE      the configuration (TOML); see config/robogame.toml\n"
-      "  --check-config     validate the configuration, print every error, exit 0 (valid) or 2\n"
-      "  --log-level LEVEL  override log.level: trace, debug, info, warn, error, critical, off\n"
-      "  --builtin-world    run against a built-in minimal world instead of the robot's devices\n"
-      "                     (no laser returns, no person: the loop, timing and shutdown run, the\n"
-      "                     robot stays still)\n"
-      "  --builtin-player   the built-in world with a scripted player who takes the ball and hands\n"
-      "                     it back: real games, kept in the store ([store] path)\n"
-      "  --duration SEC     stop after SEC seconds, at most 31536000 (default: run until SIGINT/SIGTERM)\n"
-      "  --version          print the version\n"
-      "\n"
-      "exit codes: 0 clean stop or valid config, 1 runtime failure, 2 usage or configuration error\n");
-}
-
 // The longest --duration: a year of seconds, far from the int64 nanoseconds of the loop's end time.
 constexpr double kMaxDurationS = 365.0 * 24.0 * 3600.0;
 
@@ -88,84 +70,38 @@ struct Options {
   std::optional<double> duration_s;
 };
 
-bool known_log_level(std::string_view level) {
-  for (const std::string_view known : {"trace", "debug", "info", "warn", "error", "critical", "off"}) {
-    if (level == known) {
-      return true;
-    }
-  }
-  return false;
-}
-
-// Returns the options, or an exit code when parsing ended the run (help, version, usage error).
+// Returns nullopt when the service should run with opt, else the exit code (help, version, usage error).
 std::optional<int> parse_options(int argc, char** argv, Options& opt) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    auto value = [&](std::string_view name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "robogame: %.*s needs a value\n", static_cast<int>(name.size()), name.data());
-        return nullptr;
-      }
-      return argv[++i];
-    };
-    if (arg == "--config") {
-      const char* v = value(arg);
-      if (v == nullptr) {
-        return kExitUsage;
-      }
-      opt.config_path = v;
-    } else if (arg == "--check-config") {
-      opt.check_config = true;
-    } else if (arg == "--builtin-world") {
-      opt.builtin_world = true;
-    } else if (arg == "--builtin-player") {
-      opt.builtin_world = true;
-      opt.builtin_player = true;
-    } else if (arg == "--log-level") {
-      const char* v = value(arg);
-      if (v == nullptr) {
-        return kExitUsage;
-      }
-      // Checked here, so that --check-config refuses it as well, not only the start.
-      if (!known_log_level(v)) {
-        std::fprintf(
-            stderr,
-            "robogame: --log-level: '%s' is not one of trace, debug, info, warn, error, critical, off\n", v);
-        return kExitUsage;
-      }
-      opt.log_level = v;
-    } else if (arg == "--duration") {
-      const char* v = value(arg);
-      if (v == nullptr) {
-        return kExitUsage;
-      }
-      char* end = nullptr;
-      const double d = std::strtod(v, &end);
-      // inf or 1e300 would overflow the loop's end time (int64 nanoseconds); NaN fails both tests.
-      if (end == v || *end != '\0' || !(d > 0.0) || !(d <= kMaxDurationS)) {
-        std::fprintf(stderr,
-                     "robogame: --duration needs a number of seconds in (0, %.0f] (a year), got '%s'\n",
-                     kMaxDurationS, v);
-        return kExitUsage;
-      }
-      opt.duration_s = d;
-    } else if (arg == "--help" || arg == "-h") {
-      print_usage(stdout);
-      return kExitOk;
-    } else if (arg == "--version") {
-      std::printf("robogame %s\n", ROBOGAME_VERSION);
-      return kExitOk;
-    } else {
-      std::fprintf(stderr, "robogame: unknown option '%s'\n", argv[i]);
-      print_usage(stderr);
-      return kExitUsage;
-    }
+  CLI::App app(
+      "The controller service of the ball-game robot.\n"
+      "exit codes: 0 clean stop or valid config, 1 runtime failure, 2 usage or configuration error",
+      "robogame");
+  robogame::cli::configure(app, ROBOGAME_VERSION);
+  app.add_option("--config", opt.config_path, "the configuration (TOML); see config/robogame.toml")
+      ->option_text("FILE")
+      ->required();
+  app.add_flag("--check-config", opt.check_config,
+               "validate the configuration, print every error, exit 0 (valid) or 2");
+  // Checked here, so that --check-config refuses a bad level as well, not only the start.
+  app.add_option("--log-level", opt.log_level,
+                 "override log.level: trace, debug, info, warn, error, critical, off")
+      ->option_text("LEVEL")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_flag("--builtin-world", opt.builtin_world,
+               "run against a built-in minimal world instead of the robot's devices (no laser returns, no "
+               "person: the loop, timing and shutdown run, the robot stays still)");
+  app.add_flag("--builtin-player", opt.builtin_player,
+               "the built-in world with a scripted player who takes the ball and hands it back: real "
+               "games, kept in the store ([store] path)");
+  // inf or 1e300 would overflow the loop's end time (int64 nanoseconds).
+  app.add_option("--duration", opt.duration_s,
+                 "stop after SEC seconds, at most 31536000 (a year; default: run until SIGINT/SIGTERM)")
+      ->option_text("SEC")
+      ->check(robogame::cli::number_in(0.0, kMaxDurationS, "a number of seconds", true));
+  if (auto code = robogame::cli::parse(app, argc, argv)) {
+    return code;
   }
-  if (opt.config_path.empty()) {
-    std::fprintf(stderr, "robogame: --config FILE is required\n");
-    print_usage(stderr);
-    return kExitUsage;
-  }
+  opt.builtin_world = opt.builtin_world || opt.builtin_player;
   return std::nullopt;
 }
 

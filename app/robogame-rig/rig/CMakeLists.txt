@@ -6,4 +6,4 @@ target_link_libraries(robogame_rig PUBLIC robogame_sim robogame_emu_drives robog
                       PRIVATE robogame_warnings)
 
 add_executable(robogame-rig rig_main.cpp)
-target_link_libraries(robogame-rig PRIVATE robogame_rig robogame_process robogame_warnings)
+target_link_libraries(robogame-rig PRIVATE robogame_rig robogame_process robogame_cli robogame_warnings)

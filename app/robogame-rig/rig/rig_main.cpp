@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
-#include <string_view>
 
+#include "app/cli/cli.hpp"
 #include "app/process/stop_signals.hpp"
 #include "app/robogame-rig/rig/rig.hpp"
 
@@ -18,20 +18,14 @@ using robogame::process::kExitOk;
 using robogame::process::kExitRuntime;
 using robogame::process::kExitUsage;
 
-void print_usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: robogame-rig --config FILE\n"
-               "\n"
-               "Runs the simulated room, person and ball (as robogame-sim) in real time behind emulated\n"
-               "devices: CiA 402 drives on DIR/can0.sock, a URG-04LX on a pty linked at DIR/laser, the cup\n"
-               "switch on DIR/cup.fifo. Writes the service's configuration for them and then DIR/ready.\n"
-               "Start the service with LD_PRELOAD set to the pty shim (docs/rig.md).\n"
-               "\n"
-               "  --config FILE   the rig's configuration (TOML; see config/rig.toml)\n"
-               "  --help          this text\n"
-               "\n%s\n"
-               "exit codes: 0 clean stop, 1 device or file failure, 2 usage or configuration error\n",
-               robogame::rig::rig_command_usage());
+std::string description() {
+  return std::string(
+             "Runs the simulated room, person and ball (as robogame-sim) in real time behind emulated\n"
+             "devices: CiA 402 drives on DIR/can0.sock, a URG-04LX on a pty linked at DIR/laser, the cup\n"
+             "switch on DIR/cup.fifo. Writes the service's configuration for them and then DIR/ready.\n"
+             "Start the service with LD_PRELOAD set to the pty shim (docs/rig.md).\n\n") +
+         robogame::rig::rig_command_usage() +
+         "\nexit codes: 0 clean stop, 1 device or file failure, 2 usage or configuration error";
 }
 
 }  // namespace
@@ -39,24 +33,13 @@ void print_usage(std::FILE* out) {
 int main(int argc, char** argv) {
   using namespace robogame;
   std::string config_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "--config" && i + 1 < argc) {
-      config_path = argv[++i];
-    } else if (arg == "--help" || arg == "-h") {
-      print_usage(stdout);
-      return kExitOk;
-    } else {
-      std::fprintf(stderr, "robogame-rig: %s '%s'\n",
-                   arg == "--config" ? "--config needs a value" : "unknown option", argv[i]);
-      print_usage(stderr);
-      return kExitUsage;
-    }
-  }
-  if (config_path.empty()) {
-    std::fprintf(stderr, "robogame-rig: --config FILE is required\n");
-    print_usage(stderr);
-    return kExitUsage;
+  CLI::App app(description(), "robogame-rig");
+  cli::configure(app);
+  app.add_option("--config", config_path, "the rig's configuration (TOML; see config/rig.toml)")
+      ->option_text("FILE")
+      ->required();
+  if (auto code = cli::parse(app, argc, argv)) {
+    return *code;
   }
   const rig::RigConfigResult loaded = rig::load_rig_config(config_path);
   for (const config::ConfigError& e : loaded.errors) {

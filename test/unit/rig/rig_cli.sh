@@ -12,7 +12,14 @@ grep -q "laser unplug" "$tmp/help" || fail "--help does not list the fault comma
 
 "$rig" >"$tmp/out" 2>&1; code=$?
 [ "$code" -eq 2 ] || fail "no --config: exit $code, expected 2"
-grep -q -- "--config FILE is required" "$tmp/out" || fail "no --config: message missing"
+grep -q -- "robogame-rig: --config is required" "$tmp/out" || { cat "$tmp/out"; fail "no --config: message missing"; }
+[ "$(wc -l <"$tmp/out")" -eq 1 ] || { cat "$tmp/out"; fail "no --config: expected one line"; }
+"$rig" --config >"$tmp/out" 2>&1; code=$?
+[ "$code" -eq 2 ] || fail "--config without a value: exit $code, expected 2"
+grep -q -- "--config" "$tmp/out" || fail "--config without a value: option not named"
+"$rig" --config x --fast >"$tmp/out" 2>&1; code=$?
+[ "$code" -eq 2 ] || fail "unknown option: exit $code, expected 2"
+grep -q -- "--fast" "$tmp/out" || fail "unknown option: not named"
 
 "$rig" --config "$tmp/none.toml" >"$tmp/out" 2>&1; code=$?
 [ "$code" -eq 2 ] || fail "missing file: exit $code, expected 2"
