@@ -3,7 +3,7 @@
 add_library(robogame_sim_experiments STATIC game_probe.cpp session.cpp output.cpp options.cpp experiments.cpp)
 target_link_libraries(robogame_sim_experiments PUBLIC robogame_sim robogame_controller robogame_cbr
                       robogame_game_store robogame_hal_clock robogame_leg_model
-                      PRIVATE robogame_config robogame_face_file robogame_warnings)
+                      PRIVATE robogame_cli robogame_config robogame_face_file robogame_warnings)
 target_compile_definitions(robogame_sim_experiments PRIVATE ROBOGAME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET robogame_field)
   target_link_libraries(robogame_sim_experiments PRIVATE robogame_field)

@@ -1,169 +1,126 @@
 #include "app/robogame-sim/experiments/options.hpp"
 
+#include <algorithm>
+#include <array>
+
+#include "app/cli/cli.hpp"
 #include "app/config/config.hpp"
 #include "app/face/face_file.hpp"
 #include "app/leg_model/leg_model_file.hpp"
 
-#include <charconv>
-#include <cmath>
-
 namespace robogame::sim {
 namespace {
 
-bool to_double(const std::string& s, double& v) {
-  try {
-    std::size_t used = 0;
-    v = std::stod(s, &used);
-    return used == s.size() && std::isfinite(v);
-  } catch (...) {
-    return false;
-  }
+constexpr std::size_t kMaxCommands = 32;
+std::array<SimCommand, kMaxCommands>& command_table() {
+  static std::array<SimCommand, kMaxCommands> table{};
+  return table;
+}
+std::size_t& command_count() {
+  static std::size_t count = 0;
+  return count;
 }
 
-template <typename T>
-bool to_int(const std::string& s, T& v) {
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && p == s.data() + s.size();
+constexpr const char* kPlayers = "unskilled, skilled, improving, declining, sideways, schedule, waiting";
+
+// Every command takes every option (each uses the ones it needs), bound to the same Options.
+void add_options(CLI::App& command, Options& o) {
+  command.add_option("--out", o.out, "where data files and figures go (default sim-out)")->option_text("DIR");
+  command.add_option("--seed", o.seed, "random seed (default 1); every run is the same for a seed")
+      ->option_text("N")
+      ->transform(cli::unsigned_integer());
+  command.add_option("--scene", o.scene, "scene file (default: the built-in lab, as config/scenes/lab.toml)")
+      ->option_text("FILE");
+  command
+      .add_option_function<std::string>(
+          "--player", [&o](const std::string& name) { o.player = parse_preset(name); }, std::string(kPlayers))
+      ->option_text("NAME")
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            return parse_preset(name) ? std::string() : "'" + name + "' is not one of " + kPlayers;
+          },
+          "NAME"));
+  command.add_option("--games", o.games, "games to play (each command has its default), 1 to 100000")
+      ->option_text("N")
+      ->transform(cli::integer_in(1, 100000));
+  command
+      .add_option("--seeds", o.seeds,
+                  "learning-rate: runs per L from --seed on, averaged (default 5), 1 to 1000")
+      ->option_text("N")
+      ->transform(cli::integer_in(1, 1000));
+  command.add_option("--db", o.db, "play: keep the case base and game history in this SQLite file")
+      ->option_text("PATH");
+  command.add_option("--psi", o.psi, "field: PSI in [0, 1]")
+      ->option_text("X")
+      ->check(cli::number_in(0.0, 1.0, "a number"));
+  command
+      .add_option_function<int>(
+          "--learning-rate",
+          [&o](int rate) {
+            o.learning_rate = rate;
+            o.learning_rate_given = true;
+          },
+          "0..100 (default 40, or the --config file's)")
+      ->option_text("L")
+      ->transform(cli::integer_in(0, 100));
+  command
+      .add_option("--config", o.config, "the game core's parameters from a robogame.toml (default: built-in)")
+      ->option_text("FILE");
+  command.add_option("--scale", o.scale, "experiment sizes times F, 0 < F <= 1 (reduced runs)")
+      ->option_text("F")
+      ->check(cli::number_in(0.0, 1.0, "a number", true));
+  command
+      .add_option("--scenario", o.scenario,
+                  "record: lab (default), approach, driving, empty, standing, following, waiting")
+      ->option_text("NAME");
+  command.add_option("--duration", o.duration_s, "record: seconds recorded (default 60), at most 3600")
+      ->option_text("S")
+      ->check(cli::number_in(0.0, 3600.0, "a number of seconds", true));
+  command.add_flag("--quiet", o.quiet, "no live status lines");
+  command.add_flag("--no-figures", o.no_figures, "data files only");
 }
 
 }  // namespace
 
-std::string usage() {
-  return "usage: robogame-sim COMMAND [options]\n"
-         "commands:\n"
-         "  play           one player plays a session (default: improving player, 10 games), live status\n"
-         "  train          4.1: trains an empty case base (--player unskilled|skilled)\n"
-         "  adapt          4.2: skilled player on the unskilled base and the reverse\n"
-         "  trajectories   4.3: one game against each trained base\n"
-         "  learning-rate  4.4: 50 scripted games for L = 0, 20, ..., 100\n"
-         "  field          figures 3 and 4: the potential field at --psi X\n"
-         "  all            every experiment above into one folder\n"
-         "  record         a labelled laser recording (scans.csv, gt.csv, odometry.csv) into --out\n"
-         "options:\n"
-         "  --out DIR          where data files and figures go (default sim-out)\n"
-         "  --seed N           random seed (default 1); every run is the same for a seed\n"
-         "  --scene FILE       scene file (default: the built-in lab, as config/scenes/lab.toml)\n"
-         "  --player NAME      unskilled, skilled, improving, declining, sideways, schedule, waiting\n"
-         "  --games N          games to play (each command has its default)\n"
-         "  --seeds N          learning-rate: runs per L from --seed on, averaged (default 5)\n"
-         "  --db PATH          play: keep the case base and game history in this SQLite file\n"
-         "  --psi X            field: PSI in [0, 1]\n"
-         "  --learning-rate L  0..100 (default 40, or the --config file's)\n"
-         "  --config FILE      the game core's parameters from a robogame.toml (default: built-in)\n"
-         "  --scale F          experiment sizes times F, 0 < F <= 1 (reduced runs)\n"
-         "  --scenario NAME    record: lab (default), approach, driving, empty, standing, following,\n"
-         "                     waiting\n"
-         "  --duration S       record: seconds recorded (default 60)\n"
-         "  --quiet            no live status lines\n"
-         "  --no-figures       data files only\n";
+SimCommandRegistration::SimCommandRegistration(const SimCommand& command) {
+  if (command_count() < kMaxCommands) {
+    command_table()[command_count()++] = command;
+  }
+}
+
+std::span<const SimCommand> sim_commands() {
+  auto& table = command_table();
+  std::sort(table.begin(), table.begin() + static_cast<std::ptrdiff_t>(command_count()),
+            [](const SimCommand& a, const SimCommand& b) { return a.name < b.name; });
+  return {table.data(), command_count()};
+}
+
+std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error,
+                                     int& exit_code) {
+  Options o;
+  CLI::App app(
+      "The simulated world running the real controller, and the paper's experiments "
+      "(docs/simulator.md, docs/experiments.md).",
+      "robogame-sim");
+  cli::configure(app);
+  app.require_subcommand(1);
+  for (const SimCommand& c : sim_commands()) {
+    add_options(*app.add_subcommand(std::string(c.name), std::string(c.summary)), o);
+  }
+  // `robogame-sim help` as well as --help, as before.
+  const bool help_word = !args.empty() && args.front() == "help";
+  const std::vector<std::string> words = help_word ? std::vector<std::string>{"--help"} : args;
+  if (const auto code = cli::parse_args(app, words, error)) {
+    exit_code = *code;
+    return std::nullopt;
+  }
+  o.command = app.get_subcommands().front()->get_name();
+  return o;
 }
 
 std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error) {
-  Options o;
-  if (args.empty()) {
-    error = "no command given";
-    return std::nullopt;
-  }
-  o.command = args[0];
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](std::string& v) {
-      if (i + 1 >= args.size()) {
-        error = a + " needs a value";
-        return false;
-      }
-      v = args[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--quiet") {
-      o.quiet = true;
-    } else if (a == "--no-figures") {
-      o.no_figures = true;
-    } else if (a == "--out") {
-      if (!value(o.out))
-        return std::nullopt;
-    } else if (a == "--scene") {
-      if (!value(o.scene))
-        return std::nullopt;
-    } else if (a == "--config") {
-      if (!value(o.config))
-        return std::nullopt;
-    } else if (a == "--db") {
-      if (!value(o.db))
-        return std::nullopt;
-    } else if (a == "--seed") {
-      if (!value(v))
-        return std::nullopt;
-      if (!to_int(v, o.seed)) {
-        error = "--seed: '" + v + "' is not a non-negative integer";
-        return std::nullopt;
-      }
-    } else if (a == "--games") {
-      if (!value(v))
-        return std::nullopt;
-      int g = 0;
-      if (!to_int(v, g) || g < 1 || g > 100000) {
-        error = "--games: '" + v + "' is not an integer from 1 to 100000";
-        return std::nullopt;
-      }
-      o.games = g;
-    } else if (a == "--seeds") {
-      if (!value(v))
-        return std::nullopt;
-      int n = 0;
-      if (!to_int(v, n) || n < 1 || n > 1000) {
-        error = "--seeds: '" + v + "' is not an integer from 1 to 1000";
-        return std::nullopt;
-      }
-      o.seeds = n;
-    } else if (a == "--learning-rate") {
-      if (!value(v))
-        return std::nullopt;
-      if (!to_int(v, o.learning_rate) || o.learning_rate < 0 || o.learning_rate > 100) {
-        error = "--learning-rate: '" + v + "' is not an integer from 0 to 100";
-        return std::nullopt;
-      }
-      o.learning_rate_given = true;
-    } else if (a == "--psi") {
-      if (!value(v))
-        return std::nullopt;
-      if (!to_double(v, o.psi) || o.psi < 0.0 || o.psi > 1.0) {
-        error = "--psi: '" + v + "' is not a number from 0 to 1";
-        return std::nullopt;
-      }
-    } else if (a == "--scale") {
-      if (!value(v))
-        return std::nullopt;
-      if (!to_double(v, o.scale) || o.scale <= 0.0 || o.scale > 1.0) {
-        error = "--scale: '" + v + "' is not a number in (0, 1]";
-        return std::nullopt;
-      }
-    } else if (a == "--scenario") {
-      if (!value(o.scenario))
-        return std::nullopt;
-    } else if (a == "--duration") {
-      if (!value(v))
-        return std::nullopt;
-      if (!to_double(v, o.duration_s) || o.duration_s <= 0.0 || o.duration_s > 3600.0) {
-        error = "--duration: '" + v + "' is not a number of seconds in (0, 3600]";
-        return std::nullopt;
-      }
-    } else if (a == "--player") {
-      if (!value(v))
-        return std::nullopt;
-      o.player = parse_preset(v);
-      if (!o.player) {
-        error = "--player: '" + v +
-                "' is not one of unskilled, skilled, improving, declining, sideways, schedule, waiting";
-        return std::nullopt;
-      }
-    } else {
-      error = "unknown option '" + a + "'";
-      return std::nullopt;
-    }
-  }
-  return o;
+  int exit_code = 0;
+  return parse_options(args, error, exit_code);
 }
 
 namespace {

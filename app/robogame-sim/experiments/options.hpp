@@ -1,9 +1,11 @@
 #pragma once
-// The command line of robogame-sim, shared by every subcommand.
+// The command line of robogame-sim: the options every subcommand shares, and the subcommands' registry.
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/robogame-sim/sim/player.hpp"
@@ -33,7 +35,29 @@ struct Options {
   double duration_s = 60.0;      // --duration S (record)
 };
 
-// Parses argv. Returns the options, or nullopt with a message in error (unknown option, bad value).
+// One subcommand of robogame-sim: its name, its line in `robogame-sim --help`, and what runs it. Each lives
+// in its own app/robogame-sim/cmd_*.cpp and registers itself with a static SimCommandRegistration, so adding
+// a command touches no shared list.
+struct SimCommand {
+  std::string_view name;
+  std::string_view summary;
+  int (*run)(const Options& opts);  // returns the process exit code
+};
+
+struct SimCommandRegistration {
+  explicit SimCommandRegistration(const SimCommand& command);
+};
+
+// All registered commands, sorted by name.
+std::span<const SimCommand> sim_commands();
+
+// Parses the words after the program's name: a registered command and the options, which every command
+// takes. Returns the options when the command should run. Otherwise nullopt, with exit_code 0 after
+// --help (printed on stdout), or 2 with one line in error naming the option ("robogame-sim play: --games:
+// '0' is not an integer in [1, 100000] ...").
+std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error,
+                                     int& exit_code);
+// The same for callers that only need the options or the error.
 std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error);
 
 // Reads opts.config (when set) with robogame's own loader and takes its game-core sections ([game], [cbr],
@@ -42,8 +66,5 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
 // config/face.txt) into opts.controller.face. Returns true when there was nothing to read or the file is
 // valid; otherwise false with one "FILE:LINE: key: problem" line per error in errors.
 bool apply_config_file(Options& opts, std::vector<std::string>& errors);
-
-// The usage text. Returns it.
-std::string usage();
 
 }  // namespace robogame::sim

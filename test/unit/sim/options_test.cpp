@@ -38,20 +38,56 @@ TEST(SimOptions, ParsesEveryOption) {
 
 TEST(SimOptions, RefusesBadValuesByName) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
-      {{}, "no command"},
-      {{"play", "--seed", "-1"}, "--seed"},
-      {{"play", "--games", "0"}, "--games"},
-      {{"play", "--learning-rate", "101"}, "--learning-rate"},
-      {{"field", "--psi", "1.5"}, "--psi"},
-      {{"play", "--scale", "0"}, "--scale"},
-      {{"play", "--player", "expert"}, "--player"},
-      {{"play", "--out"}, "--out needs a value"},
-      {{"play", "--colour"}, "unknown option"},
+      {{}, "robogame-sim: A subcommand is required"},
+      {{"fly"}, "fly"},
+      {{"play", "--seed", "-1"}, "robogame-sim play: --seed: '-1' is not a non-negative integer"},
+      {{"play", "--seed", "0x10"}, "--seed: '0x10'"},
+      {{"play", "--games", "0"}, "--games: '0' is not an integer in [1, 100000]"},
+      {{"play", "--learning-rate", "101"}, "--learning-rate: '101' is not an integer in [0, 100]"},
+      {{"field", "--psi", "1.5"}, "--psi: '1.5' is not a number in [0, 1]"},
+      {{"field", "--psi", "nan"}, "--psi: 'nan'"},
+      {{"play", "--scale", "0"}, "--scale: '0' is not a number in (0, 1]"},
+      {{"record", "--duration", "inf"}, "--duration: 'inf' is not a number of seconds in (0, 3600]"},
+      {{"record", "--duration", "5s"}, "--duration: '5s'"},
+      {{"play", "--player", "expert"}, "--player: 'expert' is not one of unskilled"},
+      {{"play", "--out"}, "--out"},
+      {{"play", "--colour"}, "--colour"},
   };
   for (const auto& [args, expected] : bad) {
     std::string error;
-    EXPECT_FALSE(parse_options(args, error));
+    int exit_code = 0;
+    EXPECT_FALSE(parse_options(args, error, exit_code));
+    EXPECT_EQ(exit_code, 2);
     EXPECT_NE(error.find(expected), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << "one line: " << error;
+  }
+}
+
+// Leading zeros are decimal (CLI11 alone would read "010" as octal 8).
+TEST(SimOptions, IntegersAreDecimal) {
+  std::string error;
+  const auto o = parse_options({"play", "--seed", "010", "--games", "012"}, error);
+  ASSERT_TRUE(o) << error;
+  EXPECT_EQ(o->seed, 10U);
+  EXPECT_EQ(o->games, 12);
+}
+
+// --help of the program and of every subcommand prints on stdout and ends the run with exit 0.
+TEST(SimOptions, HelpOfEveryCommandExitsZero) {
+  std::vector<std::vector<std::string>> helps = {{"--help"}, {"help"}, {"-h"}};
+  for (const SimCommand& c : sim_commands()) {
+    helps.push_back({std::string(c.name), "--help"});
+  }
+  ASSERT_GE(helps.size(), 11U);  // play, train, adapt, trajectories, learning-rate, field, all, record
+  for (const auto& args : helps) {
+    std::string error;
+    int exit_code = 2;
+    ::testing::internal::CaptureStdout();
+    EXPECT_FALSE(parse_options(args, error, exit_code)) << args.front();
+    const std::string out = ::testing::internal::GetCapturedStdout();
+    EXPECT_EQ(exit_code, 0) << args.front();
+    EXPECT_TRUE(error.empty()) << error;
+    EXPECT_NE(out.find("Usage: robogame-sim"), std::string::npos) << args.front() << ": " << out;
   }
 }
 
