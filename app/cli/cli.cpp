@@ -17,14 +17,15 @@ std::string number_text(double v) {
   return buf;
 }
 
-// The command path of the deepest subcommand that the parse reached: "robogame-tool legs train".
-std::string command_path(const CLI::App& app) {
-  std::string path = app.get_name();
+// The deepest subcommand that the parse reached ("legs" in "legs trian"), and its command path
+// ("robogame-tool legs").
+const CLI::App& deepest_command(const CLI::App& app, std::string& path) {
+  path = app.get_name();
   const CLI::App* current = &app;
   for (;;) {
     const auto selected = current->get_subcommands();
     if (selected.empty()) {
-      return path;
+      return *current;
     }
     current = selected.front();
     path += ' ';
@@ -42,11 +43,15 @@ void configure(CLI::App& app, const std::string& version) {
 }
 
 std::string usage_error_line(const CLI::App& app, const CLI::Error& error) {
-  const std::string path = command_path(app);
+  std::string path;
+  const CLI::App& command = deepest_command(app, path);
   // A mistyped command: CLI11 would only say that a subcommand is required; name the word instead.
-  const auto commands = app.get_subcommands([](const CLI::App*) { return true; });
-  const std::vector<std::string> rest = app.remaining();
-  if (app.get_subcommands().empty() && !commands.empty() && !rest.empty() && !rest.front().starts_with('-')) {
+  const auto commands = command.get_subcommands([](const CLI::App*) { return true; });
+  std::vector<std::string> rest = command.remaining();
+  if (rest.empty()) {
+    rest = app.remaining(true);
+  }
+  if (!commands.empty() && !rest.empty() && !rest.front().starts_with('-')) {
     std::string line = path + ": '" + rest.front() + "' is not a command; the commands:";
     for (const CLI::App* c : commands) {
       line += ' ';

@@ -168,6 +168,9 @@ Dataset build_dataset(const std::vector<RecordingSpec>& recordings, const percep
       if (!error.empty()) {
         throw std::runtime_error(spec.scans + ": " + error);
       }
+      if (times.empty()) {  // a recording that adds nothing is a wrong path or a broken file, not data
+        throw std::runtime_error(spec.scans + ": no scan in the recording");
+      }
     }
     std::vector<recordings::PositionRow> rows;
     if (spec.kind == LabelKind::kLegs && !recordings::load_leg_labels(spec.labels, rows, error)) {

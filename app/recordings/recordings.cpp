@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <utility>
 
 #include "firmware/core/angles.hpp"
 
@@ -53,6 +55,10 @@ bool to_double(const std::string& s, double& out) {
   out = std::strtod(s.c_str(), &end);
   return end == s.c_str() + s.size();
 }
+
+// The longest range_max a recording may claim: far beyond any 2D laser scanner (the URG-04LX: 5.6 m),
+// well inside a float.
+constexpr double kMaxRangeM = 1000.0;
 
 bool is_comment_or_blank(const std::string& line) {
   const auto first = line.find_first_not_of(" \t");
@@ -147,6 +153,24 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
     return false;
   }
   const auto count = static_cast<std::size_t>(n);
+  // The geometry a scan can have: a fan of at most one turn from a finite start, ranges 0 <= min < max.
+  if (!std::isfinite(angle_min) || std::fabs(angle_min) > core::kTwoPi) {
+    error = line_error(line_number(), "angle_min " + f[3] + " is not a finite angle within one turn");
+    return false;
+  }
+  if (!std::isfinite(increment) || !(increment > 0.0) ||
+      increment * static_cast<double>(count - 1) > core::kTwoPi * (1.0 + 1e-9)) {
+    error = line_error(line_number(), "angle increment " + f[4] + " is not positive with the " + f[7] +
+                                          " beams spanning at most one turn");
+    return false;
+  }
+  if (!std::isfinite(range_min) || !(range_min >= 0.0) || !std::isfinite(range_max) ||
+      !(range_max > range_min) || range_max > kMaxRangeM) {
+    error = line_error(line_number(), "range_min " + f[5] + " and range_max " + f[6] +
+                                          " are not 0 <= range_min < range_max <= " +
+                                          std::to_string(static_cast<int>(kMaxRangeM)) + " m");
+    return false;
+  }
   if (f.size() != 8 + count) {
     error = line_error(line_number(), "expected " + std::to_string(8 + count) + " fields for " + f[7] +
                                           " beams, got " + std::to_string(f.size()));
@@ -275,6 +299,7 @@ std::optional<core::Pose2> OdometryTable::at(double t) const {
 
 bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {
   rows.clear();
+  std::map<std::pair<double, long>, int> first_line;  // (t, id) -> the line it was first seen on
   return read_csv_rows(path, error, [&](int n, const std::vector<std::string>& fields, std::string& err) {
     PositionRow r;
     double id = 0.0;
@@ -287,6 +312,14 @@ bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std
       return false;
     }
     r.id = std::lround(id);
+    // One position per id and scan: a second one would be scored as a second person or a second track.
+    const auto [at, fresh] = first_line.emplace(std::make_pair(r.t, r.id), n);
+    if (!fresh) {
+      err = path + ": " +
+            line_error(n, "id " + std::to_string(r.id) + " at t " + fields[0] + " again (first on line " +
+                              std::to_string(at->second) + ")");
+      return false;
+    }
     rows.push_back(r);
     return true;
   });

@@ -2,7 +2,7 @@
 file(GLOB tool_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(robogame-tool main.cpp ${tool_commands})
 target_compile_definitions(robogame-tool PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")
-target_link_libraries(robogame-tool PRIVATE robogame_warnings)
+target_link_libraries(robogame-tool PRIVATE robogame_cli robogame_warnings)
 # Libraries that commands need are linked here, one line each.
 target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception robogame_config)
 target_link_libraries(robogame-tool PRIVATE robogame_scip)

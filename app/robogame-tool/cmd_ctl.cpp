@@ -8,7 +8,9 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "app/robogame-tool/command.hpp"
 
@@ -18,43 +20,13 @@ namespace {
 constexpr const char* kDefaultSocket = "/run/robogame/control.sock";
 constexpr int kReplyTimeoutMs = 3000;
 
-void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: robogame-tool ctl [--socket PATH] REQUEST\n"
-               "  status         print the service's status (JSON)\n"
-               "  player ID      set the current player (0 = unknown)\n"
-               "  pause          pause the game (the robot stands still)\n"
-               "  resume         resume after pause or stop\n"
-               "  stop           stop the robot until resume\n"
-               "default socket: %s\n"
-               "exit codes: 0 done, 1 the service refused or could not be reached, 2 usage error\n",
-               kDefaultSocket);
-}
-
-int run_ctl(std::span<const std::string_view> args) {
-  std::string socket_path = kDefaultSocket;
+int run_ctl(const std::string& socket_path, const std::vector<std::string>& words) {
   std::string request;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--help" || args[i] == "-h") {
-      usage(stdout);
-      return 0;
-    }
-    if (args[i] == "--socket") {
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "ctl: --socket needs a path\n");
-        return 2;
-      }
-      socket_path = std::string(args[++i]);
-      continue;
-    }
+  for (const std::string& word : words) {
     if (!request.empty()) {
       request += ' ';
     }
-    request += args[i];  // not `" " + std::string(...)`: GCC 12 at -O3 reports a false -Wrestrict there
-  }
-  if (request.empty()) {
-    usage(stderr);
-    return 2;
+    request += word;  // not `" " + std::string(...)`: GCC 12 at -O3 reports a false -Wrestrict there
   }
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
@@ -105,7 +77,30 @@ int run_ctl(std::span<const std::string_view> args) {
   return 0;
 }
 
-const CommandRegistration kRegistration{{"ctl", "operator control of the running service", run_ctl}};
+struct CtlOptions {
+  std::string socket_path = kDefaultSocket;
+  std::vector<std::string> request;
+};
+
+CommandRun setup_ctl(CLI::App& command) {
+  auto o = std::make_shared<CtlOptions>();
+  command.footer(
+      std::string("requests:\n"
+                  "  status         print the service's status (JSON)\n"
+                  "  player ID      set the current player (0 = unknown)\n"
+                  "  pause          pause the game (the robot stands still)\n"
+                  "  resume         resume after pause or stop\n"
+                  "  stop           stop the robot until resume\n"
+                  "exit codes: 0 done, 1 the service refused or could not be reached, 2 usage error"));
+  command
+      .add_option("--socket", o->socket_path,
+                  std::string("the control socket (default ") + kDefaultSocket + ")")
+      ->option_text("PATH");
+  command.add_option("REQUEST", o->request, "the request and its arguments (below)")->required();
+  return [o] { return run_ctl(o->socket_path, o->request); };
+}
+
+const CommandRegistration kRegistration{{"ctl", "operator control of the running service", setup_ctl}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -15,10 +15,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "app/cli/cli.hpp"
 #include "app/robogame-tool/command.hpp"
 #include "hal/store/database.hpp"
 #include "hal/store/path_codec.hpp"
@@ -33,25 +36,9 @@ using store::GameResult;
 using store::Status;
 using store::StoredGame;
 
-constexpr const char* kUsage =
-    "usage: robogame-tool db check PATH\n"
-    "       robogame-tool db stats PATH\n"
-    "       robogame-tool db export PATH --table cases|games\n"
-    "       robogame-tool db report PATH --player ID [--figure OUT.png] [--script PLOT.py]\n";
-
 int usage_error(const char* why) {
-  std::fprintf(stderr, "robogame-tool db: %s\n%s", why, kUsage);
+  std::fprintf(stderr, "robogame-tool db: %s\n", why);
   return 2;
-}
-
-// Value of `--name VALUE` in args, or nullptr.
-const std::string_view* option(std::span<const std::string_view> args, std::string_view name) {
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == name) {
-      return &args[i + 1];
-    }
-  }
-  return nullptr;
 }
 
 // Opens the file read-only and pins one snapshot for the whole command, so that a service writing the file
@@ -213,17 +200,8 @@ int run_figure(const std::string& script, const std::string& games_csv, const st
   return 0;
 }
 
-int run_report(const std::string& path, std::span<const std::string_view> args) {
-  const std::string_view* player_text = option(args, "--player");
-  if (player_text == nullptr) {
-    return usage_error("report needs --player ID");
-  }
-  cbr::PlayerId player = 0;
-  const auto [end, ec] =
-      std::from_chars(player_text->data(), player_text->data() + player_text->size(), player);
-  if (ec != std::errc() || end != player_text->data() + player_text->size() || player == 0) {
-    return usage_error("--player needs a positive integer id");
-  }
+int run_report(const std::string& path, cbr::PlayerId player, const std::string& figure,
+               const std::string& script_arg) {
   std::unique_ptr<Database> db;
   if (int rc = open_or_fail(path, db); rc != 0) {
     return rc;
@@ -282,13 +260,10 @@ int run_report(const std::string& path, std::span<const std::string_view> args) 
     std::printf("  PSI:              no finished games\n");
   }
 
-  const std::string_view* figure = option(args, "--figure");
-  if (figure == nullptr) {
+  if (figure.empty()) {
     return 0;
   }
-  const std::string_view* script_arg = option(args, "--script");
-  const std::string script =
-      script_arg != nullptr ? std::string(*script_arg) : std::string(ROBOGAME_REPORT_SCRIPT);
+  const std::string script = !script_arg.empty() ? script_arg : std::string(ROBOGAME_REPORT_SCRIPT);
   char games_csv[] = "/tmp/robogame-report-games-XXXXXX";
   char path_csv[] = "/tmp/robogame-report-path-XXXXXX";
   const int games_fd = mkstemp(games_csv);
@@ -315,40 +290,60 @@ int run_report(const std::string& path, std::span<const std::string_view> args) 
   }
   std::fclose(gf);
   std::fclose(pf);
-  const int rc = run_figure(script, games_csv, path_csv, std::string(*figure), player);
+  const int rc = run_figure(script, games_csv, path_csv, figure, player);
   ::unlink(games_csv);
   ::unlink(path_csv);
   return rc;
 }
 
-int run_db(std::span<const std::string_view> args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::fputs(kUsage, args.empty() ? stderr : stdout);
-    return args.empty() ? 2 : 0;
-  }
-  if (args.size() < 2) {
-    return usage_error("missing PATH");
-  }
-  const std::string path(args[1]);
-  const auto rest = args.subspan(2);
-  if (args[0] == "check") {
-    return run_check(path);
-  }
-  if (args[0] == "stats") {
-    return run_stats(path);
-  }
-  if (args[0] == "export") {
-    const std::string_view* table = option(rest, "--table");
-    return table != nullptr ? run_export(path, *table) : usage_error("export needs --table cases|games");
-  }
-  if (args[0] == "report") {
-    return run_report(path, rest);
-  }
-  return usage_error("unknown db subcommand");
+struct DbOptions {
+  std::string path;
+  std::string table;        // export
+  std::int64_t player = 0;  // report
+  std::string figure;       // report
+  std::string script;       // report
+};
+
+CommandRun setup_db(CLI::App& command) {
+  auto o = std::make_shared<DbOptions>();
+  command.require_subcommand(1);
+  command.footer(
+      "exit codes: 0 done, 1 the database is unsound or unreadable, 2 bad usage, 3 the figure failed");
+  const auto add_path = [&o](CLI::App* sub) {
+    sub->add_option("PATH", o->path, "the game database (SQLite)")->required();
+    return sub;
+  };
+  CLI::App* check = add_path(command.add_subcommand("check", "whether the database is sound"));
+  CLI::App* stats = add_path(command.add_subcommand("stats", "counts of cases, games and players"));
+  CLI::App* exp = add_path(command.add_subcommand("export", "one table as CSV on stdout"));
+  exp->add_option("--table", o->table, "cases or games")
+      ->option_text("cases|games")
+      ->required()
+      ->check(CLI::IsMember({"cases", "games"}));
+  CLI::App* report = add_path(command.add_subcommand("report", "a caregiver's session report of one player"));
+  report->add_option("--player", o->player, "the player's id")
+      ->option_text("ID")
+      ->required()
+      ->transform(cli::integer_in(1, std::numeric_limits<cbr::PlayerId>::max()));
+  report->add_option("--figure", o->figure, "also draw the report's figure")->option_text("OUT.png");
+  report->add_option("--script", o->script, "the figure script (default scripts/plot_report.py)")
+      ->option_text("PLOT.py");
+  return [o, check, stats, exp] {
+    if (check->parsed()) {
+      return run_check(o->path);
+    }
+    if (stats->parsed()) {
+      return run_stats(o->path);
+    }
+    if (exp->parsed()) {
+      return run_export(o->path, o->table);
+    }
+    return run_report(o->path, static_cast<cbr::PlayerId>(o->player), o->figure, o->script);
+  };
 }
 
 const CommandRegistration kRegistration{
-    {"db", "inspect a game database: check, stats, export, report", run_db}};
+    {"db", "inspect a game database: check, stats, export, report", setup_db}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -7,54 +7,36 @@
 
 #include <sys/stat.h>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "app/cli/cli.hpp"
 #include "app/robogame-tool/command.hpp"
 #include "hal/store/store.hpp"
 
 namespace robogame::tool {
 namespace {
 
-constexpr const char* kUsage = "usage: robogame-tool db-fill PATH --cases N [--players P] [--seed S]\n";
 // Cases per submitted evaluation: below the store's max_cases_per_evaluation (2048) and, at 16 a message,
 // within its 256-message queue.
 constexpr std::size_t kCasesPerEvaluation = 2000;
 
 int usage_error(const std::string& why) {
-  std::fprintf(stderr, "robogame-tool db-fill: %s\n%s", why.c_str(), kUsage);
+  std::fprintf(stderr, "robogame-tool db-fill: %s\n", why.c_str());
   return 2;
 }
 
-// Parses `--name VALUE` as an unsigned integer in [min, max] into out. Returns false (with `why`) when the
-// option is present and bad; a missing option leaves out unchanged.
-bool unsigned_option(std::span<const std::string_view> args, std::string_view name, std::uint64_t min,
-                     std::uint64_t max, std::uint64_t& out, std::string& why) {
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] != name) {
-      continue;
-    }
-    if (i + 1 >= args.size()) {
-      why = std::string(name) + " needs a value";
-      return false;
-    }
-    const std::string_view v = args[i + 1];
-    std::uint64_t n = 0;
-    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
-    if (ec != std::errc{} || end != v.data() + v.size() || n < min || n > max) {
-      why = std::string(name) + " needs a whole number from " + std::to_string(min) + " to " +
-            std::to_string(max) + ", got '" + std::string(v) + "'";
-      return false;
-    }
-    out = n;
-  }
-  return true;
-}
+struct FillOptions {
+  std::string path;
+  std::uint64_t cases = 0;
+  std::uint64_t players = 4;
+  std::uint64_t seed = 1;
+};
 
 std::int64_t wall_now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -83,28 +65,11 @@ cbr::Case synthetic_case(cbr::CaseId id, cbr::PlayerId player, std::mt19937_64& 
   return c;
 }
 
-int run_db_fill(std::span<const std::string_view> args) {
-  if (args.empty() || args[0].starts_with("--")) {
-    return usage_error("PATH is required");
-  }
-  const std::string path(args[0]);
-  std::uint64_t cases = 0;
-  std::uint64_t players = 4;
-  std::uint64_t seed = 1;
-  std::string why;
-  if (!unsigned_option(args, "--cases", 1, 1'000'000, cases, why) ||
-      !unsigned_option(args, "--players", 1, 10'000, players, why) ||
-      !unsigned_option(args, "--seed", 0, UINT64_MAX, seed, why)) {
-    return usage_error(why);
-  }
-  if (cases == 0) {
-    return usage_error("--cases N is required");
-  }
-  for (std::size_t i = 1; i < args.size(); i += 2) {
-    if (args[i] != "--cases" && args[i] != "--players" && args[i] != "--seed") {
-      return usage_error("unknown argument '" + std::string(args[i]) + "'");
-    }
-  }
+int run_db_fill(const FillOptions& o) {
+  const std::string& path = o.path;
+  const std::uint64_t cases = o.cases;
+  const std::uint64_t players = o.players;
+  const std::uint64_t seed = o.seed;
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
     return usage_error("'" + path + "' exists; db-fill writes a new database only");
@@ -185,9 +150,25 @@ int run_db_fill(std::span<const std::string_view> args) {
   return 0;
 }
 
+CommandRun setup_db_fill(CLI::App& command) {
+  auto o = std::make_shared<FillOptions>();
+  command.add_option("PATH", o->path, "the new database (must not exist)")->required();
+  command.add_option("--cases", o->cases, "synthetic cases, 1 to 1000000")
+      ->option_text("N")
+      ->required()
+      ->transform(cli::integer_in(1, 1'000'000));
+  command.add_option("--players", o->players, "players sharing them, 1 to 10000 (default 4)")
+      ->option_text("P")
+      ->transform(cli::integer_in(1, 10'000));
+  command.add_option("--seed", o->seed, "random seed (default 1)")
+      ->option_text("S")
+      ->transform(cli::unsigned_integer());
+  return [o] { return run_db_fill(*o); };
+}
+
 const CommandRegistration kRegistration{
     {"db-fill", "a new database with N synthetic cases (memory measurements with a full case base)",
-     run_db_fill}};
+     setup_db_fill}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -5,6 +5,7 @@
 // Without --frames the built-in copy of config/face.txt is used. Exit 0, or 2 for a usage error, an
 // invalid file (one line per problem, FILE:LINE: what) or an unknown expression.
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "app/face/face_file.hpp"
@@ -14,13 +15,6 @@ namespace robogame::tool {
 namespace {
 
 constexpr int kExitUsage = 2;
-
-void usage() {
-  std::fprintf(stderr,
-               "usage: robogame-tool face list [--frames FILE]\n"
-               "       robogame-tool face show NAME|all [--frames FILE]\n"
-               "       robogame-tool face check FILE\n");
-}
 
 // Loads the file (or the built-in copy) and prints every error. Returns false when there was one.
 bool load(const std::string& path, face::FaceTable& table) {
@@ -56,85 +50,83 @@ void print_expression(const face::FaceTable& t, std::uint8_t e) {
   }
 }
 
-int run_face(std::span<const std::string_view> args) {
-  if (args.empty()) {
-    usage();
+int run_check(const std::string& path) {
+  face::FaceTable table;
+  if (!load(path, table)) {
     return kExitUsage;
   }
-  const std::string_view verb = args[0];
-  std::string frames;
-  std::string name;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--frames" && i + 1 < args.size()) {
-      frames = std::string(args[++i]);
-    } else if (name.empty() && !args[i].starts_with("--")) {
-      name = std::string(args[i]);
-    } else {
-      usage();
-      return kExitUsage;
-    }
-  }
+  std::printf("%s: %d expressions, every situation mapped\n", path.c_str(), table.expression_count);
+  return 0;
+}
+
+int run_list(const std::string& frames) {
   face::FaceTable table;
-  if (verb == "check") {
-    if (name.empty() || !frames.empty()) {
-      usage();
-      return kExitUsage;
-    }
-    if (!load(name, table)) {
-      return kExitUsage;
-    }
-    std::printf("%s: %d expressions, every situation mapped\n", name.c_str(), table.expression_count);
-    return 0;
+  if (!load(frames, table)) {
+    return kExitUsage;
   }
-  if (verb == "list") {
-    if (!name.empty()) {
-      usage();
-      return kExitUsage;
-    }
-    if (!load(frames, table)) {
-      return kExitUsage;
-    }
+  for (std::uint8_t e = 0; e < table.expression_count; ++e) {
+    const face::FaceExpression& x = table.expressions[e];
+    std::printf("%-23s %s, %d frame%s\n", std::string(x.name_view()).c_str(), x.loop ? "loop" : "once",
+                x.frame_count, x.frame_count == 1 ? "" : "s");
+  }
+  std::printf("\nsituation          expression\n");
+  for (std::size_t s = 0; s < face::kSituationCount; ++s) {
+    std::printf("%-18s %s\n", face::to_string(static_cast<face::Situation>(s)),
+                std::string(table.name_of(table.expression_of[s])).c_str());
+  }
+  return 0;
+}
+
+int run_show(const std::string& name, const std::string& frames) {
+  face::FaceTable table;
+  if (!load(frames, table)) {
+    return kExitUsage;
+  }
+  if (name == "all") {
     for (std::uint8_t e = 0; e < table.expression_count; ++e) {
-      const face::FaceExpression& x = table.expressions[e];
-      std::printf("%-23s %s, %d frame%s\n", std::string(x.name_view()).c_str(), x.loop ? "loop" : "once",
-                  x.frame_count, x.frame_count == 1 ? "" : "s");
-    }
-    std::printf("\nsituation          expression\n");
-    for (std::size_t s = 0; s < face::kSituationCount; ++s) {
-      std::printf("%-18s %s\n", face::to_string(static_cast<face::Situation>(s)),
-                  std::string(table.name_of(table.expression_of[s])).c_str());
+      print_expression(table, e);
     }
     return 0;
   }
-  if (verb == "show") {
-    if (name.empty()) {
-      usage();
-      return kExitUsage;
-    }
-    if (!load(frames, table)) {
-      return kExitUsage;
-    }
-    if (name == "all") {
-      for (std::uint8_t e = 0; e < table.expression_count; ++e) {
-        print_expression(table, e);
-      }
-      return 0;
-    }
-    const std::uint8_t e = table.find(name);
-    if (e == face::kNoExpression) {
-      std::fprintf(stderr, "robogame-tool face: no expression '%s' (robogame-tool face list)\n",
-                   name.c_str());
-      return kExitUsage;
-    }
-    print_expression(table, e);
-    return 0;
+  const std::uint8_t e = table.find(name);
+  if (e == face::kNoExpression) {
+    std::fprintf(stderr, "robogame-tool face: no expression '%s' (robogame-tool face list)\n", name.c_str());
+    return kExitUsage;
   }
-  usage();
-  return kExitUsage;
+  print_expression(table, e);
+  return 0;
+}
+
+struct FaceOptions {
+  std::string frames;  // "" = the built-in copy
+  std::string name;    // show
+  std::string file;    // check
+};
+
+CommandRun setup_face(CLI::App& command) {
+  auto o = std::make_shared<FaceOptions>();
+  command.require_subcommand(1);
+  constexpr const char* kFramesHelp = "the face file (default: the built-in copy of config/face.txt)";
+  CLI::App* list = command.add_subcommand("list", "every expression with its frames, and the situation map");
+  list->add_option("--frames", o->frames, kFramesHelp)->option_text("FILE");
+  CLI::App* show = command.add_subcommand("show", "the frames of one expression drawn (NAME all: every one)");
+  show->add_option("NAME", o->name, "the expression, or all")->required();
+  show->add_option("--frames", o->frames, kFramesHelp)->option_text("FILE");
+  CLI::App* check = command.add_subcommand("check", "validate a face file: FILE:LINE per problem, exit 2");
+  check->add_option("FILE", o->file, "the face file")->required();
+  return [o, list, show] {
+    if (list->parsed()) {
+      return run_list(o->frames);
+    }
+    if (show->parsed()) {
+      return run_show(o->name, o->frames);
+    }
+    return run_check(o->file);
+  };
 }
 
 const CommandRegistration kRegistration{
-    {"face", "the head's expressions: list, show NAME|all, check FILE (config/face.txt)", run_face}};
+    {"face", "the head's expressions: list, show NAME|all, check FILE (config/face.txt)", setup_face}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -2,7 +2,9 @@
 // cluster of returns of person size is "the person" (one track, id 1): no classifier, no filter, no memory.
 // Scored like the tracker (score-tracks), it shows what the tracker's machinery adds.
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -14,37 +16,17 @@
 namespace robogame::tool {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: robogame-tool follow-nearest --scans FILE --out TRACKS.csv\n"
-    "  The nearest-cluster baseline: per scan, the centroid of the nearest segment of at least 3 returns "
-    "and\n"
-    "  at most 0.5 m across, 0.3-4 m from the laser, is written as track 1 (t,track_id,x,y,0,0,0, laser\n"
-    "  frame), the tracks CSV of robogame-tool track; score it with score-tracks.\n";
+constexpr const char* kDescription =
+    "The nearest-cluster baseline: per scan, the centroid of the nearest segment of at least 3 returns and\n"
+    "at most 0.5 m across, 0.3-4 m from the laser, is written as track 1 (t,track_id,x,y,0,0,0, laser\n"
+    "frame), the tracks CSV of robogame-tool track; score it with score-tracks. The first bad line ends\n"
+    "the run (exit 1); so does a recording without a scan of usable geometry.";
 
 constexpr double kMinRange = 0.3;
 constexpr double kMaxRange = 4.0;
 constexpr double kMaxWidth = 0.5;
 
-int run_follow_nearest(std::span<const std::string_view> args) {
-  std::string scans_path;
-  std::string out_path;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "-h" || args[i] == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= args.size() || (args[i] != "--scans" && args[i] != "--out")) {
-      std::fprintf(stderr, "follow-nearest: unknown option or missing value '%.*s'\n%s",
-                   static_cast<int>(args[i].size()), args[i].data(), kUsage);
-      return 2;
-    }
-    (args[i] == "--scans" ? scans_path : out_path) = std::string(args[i + 1]);
-    ++i;
-  }
-  if (scans_path.empty() || out_path.empty()) {
-    std::fprintf(stderr, "follow-nearest: --scans and --out are required\n%s", kUsage);
-    return 2;
-  }
+int run_follow_nearest(const std::string& scans_path, const std::string& out_path) {
   recordings::RecordingReader reader;
   std::string error;
   if (!reader.open(scans_path, error)) {
@@ -53,7 +35,7 @@ int run_follow_nearest(std::span<const std::string_view> args) {
   }
   std::FILE* out = std::fopen(out_path.c_str(), "w");
   if (out == nullptr) {
-    std::fprintf(stderr, "follow-nearest: cannot write '%s'\n", out_path.c_str());
+    std::fprintf(stderr, "follow-nearest: cannot write '%s': %s\n", out_path.c_str(), std::strerror(errno));
     return 1;
   }
   std::fprintf(out, "# t,track_id,x,y,vx,vy,heading (laser frame; nearest-cluster baseline)\n");
@@ -63,12 +45,17 @@ int run_follow_nearest(std::span<const std::string_view> args) {
   auto scan = std::make_unique<recordings::RecordedScan>();
   const perception::SegmentationParams segmentation;
   std::size_t scans = 0;
+  std::size_t refused = 0;
   std::size_t with_person = 0;
   while (reader.next(*scan, error)) {
-    ++scans;
     if (!trig->prepare(scan->scan)) {
+      if (refused++ == 0) {
+        std::fprintf(stderr, "follow-nearest: %s: line %d: scan at t %s refused: unusable geometry\n",
+                     scans_path.c_str(), reader.line_number(), scan->t_text.c_str());
+      }
       continue;
     }
+    ++scans;
     perception::extract_points(scan->scan, *trig, segmentation, *points);
     (void)perception::segment_points(points->span(), segmentation, *segments);
     double best = kMaxRange;
@@ -99,16 +86,36 @@ int run_follow_nearest(std::span<const std::string_view> args) {
     std::fprintf(stderr, "follow-nearest: %s\n", error.c_str());
   }
   if (std::fclose(out) != 0) {
-    std::fprintf(stderr, "follow-nearest: writing '%s' failed\n", out_path.c_str());
+    std::fprintf(stderr, "follow-nearest: writing '%s' failed: %s\n", out_path.c_str(), std::strerror(errno));
     return 1;
   }
-  std::fprintf(stderr, "follow-nearest: %zu scans, %zu scans with a person\n", scans, with_person);
+  std::fprintf(stderr, "follow-nearest: %zu scans (%zu refused), %zu scans with a person\n", scans, refused,
+               with_person);
+  if (!failed && scans == 0) {
+    std::fprintf(stderr, "follow-nearest: %s: no scan of usable geometry\n", scans_path.c_str());
+    return 1;
+  }
   return failed ? 1 : 0;
+}
+
+struct FollowOptions {
+  std::string scans_path;
+  std::string out_path;
+};
+
+CommandRun setup_follow_nearest(CLI::App& command) {
+  auto o = std::make_shared<FollowOptions>();
+  command.footer(kDescription);
+  command.add_option("--scans", o->scans_path, "the recording (laser CSV or BreezySLAM .dat)")
+      ->option_text("FILE")
+      ->required();
+  command.add_option("--out", o->out_path, "the tracks CSV written")->option_text("TRACKS.csv")->required();
+  return [o] { return run_follow_nearest(o->scans_path, o->out_path); };
 }
 
 const CommandRegistration kRegistration{
     {"follow-nearest", "the nearest-cluster baseline: the nearest person-sized cluster per scan",
-     run_follow_nearest}};
+     setup_follow_nearest}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -1,8 +1,10 @@
 // robogame-tool legs: trains the leg classifier, evaluates it recording by recording, checks a model file.
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <memory>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/cli.hpp"
 #include "app/leg_model/leg_model_file.hpp"
 #include "app/leg_training/boosting.hpp"
 #include "app/leg_training/dataset.hpp"
@@ -19,67 +22,18 @@
 namespace robogame::tool {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: robogame-tool legs train --out MODEL [--data DIR] [--sim DIR]... [--exclude NAME]... [--trees "
-    "N]\n"
-    "       robogame-tool legs evaluate [--data DIR] [--sim DIR]... [--trees N]\n"
-    "       robogame-tool legs dump --out CSV [--data DIR] [--sim DIR]...\n"
-    "       robogame-tool legs check MODEL\n"
-    "  train     learns the leg classifier from the labelled recordings of DIR (default test/data/laser:\n"
-    "            legs_positive_*, legs_negative_2_*, general_tracking_moving_1) and of each --sim folder\n"
-    "            (written by robogame-sim record), leaving out the recordings named by --exclude, and\n"
-    "            writes the model file (config/leg_model.txt is the shipped one; scripts/train-legs).\n"
-    "  evaluate  trains without each recording in turn and tests on it: candidates, recall, precision.\n"
-    "  dump      writes every labelled candidate: recording,scan,leg,x,y and the features, one per line.\n"
-    "  check     loads a model file and reports it (exit 2 when it is missing or wrong).\n";
-
 struct Options {
   std::string out;
   std::string data = "test/data/laser";
   std::vector<std::string> sims;
-  std::set<std::string> excluded;
+  std::vector<std::string> excluded;
   leg_training::BoostingParams boosting;
+  std::string model;  // check
 };
 
 int usage_error(const std::string& what) {
-  std::fprintf(stderr, "legs: %s\n%s", what.c_str(), kUsage);
+  std::fprintf(stderr, "legs: %s\n", what.c_str());
   return 2;
-}
-
-// Parses the options after the subcommand. Returns -1 when they are fine, else the exit code.
-int parse(std::span<const std::string_view> args, Options& o) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string_view a = args[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= args.size()) {
-      return usage_error("option '" + std::string(a) + "' needs a value");
-    }
-    const std::string value(args[++i]);
-    if (a == "--out") {
-      o.out = value;
-    } else if (a == "--data") {
-      o.data = value;
-    } else if (a == "--sim") {
-      o.sims.push_back(value);
-    } else if (a == "--exclude") {
-      o.excluded.insert(value);
-    } else if (a == "--trees") {
-      try {
-        o.boosting.trees = std::stoi(value);
-      } catch (const std::exception&) {
-        o.boosting.trees = 0;
-      }
-      if (o.boosting.trees < 1 || o.boosting.trees > static_cast<int>(perception::kMaxLegTrees)) {
-        return usage_error("--trees must be 1.." + std::to_string(perception::kMaxLegTrees));
-      }
-    } else {
-      return usage_error("unknown option '" + std::string(a) + "'");
-    }
-  }
-  return -1;
 }
 
 std::vector<leg_training::RecordingSpec> recordings_of(const Options& o) {
@@ -103,11 +57,8 @@ std::vector<leg_training::Sample> samples_without(const leg_training::Dataset& d
 }
 
 int run_train(const Options& o) {
-  if (o.out.empty()) {
-    return usage_error("train needs --out MODEL");
-  }
   std::vector<leg_training::RecordingSpec> specs = recordings_of(o);
-  std::set<std::string> unknown = o.excluded;
+  std::set<std::string> unknown(o.excluded.begin(), o.excluded.end());
   std::vector<leg_training::RecordingSpec> used;
   for (const leg_training::RecordingSpec& s : specs) {
     if (unknown.erase(s.name) == 0) {
@@ -115,7 +66,7 @@ int run_train(const Options& o) {
     }
   }
   if (!unknown.empty()) {
-    return usage_error("--exclude names no recording: " + *unknown.begin());
+    return usage_error("--exclude: '" + *unknown.begin() + "' names no recording");
   }
   std::fprintf(stderr, "legs: reading %zu recordings\n", used.size());
   const leg_training::Dataset data = leg_training::build_dataset(used, perception::Params{}, {}, true);
@@ -142,7 +93,7 @@ int run_train(const Options& o) {
   file << text;
   file.close();
   if (!file) {
-    std::fprintf(stderr, "legs: cannot write '%s'\n", o.out.c_str());
+    std::fprintf(stderr, "legs: cannot write '%s': %s\n", o.out.c_str(), std::strerror(errno));
     return 1;
   }
   std::fprintf(stderr, "legs: wrote %s (%zu bytes)\n", o.out.c_str(), text.size());
@@ -193,14 +144,11 @@ int run_evaluate(const Options& o) {
 }
 
 int run_dump(const Options& o) {
-  if (o.out.empty()) {
-    return usage_error("dump needs --out CSV");
-  }
   const leg_training::Dataset data =
       leg_training::build_dataset(recordings_of(o), perception::Params{}, {}, true);
   std::FILE* out = std::fopen(o.out.c_str(), "w");
   if (out == nullptr) {
-    std::fprintf(stderr, "legs: cannot write '%s'\n", o.out.c_str());
+    std::fprintf(stderr, "legs: cannot write '%s': %s\n", o.out.c_str(), std::strerror(errno));
     return 1;
   }
   std::fprintf(out, "recording,scan,leg,x,y");
@@ -217,63 +165,88 @@ int run_dump(const Options& o) {
     std::fprintf(out, "\n");
   }
   if (std::fclose(out) != 0) {
-    std::fprintf(stderr, "legs: writing '%s' failed\n", o.out.c_str());
+    std::fprintf(stderr, "legs: writing '%s' failed: %s\n", o.out.c_str(), std::strerror(errno));
     return 1;
   }
   return 0;
 }
 
-int run_check(std::span<const std::string_view> args) {
-  if (args.size() != 1) {
-    return usage_error("check needs one MODEL file");
-  }
+int run_check(const std::string& path) {
   auto model = std::make_unique<perception::LegModel>();
   std::string error;
-  if (!leg_model::load_leg_model(std::string(args[0]), *model, error)) {
+  if (!leg_model::load_leg_model(path, *model, error)) {
     std::fprintf(stderr, "legs: %s\n", error.c_str());
     return 2;
   }
-  std::printf("%.*s: leg model format %u, %u trees of depth %d, bias %.3f\n",
-              static_cast<int>(args[0].size()), args[0].data(), model->version, model->tree_count,
-              perception::kLegTreeDepth, static_cast<double>(model->bias));
+  std::printf("%s: leg model format %u, %u trees of depth %d, bias %.3f\n", path.c_str(), model->version,
+              model->tree_count, perception::kLegTreeDepth, static_cast<double>(model->bias));
   return 0;
 }
 
-int run_legs(std::span<const std::string_view> args) {
-  if (args.empty()) {
-    return usage_error("a subcommand is needed: train, evaluate or check");
-  }
-  if (args[0] == "-h" || args[0] == "--help") {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (args[0] == "check") {
-    return run_check(args.subspan(1));
-  }
-  Options o;
-  const int parsed = parse(args.subspan(1), o);
-  if (parsed >= 0) {
-    return parsed;
-  }
-  try {
-    if (args[0] == "train") {
-      return run_train(o);
+// The recordings every subcommand but check reads: --data and --sim.
+void add_recording_options(CLI::App& command, Options& o) {
+  command.add_option("--data", o.data, "the labelled real recordings (default test/data/laser)")
+      ->option_text("DIR");
+  command.add_option("--sim", o.sims, "a folder written by robogame-sim record (repeatable)")
+      ->option_text("DIR")
+      ->allow_extra_args(false);
+}
+
+void add_trees_option(CLI::App& command, Options& o) {
+  command
+      .add_option("--trees", o.boosting.trees,
+                  "trees to train (default " + std::to_string(o.boosting.trees) + ")")
+      ->option_text("N")
+      ->transform(cli::integer_in(1, static_cast<std::int64_t>(perception::kMaxLegTrees)));
+}
+
+CommandRun setup_legs(CLI::App& command) {
+  auto o = std::make_shared<Options>();
+  command.require_subcommand(1);
+  CLI::App* train = command.add_subcommand(
+      "train",
+      "learns the leg classifier from the labelled recordings of --data (legs_positive_*, "
+      "legs_negative_2_*, general_tracking_moving_1) and of each --sim folder, leaving out the recordings "
+      "named by --exclude, and writes the model file (config/leg_model.txt is the shipped one; "
+      "scripts/train-legs)");
+  train->add_option("--out", o->out, "the model file written")->option_text("MODEL")->required();
+  add_recording_options(*train, *o);
+  train->add_option("--exclude", o->excluded, "a recording left out (repeatable)")
+      ->option_text("NAME")
+      ->allow_extra_args(false);
+  add_trees_option(*train, *o);
+  CLI::App* evaluate = command.add_subcommand(
+      "evaluate", "trains without each recording in turn and tests on it: candidates, recall, precision");
+  add_recording_options(*evaluate, *o);
+  add_trees_option(*evaluate, *o);
+  CLI::App* dump = command.add_subcommand(
+      "dump", "writes every labelled candidate: recording,scan,leg,x,y and the features, one per line");
+  dump->add_option("--out", o->out, "the CSV written")->option_text("CSV")->required();
+  add_recording_options(*dump, *o);
+  CLI::App* check = command.add_subcommand(
+      "check", "loads a model file and reports it (exit 2 when it is missing or wrong)");
+  check->add_option("MODEL", o->model, "the model file")->required();
+  return [o, train, evaluate, dump] {
+    try {
+      if (train->parsed()) {
+        return run_train(*o);
+      }
+      if (evaluate->parsed()) {
+        return run_evaluate(*o);
+      }
+      if (dump->parsed()) {
+        return run_dump(*o);
+      }
+      return run_check(o->model);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "legs: %s\n", e.what());
+      return 1;
     }
-    if (args[0] == "evaluate") {
-      return run_evaluate(o);
-    }
-    if (args[0] == "dump") {
-      return run_dump(o);
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "legs: %s\n", e.what());
-    return 1;
-  }
-  return usage_error("unknown subcommand '" + std::string(args[0]) + "'");
+  };
 }
 
 const CommandRegistration kRegistration{
-    {"legs", "train, evaluate or check the leg classifier (config/leg_model.txt)", run_legs}};
+    {"legs", "train, evaluate, dump or check the leg classifier (config/leg_model.txt)", setup_legs}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -2,7 +2,10 @@
 // and prints one JSON object per reply. Rejected and truncated replies carry an "error" field; decoding goes
 // on after them. A summary goes to stderr.
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,16 +17,15 @@ namespace {
 
 namespace scip = protocol::scip;
 
-constexpr const char* kUsage =
-    "usage: robogame-tool scip-decode FILE   (FILE = '-' reads stdin)\n"
-    "  One JSON object per reply: echo, command, status, status_class, timestamp, info (VV/PP/II "
+constexpr const char* kDescription =
+    "One JSON object per reply: echo, command, status, status_class, timestamp, info (VV/PP/II "
     "key/values,\n"
     "  info_warnings lists keys with a bad checksum), and for scans first_step, last_step, cluster, "
     "remaining,\n"
     "  ranges (raw millimetres; values below 20 are the sensor's error codes). A reply rejected by a "
     "checksum\n"
     "  or cut short has \"error\" (and \"error_line\", 0 = echo). Exit 0 when the file was read, 1 when "
-    "not.\n";
+    "not.";
 
 // Appends `s` as a JSON string (bytes >= 0x80 and controls escaped as \u00XX, so any input is valid JSON).
 void json_string(std::string& out, std::string_view s) {
@@ -111,21 +113,17 @@ void print_reply(const scip::Reply& r, std::string& out) {
   std::fputs(out.c_str(), stdout);
 }
 
-int run_scip_decode(std::span<const std::string_view> args) {
-  if (args.size() != 1 || args[0] == "-h" || args[0] == "--help") {
-    std::fputs(kUsage, args.size() == 1 ? stdout : stderr);
-    return args.size() == 1 ? 0 : 2;
-  }
-  const std::string path(args[0]);
+int run_scip_decode(const std::string& path) {
   std::FILE* in = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
   if (in == nullptr) {
-    std::fprintf(stderr, "scip-decode: cannot open '%s'\n", path.c_str());
+    std::fprintf(stderr, "scip-decode: cannot open '%s': %s\n", path.c_str(), std::strerror(errno));
     return 1;
   }
   scip::Decoder decoder;
   std::vector<char> buf(65536);
   std::string line;
   bool read_error = false;
+  int read_errno = 0;
   for (;;) {
     const std::size_t n = std::fread(buf.data(), 1, buf.size(), in);
     std::span<const char> rest(buf.data(), n);
@@ -138,6 +136,7 @@ int run_scip_decode(std::span<const std::string_view> args) {
     }
     if (n < buf.size()) {
       read_error = std::ferror(in) != 0;
+      read_errno = errno;
       break;
     }
   }
@@ -156,15 +155,22 @@ int run_scip_decode(std::span<const std::string_view> args) {
       static_cast<unsigned long long>(c.scans), static_cast<unsigned long long>(c.rejected),
       static_cast<unsigned long long>(c.garbage_bytes), static_cast<unsigned long long>(c.info_warnings));
   if (read_error) {
-    std::fprintf(stderr, "scip-decode: read error on '%s'\n", path.c_str());
+    std::fprintf(stderr, "scip-decode: read error on '%s': %s\n", path.c_str(), std::strerror(read_errno));
     return 1;
   }
   return 0;
 }
 
+CommandRun setup_scip_decode(CLI::App& command) {
+  auto path = std::make_shared<std::string>();
+  command.footer(kDescription);
+  command.add_option("FILE", *path, "the capture; - reads stdin")->required();
+  return [path] { return run_scip_decode(*path); };
+}
+
 const CommandRegistration kRegistration{
     {"scip-decode", "decode a raw SCIP 2.0 capture (sensor to host) into one JSON object per reply",
-     run_scip_decode}};
+     setup_scip_decode}};
 
 }  // namespace
 }  // namespace robogame::tool

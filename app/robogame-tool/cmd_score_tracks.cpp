@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "app/cli/cli.hpp"
 #include "app/recordings/clear_mot.hpp"
 #include "app/recordings/recordings.hpp"
 #include "app/robogame-tool/command.hpp"
@@ -13,71 +14,41 @@
 namespace robogame::tool {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: robogame-tool score-tracks --tracks TRACKS.csv --truth GT.csv [--scans FILE] [--gate M]\n"
-    "                                  [--from-first-seen S]\n"
-    "  CLEAR MOT (matches, misses, false positives, identity switches, MOTP, MOTA) with a match gate of\n"
-    "  M metres (0.75). A label belongs to the latest scan whose t is not after its own; the scan times are\n"
-    "  read from --scans. Without --scans they are the tracks' times, and a label more than 0.1 s after\n"
-    "  the latest of them is taken to belong to a scan without tracks. Files whose names end in .gz are\n"
-    "  read gzip-compressed. --from-first-seen S adds to the line the labels and matches counting only\n"
-    "  labels at least S seconds after their id's first label (the scores themselves count every label).\n";
+constexpr const char* kDescription =
+    "CLEAR MOT (matches, misses, false positives, identity switches, MOTP, MOTA) with a match gate of\n"
+    "M metres (0.75). A label belongs to the latest scan whose t is not after its own; the scan times are\n"
+    "read from --scans. Without --scans they are the tracks' times, and a label more than 0.1 s after\n"
+    "the latest of them is taken to belong to a scan without tracks. Files whose names end in .gz are\n"
+    "read gzip-compressed. --from-first-seen S adds to the line the labels and matches counting only\n"
+    "labels at least S seconds after their id's first label (the scores themselves count every label).\n"
+    "A truth file without labels, a --scans file without scans and an id twice in one scan (tracks or\n"
+    "labels) are errors (exit 1): there is nothing to score, or the score would not mean what it says.";
 
-int run_score(std::span<const std::string_view> args) {
+struct ScoreOptions {
   std::string tracks_path;
   std::string truth_path;
   std::string scans_path;
   double gate = 0.75;
   double from_first_seen = -1.0;  // not asked for
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string_view a = args[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= args.size()) {
-      std::fprintf(stderr, "score-tracks: option '%.*s' needs a value\n%s", static_cast<int>(a.size()),
-                   a.data(), kUsage);
-      return 2;
-    }
-    const std::string value(args[++i]);
-    if (a == "--tracks") {
-      tracks_path = value;
-    } else if (a == "--truth") {
-      truth_path = value;
-    } else if (a == "--scans") {
-      scans_path = value;
-    } else if (a == "--gate") {
-      char* end = nullptr;
-      gate = std::strtod(value.c_str(), &end);
-      if (end != value.c_str() + value.size() || !(gate > 0.0)) {
-        std::fprintf(stderr, "score-tracks: --gate needs a positive number, got '%s'\n", value.c_str());
-        return 2;
-      }
-    } else if (a == "--from-first-seen") {
-      char* end = nullptr;
-      from_first_seen = std::strtod(value.c_str(), &end);
-      if (end != value.c_str() + value.size() || !(from_first_seen >= 0.0)) {
-        std::fprintf(stderr, "score-tracks: --from-first-seen needs a number of seconds >= 0, got '%s'\n",
-                     value.c_str());
-        return 2;
-      }
-    } else {
-      std::fprintf(stderr, "score-tracks: unknown option '%.*s'\n%s", static_cast<int>(a.size()), a.data(),
-                   kUsage);
-      return 2;
-    }
-  }
-  if (tracks_path.empty() || truth_path.empty()) {
-    std::fprintf(stderr, "score-tracks: --tracks and --truth are required\n%s", kUsage);
-    return 2;
-  }
+};
+
+int run_score(const ScoreOptions& o) {
+  const std::string& tracks_path = o.tracks_path;
+  const std::string& truth_path = o.truth_path;
+  const std::string& scans_path = o.scans_path;
+  const double gate = o.gate;
+  const double from_first_seen = o.from_first_seen;
   std::string error;
   std::vector<recordings::PositionRow> tracks;
   std::vector<recordings::PositionRow> labels;
   if (!recordings::load_positions(tracks_path, tracks, error) ||
       !recordings::load_positions(truth_path, labels, error)) {
     std::fprintf(stderr, "score-tracks: %s\n", error.c_str());
+    return 1;
+  }
+  if (labels.empty()) {
+    std::fprintf(stderr, "score-tracks: %s: no labels (t,id,x,y lines): nothing to score against\n",
+                 truth_path.c_str());
     return 1;
   }
   std::vector<double> scan_times;
@@ -115,6 +86,10 @@ int run_score(std::span<const std::string_view> args) {
     std::sort(scan_times.begin(), scan_times.end());
   }
   std::sort(scan_times.begin(), scan_times.end());
+  if (scan_times.empty()) {
+    std::fprintf(stderr, "score-tracks: %s: no scan could be read: nothing to score\n", scans_path.c_str());
+    return 1;
+  }
   const recordings::ClearMotResult r =
       recordings::score_clear_mot(scan_times, tracks, labels, gate, std::max(from_first_seen, 0.0));
   std::printf(
@@ -129,8 +104,27 @@ int run_score(std::span<const std::string_view> args) {
   return 0;
 }
 
+CommandRun setup_score(CLI::App& command) {
+  auto o = std::make_shared<ScoreOptions>();
+  command.footer(kDescription);
+  command.add_option("--tracks", o->tracks_path, "the tracks CSV (robogame-tool track)")
+      ->option_text("TRACKS.csv")
+      ->required();
+  command.add_option("--truth", o->truth_path, "the labels: t,id,x,y")->option_text("GT.csv")->required();
+  command.add_option("--scans", o->scans_path, "the recording, for its scan times")->option_text("FILE");
+  command.add_option("--gate", o->gate, "the match gate in metres (default 0.75)")
+      ->option_text("M")
+      ->check(cli::number_in(0.0, 1000.0, "a distance in metres", true));
+  command
+      .add_option("--from-first-seen", o->from_first_seen,
+                  "also count labels at least S seconds after their id's first label")
+      ->option_text("S")
+      ->check(cli::number_in(0.0, 1e9, "a number of seconds"));
+  return [o] { return run_score(*o); };
+}
+
 const CommandRegistration kRegistration{
-    {"score-tracks", "CLEAR MOT scores of a tracks CSV against labels", run_score}};
+    {"score-tracks", "CLEAR MOT scores of a tracks CSV against labels", setup_score}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -1,8 +1,10 @@
 // robogame-tool track: runs the person tracker on a recording and writes the confirmed people per scan.
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <set>
@@ -18,22 +20,20 @@
 namespace robogame::tool {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: robogame-tool track --scans FILE --out TRACKS.csv [--odometry ODOM.csv] [--legs LEGS.csv]\n"
-    "       [--config robogame.toml] [--set name=value]... [--leg-model FILE|builtin|none]\n"
-    "  Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
-    "  odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
-    "  per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
-    "  t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t). Input files\n"
-    "  whose names end in .gz are read gzip-compressed.\n"
-    "  LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std,log_odds of every leg\n"
-    "  candidate, laser frame.\n"
-    "  Parameters: the defaults, then the [perception] section of --config, then each --set, named as in\n"
-    "  that section (tracker.gate_base=0.4, static_map.enabled=false), checked as the file is.\n"
-    "  --leg-model: the leg classifier (default: the one built in from config/leg_model.txt; none: the\n"
-    "  hand-written leg tests).\n";
+constexpr const char* kDescription =
+    "Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
+    "odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
+    "per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
+    "t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t). Input files\n"
+    "whose names end in .gz are read gzip-compressed.\n"
+    "LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std,log_odds of every leg\n"
+    "candidate, laser frame.\n"
+    "Parameters: the defaults, then the [perception] section of --config, then each --set, named as in\n"
+    "that section (tracker.gate_base=0.4, static_map.enabled=false), checked as the file is.\n"
+    "Every bad line is named on stderr and skipped, the first scan the tracker refuses too (the summary\n"
+    "counts them all). A recording without a single scan the tracker could use is an error (exit 1).";
 
-int run_track(std::span<const std::string_view> args) {
+struct TrackOptions {
   std::string scans_path;
   std::string out_path;
   std::string odometry_path;
@@ -41,42 +41,22 @@ int run_track(std::span<const std::string_view> args) {
   std::string config_path;
   std::string leg_model_path = "builtin";
   std::vector<std::string> overrides;
+};
+
+// Why the tracker refused a scan, in words for the error line.
+const char* rejection_reason(perception::ScanStatus status) {
+  return status == perception::ScanStatus::kTimeNotIncreasing
+             ? "its time is not after the previous scan's"
+             : "its geometry is unusable (beam count or angle increment)";
+}
+
+int run_track(const TrackOptions& o) {
+  const std::string& scans_path = o.scans_path;
+  const std::string& out_path = o.out_path;
+  const std::string& legs_path = o.legs_path;
+  const std::string& config_path = o.config_path;
+  const std::string& leg_model_path = o.leg_model_path;
   std::string error;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string_view a = args[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= args.size()) {
-      std::fprintf(stderr, "track: option '%.*s' needs a value\n%s", static_cast<int>(a.size()), a.data(),
-                   kUsage);
-      return 2;
-    }
-    const std::string value(args[++i]);
-    if (a == "--scans") {
-      scans_path = value;
-    } else if (a == "--out") {
-      out_path = value;
-    } else if (a == "--odometry") {
-      odometry_path = value;
-    } else if (a == "--config") {
-      config_path = value;
-    } else if (a == "--set") {
-      overrides.push_back(value);
-    } else if (a == "--legs") {
-      legs_path = value;
-    } else if (a == "--leg-model") {
-      leg_model_path = value;
-    } else {
-      std::fprintf(stderr, "track: unknown option '%.*s'\n%s", static_cast<int>(a.size()), a.data(), kUsage);
-      return 2;
-    }
-  }
-  if (scans_path.empty() || out_path.empty()) {
-    std::fprintf(stderr, "track: --scans and --out are required\n%s", kUsage);
-    return 2;
-  }
   perception::Params params;
   if (!config_path.empty()) {
     const config::LoadResult loaded = config::load_config_file(config_path);
@@ -88,7 +68,7 @@ int run_track(std::span<const std::string_view> args) {
     }
     params = loaded.config.controller.perception;
   }
-  const std::vector<config::ConfigError> bad = config::apply_perception_overrides(overrides, params);
+  const std::vector<config::ConfigError> bad = config::apply_perception_overrides(o.overrides, params);
   for (const config::ConfigError& e : bad) {
     std::fprintf(stderr, "track: --set: %s: %s\n", e.key.c_str(), e.message.c_str());
   }
@@ -111,21 +91,21 @@ int run_track(std::span<const std::string_view> args) {
     return 1;
   }
   recordings::OdometryTable odometry;
-  const bool use_table = !odometry_path.empty();
-  if (use_table && !odometry.load(odometry_path, error)) {
+  const bool use_table = !o.odometry_path.empty();
+  if (use_table && !odometry.load(o.odometry_path, error)) {
     std::fprintf(stderr, "track: %s\n", error.c_str());
     return 1;
   }
   std::FILE* out = std::fopen(out_path.c_str(), "w");
   if (out == nullptr) {
-    std::fprintf(stderr, "track: cannot write '%s'\n", out_path.c_str());
+    std::fprintf(stderr, "track: cannot write '%s': %s\n", out_path.c_str(), std::strerror(errno));
     return 1;
   }
   std::fprintf(out, "# t,track_id,x,y,vx,vy,heading (laser frame)\n");
 
   std::FILE* legs_out = legs_path.empty() ? nullptr : std::fopen(legs_path.c_str(), "w");
   if (!legs_path.empty() && legs_out == nullptr) {
-    std::fprintf(stderr, "track: cannot write '%s'\n", legs_path.c_str());
+    std::fprintf(stderr, "track: cannot write '%s': %s\n", legs_path.c_str(), std::strerror(errno));
     std::fclose(out);
     return 1;
   }
@@ -165,7 +145,10 @@ int run_track(std::span<const std::string_view> args) {
     const perception::ScanStatus status = tracker->process(recorded->scan, pose);
     const auto stop = std::chrono::steady_clock::now();
     if (status != perception::ScanStatus::kOk) {
-      ++rejected;
+      if (rejected++ == 0) {  // the first one says why; the summary counts them all
+        std::fprintf(stderr, "track: %s: line %d: scan at t %s refused: %s\n", scans_path.c_str(),
+                     reader.line_number(), recorded->t_text.c_str(), rejection_reason(status));
+      }
       continue;
     }
     ++scans;
@@ -208,14 +191,43 @@ int run_track(std::span<const std::string_view> args) {
       static_cast<unsigned long long>(c.static_legs), static_cast<unsigned long long>(c.segments_dropped),
       static_cast<unsigned long long>(c.legs_dropped), static_cast<unsigned long long>(c.births_dropped));
   if (!write_ok) {
-    std::fprintf(stderr, "track: writing '%s' failed\n", out_path.c_str());
+    std::fprintf(stderr, "track: writing '%s' failed: %s\n", out_path.c_str(), std::strerror(errno));
+    return 1;
+  }
+  if (scans == 0) {
+    std::fprintf(stderr, "track: %s: no scan the tracker could use (%zu bad lines, %zu refused scans)\n",
+                 scans_path.c_str(), bad_lines, rejected);
     return 1;
   }
   return 0;
 }
 
+CommandRun setup_track(CLI::App& command) {
+  auto o = std::make_shared<TrackOptions>();
+  command.footer(kDescription);
+  command.add_option("--scans", o->scans_path, "the recording (laser CSV or BreezySLAM .dat)")
+      ->option_text("FILE")
+      ->required();
+  command.add_option("--out", o->out_path, "the tracks CSV written")->option_text("TRACKS.csv")->required();
+  command.add_option("--odometry", o->odometry_path, "the base's poses: t,x,y,heading")
+      ->option_text("ODOM.csv");
+  command.add_option("--legs", o->legs_path, "every leg candidate written (for tuning)")
+      ->option_text("LEGS.csv");
+  command.add_option("--config", o->config_path, "the [perception] section of a robogame.toml")
+      ->option_text("robogame.toml");
+  command.add_option("--set", o->overrides, "one [perception] parameter (repeatable)")
+      ->option_text("name=value")
+      ->allow_extra_args(false);
+  command
+      .add_option("--leg-model", o->leg_model_path,
+                  "the leg classifier: a file, builtin (default: config/leg_model.txt built in) or none "
+                  "(the hand-written leg tests)")
+      ->option_text("FILE|builtin|none");
+  return [o] { return run_track(*o); };
+}
+
 const CommandRegistration kRegistration{
-    {"track", "run the person tracker on a laser recording, write tracks CSV", run_track}};
+    {"track", "run the person tracker on a laser recording, write tracks CSV", setup_track}};
 
 }  // namespace
 }  // namespace robogame::tool

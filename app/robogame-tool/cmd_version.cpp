@@ -5,12 +5,14 @@
 namespace robogame::tool {
 namespace {
 
-int run_version(std::span<const std::string_view> /*args*/) {
-  std::printf("robogame-tool %s\n", ROBOGAME_VERSION);
-  return 0;
+CommandRun setup_version(CLI::App& /*command*/) {
+  return [] {
+    std::printf("robogame-tool %s\n", ROBOGAME_VERSION);
+    return 0;
+  };
 }
 
-const CommandRegistration kRegistration{{"version", "print the version", run_version}};
+const CommandRegistration kRegistration{{"version", "print the version (as --version)", setup_version}};
 
 }  // namespace
 }  // namespace robogame::tool

@@ -1,10 +1,9 @@
 #include <algorithm>
 #include <array>
-#include <cstdio>
-#include <span>
-#include <string_view>
+#include <string>
 #include <vector>
 
+#include "app/cli/cli.hpp"
 #include "app/robogame-tool/command.hpp"
 
 namespace robogame::tool {
@@ -18,15 +17,6 @@ std::array<Command, kMaxCommands>& command_table() {
 std::size_t& command_count() {
   static std::size_t count = 0;
   return count;
-}
-
-void print_usage(std::FILE* out) {
-  std::fprintf(out, "usage: robogame-tool COMMAND [ARGS...]\n\ncommands:\n");
-  for (const Command& c : registered_commands()) {
-    std::fprintf(out, "  %-14.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
-                 static_cast<int>(c.summary.size()), c.summary.data());
-  }
-  std::fprintf(out, "\n'robogame-tool COMMAND --help' describes one command.\n");
 }
 
 }  // namespace
@@ -44,22 +34,34 @@ std::span<const Command> registered_commands() {
   return {table.data(), command_count()};
 }
 
+const CLI::App* selected_subcommand(const CLI::App& command) {
+  const auto selected = command.get_subcommands();
+  return selected.empty() ? nullptr : selected.front();
+}
+
 }  // namespace robogame::tool
 
 int main(int argc, char** argv) {
-  using robogame::tool::registered_commands;
-  std::vector<std::string_view> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
-    robogame::tool::print_usage(args.empty() ? stderr : stdout);
-    return args.empty() ? 2 : 0;
+  using namespace robogame;
+  CLI::App app("Offline tools of robogame. 'robogame-tool COMMAND --help' describes one command.",
+               "robogame-tool");
+  cli::configure(app, ROBOGAME_VERSION);
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, tool::CommandRun>> commands;
+  for (const tool::Command& c : tool::registered_commands()) {
+    CLI::App* command = app.add_subcommand(std::string(c.name), std::string(c.summary));
+    commands.emplace_back(command, c.setup(*command));
   }
-  for (const auto& c : registered_commands()) {
-    if (c.name == args[0]) {
-      return c.run(std::span<const std::string_view>(args).subspan(1));
+  // `robogame-tool help` as well as --help, as before.
+  const char* help_argv[] = {argv[0], "--help"};
+  const bool help_word = argc == 2 && std::string_view(argv[1]) == "help";
+  if (auto code = help_word ? cli::parse(app, 2, help_argv) : cli::parse(app, argc, argv)) {
+    return *code;
+  }
+  for (const auto& [command, run] : commands) {
+    if (command->parsed()) {
+      return run();
     }
   }
-  std::fprintf(stderr, "robogame-tool: unknown command '%.*s'\n", static_cast<int>(args[0].size()),
-               args[0].data());
-  robogame::tool::print_usage(stderr);
-  return 2;
+  return cli::kExitUsage;  // not reached: require_subcommand(1)
 }

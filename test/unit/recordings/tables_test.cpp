@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/recordings/recordings.hpp"
@@ -99,6 +100,52 @@ TEST(Positions, RefusesAHeaderAfterTheFirstLineAndShortRows) {
     EXPECT_FALSE(load_positions(csv.path(), rows, error)) << text;
     EXPECT_NE(error.find("expected t,id,x,y"), std::string::npos) << error;
   }
+}
+
+TEST(Positions, RefusesTheSameIdTwiceInOneScan) {
+  const TempCsv csv("0.1,3,1,1\n0.1,4,2,2\n0.2,3,1,1\n0.1,3,1.5,1\n");
+  std::vector<PositionRow> rows;
+  std::string error;
+  EXPECT_FALSE(load_positions(csv.path(), rows, error));
+  EXPECT_NE(error.find(csv.path() + ": line 4: id 3 at t 0.1 again (first on line 1)"), std::string::npos)
+      << error;
+}
+
+// A scan line: t, 2 unused fields, angle_min, increment, range_min, range_max, beam count, ranges.
+std::string scan_line(const std::string& geometry) {
+  return "1.0,0,0," + geometry + ",1,1,1\n";
+}
+
+TEST(RecordingReader, RefusesNonsenseGeometryNamingTheField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"0,1e308,0.02,5.6,3", "angle increment 1e308"},
+      {"0,-0.01,0.02,5.6,3", "angle increment -0.01"},
+      {"0,nan,0.02,5.6,3", "angle increment nan"},
+      {"0,4,0.02,5.6,3", "angle increment 4 is not positive with the 3 beams spanning at most one turn"},
+      {"inf,0.01,0.02,5.6,3", "angle_min inf"},
+      {"0,0.01,5.6,0.02,3", "range_min 5.6 and range_max 0.02"},
+      {"0,0.01,-1,5.6,3", "range_min -1"},
+      {"0,0.01,0.02,inf,3", "range_min 0.02 and range_max inf"},
+      {"0,0.01,0.02,1e9,3", "range_min 0.02 and range_max 1e9"},
+  };
+  for (const auto& [geometry, fragment] : cases) {
+    const TempCsv csv(scan_line(geometry));
+    RecordingReader reader;
+    std::string error;
+    ASSERT_TRUE(reader.open(csv.path(), error)) << error;
+    RecordedScan scan;
+    EXPECT_FALSE(reader.next(scan, error)) << geometry;
+    EXPECT_FALSE(reader.read_failed());
+    EXPECT_NE(error.find("line 1: " + fragment), std::string::npos) << geometry << ": " << error;
+  }
+  // A URG-04LX's geometry is read.
+  const TempCsv good(scan_line("-2.0862,0.0061359,0.02,5.6,3"));
+  RecordingReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(good.path(), error)) << error;
+  RecordedScan scan;
+  EXPECT_TRUE(reader.next(scan, error)) << error;
+  EXPECT_EQ(scan.scan.count, 3);
 }
 
 }  // namespace
