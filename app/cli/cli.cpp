@@ -136,6 +136,24 @@ CLI::Validator integer_in(std::int64_t min, std::int64_t max) {
       "INTEGER in " + range);
 }
 
+CLI::Validator one_of(const std::vector<std::string>& choices) {
+  std::string listed;
+  for (const std::string& c : choices) {
+    listed += listed.empty() ? "" : ", ";
+    listed += c;
+  }
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        for (const std::string& c : choices) {
+          if (text == c) {
+            return {};
+          }
+        }
+        return "'" + text + "' is not one of " + listed;
+      },
+      "one of " + listed);
+}
+
 CLI::Validator unsigned_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

@@ -42,6 +42,10 @@ CLI::Validator number_in(double min, double max, const std::string& what, bool m
 // would read "010" as octal and "0x10" as hex.
 CLI::Validator integer_in(std::int64_t min, std::int64_t max);
 
+// One of the words in choices, named in the refusal: "'loud' is not one of trace, debug, info". Returns
+// the validator.
+CLI::Validator one_of(const std::vector<std::string>& choices);
+
 // A non-negative integer up to 2^64 - 1, decimal digits only; attach with ->transform() as integer_in.
 CLI::Validator unsigned_integer();
 

@@ -319,7 +319,7 @@ CommandRun setup_db(CLI::App& command) {
   exp->add_option("--table", o->table, "cases or games")
       ->option_text("cases|games")
       ->required()
-      ->check(CLI::IsMember({"cases", "games"}));
+      ->check(cli::one_of({"cases", "games"}));
   CLI::App* report = add_path(command.add_subcommand("report", "a caregiver's session report of one player"));
   report->add_option("--player", o->player, "the player's id")
       ->option_text("ID")

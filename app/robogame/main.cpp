@@ -86,7 +86,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& opt) {
   app.add_option("--log-level", opt.log_level,
                  "override log.level: trace, debug, info, warn, error, critical, off")
       ->option_text("LEVEL")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+      ->check(robogame::cli::one_of({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_flag("--builtin-world", opt.builtin_world,
                "run against a built-in minimal world instead of the robot's devices (no laser returns, no "
                "person: the loop, timing and shutdown run, the robot stays still)");

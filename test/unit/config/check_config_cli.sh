@@ -67,7 +67,7 @@ usage_error() {  # usage_error WORD_THE_LINE_NAMES ARGS...
   grep -q -- "$named" "$tmp/out" || { cat "$tmp/out"; fail "$*: '$named' not named"; }
   [ "$(wc -l <"$tmp/out")" -eq 1 ] || { cat "$tmp/out"; fail "$*: expected one line"; }
 }
-usage_error "--log-level: loud" --config "$shipped" --check-config --log-level loud
+usage_error "--log-level: 'loud' is not one of trace, debug, info, warn, error, critical, off" --config "$shipped" --check-config --log-level loud
 usage_error "--config is required" --check-config
 usage_error "--config" --config
 usage_error "--duration: 'inf'" --config "$shipped" --duration inf

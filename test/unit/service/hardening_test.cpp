@@ -306,7 +306,9 @@ TEST_F(ServiceHardening, DurationBeyondTheRangeIsAUsageError) {
     const Outcome r =
         run(service(config_, {"--builtin-world", "--duration", duration}), std::chrono::seconds(10));
     EXPECT_EQ(r.code, 2) << duration << "\n" << r.log;
-    EXPECT_NE(r.log.find("--duration needs a number of seconds in (0, 31536000]"), std::string::npos)
+    EXPECT_NE(
+        r.log.find(std::string("--duration: '") + duration + "' is not a number of seconds in (0, 31536000]"),
+        std::string::npos)
         << r.log;
   }
 }
