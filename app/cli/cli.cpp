@@ -37,6 +37,9 @@ const CLI::App& deepest_command(const CLI::App& app, std::string& path) {
 
 void configure(CLI::App& app, const std::string& version) {
   app.set_help_flag("-h,--help", "print this help and exit 0");
+  // An option given twice keeps its last value, as the programs' own parsers did (scripts append options
+  // to a command line); repeatable options say so with ->multi_option_policy(TakeAll).
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   if (!version.empty()) {
     app.set_version_flag("--version", app.get_name() + " " + version, "print the version and exit 0");
   }

@@ -18,8 +18,9 @@ namespace robogame::cli {
 
 inline constexpr int kExitUsage = 2;
 
-// An app with the project's help flag and, when version is not empty, a `--version` flag printing
-// "name version". Returns it.
+// Gives app the project's help flag and, when version is not empty, a `--version` flag printing
+// "name version". An option given twice keeps the last value; call before adding subcommands (they
+// inherit it) and mark repeatable options ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll).
 void configure(CLI::App& app, const std::string& version = {});
 
 // Parses argv into app. Returns nullopt when the program should run, otherwise the exit code to return

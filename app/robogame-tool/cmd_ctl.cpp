@@ -96,7 +96,9 @@ CommandRun setup_ctl(CLI::App& command) {
       .add_option("--socket", o->socket_path,
                   std::string("the control socket (default ") + kDefaultSocket + ")")
       ->option_text("PATH");
-  command.add_option("REQUEST", o->request, "the request and its arguments (below)")->required();
+  command.add_option("REQUEST", o->request, "the request and its arguments (below)")
+      ->required()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [o] { return run_ctl(o->socket_path, o->request); };
 }
 

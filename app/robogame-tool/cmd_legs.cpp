@@ -189,7 +189,8 @@ void add_recording_options(CLI::App& command, Options& o) {
       ->option_text("DIR");
   command.add_option("--sim", o.sims, "a folder written by robogame-sim record (repeatable)")
       ->option_text("DIR")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 void add_trees_option(CLI::App& command, Options& o) {
@@ -213,7 +214,8 @@ CommandRun setup_legs(CLI::App& command) {
   add_recording_options(*train, *o);
   train->add_option("--exclude", o->excluded, "a recording left out (repeatable)")
       ->option_text("NAME")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   add_trees_option(*train, *o);
   CLI::App* evaluate = command.add_subcommand(
       "evaluate", "trains without each recording in turn and tests on it: candidates, recall, precision");

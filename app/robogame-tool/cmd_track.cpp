@@ -217,7 +217,8 @@ CommandRun setup_track(CLI::App& command) {
       ->option_text("robogame.toml");
   command.add_option("--set", o->overrides, "one [perception] parameter (repeatable)")
       ->option_text("name=value")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command
       .add_option("--leg-model", o->leg_model_path,
                   "the leg classifier: a file, builtin (default: config/leg_model.txt built in) or none "

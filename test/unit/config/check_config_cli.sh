@@ -76,6 +76,8 @@ usage_error "--duration: '1e308'" --config "$shipped" --duration 1e308
 usage_error "--duration: '0'" --config "$shipped" --duration 0
 usage_error "--duration: '5s'" --config "$shipped" --duration 5s
 usage_error "--fast" --config "$shipped" --fast
+# An option given twice keeps its last value, as before.
+"$bin" --config "$tmp/bad.toml" --config "$shipped" --check-config >"$tmp/out" 2>&1 || { cat "$tmp/out"; fail "--config twice: the last one should win"; }
 # A NUL in a path (TOML allows \u0000; a C call would stop there): one line, exit 2.
 printf '[store]\npath = "/tmp/a\\u0000b.db"\n' >"$tmp/nul.toml"
 "$bin" --config "$tmp/nul.toml" --check-config >"$tmp/out" 2>&1

@@ -63,6 +63,15 @@ TEST(SimOptions, RefusesBadValuesByName) {
   }
 }
 
+// An option given twice keeps its last value, as the hand-written parser did.
+TEST(SimOptions, TheLastOfARepeatedOptionWins) {
+  std::string error;
+  const auto o = parse_options({"play", "--seed", "3", "--out", "a", "--seed", "4", "--out", "b"}, error);
+  ASSERT_TRUE(o) << error;
+  EXPECT_EQ(o->seed, 4U);
+  EXPECT_EQ(o->out, "b");
+}
+
 // Leading zeros are decimal (CLI11 alone would read "010" as octal 8).
 TEST(SimOptions, IntegersAreDecimal) {
   std::string error;

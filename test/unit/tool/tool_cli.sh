@@ -59,6 +59,12 @@ usage_error "--cases: '1e3'" db-fill "$tmp/new.db" --cases 1e3
 usage_error "ctl: REQUEST is required" ctl
 usage_error "scip-decode: FILE is required" scip-decode
 
+# Repeatable options keep every value (each bad --set is named); other options keep the last one.
+"$tool" track --scans x --out y --set tracker.nope=1 --set static_map.nope=2 >"$tmp/out" 2>&1
+rc=$?
+[ "$rc" -eq 2 ] || { cat "$tmp/out"; fail "two bad --set: exit $rc, expected 2"; }
+grep -q "tracker.nope" "$tmp/out" && grep -q "static_map.nope" "$tmp/out" || { cat "$tmp/out"; fail "--set given twice: not both read"; }
+
 # A recording in the laser CSV layout: t,0,0,angle_min,increment,range_min,range_max,beams,ranges...
 scan() {  # scan T INCREMENT RANGE_MIN RANGE_MAX
   printf '%s,0,0,-0.5,%s,%s,%s,5,1.0,1.1,1.2,1.1,1.0\n' "$1" "$2" "$3" "$4"
@@ -105,6 +111,9 @@ grep -q "dup.csv: line 3: id 1 at t 1.0 again (first on line 1)" "$tmp/out" ||
 "$tool" score-tracks --tracks "$tmp/tracks.csv" --truth "$tmp/gt.csv" >"$tmp/out" 2>&1 || { cat "$tmp/out"; fail "score-tracks: exit $?"; }
 grep -q "^frames 1 labels 1 matches 1 misses 0 false_positives 0 id_switches 0" "$tmp/out" ||
   { cat "$tmp/out"; fail "score-tracks: one matched label"; }
+printf '1.0,1,1.6,0.0\n' >"$tmp/gt_far.csv"  # 0.6 m from the track: inside a 2 m gate, outside 0.5 m
+"$tool" score-tracks --tracks "$tmp/tracks.csv" --truth "$tmp/gt_far.csv" --gate 2 --gate 0.5 >"$tmp/out" 2>&1
+grep -q "matches 0 misses 1" "$tmp/out" || { cat "$tmp/out"; fail "--gate given twice: the last one should win"; }
 printf '# no scans\n' >"$tmp/noscans.csv"
 "$tool" score-tracks --tracks "$tmp/tracks.csv" --truth "$tmp/gt.csv" --scans "$tmp/noscans.csv" >"$tmp/out" 2>&1
 [ $? -eq 1 ] || { cat "$tmp/out"; fail "score-tracks, --scans without scans: expected exit 1"; }
