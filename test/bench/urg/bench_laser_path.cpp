@@ -16,6 +16,7 @@
 #include <cstring>
 #include <string>
 
+#include "app/cli/cli.hpp"
 #include "app/robogame-rig/emulators/urg/urg_emulator.hpp"
 #include "hal/urg/urg_driver.hpp"
 
@@ -89,12 +90,17 @@ int run_child(const std::string& link, int command_fd) {
 int main(int argc, char** argv) {
   int scans = 300;
   double unplugged_s = 5.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--scans") == 0) {
-      scans = std::atoi(argv[i + 1]);
-    } else if (std::strcmp(argv[i], "--unplugged-seconds") == 0) {
-      unplugged_s = std::atof(argv[i + 1]);
-    }
+  CLI::App app("The URG-04LX driver against the emulator over a pty: system calls per scan, reconnect time.",
+               "bench_laser_path");
+  robogame::cli::configure(app);
+  app.add_option("--scans", scans, "scans to read (default 300)")
+      ->option_text("N")
+      ->transform(robogame::cli::integer_in(1, 1'000'000));
+  app.add_option("--unplugged-seconds", unplugged_s, "how long the laser stays unplugged (default 5)")
+      ->option_text("S")
+      ->check(robogame::cli::number_in(0.0, 3600.0, "a number of seconds"));
+  if (auto code = robogame::cli::parse(app, argc, argv)) {
+    return *code;
   }
   char dir[] = "/tmp/benchurgXXXXXX";
   if (::mkdtemp(dir) == nullptr) {
