@@ -19,8 +19,9 @@ namespace robogame::cli {
 inline constexpr int kExitUsage = 2;
 
 // Gives app the project's help flag and, when version is not empty, a `--version` flag printing
-// "name version". An option given twice keeps the last value; call before adding subcommands (they
-// inherit it) and mark repeatable options ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll).
+// "name version". An option given twice keeps the last value; call before adding options and subcommands
+// (they take it at creation) and mark repeatable options
+// ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll).
 void configure(CLI::App& app, const std::string& version = {});
 
 // Parses argv into app. Returns nullopt when the program should run, otherwise the exit code to return

@@ -5,7 +5,6 @@
 // 2 a usage or configuration error.
 
 #include <cstdio>
-#include <cstring>
 #include <string>
 
 #include "app/cli/cli.hpp"
