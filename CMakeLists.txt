@@ -39,6 +39,8 @@ find_package(spdlog REQUIRED)
 find_package(ZLIB REQUIRED)  # the gzip-compressed recordings (app/recordings/line_reader.cpp)
 find_package(nlohmann_json 3.10 REQUIRED)  # header only: every JSON the project writes or reads (app/json)
 find_package(Boost 1.74 REQUIRED)  # header only: Boost.Lockfree under hal/queue/spsc_queue.hpp
+# Header-only, in /usr/share/cmake/CLI11 (the cross toolchain searches the host prefix too, PACKAGE BOTH).
+find_package(CLI11 2.1 REQUIRED CONFIG)  # every command line (app/cli)
 # System libraries found once here, as global imported targets every folder can link.
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET GLOBAL tomlplusplus)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET GLOBAL libsystemd)
