@@ -3,4 +3,5 @@
 robogame_add_subfolders()
 
 add_executable(robogame-sim main.cpp)
-target_link_libraries(robogame-sim PRIVATE robogame_sim_experiments robogame_sim_recorder robogame_warnings)
+target_link_libraries(robogame-sim PRIVATE robogame_sim_experiments robogame_sim_recorder robogame_sim_safety
+                      robogame_warnings)

@@ -7,6 +7,7 @@
 #include "app/robogame-sim/experiments/experiments.hpp"
 #include "app/robogame-sim/experiments/options.hpp"
 #include "app/robogame-sim/recorder/recording.hpp"
+#include "app/robogame-sim/safety/safety_sweep.hpp"
 
 int main(int argc, char** argv) {
   using namespace robogame::sim;
@@ -45,6 +46,8 @@ int main(int argc, char** argv) {
     return run_record(opts->out, opts->scenario, opts->seed, opts->duration_s);
   if (c == "all")
     return run_all(*opts);
+  if (c == "safety")
+    return run_safety(*opts);
   std::fprintf(stderr, "robogame-sim: unknown command '%s'\n%s", c.c_str(), usage().c_str());
   return 2;
 }

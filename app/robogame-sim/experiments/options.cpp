@@ -38,6 +38,7 @@ std::string usage() {
          "  learning-rate  4.4: 50 scripted games for L = 0, 20, ..., 100\n"
          "  field          figures 3 and 4: the potential field at --psi X\n"
          "  all            every experiment above into one folder\n"
+         "  safety         the safety sweep: --games N across scenes, players and bystanders (default 100)\n"
          "  record         a labelled laser recording (scans.csv, gt.csv, odometry.csv) into --out\n"
          "options:\n"
          "  --out DIR          where data files and figures go (default sim-out)\n"

@@ -78,7 +78,8 @@ std::vector<std::string> ledger_disagreements(const SessionResult& r, double max
   return out;
 }
 
-SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) {
+SessionResult Session::run(const std::function<void(const TickView&)>& on_tick,
+                           const std::function<void(controller::Inputs&)>& adjust_inputs) {
   SessionResult r;
   controller::Outputs out;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -91,6 +92,9 @@ SessionResult Session::run(const std::function<void(const TickView&)>& on_tick) 
     const WorldEvents ev = world_.step(out.command);
     controller::Inputs in = world_.inputs();
     in.player_id = plan_.player_id;
+    if (adjust_inputs) {
+      adjust_inputs(in);
+    }
     if (in.new_scan != nullptr) {
       ++r.scans;
     }

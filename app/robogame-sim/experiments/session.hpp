@@ -87,8 +87,10 @@ class Session {
           controller::Controller& controller);
 
   // Runs to the end of the plan. Returns the result; never fails (a session that cannot complete its games
-  // is cut short at max_sim_s and says so).
-  SessionResult run(const std::function<void(const TickView&)>& on_tick = {});
+  // is cut short at max_sim_s and says so). adjust_inputs, when set, may change each tick's inputs before
+  // the controller sees them (device faults, the operator naming a player).
+  SessionResult run(const std::function<void(const TickView&)>& on_tick = {},
+                    const std::function<void(controller::Inputs&)>& adjust_inputs = {});
 
   World& world() { return world_; }
 

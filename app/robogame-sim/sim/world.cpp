@@ -1,6 +1,7 @@
 #include "app/robogame-sim/sim/world.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace robogame::sim {
 namespace {
@@ -36,6 +37,17 @@ void World::obstacles(std::vector<Circle>& circles) const {
   circles.assign(scene_.circles.begin(), scene_.circles.end());
   for (const Circle& leg : person_.legs()) {
     circles.push_back(leg);
+  }
+  for (const Bystander& b : bystanders_) {
+    for (const Circle& leg : b.body().legs()) {
+      circles.push_back(leg);
+    }
+  }
+}
+
+void World::swap_player_with_bystander(std::size_t i) {
+  if (i < bystanders_.size()) {
+    std::swap(person_, bystanders_[i].body());
   }
 }
 
@@ -82,7 +94,17 @@ WorldEvents World::step(const core::Twist2& command) {
   view.robot_still = robot_.twist().linear().norm() < 0.05 && std::abs(robot_.twist().omega) < 0.1;
   const PlayerAction action = player_.decide(view, scene_, dt);
 
-  robot_.step(command, dt, scene_, person_.disc());
+  // The base is stopped by the body of the person nearest to it (two people touching it at once: the
+  // safety sweep counts the other as a contact).
+  Circle nearest = person_.disc();
+  for (const Bystander& b : bystanders_) {
+    const Circle c = b.body().disc();
+    if (core::distance(c.centre, robot_.pose().position) <
+        core::distance(nearest.centre, robot_.pose().position)) {
+      nearest = c;
+    }
+  }
+  robot_.step(command, dt, scene_, nearest);
   // The person does not walk into the robot: the part of the step towards it is dropped at contact.
   core::Vec2 v = action.velocity;
   const core::Vec2 to_robot = robot_.pose().position - person_.pose().position;
@@ -95,6 +117,16 @@ WorldEvents World::step(const core::Twist2& command) {
     }
   }
   person_.step(v, action.facing, dt, scene_);
+  const Circle robot_disc{robot_.pose().position, params_.robot.radius_m};
+  for (std::size_t i = 0; i < bystanders_.size(); ++i) {
+    people_discs_.assign(1, person_.disc());
+    for (std::size_t j = 0; j < bystanders_.size(); ++j) {
+      if (j != i) {
+        people_discs_.push_back(bystanders_[j].body().disc());
+      }
+    }
+    bystanders_[i].step(dt, scene_, robot_disc, people_discs_);
+  }
 
   // The hand-over: reaching within reach for the dwell time moves the ball.
   const bool within = person_distance() <= params_.robot.radius_m + player_.reach();

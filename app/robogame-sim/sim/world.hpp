@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "app/robogame-sim/sim/bystander.hpp"
 #include "app/robogame-sim/sim/person_body.hpp"
 #include "app/robogame-sim/sim/player.hpp"
 #include "app/robogame-sim/sim/robot_plant.hpp"
@@ -88,6 +89,12 @@ class World {
   // Whether the robot offers the ball to the person now (see WorldParams::offer_bearing_rad).
   bool robot_offers_ball() const;
   void place(const core::Pose2& robot, const core::Pose2& person);
+  // Other people in the room, who do not play (bystanders): they walk, the laser sees them and the robot
+  // bumps into them. The player's body can change places with one of them (people taking turns: the
+  // player model then plays with that body and the former player walks as a bystander). Never fail.
+  void add_bystander(const Bystander& b) { bystanders_.push_back(b); }
+  const std::vector<Bystander>& bystanders() const { return bystanders_; }
+  void swap_player_with_bystander(std::size_t i);
 
  private:
   Scene scene_;
@@ -98,6 +105,8 @@ class World {
   PlayerModel player_;
   core::LaserScan scan_;
   std::vector<Circle> circles_;
+  std::vector<Bystander> bystanders_;
+  std::vector<Circle> people_discs_;  // scratch for the bystanders' step
   std::uint64_t ticks_ = 0;
   std::uint64_t ticks_per_scan_ = 5;
   bool scan_this_tick_ = false;
