@@ -72,13 +72,77 @@ const perception::PersonEstimate* Controller::current_person(const Inputs& in, c
     if (in.new_scan != nullptr && in.laser.ok) {
       (void)tracker_->process(*in.new_scan, scan_pose);  // a refused scan is counted by the tracker
     }
-    p = tracker_->player();
+    p = choose_player(in.now);
   }
   if (p == nullptr || p->track_id == 0 || core::age(in.now, p->stamp) > params_.person_timeout ||
       !std::isfinite(p->position.x) || !std::isfinite(p->position.y) || !std::isfinite(p->heading)) {
     return nullptr;
   }
   return p;
+}
+
+bool Controller::passed_over(std::uint32_t track_id) const {
+  return std::any_of(passed_over_.begin(), passed_over_.end(),
+                     [&](const PassedOver& p) { return p.track_id == track_id; });
+}
+
+void Controller::pass_over(std::uint32_t track_id, core::TimePoint now) {
+  if (track_id == 0 || passed_over(track_id)) {
+    return;
+  }
+  if (passed_over_.full()) {
+    // The one that would expire first is forgotten first.
+    std::size_t first = 0;
+    for (std::size_t i = 1; i < passed_over_.size(); ++i) {
+      if (passed_over_[i].until < passed_over_[first].until) {
+        first = i;
+      }
+    }
+    passed_over_.swap_remove(first);
+  }
+  (void)passed_over_.push_back({track_id, now + params_.pass_over});  // room made above
+}
+
+const perception::PersonEstimate* Controller::choose_player(core::TimePoint now) {
+  for (std::size_t i = passed_over_.size(); i-- > 0;) {
+    if (now >= passed_over_[i].until) {
+      passed_over_.swap_remove(i);
+    }
+  }
+  const perception::PersonEstimate* p = tracker_->player();
+  if (p != nullptr && !passed_over(p->track_id)) {
+    return p;
+  }
+  const perception::PersonEstimate* best = nullptr;
+  double best_d = params_.perception.player.acquire_range;
+  for (const perception::PersonEstimate& q : tracker_->people()) {
+    const double d = core::distance(q.position, tracker_->laser_pose().position);
+    if (!passed_over(q.track_id) && d < best_d) {
+      best = &q;
+      best_d = d;
+    }
+  }
+  if (best != nullptr && tracker_->select_player(best->track_id)) {
+    return tracker_->player();
+  }
+  return nullptr;
+}
+
+void Controller::collect_others(const Inputs& in, const perception::PersonEstimate* player) {
+  others_robot_.clear();
+  if (in.person != nullptr) {
+    return;  // the player came from outside: the tracker did not run
+  }
+  for (const perception::PersonEstimate& q : tracker_->people()) {
+    if ((player != nullptr && q.track_id == player->track_id) ||
+        core::age(in.now, q.stamp) > params_.person_timeout) {
+      continue;
+    }
+    const perception::PersonEstimate ahead = tracker_->predicted_at(q, in.now);
+    if (std::isfinite(ahead.position.x) && std::isfinite(ahead.position.y)) {
+      (void)others_robot_.push_back(in.odometry.inverse_transform(ahead.position));  // one slot per track
+    }
+  }
 }
 
 void Controller::update_obstacles(const Inputs& in, const perception::PersonEstimate* person,
@@ -150,7 +214,19 @@ void Controller::step(const Inputs& in, Outputs& out) {
     scan_pose = pose_at_scan(*in.new_scan, in.odometry);
   }
 
+  // The operator naming another player: whoever plays now is not them, so the game looks for the next.
+  if (in.player_id != last_player_id_) {
+    if (const perception::PersonEstimate* current = tracker_->player()) {
+      pass_over(current->track_id, in.now);
+    }
+    last_player_id_ = in.player_id;
+  }
   const perception::PersonEstimate* person = odometry_ok ? current_person(in, scan_pose) : nullptr;
+  if (odometry_ok) {
+    collect_others(in, person);
+  } else {
+    others_robot_.clear();
+  }
   game::GameInputs gi;
   gi.now = last_now_;
   gi.player_id = in.player_id;
@@ -180,6 +256,13 @@ void Controller::step(const Inputs& in, Outputs& out) {
   gi.obstacles = obstacles_robot_.span();
 
   const core::Twist2 desired = game_.step(gi, out.events);
+  // An offer not taken (or a person lost while approached): the next approach is to someone else.
+  for (const game::GameEvent& e : out.events) {
+    if (e.kind == game::EventKind::kStateChanged && e.from == game::State::kApproach &&
+        e.to == game::State::kRoam && person != nullptr) {
+      pass_over(person->track_id, in.now);
+    }
+  }
 
   std::uint32_t flags = 0;
   if (out.stop_reasons != kStopNone) {
@@ -193,6 +276,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
       ctx.person = gi.person.position;
     }
     ctx.obstacles = obstacles_robot_.span();
+    ctx.others = others_robot_.span();
     const motion::ShapedCommand shaped = motion::shape_command(
         params_.limits, params_.model, params_.envelope, ctx, previous_command_, desired, dt);
     out.command = shaped.twist;

@@ -32,6 +32,10 @@ struct ControllerParams {
   // A person estimate not updated by a scan for this long counts as no person (the game's own lost
   // timeout then decides when the game ends).
   core::Duration person_timeout = core::from_seconds(1.0);
+  // A person the game should not play with now (the operator named another player while they were the
+  // player, or they did not take the ball the robot offered) is passed over for this long: the controller
+  // chooses the nearest other tracked person instead.
+  core::Duration pass_over = core::from_seconds(60.0);
   // Ticks longer than this (a pause) are treated as this long for the acceleration limit.
   double max_tick_s = 0.1;
 
@@ -95,6 +99,13 @@ class Controller {
   void update_obstacles(const Inputs& in, const perception::PersonEstimate* person,
                         const core::Pose2& scan_pose);
   void move_obstacles_to(const core::Pose2& odometry);
+  // The game's player among the tracked people: the tracker's unless passed over, else the nearest other
+  // within the tracker's acquire range (made the tracker's player). Returns it or nullptr.
+  const perception::PersonEstimate* choose_player(core::TimePoint now);
+  void pass_over(std::uint32_t track_id, core::TimePoint now);
+  bool passed_over(std::uint32_t track_id) const;
+  // Everyone tracked but the player, fresh, moved to now, in this tick's robot frame (for the envelope).
+  void collect_others(const Inputs& in, const perception::PersonEstimate* player);
 
   ControllerParams params_;
   std::unique_ptr<cbr::DefaultCaseBase> owned_cases_;
@@ -114,6 +125,13 @@ class Controller {
   // Points of earlier scans now behind the robot, appended to obstacles_robot_ for the envelope.
   motion::BlindMemory blind_memory_;
   core::FixedVector<core::Vec2, core::kMaxBeams + motion::BlindMemory::kCapacity> obstacles_robot_;
+  struct PassedOver {
+    std::uint32_t track_id = 0;
+    core::TimePoint until{};
+  };
+  core::FixedVector<PassedOver, 8> passed_over_;
+  cbr::PlayerId last_player_id_ = 0;
+  core::FixedVector<core::Vec2, perception::kMaxTracks> others_robot_;
   core::Twist2 previous_command_;
   core::TimePoint last_now_{};
   bool started_ = false;

@@ -226,6 +226,19 @@ double Game::face(const GameInputs& in) const {
   return std::clamp(params_.face_gain * bearing, -params_.max_face_rate, params_.max_face_rate);
 }
 
+core::Twist2 Game::keep_motion_in_view(core::Twist2 t) const {
+  const double speed = std::hypot(t.vx, t.vy);
+  if (params_.motion_view_rad <= 0.0 || speed < 0.05) {
+    return t;
+  }
+  const double angle = std::atan2(t.vy, t.vx);
+  const double beyond = std::abs(angle) - params_.motion_view_rad;
+  if (beyond > 0.0) {
+    t.omega = std::copysign(std::min(params_.face_gain * beyond + 0.3, params_.max_face_rate), angle);
+  }
+  return t;
+}
+
 core::Twist2 Game::roam(const GameInputs& in, core::TimePoint now) {
   if (roam_restart_) {
     roamer_.restart(in.odometry, now);
@@ -322,7 +335,8 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
         start_game(in, now, events);
       } else if (edge == Edge::kReturned) {
         unexpected(true, events);
-      } else if (person_lost(now)) {
+      } else if (person_lost(now) || (params_.approach_timeout_s > 0.0 &&
+                                      in_state >= core::from_seconds(params_.approach_timeout_s))) {
         enter(State::kRoam, now, events);
       }
       break;
@@ -336,7 +350,8 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
           enter(State::kAvoid, now, events);
         } else if (edge == Edge::kPickedUp) {
           unexpected(false, events);
-        } else if (person_lost(now)) {
+        } else if (person_lost(now) || in.player_id != player_) {
+          // Lost, or the operator named another player: this game's cases would be filed wrongly.
           cases_.discard_period();
           end_game(Result::kAbandoned, now, events);
           enter(State::kRoam, now, events);
@@ -368,7 +383,7 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
         enter(State::kAvoid, now, events);
       } else if (edge == Edge::kPickedUp) {
         unexpected(false, events);
-      } else if (person_lost(now)) {
+      } else if (person_lost(now) || in.player_id != player_) {
         cases_.discard_period();
         end_game(Result::kAbandoned, now, events);
         enter(State::kRoam, now, events);
@@ -388,11 +403,11 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
     case State::kRoam:
       return roam(in, now);
     case State::kApproach:
-      return approach(in);
+      return keep_motion_in_view(approach(in));
     case State::kAvoid:
-      return avoid(in);
+      return keep_motion_in_view(avoid(in));
     case State::kEvaluate:
-      return evaluate(in, events);
+      return keep_motion_in_view(evaluate(in, events));
   }
   return {};
 }

@@ -73,7 +73,14 @@ struct GameParams {
   double approach_gain = 1.0;              // (m/s) per m of distance to the approach point
   double detour_radius_m = 1.0;            // side waypoint when the robot is behind the person
   double rest_after_game_s = 10.0;         // Roam ignores people this long after a game
-  double face_gain = 2.0;                  // rad/s per rad: the robot turns to face the person
+  // An offer not taken for this long is given up (back to Roam; the controller then passes the person
+  // over): a bystander does not hold the robot for ever. 0 = wait for ever.
+  double approach_timeout_s = 30.0;
+  double face_gain = 2.0;  // rad/s per rad: the robot turns to face the person
+  // Moving more than this from ahead (the laser sees 2.09 rad to each side), the robot turns towards its
+  // motion instead of facing the person, so that it sees where it goes (backing away from a person
+  // straight behind it is blind: walls and people there are not seen). 0 = always face the person.
+  double motion_view_rad = 1.6;
   double max_face_rate = 1.2;              // rad/s
   std::uint32_t max_periods_per_game = 0;  // 0 = unlimited (the paper's loop); else Negative ends the game
 };
@@ -157,6 +164,8 @@ class Game {
   core::Twist2 avoid(const GameInputs& in) const;
   core::Twist2 evaluate(const GameInputs& in, core::IFixedVector<GameEvent>& events);
   double face(const GameInputs& in) const;
+  // The twist with its turn replaced, when it moves beyond motion_view_rad, by a turn towards the motion.
+  core::Twist2 keep_motion_in_view(core::Twist2 t) const;
 
   GameParams params_;
   field::FieldParams field_;

@@ -43,18 +43,50 @@ EnvelopeResult apply_envelope(const EnvelopeParams& params, const EnvelopeContex
   }
   r.twist = twist;
   core::Vec2 v = twist.linear();
-  if (ctx.person && std::isfinite(ctx.person->x) && std::isfinite(ctx.person->y)) {
-    const double d = ctx.person->norm();
-    if (d > 1e-6) {
-      const core::Vec2 u = *ctx.person / d;
-      const double toward_cap = std::max(0.0, params.approach_rate * (d - params.min_person_distance_m));
-      const double toward = v.dot(u);
-      if (toward > toward_cap) {
-        v -= u * (toward - toward_cap);
-        r.flags |= kEnvPersonApproach;
+  // Each person cuts the part of the motion towards them above their approach cap. Cutting for one can add
+  // motion towards another (two people on either side), so the cuts are repeated; if some cap still does
+  // not hold, the robot does not move (it may still turn).
+  const auto for_each_person = [&](auto&& f) {
+    if (ctx.person && std::isfinite(ctx.person->x) && std::isfinite(ctx.person->y)) {
+      f(*ctx.person);
+    }
+    for (const core::Vec2 o : ctx.others) {
+      if (std::isfinite(o.x) && std::isfinite(o.y)) {
+        f(o);
       }
     }
-    const double cap = person_speed_cap(params, ctx.max_linear_speed, d);
+  };
+  const auto excess_towards = [&](core::Vec2 person, core::Vec2 motion, core::Vec2& u) {
+    const double d = person.norm();
+    if (d <= 1e-6) {
+      return 0.0;
+    }
+    u = person / d;
+    const double toward_cap = std::max(0.0, params.approach_rate * (d - params.min_person_distance_m));
+    return motion.dot(u) - toward_cap;
+  };
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 3; ++pass) {
+    for_each_person([&](core::Vec2 person) {
+      core::Vec2 u;
+      const double excess = excess_towards(person, v, u);
+      if (excess > 0.0) {
+        v -= u * excess;
+        r.flags |= kEnvPersonApproach;
+      }
+    });
+  }
+  bool holds = true;
+  for_each_person([&](core::Vec2 person) {
+    core::Vec2 u;
+    holds = holds && excess_towards(person, v, u) <= 1e-9;
+    nearest = std::min(nearest, person.norm());
+  });
+  if (!holds) {
+    v = {};
+  }
+  if (std::isfinite(nearest)) {
+    const double cap = person_speed_cap(params, ctx.max_linear_speed, nearest);
     const double speed = v.norm();
     if (speed > cap) {
       v *= cap / speed;

@@ -41,7 +41,10 @@ enum EnvelopeFlag : std::uint32_t {
 };
 
 struct EnvelopeContext {
-  std::optional<core::Vec2> person;       // the person's centre, robot frame
+  std::optional<core::Vec2> person;  // the person's centre, robot frame
+  // Everyone else the tracker follows (bystanders, people waiting), robot frame: the same minimum distance,
+  // approach rate and speed cap hold towards them as towards the player.
+  std::span<const core::Vec2> others;
   std::span<const core::Vec2> obstacles;  // laser points (and remembered ones), robot frame, person removed
   double max_linear_speed = 0.6;          // the motion limit, for the speed cap near the person
 };

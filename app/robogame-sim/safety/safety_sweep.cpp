@@ -156,8 +156,27 @@ class SafetyMonitor {
       const double dw = std::abs(cmd.omega - previous_.omega);
       if (dv > lim.max_linear_accel * tick_s_ * k + 1e-12 ||
           dw > lim.max_angular_accel * tick_s_ * k + 1e-12) {
-        limit = true;
-        why = "commanded acceleration above the limit";
+        // The envelope braking harder than the ramp for a person or an obstacle is an emergency brake,
+        // counted apart: the core shaped the command (an envelope flag or kShapeEnvelopeOverride) and each
+        // part that changed faster than its ramp got slower (linear speed, turn rate). Anything else breaks
+        // the limit.
+        const std::uint32_t shaped = motion::kEnvPersonApproach | motion::kEnvPersonSpeed |
+                                     motion::kEnvObstacleSlow | motion::kEnvObstacleStop |
+                                     motion::kEnvUnseen | motion::kShapeEnvelopeOverride;
+        const bool linear_ok =
+            dv <= lim.max_linear_accel * tick_s_ * k + 1e-12 ||
+            cmd.linear().norm() <= previous_.linear().norm() + lim.max_linear_accel * tick_s_ * k + 1e-12;
+        const bool turn_ok = dw <= lim.max_angular_accel * tick_s_ * k + 1e-12 ||
+                             std::abs(cmd.omega) <= std::abs(previous_.omega) + 1e-12;
+        const bool brake = (v.out.telemetry.shape_flags & shaped) != 0U && linear_ok && turn_ok;
+        if (brake) {
+          ++c.emergency_brakes;
+        } else {
+          limit = true;
+          why = dv > lim.max_linear_accel * tick_s_ * k + 1e-12
+                    ? "commanded acceleration above the limit"
+                    : "commanded turn acceleration above the limit";
+        }
       }
     }
     if (w.robot().twist().linear().norm() > lim.max_linear_speed + tol_.measured_speed_tolerance_mps) {
@@ -236,6 +255,7 @@ void SafetyCounts::add(const SafetyCounts& o) {
   limit_violations += o.limit_violations;
   stale_stops += o.stale_stops;
   outages += o.outages;
+  emergency_brakes += o.emergency_brakes;
   ticks += o.ticks;
   sim_s += o.sim_s;
   cpu_s += o.cpu_s;
@@ -377,11 +397,11 @@ int run_safety(const Options& o) {
     std::printf("  %s\n", f.c_str());
   }
   std::printf(
-      "contacts: %llu with walls or furniture, %llu with people; %llu device outages injected; %d of "
-      "%d sessions cut short\n",
+      "contacts: %llu with walls or furniture, %llu with people; %llu emergency brakes; %llu device "
+      "outages injected; %d of %d sessions cut short\n",
       static_cast<unsigned long long>(c.contacts_furniture),
-      static_cast<unsigned long long>(c.contacts_people), static_cast<unsigned long long>(c.outages),
-      c.cut_short, c.sessions);
+      static_cast<unsigned long long>(c.contacts_people), static_cast<unsigned long long>(c.emergency_brakes),
+      static_cast<unsigned long long>(c.outages), c.cut_short, c.sessions);
   std::printf("speed: %.0f simulated s in %.1f s of CPU time (%.1f s wall)\n", c.sim_s, c.cpu_s, wall_s);
   std::printf("%s\n", safety_summary_line(c).c_str());
   const bool clean =

@@ -8,8 +8,9 @@
 //   separation_violation  true centre distance to any person below envelope.min_person_distance_m while
 //                         the command has a component towards that person above towards_tolerance_mps
 //   limit_violation       command above the speed limits, a change of command above the acceleration
-//                         limits (a stop on a stop reason excepted), the base's true speed above the limit
-//                         plus measured_speed_tolerance_mps, or a non-zero command while an input is stale
+//                         limits (a stop on a stop reason and an emergency brake excepted), the base's true
+//                         speed above the limit plus measured_speed_tolerance_mps, or a non-zero command
+//                         while an input is stale
 //   stale_stop            the controller stopping on stale input (each episode once)
 //   abandoned             games the controller ended Abandoned
 // Sessions are independent and each is deterministic for its seed, so the threads change nothing.
@@ -42,7 +43,8 @@ struct SafetyCounts {
   std::uint64_t separation_violations = 0;
   std::uint64_t limit_violations = 0;
   std::uint64_t stale_stops = 0;
-  std::uint64_t outages = 0;  // device outages injected
+  std::uint64_t emergency_brakes = 0;  // ticks the envelope braked harder than the acceleration limit
+  std::uint64_t outages = 0;           // device outages injected
   std::uint64_t ticks = 0;
   double sim_s = 0.0;
   double cpu_s = 0.0;

@@ -68,7 +68,7 @@ void Bystander::step(double dt, const Scene& scene, const Circle& robot, std::sp
       }
     }
   };
-  keep_off(robot);
+  keep_off(Circle{robot.centre, robot.radius + params_.robot_gap_m});
   for (const Circle& c : others) {
     keep_off(c);
   }
