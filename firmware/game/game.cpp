@@ -335,8 +335,12 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
         start_game(in, now, events);
       } else if (edge == Edge::kReturned) {
         unexpected(true, events);
-      } else if (person_lost(now) || (params_.approach_timeout_s > 0.0 &&
-                                      in_state >= core::from_seconds(params_.approach_timeout_s))) {
+      } else if (person_lost(now)) {
+        enter(State::kRoam, now, events);
+      } else if (params_.approach_timeout_s > 0.0 &&
+                 in_state >= core::from_seconds(params_.approach_timeout_s)) {
+        // Not taken: rest before inviting anyone again (the controller passes this person over meanwhile).
+        rest_until_ = now + core::from_seconds(params_.rest_after_game_s);
         enter(State::kRoam, now, events);
       }
       break;

@@ -74,7 +74,8 @@ struct GameParams {
   double detour_radius_m = 1.0;            // side waypoint when the robot is behind the person
   double rest_after_game_s = 10.0;         // Roam ignores people this long after a game
   // An offer not taken for this long is given up (back to Roam; the controller then passes the person
-  // over): a bystander does not hold the robot for ever. 0 = wait for ever.
+  // over, and the game rests rest_after_game_s): a bystander does not hold the robot for ever. 0 = wait
+  // for ever.
   double approach_timeout_s = 30.0;
   double face_gain = 2.0;  // rad/s per rad: the robot turns to face the person
   // Moving more than this from ahead (the laser sees 2.09 rad to each side), the robot turns towards its

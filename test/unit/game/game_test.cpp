@@ -28,7 +28,7 @@ class GameTest : public ::testing::Test {
       in.now = core::time_from_ns(ticks * 20'000'000) + core::from_seconds(100.0);
       in.person_present = person_present;
       in.person = person;
-      in.player_id = 3;
+      in.player_id = player_id;
       in.cup_valid = cup_valid;
       in.ball_in_cup = ball;
       in.held = held;
@@ -102,6 +102,7 @@ class GameTest : public ::testing::Test {
   bool cup_valid = true;
   bool ball = true;
   bool held = false;
+  cbr::PlayerId player_id = 3;
 };
 
 TEST_F(GameTest, RoamsUntilAPersonIsConfirmedAndTheBallIsInTheCup) {
@@ -389,6 +390,66 @@ TEST_F(GameTest, PlayerLostInTheFirstAvoidAbandons) {
   const auto ended = take(EventKind::kGameEnded);
   ASSERT_EQ(ended.size(), 1U);
   EXPECT_EQ(ended[0].result, Result::kAbandoned);
+}
+
+TEST_F(GameTest, AnOfferNotTakenIsGivenUpAfterTheApproachTimeout) {
+  // A bystander stands in front of the robot and never takes the ball: the robot does not wait for ever.
+  reach_approach();
+  run_s(params.approach_timeout_s - 1.0);  // reach_approach spent about 0.5 s of it in Approach
+  EXPECT_EQ(game->state(), State::kApproach);
+  run_s(1.0);
+  EXPECT_EQ(game->state(), State::kRoam);
+  EXPECT_TRUE(take(EventKind::kGameStarted).empty());
+  GameParams forever;
+  forever.approach_timeout_s = 0.0;
+  make(forever);
+  events.clear();
+  reach_approach();
+  run_s(120.0);
+  EXPECT_EQ(game->state(), State::kApproach);
+}
+
+TEST_F(GameTest, AnotherPlayerNamedDuringAGameAbandonsItAndLearnsNothing) {
+  reach_evaluate();
+  run_s(2.0);
+  ASSERT_GT(cases->visited_count(), 0U);
+  player_id = 4;  // the operator: this is someone else
+  run(1);
+  EXPECT_EQ(game->state(), State::kRoam);
+  const auto ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kAbandoned);
+  EXPECT_EQ(ended[0].player, 3U);
+  EXPECT_TRUE(take(EventKind::kPeriodEnded).empty());
+  // The ball is put back; the next game is filed under the new player.
+  ball = true;
+  run_s(params.rest_after_game_s + 0.6);
+  ASSERT_EQ(game->state(), State::kApproach);
+  ball = false;
+  run_s(0.2);
+  const auto started = take(EventKind::kGameStarted);
+  ASSERT_EQ(started.size(), 2U);
+  EXPECT_EQ(started[1].player, 4U);
+}
+
+TEST_F(GameTest, TurnsToSeeWhereItBacksAwayInsteadOfFacingThePerson) {
+  // Avoid backs straight away from the person ahead: beyond motion_view_rad from ahead, so the robot turns
+  // (either way would do; the motion's side decides) instead of holding its face to the person.
+  person = core::Pose2{1.5, 0.05, core::kPi};
+  reach_approach();
+  ball = false;
+  const core::Twist2 v = run(8);
+  ASSERT_EQ(game->state(), State::kAvoid);
+  EXPECT_LT(v.vx, 0.0);
+  EXPECT_LT(v.omega, -0.2);  // the motion points back and to the right: turn right, towards it
+  GameParams facing;
+  facing.motion_view_rad = 0.0;
+  make(facing);
+  events.clear();
+  reach_approach();
+  ball = false;
+  const core::Twist2 f = run(8);
+  EXPECT_GT(f.omega, 0.0);  // facing the person, who is slightly to the left
 }
 
 TEST_F(GameTest, RestsAfterAGameBeforeApproachingAgain) {

@@ -25,6 +25,30 @@ TEST(Envelope, InsideTheMinimumDistanceOnlyMotionAwayIsLeft) {
   EXPECT_EQ(away.flags & kEnvPersonApproach, 0U);
 }
 
+TEST(Envelope, KeepsTheMinimumDistanceFromEveryTrackedPerson) {
+  // A bystander 0.40 m to the left, the player 1.5 m ahead: the robot may go on ahead but not to the left,
+  // and slows as near the bystander as near the player.
+  const EnvelopeParams p;
+  EnvelopeContext ctx;
+  ctx.person = core::Vec2{1.5, 0.0};
+  const std::vector<core::Vec2> others{{0.0, 0.40}};
+  ctx.others = others;
+  const EnvelopeResult left = apply_envelope(p, ctx, {0.0, 0.3, 0.0});
+  EXPECT_LE(left.twist.vy, kEps);
+  EXPECT_NE(left.flags & kEnvPersonApproach, 0U);
+  const EnvelopeResult ahead = apply_envelope(p, ctx, {0.6, 0.0, 0.0});
+  EXPECT_NEAR(ahead.twist.vx, p.near_person_speed, kEps);  // the bystander is inside the slow zone
+  // Two people on either side, closer than the minimum: neither may be closed in on, whatever the order
+  // of the cuts.
+  const std::vector<core::Vec2> both{{0.3, 0.40}, {0.3, -0.40}};
+  ctx.person.reset();
+  ctx.others = both;
+  const EnvelopeResult between = apply_envelope(p, ctx, {0.3, 0.05, 0.0});
+  for (const core::Vec2 o : both) {
+    EXPECT_LE(between.twist.linear().dot(o / o.norm()), kEps);
+  }
+}
+
 TEST(Envelope, SlowsDownCloseToThePerson) {
   const EnvelopeParams p;
   EnvelopeContext ctx;
