@@ -32,10 +32,11 @@ constexpr std::uint32_t kStaleMask =
     controller::kStopLaserStale | controller::kStopDrivesStale | controller::kStopCupStale;
 
 // Device outages injected into the inputs: now and then one device delivers nothing new for a while
-// (the laser no scans, the drives and the cup their old sample with its old stamp).
+// (the laser no scans, the drives and the cup their old sample with its old stamp): the first 5-30 s into
+// a session, then every 30-120 s.
 class OutageInjector {
  public:
-  explicit OutageInjector(std::uint64_t seed) : rng_(seed), next_s_(rng_.uniform(30.0, 120.0)) {}
+  explicit OutageInjector(std::uint64_t seed) : rng_(seed), next_s_(rng_.uniform(5.0, 30.0)) {}
 
   void adjust(controller::Inputs& in, double t) {
     if (!active_ && t >= next_s_) {
