@@ -76,7 +76,7 @@ struct GameParams {
   // An offer not taken for this long is given up (back to Roam; the controller then passes the person
   // over, and the game rests rest_after_game_s): a bystander does not hold the robot for ever. 0 = wait
   // for ever.
-  double approach_timeout_s = 30.0;
+  double approach_timeout_s = 120.0;
   double face_gain = 2.0;  // rad/s per rad: the robot turns to face the person
   // Moving more than this from ahead (the laser sees 2.09 rad to each side), the robot turns towards its
   // motion instead of facing the person, so that it sees where it goes (backing away from a person
