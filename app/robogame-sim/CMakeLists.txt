@@ -6,7 +6,7 @@ robogame_add_subfolders()
 # that no registration is dropped by the linker; the options test links it too.
 file(GLOB sim_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_library(robogame_sim_commands OBJECT ${sim_commands})
-target_link_libraries(robogame_sim_commands PUBLIC robogame_sim_experiments robogame_sim_recorder
+target_link_libraries(robogame_sim_commands PUBLIC robogame_sim_experiments robogame_sim_recorder robogame_sim_safety
                       PRIVATE robogame_warnings)
 
 add_executable(robogame-sim main.cpp)
