@@ -21,7 +21,6 @@ void load_store_section(ConfigReader& reader, store::StoreParams& out) {
       s.integer("wal_autocheckpoint_pages", out.database.wal_autocheckpoint_pages, 10, 100000));
   out.database.case_log_fold_rows =
       static_cast<int>(s.integer("case_log_fold_rows", out.database.case_log_fold_rows, 1, 100000));
-  out.database.exclusive_locking = s.boolean("exclusive_locking", out.database.exclusive_locking);
   out.commit_attempts = static_cast<int>(s.integer("commit_attempts", out.commit_attempts, 1, 20));
   out.retry_backoff =
       std::chrono::milliseconds(s.integer("retry_backoff_ms", out.retry_backoff.count(), 0, 10000));

@@ -113,7 +113,7 @@ int sync_directory(const std::string& dir) {
   return rc;
 }
 
-// Renames PATH (and PATH-wal) to PATH.corrupt-STAMP[-n] and removes PATH-shm. Returns ok with `moved_to`.
+// Renames PATH (and PATH-wal) to PATH.corrupt-STAMP[-n] and removes a PATH-shm. Returns ok with `moved_to`.
 Status move_aside(const DatabaseParams& params, std::string& moved_to) {
   const RenameFunction do_rename = params.rename != nullptr ? params.rename : ::rename;
   const std::string base = params.path + ".corrupt-" + utc_stamp();
@@ -135,8 +135,7 @@ Status move_aside(const DatabaseParams& params, std::string& moved_to) {
       return Status::error(StatusCode::kIoError, "cannot remove " + wal + ": " + std::strerror(errno));
     }
   }
-  ::unlink((params.path + "-shm").c_str());
-  ::unlink(IoVfs::wal_index_path(params.path).c_str());  // a stale index must not meet the fresh file
+  ::unlink((params.path + "-shm").c_str());  // left by an older build or by SQLite's own shell
   if (const int e = sync_directory(directory_of(params.path)); e != 0) {
     spdlog::warn("store: fsync of directory {} failed: {}", directory_of(params.path), std::strerror(e));
   }
@@ -258,11 +257,10 @@ Status Database::configure(const DatabaseParams& params) {
   case_log_fold_rows_ = std::max(params.case_log_fold_rows, 1);
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, params.busy_timeout_ms);
-  // Must precede the first access in WAL mode so that no -shm file is ever mapped.
-  if (params.exclusive_locking) {
-    if (Status s = exec("PRAGMA locking_mode=EXCLUSIVE", "set exclusive locking"); !s.is_ok()) {
-      return s;
-    }
+  // Must precede the first access in WAL mode: the WAL index then lives in this connection's heap (the VFS
+  // has no shared memory), and the connection holds the file's lock until it closes.
+  if (Status s = exec("PRAGMA locking_mode=EXCLUSIVE", "set exclusive locking"); !s.is_ok()) {
+    return s;
   }
   // page_size only takes effect before the first table is created, i.e. on a new file.
   const std::string page_size = "PRAGMA page_size=" + std::to_string(params.page_size);
@@ -489,20 +487,56 @@ Status Database::open_read_only(const std::string& path, std::unique_ptr<Databas
   if (!file_exists(path)) {
     return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
   }
+  // A shared flock on PATH.lock: refused while a writer (the service) holds it exclusively, and it keeps a
+  // writer from starting on the file while this reader has it. No lock file: no writer ever had the file.
+  const std::string lock_path = path + ".lock";
+  int lock_fd = ::open(lock_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (lock_fd >= 0 && ::flock(lock_fd, LOCK_SH | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(lock_fd);
+    if (e == EWOULDBLOCK) {
+      return Status::error(StatusCode::kBusy,
+                           path + " is in use by a running service (it holds " + lock_path + ")");
+    }
+    return Status::error(StatusCode::kIoError, "cannot lock " + lock_path + ": " + std::strerror(e) +
+                                                   " (errno " + std::to_string(e) + ")");
+  }
   register_vfs();
   sqlite3* handle = nullptr;
-  // Through the VFS the writer uses, so that both share its WAL index (io_vfs.hpp).
-  const int rc = sqlite3_open_v2(path.c_str(), &handle, SQLITE_OPEN_READONLY, IoVfs::counting().name());
+  // Read-write without CREATE, only for the file's lock: WAL in EXCLUSIVE locking mode takes the database's
+  // write lock even to read. Nothing is written (query_only), nor checkpointed when the connection closes.
+  const int rc = sqlite3_open_v2(path.c_str(), &handle, SQLITE_OPEN_READWRITE, IoVfs::counting().name());
   std::unique_ptr<Database> db(new Database(handle));
+  db->lock_fd_ = lock_fd;
   if (rc != SQLITE_OK) {
     return db->error(("open " + path).c_str(), rc);
   }
+  if (sqlite3_db_readonly(handle, "main") == 1) {
+    return Status::error(
+        StatusCode::kIoError,
+        "cannot read " + path + ": this user (uid " + std::to_string(::geteuid()) +
+            ") may not write it, and reading it takes its write lock; run as the file's owner");
+  }
   sqlite3_extended_result_codes(handle, 1);
-  sqlite3_busy_timeout(handle, DatabaseParams{}.busy_timeout_ms);  // a writer recovering the WAL, briefly
-  Statement st(handle, "PRAGMA user_version");
+  sqlite3_db_config(handle, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+  if (Status s = db->exec("PRAGMA locking_mode=EXCLUSIVE", "set exclusive locking"); !s.is_ok()) {
+    return s;
+  }
+  if (Status s = db->exec("PRAGMA query_only=ON", "set query_only"); !s.is_ok()) {
+    return s;
+  }
+  if (Status s = db->expect_schema_version(path); !s.is_ok()) {
+    return s;
+  }
+  out = std::move(db);
+  return Status::ok();
+}
+
+Status Database::expect_schema_version(const std::string& path) {
+  Statement st(db_, "PRAGMA user_version");
   const int step = st.prepare_rc() == SQLITE_OK ? st.step() : st.prepare_rc();
   if (step != SQLITE_ROW) {
-    return db->error(("read schema version of " + path).c_str(), step);
+    return error(("read schema version of " + path).c_str(), step);
   }
   const std::int64_t version = st.i64(0);
   if (version != kSchemaVersion) {
@@ -510,7 +544,99 @@ Status Database::open_read_only(const std::string& path, std::unique_ptr<Databas
                          path + " has schema version " + std::to_string(version) + ", this build reads " +
                              std::to_string(kSchemaVersion));
   }
+  return Status::ok();
+}
+
+Status Database::open_copy(const std::string& path, std::unique_ptr<Database>& out) {
+  out.reset();
+  if (!file_exists(path)) {
+    return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
+  }
+  register_vfs();
+  // immutable: SQLite takes no lock and looks for no WAL; true of a copy, which nobody writes.
+  std::string uri = "file:";
+  for (const char c : path) {
+    if (c == '?' || c == '#' || c == '%') {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", static_cast<unsigned char>(c));
+      uri += escaped;
+    } else {
+      uri += c;
+    }
+  }
+  uri += "?immutable=1";
+  sqlite3* handle = nullptr;
+  const int rc =
+      sqlite3_open_v2(uri.c_str(), &handle, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, IoVfs::counting().name());
+  std::unique_ptr<Database> db(new Database(handle));
+  if (rc != SQLITE_OK) {
+    return db->error(("open " + path).c_str(), rc);
+  }
+  sqlite3_extended_result_codes(handle, 1);
+  if (Status s = db->expect_schema_version(path); !s.is_ok()) {
+    return s;
+  }
   out = std::move(db);
+  return Status::ok();
+}
+
+Status Database::write_copy(const std::string& dest) {
+  const std::string partial = dest + ".partial";
+  for (const std::string& p : {dest, partial}) {
+    if (file_exists(p)) {
+      return Status::error(StatusCode::kInvalid, "cannot write a copy to " + p + ": the file exists");
+    }
+  }
+  sqlite3* out = nullptr;
+  int rc = sqlite3_open_v2(partial.c_str(), &out, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  std::string failure;
+  if (rc == SQLITE_OK) {
+    // No -shm beside the copy while it is written.
+    rc = sqlite3_exec(out, "PRAGMA locking_mode=EXCLUSIVE", nullptr, nullptr, nullptr);
+    failure = rc != SQLITE_OK ? sqlite3_errmsg(out) : "";
+  }
+  if (rc == SQLITE_OK) {
+    sqlite3_backup* backup = sqlite3_backup_init(out, "main", db_, "main");
+    if (backup == nullptr) {
+      rc = sqlite3_errcode(out);
+      failure = sqlite3_errmsg(out);
+    } else {
+      rc = sqlite3_backup_step(backup, -1);  // all pages in one step: one consistent read of the source
+      sqlite3_backup_finish(backup);
+      if (rc == SQLITE_DONE) {
+        rc = SQLITE_OK;
+      } else {
+        failure = sqlite3_errstr(rc);
+      }
+    }
+  } else if (failure.empty()) {
+    failure = out != nullptr ? sqlite3_errmsg(out) : sqlite3_errstr(rc);
+  }
+  if (rc == SQLITE_OK) {
+    // The backup copied the WAL flag of the header: a rollback-journal file instead is readable without a
+    // lock or an index (open_copy), and by any SQLite program.
+    rc = sqlite3_exec(out, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
+    if (rc != SQLITE_OK) {
+      failure = sqlite3_errmsg(out);
+    }
+  }
+  if (rc == SQLITE_OK && sqlite3_close(out) != SQLITE_OK) {
+    rc = SQLITE_IOERR;
+    failure = "closing the copy failed";
+  } else if (rc != SQLITE_OK) {
+    sqlite3_close_v2(out);
+  }
+  if (rc == SQLITE_OK && ::rename(partial.c_str(), dest.c_str()) != 0) {
+    rc = SQLITE_IOERR;
+    failure = std::string("rename to ") + dest + ": " + std::strerror(errno);
+  }
+  if (rc != SQLITE_OK) {
+    ::unlink(partial.c_str());
+    ::unlink((partial + "-journal").c_str());
+    ::unlink((partial + "-wal").c_str());
+    return Status::error(StatusCode::kIoError, "cannot write a copy to " + dest + ": " + failure +
+                                                   " (SQLite code " + std::to_string(rc) + ")");
+  }
   return Status::ok();
 }
 

@@ -34,12 +34,11 @@ void register_vfs();
 struct DatabaseParams {
   std::string path = "/var/lib/robogame/robogame.db";  // in the unit's StateDirectory; -wal beside it
   // SQLite VFS name (io_vfs.hpp): "robogame-count", or in tests "robogame-fault" (test/support/fault_vfs.hpp,
-  // which wraps it); both keep the WAL index
-  // on tmpfs, which readers (open_read_only) share. "" = SQLite's own, with PATH-shm as the index: only for
-  // a file that no other connection of this code has open (it would be refused: busy).
+  // which wraps it). "" = SQLite's own. The file is always opened in EXCLUSIVE locking mode, so the WAL index
+  // is in the connection's heap whichever it is.
   std::string vfs = "robogame-count";
   int page_size = 512;         // bytes, for new files only; see docs/storage.md for the choice
-  int busy_timeout_ms = 2000;  // wait for another process's lock (robogame-tool reading)
+  int busy_timeout_ms = 2000;  // wait for another process's lock on the database file
   // Checkpoint when the WAL passes this many pages (SQLite's default is 1000). 4000 pages (2 MB of WAL,
   // about 40 games) write the database's changed pages less often: docs/storage.md, "Measured".
   int wal_autocheckpoint_pages = 4000;
@@ -47,10 +46,6 @@ struct DatabaseParams {
   // the log holds this many rows (in the transaction that reaches it): a period's updates then cost the
   // log's last page or two instead of one page per updated case. See docs/storage.md, "The case log".
   int case_log_fold_rows = 64;
-  // false (default): normal locking; the WAL index is shared memory on tmpfs (io_vfs.hpp), and
-  // robogame-tool can read the file while the service writes it. true: EXCLUSIVE locking keeps the WAL index
-  // in heap memory, and no other process can open the file while the service has it.
-  bool exclusive_locking = false;
   RenameFunction rename = nullptr;  // nullptr = ::rename
 };
 
@@ -88,7 +83,9 @@ class Database {
   //
   // One writer: a writing Database holds an exclusive flock(2) on PATH.lock (created beside the file, never
   // written) for its lifetime, so a second service or simulator on the same file is refused instead of
-  // interleaving game ids with the first. Readers (open_read_only) take no such lock.
+  // interleaving game ids with the first. Readers (open_read_only) take it shared. The connection itself
+  // uses SQLite's EXCLUSIVE locking mode: the WAL index is in its heap, and no other connection can open
+  // the file while it is open (a live file is read through a copy: write_copy()).
   static Status open(const DatabaseParams& params, std::unique_ptr<Database>& out, OpenReport& report);
 
   // Reopens a file that open() already accepted, without checks or repairs (after an I/O error at run time).
@@ -96,17 +93,28 @@ class Database {
   // between; `out`'s old connection is closed first. Returns ok with `out` set, or the error (`out` null).
   static Status reopen(const DatabaseParams& params, std::unique_ptr<Database>& out);
 
-  // Opens read-only for inspection (robogame-tool). No check, no repair, no write; works while a writer has
-  // the file open (WAL with normal locking; not while the writer uses exclusive_locking, then kBusy).
-  // Returns ok with `out` set, or the error (missing file, not a database, newer schema, kBusy).
+  // Opens for inspection (robogame-tool, tests): no check, no repair, no write, no checkpoint. Only when no
+  // writer has the file: it takes PATH.lock shared (so no writer can start meanwhile) and the file's lock in
+  // EXCLUSIVE mode, which needs write permission on the file. Returns ok with `out` set, or the error
+  // (missing file, not a database, newer schema, no write permission; kBusy while a service holds the file).
   static Status open_read_only(const std::string& path, std::unique_ptr<Database>& out);
+
+  // Opens a copy that write_copy() wrote (a file no process writes) read-only, without any lock, so that
+  // a user who may only read it can. Returns ok with `out` set, or the error as open_read_only().
+  static Status open_copy(const std::string& path, std::unique_ptr<Database>& out);
 
   // Starts a read transaction: every read until end_snapshot() (or destruction) sees the file as it was at
   // this moment, every transaction committed before it and none after, while a writer goes on committing.
-  // Returns ok, or the error (kBusy when the writer holds the file exclusively).
+  // Returns ok, or the error.
   Status begin_snapshot();
   // Ends the read transaction of begin_snapshot() (nothing when none is open). Never fails.
   void end_snapshot();
+
+  // Writes a consistent copy of the whole file (every committed transaction, as of now) to `dest`, with
+  // sqlite3_backup: first to DEST.partial, then renamed, so `dest` appears complete or not at all. On this
+  // connection (the writer's thread); a live file can be read through the copy. Returns ok, kInvalid when
+  // `dest` or DEST.partial exists, or the error (the partial file removed).
+  Status write_copy(const std::string& dest);
 
   // Checks the file: quick_check, schema version and tables, every row's checksum and every path blob's
   // framing. Returns ok, or kCorrupt/kIoError with the first problem found.
@@ -166,6 +174,8 @@ class Database {
   Status configure(const DatabaseParams& params);
   Status migrate(OpenReport& report);
   Status error(const char* what, int rc);
+  // Ok when the file's user_version is this build's; kUnsupported (newer) or kCorrupt otherwise.
+  Status expect_schema_version(const std::string& path);
   // error() as a function, for the row readers. Returns it; never fails.
   std::function<Status(const char*, int)> fail_with_sqlite_error();
   // for_each_game and for_each_game_of_player: `all` ignores `player`.
@@ -202,7 +212,7 @@ class Database {
   int case_log_fold_rows_ = DatabaseParams{}.case_log_fold_rows;
 
   sqlite3* db_ = nullptr;
-  int lock_fd_ = -1;  // PATH.lock with an exclusive flock, for a writing Database; -1 for readers
+  int lock_fd_ = -1;  // PATH.lock, flocked exclusively by a writing Database, shared by a reader; or -1
 };
 
 }  // namespace robogame::store

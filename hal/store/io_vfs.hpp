@@ -5,12 +5,9 @@
 // bytes written per game can be reported in production). The tests' fault and power-cut VFS
 // (test/support/fault_vfs.hpp) wraps this one; none of that machinery is in production code.
 //
-// It keeps SQLite's WAL index (normally PATH-shm, memory-mapped beside the database, whose
-// dirty pages the kernel writes back to the flash after each commit) in a file on tmpfs instead:
-// wal_index_path(). Every process that opens the database through it (the service,
-// robogame-tool) derives the same name and shares the index, with SQLite's locking protocol on it. PATH-shm
-// itself stays empty; it is only locked, so that a program using SQLite's own VFS cannot write the file
-// behind that index (docs/storage.md, "The WAL index on tmpfs").
+// It has no shared-memory methods: SQLite then runs the WAL only in EXCLUSIVE locking mode, with the WAL
+// index in the connection's heap, so nothing of the index reaches the flash and no other process can open
+// the file while a connection has it (docs/storage.md, "One process at a time").
 
 #include <cstdint>
 #include <string>
@@ -20,14 +17,9 @@ namespace robogame::store {
 // The page size the kernel accounts writes in (Linux on every target we build for).
 inline constexpr std::uint64_t kKernelPageBytes = 4096;
 
-// Where the WAL indexes live: tmpfs on every Linux system, writable by every user, emptied at boot. Not a
-// setting on purpose: two processes with different ideas of it would each use an index of their own for
-// one file, which is how a WAL gets corrupted.
-inline constexpr const char* kWalIndexDirectory = "/dev/shm";
-
 struct IoCounters {
   std::uint64_t writes = 0;
-  std::uint64_t bytes_written = 0;      // all files: database, WAL, journals (not the -shm memory map)
+  std::uint64_t bytes_written = 0;      // all files: database, WAL, journals
   std::uint64_t db_bytes_written = 0;   // of them, the database file (checkpoints)
   std::uint64_t wal_bytes_written = 0;  // of them, the WAL
   // kKernelPageBytes blocks that a write found clean (never written, or written back by an xSync since):
@@ -49,11 +41,6 @@ class IoVfs {
   // Returns a snapshot of the counters since the last reset_counters().
   IoCounters counters() const;
   void reset_counters();
-
-  // The WAL index of the database at `database_path`: kWalIndexDirectory/NAME-HASH-shm, NAME the file's
-  // name, HASH a 64-bit FNV-1a of its absolute path (symbolic links resolved, as SQLite names it). Returns
-  // the path; never fails.
-  static std::string wal_index_path(const std::string& database_path);
 
   // errno of the last failed file operation on the calling thread through this VFS (or noted by a VFS
   // that wraps it), 0 when none since clear_last_errno(). SQLite itself keeps it only for some codes.

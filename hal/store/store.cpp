@@ -233,6 +233,54 @@ bool Store::wait_idle(std::chrono::milliseconds timeout) {
   return true;
 }
 
+Status Store::write_copy(const std::string& dest, std::chrono::milliseconds timeout) {
+  if (disabled_ || !started_) {
+    return Status::error(StatusCode::kDisabled, "no copy: the store has no open file");
+  }
+  std::unique_lock lock(copy_mutex_);
+  if (copy_state_ != CopyState::kNone) {
+    return Status::error(StatusCode::kBusy, "no copy: another copy is under way");
+  }
+  copy_state_ = CopyState::kRequested;
+  copy_dest_ = dest;
+  queue_.notify_consumer();
+  const bool done = copy_done_.wait_for(lock, timeout, [&] { return copy_state_ == CopyState::kDone; });
+  if (!done && copy_state_ == CopyState::kRequested) {
+    copy_state_ = CopyState::kNone;  // withdrawn before the writer began it
+    return Status::error(StatusCode::kBusy, "no copy: the store's writer did not get to it within " +
+                                                std::to_string(timeout.count()) + " ms");
+  }
+  if (!done) {
+    copy_done_.wait(lock, [&] { return copy_state_ == CopyState::kDone; });  // begun: let it finish
+  }
+  copy_state_ = CopyState::kNone;
+  return copy_result_;
+}
+
+void Store::serve_copy_request() {
+  std::string dest;
+  {
+    std::lock_guard lock(copy_mutex_);
+    if (copy_state_ != CopyState::kRequested) {
+      return;
+    }
+    copy_state_ = CopyState::kRunning;
+    dest = copy_dest_;
+  }
+  Status result = db_ != nullptr
+                      ? db_->write_copy(dest)
+                      : Status::error(StatusCode::kDisabled, "no copy: the store has no open file");
+  if (!result.is_ok()) {
+    spdlog::warn("store: {}", result.message);
+  }
+  {
+    std::lock_guard lock(copy_mutex_);
+    copy_result_ = std::move(result);
+    copy_state_ = CopyState::kDone;
+  }
+  copy_done_.notify_all();
+}
+
 void Store::record_error(const std::string& message) {
   std::lock_guard lock(error_mutex_);
   last_error_ = message;
@@ -246,6 +294,7 @@ void Store::writer_main() {
       handle(message);
       processed_.fetch_add(1, std::memory_order_release);
     }
+    serve_copy_request();
     if (stop_.load(std::memory_order_acquire)) {
       if (queue_.popped() == queue_.pushed()) {
         return;

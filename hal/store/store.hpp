@@ -22,6 +22,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -120,6 +121,12 @@ class Store {
   StoreCounters counters() const;
   // The last error the writer met ("" when none). Allocates: not for the loop.
   std::string last_error() const;
+  // Has the writer thread write a consistent copy of the file to `dest` (Database::write_copy: atomic, a
+  // file that did not exist), between two transactions, and waits for it at most `timeout`. For the
+  // control socket's thread and tests, not for the loop. Returns ok once `dest` is complete; kDisabled
+  // without a file or before start(); kBusy when another copy is under way or the writer did not get to it
+  // within `timeout` (then it is withdrawn if not begun); or the copy's error.
+  Status write_copy(const std::string& dest, std::chrono::milliseconds timeout);
   // Waits until everything queued so far is processed or `timeout` passes. Returns true when drained.
   // For tests and shutdown, not for the loop.
   bool wait_idle(std::chrono::milliseconds timeout);
@@ -204,6 +211,14 @@ class Store {
   std::atomic<GameId> last_durable_game_{0};
   std::atomic<std::uint64_t> path_samples_dropped_{0};
   std::atomic<std::uint64_t> cases_dropped_{0};
+
+  // One copy request at a time (write_copy), handed to the writer thread.
+  void serve_copy_request();
+  std::mutex copy_mutex_;
+  std::condition_variable copy_done_;
+  enum class CopyState { kNone, kRequested, kRunning, kDone } copy_state_ = CopyState::kNone;
+  std::string copy_dest_;
+  Status copy_result_;
 
   mutable std::mutex error_mutex_;
   std::string last_error_;

@@ -215,21 +215,9 @@ int fault_sector_size(sqlite3_file* file) {
 int fault_device_characteristics(sqlite3_file* file) {
   return real(file)->pMethods->xDeviceCharacteristics(real(file));
 }
-int fault_shm_map(sqlite3_file* file, int region, int size, int extend, void volatile** out) {
-  return real(file)->pMethods->xShmMap(real(file), region, size, extend, out);
-}
-int fault_shm_lock(sqlite3_file* file, int offset, int n, int flags) {
-  return real(file)->pMethods->xShmLock(real(file), offset, n, flags);
-}
-void fault_shm_barrier(sqlite3_file* file) {
-  real(file)->pMethods->xShmBarrier(real(file));
-}
-int fault_shm_unmap(sqlite3_file* file, int delete_flag) {
-  return real(file)->pMethods->xShmUnmap(real(file), delete_flag);
-}
-
+// Version 1, as the VFS it wraps: no shared memory, so WAL runs only in EXCLUSIVE locking mode.
 const sqlite3_io_methods kFaultMethods = {
-    2,
+    1,
     fault_close,
     fault_read,
     fault_write,
@@ -242,10 +230,10 @@ const sqlite3_io_methods kFaultMethods = {
     fault_file_control,
     fault_sector_size,
     fault_device_characteristics,
-    fault_shm_map,
-    fault_shm_lock,
-    fault_shm_barrier,
-    fault_shm_unmap,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     nullptr,
     nullptr,
 };

@@ -1,8 +1,8 @@
 #pragma once
 // A SQLite VFS for tests that fails file operations on request and emulates power cuts. It wraps the
-// store's counting VFS ("robogame-count", hal/store/io_vfs.hpp), so a store opened on it keeps the WAL
-// index on tmpfs and is counted exactly as in production; only what the tests need is added here, beside
-// the tests, and none of it is in the production VFS.
+// store's counting VFS ("robogame-count", hal/store/io_vfs.hpp), so a store opened on it runs in EXCLUSIVE
+// locking mode (no shared memory) and is counted exactly as in production; only what the tests need is added
+// here, beside the tests, and none of it is in the production VFS.
 //
 // Power cut: the write after N writes puts every file back to the content it had at its last successful
 // xSync (everything not synced is dropped), and every later operation fails with EIO, as if the power had

@@ -15,7 +15,6 @@ TEST(StoreSection, DefaultsWhenAbsent) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.config.store.database.path, "/var/lib/robogame/robogame.db");
   EXPECT_EQ(r.config.store.database.page_size, 512);
-  EXPECT_FALSE(r.config.store.database.exclusive_locking);
   EXPECT_EQ(r.config.store.commit_attempts, 3);
 }
 
@@ -23,7 +22,7 @@ TEST(StoreSection, ReadsEveryKey) {
   const LoadResult r = load_config_text(
       "[store]\npath = \"/tmp/x.db\"\npage_size = 1024\nbusy_timeout_ms = 10\nwal_autocheckpoint_pages = 50\n"
       "case_log_fold_rows = 9\n"
-      "exclusive_locking = true\ncommit_attempts = 5\nretry_backoff_ms = 7\nmax_path_samples_per_game = "
+      "commit_attempts = 5\nretry_backoff_ms = 7\nmax_path_samples_per_game = "
       "100\n"
       "max_cases_per_evaluation = 64\n",
       "test");
@@ -34,7 +33,6 @@ TEST(StoreSection, ReadsEveryKey) {
   EXPECT_EQ(p.database.busy_timeout_ms, 10);
   EXPECT_EQ(p.database.wal_autocheckpoint_pages, 50);
   EXPECT_EQ(p.database.case_log_fold_rows, 9);
-  EXPECT_TRUE(p.database.exclusive_locking);
   EXPECT_EQ(p.commit_attempts, 5);
   EXPECT_EQ(p.retry_backoff.count(), 7);
   EXPECT_EQ(p.max_path_samples_per_game, 100U);

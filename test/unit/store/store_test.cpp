@@ -345,9 +345,9 @@ TEST(Store, ProducerNeitherAllocatesNorBlocksAndAFullQueueIsCounted) {
   EXPECT_EQ(store->submit_evaluation(1, PsiSample{}, too_many), SubmitResult::kInvalid);
 }
 
-// WAL with normal locking: a reader's snapshot holds every game acknowledged before it and stays the same
-// while the writer goes on committing; the writer is not held up by it.
-TEST(Store, AReadSnapshotSeesEveryAcknowledgedGameWhileTheWriterGoesOn) {
+// A live file is read through a copy that the writer thread writes between two transactions: the copy holds
+// every game acknowledged before it was asked for, is a sound file of its own, and the writer goes on.
+TEST(Store, ACopyOfTheLiveFileHoldsEveryAcknowledgedGameWhileTheWriterGoesOn) {
   TempDir dir;
   const std::string path = dir.file("game.db");
   std::atomic<std::uint64_t> acked{0};
@@ -357,29 +357,40 @@ TEST(Store, AReadSnapshotSeesEveryAcknowledgedGameWhileTheWriterGoesOn) {
   store->start();
   GameShape shape;
   shape.path_samples = 60;
-  std::vector<GameId> ids;
-  for (int i = 0; i < 3; ++i) {
-    ids.push_back(testing::play_game(*store, 2, shape));
-  }
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-  std::unique_ptr<Database> reader;
-  ASSERT_TRUE(Database::open_read_only(path, reader).is_ok());
-  ASSERT_TRUE(reader->begin_snapshot().is_ok());
-  const auto count_games = [&] {
-    std::size_t n = 0;
-    EXPECT_TRUE(reader->for_each_game(0, [&](const StoredGame&) { ++n; }).is_ok());
-    return n;
-  };
-  EXPECT_EQ(count_games(), 3U);
   for (int i = 0; i < 3; ++i) {
     testing::play_game(*store, 2, shape);
   }
   ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-  EXPECT_EQ(acked.load(), 6U);           // the writer committed while the snapshot was open
-  EXPECT_EQ(count_games(), 3U);          // and the snapshot did not move
-  EXPECT_TRUE(reader->check().is_ok());  // nor does it mix two states of the file
-  reader->end_snapshot();
-  EXPECT_EQ(count_games(), 6U);
+  const auto games_in = [](const std::string& file) {
+    std::unique_ptr<Database> reader;
+    const Status s = Database::open_read_only(file, reader);
+    EXPECT_TRUE(s.is_ok()) << s.message;
+    std::size_t n = 0;
+    if (s.is_ok()) {
+      EXPECT_TRUE(reader->check().is_ok());
+      EXPECT_TRUE(reader->for_each_game(0, [&](const StoredGame&) { ++n; }).is_ok());
+    }
+    return n;
+  };
+  const std::string first = dir.file("copy-1.db");
+  ASSERT_TRUE(store->write_copy(first, std::chrono::seconds(10)).is_ok());
+  EXPECT_FALSE(std::filesystem::exists(first + ".partial"));
+  EXPECT_EQ(games_in(first), 3U);
+  // Games submitted right before the request are in the copy: it is served after the queue is drained.
+  for (int i = 0; i < 3; ++i) {
+    testing::play_game(*store, 2, shape);
+  }
+  const std::string second = dir.file("copy-2.db");
+  ASSERT_TRUE(store->write_copy(second, std::chrono::seconds(10)).is_ok());
+  EXPECT_EQ(acked.load(), 6U);
+  EXPECT_EQ(games_in(second), 6U);
+  // An existing file is never overwritten.
+  const Status again = store->write_copy(second, std::chrono::seconds(10));
+  EXPECT_EQ(again.code, StatusCode::kInvalid) << again.message;
+  EXPECT_EQ(games_in(second), 6U);
+  testing::play_game(*store, 2, shape);
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  EXPECT_EQ(acked.load(), 7U);
 }
 
 // One writer per file: a second one (a second service, a simulator) is refused with kBusy and the file is
@@ -401,41 +412,37 @@ TEST(Store, ASecondWriterIsRefusedWhileTheFirstHasTheFile) {
   EXPECT_TRUE(Database::open(second, db, report).is_ok());
 }
 
-// The WAL index lives on tmpfs, shared by the writer and a reader; PATH-shm beside the file is never
-// written, and it is gone with the last connection.
-TEST(Store, TheWalIndexIsOnTmpfsAndTheFileBesideTheDatabaseStaysEmpty) {
+// The WAL index is in the writer's heap: nothing beside the database (no PATH-shm) and nothing on tmpfs.
+TEST(Store, TheWalIndexIsInTheWritersMemoryAndNoFileHoldsIt) {
   TempDir dir;
   const std::string path = dir.file("game.db");
-  const std::string index = IoVfs::wal_index_path(path);
-  EXPECT_EQ(index.rfind(std::string(kWalIndexDirectory) + "/game.db-", 0), 0U) << index;
-  EXPECT_EQ(IoVfs::wal_index_path(dir.path() + "/./game.db"), index);  // one name per file, however spelt
-  {
-    auto store = store_with_one_game(path);
-    std::unique_ptr<Database> reader;
-    ASSERT_TRUE(Database::open_read_only(path, reader).is_ok());
-    ASSERT_TRUE(reader->begin_snapshot().is_ok());
-    ASSERT_TRUE(std::filesystem::exists(index));
-    EXPECT_GE(std::filesystem::file_size(index), 32768U);
-    ASSERT_TRUE(std::filesystem::exists(path + "-shm"));
-    EXPECT_EQ(std::filesystem::file_size(path + "-shm"), 0U);
-  }
-  EXPECT_FALSE(std::filesystem::exists(index));
+  const auto index_files = [] {
+    std::size_t n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator("/dev/shm")) {
+      n += entry.path().filename().string().rfind("game.db-", 0) == 0 ? 1 : 0;
+    }
+    return n;
+  };
+  const std::size_t before = index_files();
+  auto store = store_with_one_game(path);
+  EXPECT_TRUE(std::filesystem::exists(path + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(path + "-shm"));
+  EXPECT_EQ(index_files(), before);
 }
 
-// A program that opens the live file with SQLite's own VFS (the sqlite3 shell) would use PATH-shm as its
-// index, apart from ours: it is kept from writing or checkpointing, so it cannot damage the file.
+// A program that opens the live file with SQLite's own VFS (the sqlite3 shell) can neither write nor read
+// it: the writer holds the file's lock for as long as it is open. It is told busy at once.
 TEST(Store, AProgramWithSqlitesOwnVfsCannotWriteTheLiveFile) {
   TempDir dir;
   const std::string path = dir.file("game.db");
   auto store = store_with_one_game(path);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
-  // It cannot even rebuild its index: SQLite retries for about 10 s, then says busy or "locking protocol".
   const int write_rc = sqlite3_exec(raw, "DELETE FROM games", nullptr, nullptr, nullptr) & 0xFF;
-  EXPECT_TRUE(write_rc == SQLITE_BUSY || write_rc == SQLITE_PROTOCOL) << sqlite3_errmsg(raw);
-  const int checkpoint_rc =
-      sqlite3_wal_checkpoint_v2(raw, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
-  EXPECT_EQ(checkpoint_rc & 0xFF, SQLITE_BUSY) << sqlite3_errmsg(raw);
+  EXPECT_EQ(write_rc, SQLITE_BUSY) << sqlite3_errmsg(raw);
+  // Nor read it (so it never opens the WAL, and a checkpoint it asks for has nothing to act on).
+  const int read_rc = sqlite3_exec(raw, "SELECT count(*) FROM games", nullptr, nullptr, nullptr) & 0xFF;
+  EXPECT_EQ(read_rc, SQLITE_BUSY) << sqlite3_errmsg(raw);
   sqlite3_close(raw);
   // The writer goes on, and the file holds everything.
   const GameId id = testing::play_game(*store, 1, GameShape{});
@@ -445,24 +452,32 @@ TEST(Store, AProgramWithSqlitesOwnVfsCannotWriteTheLiveFile) {
   EXPECT_EQ(testing::expect_acknowledged_present(path, {id - 1, id}), 2U);
 }
 
-// With exclusive_locking the service keeps the WAL index in its heap and no reader can get in: the reader is
-// told so (kBusy), it does not wait forever, and nothing is damaged.
-TEST(Store, ExclusiveLockingKeepsReadersOutWithAClearError) {
+// A reader of a file that a writer has open is refused at once with kBusy naming the lock (it never waits
+// and never sees "database is locked"); once the writer has closed, it reads the file, and while it reads,
+// a writer cannot start on the file.
+TEST(Store, AReaderOfALiveFileIsRefusedAtOnceAndReadsItOnceTheWriterHasClosed) {
   TempDir dir;
   const std::string path = dir.file("game.db");
-  StoreParams p = params_for(path);
-  p.database.exclusive_locking = true;
-  auto store = open_store(p);
-  store->start();
-  testing::play_game(*store, 1, GameShape{});
-  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
-  EXPECT_FALSE(std::filesystem::exists(path + "-shm"));
+  auto store = store_with_one_game(path);
   std::unique_ptr<Database> reader;
+  const auto begun = std::chrono::steady_clock::now();
   Status s = Database::open_read_only(path, reader);
-  if (s.is_ok()) {
-    s = reader->begin_snapshot();
-  }
+  EXPECT_LT(std::chrono::steady_clock::now() - begun, std::chrono::seconds(1));  // a hang guard
   EXPECT_EQ(s.code, StatusCode::kBusy) << s.message;
+  EXPECT_NE(s.message.find("in use by a running service"), std::string::npos) << s.message;
+  EXPECT_EQ(reader, nullptr);
+  store.reset();
+  s = Database::open_read_only(path, reader);
+  ASSERT_TRUE(s.is_ok()) << s.message;
+  ASSERT_TRUE(reader->begin_snapshot().is_ok());
+  EXPECT_TRUE(reader->check().is_ok());
+  DatabaseParams writer;
+  writer.path = path;
+  std::unique_ptr<Database> db;
+  OpenReport report;
+  EXPECT_EQ(Database::open(writer, db, report).code, StatusCode::kBusy);
+  reader.reset();
+  EXPECT_TRUE(Database::open(writer, db, report).is_ok());
 }
 
 // Measures what one reference game costs the flash, in production timing: every event is committed before
