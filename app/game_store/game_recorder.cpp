@@ -277,8 +277,19 @@ bool GameRecorder::close(core::TimePoint now, cbr::CaseBase& cases) {
   const store::StoreCounters c = store_->counters();
   spdlog::info("store: closed: {} games durable, {} events lost, {} refused", c.games_durable, c.events_lost,
                counters_.refused);
-  store_.reset();  // joins the writer after the queue is empty
+  {
+    const std::lock_guard lock(copy_mutex_);  // a copy under way finishes first
+    store_.reset();                           // joins the writer after the queue is empty
+  }
   return drained;
+}
+
+store::Status GameRecorder::write_copy(const std::string& dest, std::chrono::milliseconds timeout) {
+  const std::lock_guard lock(copy_mutex_);
+  if (!store_ || disabled_) {
+    return store::Status::error(store::StatusCode::kDisabled, "no copy: the service has no store open");
+  }
+  return store_->write_copy(dest, timeout);
 }
 
 store::StoreCounters GameRecorder::store_counters() const {

@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <string>
 #include <vector>
 
 #include "firmware/controller/controller.hpp"
@@ -92,6 +94,10 @@ class GameRecorder {
   bool enabled() const { return !disabled_; }
   // How opening the store ended: kOk, or why it is disabled (kBusy: another process writes the file).
   store::StatusCode open_status() const { return open_status_; }
+  // Has the store's writer thread write a consistent copy of the file to `dest` (store::Store::write_copy),
+  // waiting at most `timeout`: how robogame-tool reads the file while the service has it. Any thread but
+  // the loop's; safe against a concurrent close(). Returns ok, or the error (kDisabled without a store).
+  store::Status write_copy(const std::string& dest, std::chrono::milliseconds timeout);
   // Store counters (zeros after close()). Any thread.
   store::StoreCounters store_counters() const;
   const GameRecorderCounters& counters() const { return counters_; }
@@ -119,6 +125,7 @@ class GameRecorder {
   GameRecorderParams params_;
   std::int64_t wall_offset_ns_;
   std::unique_ptr<store::Store> store_;
+  std::mutex copy_mutex_;  // write_copy() against close()'s reset of store_
   bool disabled_ = false;
   store::StatusCode open_status_ = store::StatusCode::kOk;
 

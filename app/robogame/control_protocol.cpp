@@ -29,9 +29,24 @@ std::string status_json(const StatusSnapshot& s) {
   return json::json_text(status);
 }
 
+// Whether `name` is a copy's file name: the prefix, then letters, digits and '-' only (no '/', no "..").
+bool is_copy_name(std::string_view name) {
+  if (name.size() <= kCopyPrefix.size() || name.substr(0, kCopyPrefix.size()) != kCopyPrefix) {
+    return false;
+  }
+  for (const char c : name) {
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (!alnum && c != '-') {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
-std::string handle_control_request(std::string_view request, OperatorState& state) {
+std::string handle_control_request(std::string_view request, OperatorState& state,
+                                   const DatabaseCopier& copy_database) {
   request = trim(request);
   const std::size_t space = request.find(' ');
   const std::string_view verb = request.substr(0, space);
@@ -62,13 +77,24 @@ std::string handle_control_request(std::string_view request, OperatorState& stat
     }
     return "ok";
   }
+  if (verb == "db-copy") {
+    if (!is_copy_name(arg)) {
+      return "error: db-copy needs a file name of " + std::string(kCopyPrefix) +
+             " followed by letters, digits and '-', got '" + std::string(arg) + "'";
+    }
+    if (!copy_database) {
+      return "error: db-copy: this service has no store";
+    }
+    return copy_database(arg);
+  }
   if (verb.empty()) {
-    return "error: empty request; one of status, player ID, pause, resume, stop";
+    return "error: empty request; one of status, player ID, pause, resume, stop, db-copy NAME";
   }
   if (verb == "status" || verb == "pause" || verb == "resume" || verb == "stop") {
     return "error: " + std::string(verb) + " takes no argument";
   }
-  return "error: unknown request '" + std::string(verb) + "'; one of status, player ID, pause, resume, stop";
+  return "error: unknown request '" + std::string(verb) +
+         "'; one of status, player ID, pause, resume, stop, db-copy NAME";
 }
 
 }  // namespace robogame::app

@@ -284,7 +284,7 @@ void ControlServer::apply(Client& c, std::string_view request) {
     drop(c);
     return;
   }
-  finish(c, handle_control_request(request, state_));
+  finish(c, handle_control_request(request, state_, copy_database_));
 }
 
 void ControlServer::finish(Client& c, const std::string& reply) {

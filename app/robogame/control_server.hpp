@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <utility>
 
 #include "app/robogame/control_protocol.hpp"
 #include "app/robogame/operator_state.hpp"
@@ -46,6 +47,9 @@ class ControlServer {
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
   ~ControlServer() { stop(); }
+
+  // Where db-copy requests go (before start()); without one they are refused.
+  void set_database_copier(DatabaseCopier copier) { copy_database_ = std::move(copier); }
 
   // Binds the socket, applies mode and group, and starts the serving thread. What is at the path already:
   // a socket nobody answers on (left by a killed run) is removed first; a socket that answers is another
@@ -82,6 +86,7 @@ class ControlServer {
   void drop(Client& client);
 
   OperatorState& state_;
+  DatabaseCopier copy_database_;
   std::string path_;  // the socket file start() bound, "" when none
   dev_t bound_dev_ = 0;
   ino_t bound_ino_ = 0;

@@ -5,8 +5,10 @@
 
 #include <sched.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -169,6 +171,28 @@ std::optional<int> parse_options(int argc, char** argv, Options& opt) {
   return std::nullopt;
 }
 
+// db-copy NAME on the control socket: the store's writer writes a consistent copy of the file to NAME in
+// the socket's directory (the unit's RuntimeDirectory: tmpfs, so the copy costs the flash nothing), for
+// robogame-tool db to read while the service has the file. One copy is kept: the previous one is removed.
+robogame::app::DatabaseCopier database_copier(robogame::app::GameRecorder& recorder,
+                                              const std::string& socket_path) {
+  const auto slash = socket_path.find_last_of('/');
+  const std::string directory = slash == std::string::npos ? "." : socket_path.substr(0, slash);
+  return [&recorder, directory, previous = std::string()](std::string_view name) mutable -> std::string {
+    if (!previous.empty()) {
+      ::unlink(previous.c_str());
+    }
+    const std::string path = directory + "/" + std::string(name);
+    // Under ctl's 3 s deadline: the writer finishes the transaction under way first.
+    const robogame::store::Status s = recorder.write_copy(path, std::chrono::milliseconds(2000));
+    if (!s.is_ok()) {
+      return "error: " + s.message;
+    }
+    previous = path;
+    return "ok";
+  };
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -257,6 +281,7 @@ int main(int argc, char** argv) {
 
   app::OperatorState operator_state;
   app::ControlServer control(operator_state);
+  control.set_database_copier(database_copier(*recorder, cfg.control.socket));
   if (!cfg.control.socket.empty()) {
     const app::ControlServerParams control_params{cfg.control.socket, cfg.control.group,
                                                   static_cast<unsigned>(cfg.control.mode)};

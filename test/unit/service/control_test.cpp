@@ -50,6 +50,27 @@ TEST(ControlProtocol, MalformedRequestsAreRefusedWithAReason) {
   EXPECT_EQ(handle_control_request("", state).rfind("error: empty request", 0), 0U);
 }
 
+// db-copy hands a checked file name to the copier and returns its reply; a name that could leave the
+// socket's directory or that is not a copy's never reaches it.
+TEST(ControlProtocol, DbCopyPassesOnlyACopysFileNameToTheCopier) {
+  OperatorState state;
+  std::vector<std::string> asked;
+  const DatabaseCopier copier = [&asked](std::string_view name) {
+    asked.emplace_back(name);
+    return std::string("ok");
+  };
+  EXPECT_EQ(handle_control_request("db-copy robogame-db-copy-12-ab", state, copier), "ok");
+  for (const char* bad :
+       {"db-copy", "db-copy robogame-db-copy-", "db-copy ../robogame-db-copy-1",
+        "db-copy robogame-db-copy-1/../../etc/x", "db-copy robogame-db-copy-1.db", "db-copy other-name"}) {
+    EXPECT_EQ(handle_control_request(bad, state, copier).rfind("error: db-copy needs a file name", 0), 0U)
+        << bad;
+  }
+  EXPECT_EQ(asked, (std::vector<std::string>{"robogame-db-copy-12-ab"}));
+  EXPECT_EQ(handle_control_request("db-copy robogame-db-copy-1", state),
+            "error: db-copy: this service has no store");
+}
+
 TEST(ControlProtocol, StatusReportsThePublishedSnapshot) {
   OperatorState state;
   StatusSnapshot s;
