@@ -1,6 +1,6 @@
 # Offline tools. Every cmd_*.cpp in this folder is one subcommand that registers itself (see command.hpp).
 file(GLOB tool_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(robogame-tool main.cpp ${tool_commands})
+add_executable(robogame-tool main.cpp control_client.cpp ${tool_commands})
 target_compile_definitions(robogame-tool PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")
 target_link_libraries(robogame-tool PRIVATE robogame_warnings)
 # Libraries that commands need are linked here, one line each.

@@ -5,6 +5,7 @@
 //   db report PATH --player ID [--figure OUT.png] [--script PLOT.py]
 //                                      a caregiver's report: games played/won/lost, active minutes, distance
 //                                      walked, PSI trend; the figure is drawn by scripts/plot_report.py
+// While the service has the file, each reads a consistent copy the service writes (db-copy, --socket PATH).
 // Exit codes: 0 done, 1 the database is unsound or unreadable, 2 bad usage, 3 the figure failed.
 
 #include <spawn.h>
@@ -13,6 +14,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +25,8 @@
 #include <vector>
 
 #include "app/robogame-tool/command.hpp"
+#include "app/robogame-tool/control_client.hpp"
+#include "app/robogame/control_protocol.hpp"
 #include "hal/store/database.hpp"
 #include "hal/store/path_codec.hpp"
 
@@ -40,7 +44,9 @@ constexpr const char* kUsage =
     "usage: robogame-tool db check PATH\n"
     "       robogame-tool db stats PATH\n"
     "       robogame-tool db export PATH --table cases|games\n"
-    "       robogame-tool db report PATH --player ID [--figure OUT.png] [--script PLOT.py]\n";
+    "       robogame-tool db report PATH --player ID [--figure OUT.png] [--script PLOT.py]\n"
+    "every command takes --socket PATH (default /run/robogame/control.sock): while the service has the\n"
+    "database, it is read through a copy the service writes on request over its control socket\n";
 
 int usage_error(const char* why) {
   std::fprintf(stderr, "robogame-tool db: %s\n%s", why, kUsage);
@@ -57,18 +63,55 @@ const std::string_view* option(std::span<const std::string_view> args, std::stri
   return nullptr;
 }
 
-// Opens the file read-only and pins one snapshot for the whole command, so that a service writing the file
-// meanwhile (WAL, normal locking) cannot make check, stats, export or report mix two states of it.
+// The service's control socket, for reading a live file through a copy (--socket, set once by run_db).
+std::string control_socket = kDefaultControlSocket;
+
+// Asks the service (which holds the file) for a consistent copy of it, in the socket's directory, and opens
+// the copy. The copy's name is removed at once: the open descriptor keeps it readable to the end of the
+// command.
+Status open_through_service(std::unique_ptr<Database>& db) {
+  char unique[48];
+  std::snprintf(unique, sizeof unique, "%d-%08x", static_cast<int>(::getpid()),
+                static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  const std::string name = std::string(app::kCopyPrefix) + unique;
+  const auto slash = control_socket.find_last_of('/');
+  const std::string copy =
+      (slash == std::string::npos ? std::string(".") : control_socket.substr(0, slash)) + "/" + name;
+  std::string reply;
+  std::string error;
+  if (!control_request(control_socket, "db-copy " + name, reply, error)) {
+    return Status::error(store::StatusCode::kBusy, error);
+  }
+  if (reply != "ok") {
+    return Status::error(store::StatusCode::kBusy, "the service could not write a copy: " +
+                                                       reply.substr(reply.rfind("error: ", 0) == 0 ? 7 : 0));
+  }
+  Status s = Database::open_copy(copy, db);
+  ::unlink(copy.c_str());  // fails without write access to the directory; the service replaces it next time
+  return s;
+}
+
+// Opens the file and pins one snapshot for the whole command, so that check, stats, export or report never
+// mix two states of it. While a service has the file (it holds PATH.lock and SQLite's exclusive lock), the
+// command reads a consistent copy that the service writes on request (db-copy on its control socket).
 int open_or_fail(const std::string& path, std::unique_ptr<Database>& db) {
   Status s = Database::open_read_only(path, db);
+  if (s.code == store::StatusCode::kBusy) {
+    const std::string held = s.message;
+    s = open_through_service(db);
+    if (!s.is_ok()) {
+      std::fprintf(stderr,
+                   "%s: %s, and no copy could be had from it through %s (%s); run this as a user who may use "
+                   "that socket (--socket PATH for another), or stop the service\n",
+                   path.c_str(), held.c_str(), control_socket.c_str(), s.message.c_str());
+      return 1;
+    }
+  }
   if (s.is_ok()) {
     s = db->begin_snapshot();
   }
   if (!s.is_ok()) {
-    std::fprintf(stderr, "%s: %s%s\n", path.c_str(), s.message.c_str(),
-                 s.code == store::StatusCode::kBusy
-                     ? " (a process holds it exclusively: the service with [store] exclusive_locking = true?)"
-                     : "");
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
     return 1;
   }
   return 0;
@@ -377,6 +420,9 @@ int run_db(std::span<const std::string_view> args) {
     return usage_error("missing PATH");
   }
   const std::string path(args[1]);
+  if (const std::string_view* socket = option(args, "--socket"); socket != nullptr) {
+    control_socket = std::string(*socket);
+  }
   const auto rest = args.subspan(2);
   if (args[0] == "check") {
     return run_check(path);

@@ -392,10 +392,15 @@ void expect_same_cases(const std::vector<cbr::Case>& got, const std::vector<cbr:
   }
 }
 
-std::vector<cbr::Case> cases_in_file(const std::string& path) {
+// The live file's cases, read through a copy that the store's writer writes to `copy` (the store holds
+// the file itself exclusively).
+std::vector<cbr::Case> cases_in_file(store::Store& live, const std::string& copy) {
   std::vector<cbr::Case> out;
   std::unique_ptr<store::Database> db;
-  const store::Status st = store::Database::open_read_only(path, db);
+  store::Status st = live.write_copy(copy, std::chrono::seconds(10));
+  if (st.is_ok()) {
+    st = store::Database::open_copy(copy, db);
+  }
   EXPECT_TRUE(st.is_ok()) << st.message;
   if (st.is_ok()) {
     EXPECT_TRUE(db->for_each_case([&](const store::CaseUpdate& u) { out.push_back(u.value); }).is_ok());
@@ -457,7 +462,7 @@ TEST(GameRecorder, EvictedCasesLeaveTheFileSoItHoldsExactlyTheCoresBase) {
       }
       ASSERT_TRUE(st->wait_idle(std::chrono::seconds(30)));
       const std::vector<cbr::Case> core(base->cases().begin(), base->cases().end());
-      expect_same_cases(cases_in_file(path), by_id(core),
+      expect_same_cases(cases_in_file(*st, dir.file("copy-" + std::to_string(step) + ".db")), by_id(core),
                         "game " + std::to_string(g) + " period " + std::to_string(period));
     }
   }

@@ -82,6 +82,28 @@ TEST(ServiceStore, SigtermCommitsEverythingAndTheFileHoldsExactlyTheLoggedGames)
   while (committed_ids(log).empty() && std::chrono::steady_clock::now() < give_up && read_some(200)) {
   }
   ASSERT_FALSE(committed_ids(log).empty()) << log;
+  {
+    // The service holds the file exclusively: robogame-tool reads it through a copy the service writes on
+    // request over its control socket, and the copy holds every game logged as committed so far.
+    const std::set<unsigned long long> before = committed_ids(log);
+    const std::string command = std::string(ROBOGAME_TOOL) + " db export " + db + " --table games --socket " +
+                                (dir / "control.sock").string() + " 2>&1";
+    std::FILE* pipe = ::popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string exported;
+    char buf[4096];
+    for (std::size_t n = 0; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) {
+      exported.append(buf, n);
+    }
+    const int tool_status = ::pclose(pipe);
+    EXPECT_TRUE(WIFEXITED(tool_status) && WEXITSTATUS(tool_status) == 0) << exported;
+    for (const unsigned long long id : before) {
+      EXPECT_NE(exported.find("\n" + std::to_string(id) + ","), std::string::npos)
+          << "committed game " << id << " is missing from the export through the service:\n"
+          << exported;
+    }
+    EXPECT_EQ(exported.find("database is locked"), std::string::npos) << exported;
+  }
   // Into the second game (the player takes the ball 2 s into Roam, after 3 s of Avoid).
   const auto later = std::chrono::steady_clock::now() + std::chrono::seconds(7);
   while (std::chrono::steady_clock::now() < later && read_some(200)) {

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -224,70 +226,38 @@ TEST(DbTool, AFailingFigureIsOneLineNamingTheCause) {
   EXPECT_FALSE(std::filesystem::exists(figure));
 }
 
-// The service keeps writing while a caregiver runs the tool: every command works on the live file, and each
-// sees at least every game acknowledged before it started.
-TEST(DbTool, ReadsTheFileWhileAStoreWritesItAndSeesEveryAcknowledgedGame) {
+// While a store has the file, the tool cannot open it (SQLite's exclusive locking) and asks the service for
+// a copy over its control socket. With no service answering there, every command ends at once with one
+// line saying what holds the file and how to get the answer: never "database is locked", never a hang.
+TEST(DbTool, ALiveFileWithoutAReachableServiceGetsOneLineSayingHowToReadIt) {
   TempDir dir;
   const std::string path = dir.file("game.db");
-  std::mutex mutex;
-  std::set<GameId> acked;
   StoreParams params;
   params.database.path = path;
-  params.on_game_durable = [&](GameId id) {
-    std::lock_guard lock(mutex);
-    acked.insert(id);
-  };
-  const auto acked_now = [&] {
-    std::lock_guard lock(mutex);
-    return acked;
-  };
   Status status;
   OpenReport report;
   auto store = Store::open(params, status, report);
   ASSERT_TRUE(status.is_ok()) << status.message;
   store->start();
-  std::atomic<bool> stop{false};
-  std::thread player([&] {
-    testing::GameShape shape;
-    shape.path_samples = 120;
-    while (!stop.load()) {
-      testing::play_game(*store, 1, shape);
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-  });
-  struct StopOnExit {  // also when an assertion returns early
-    std::atomic<bool>& stop;
-    std::thread& thread;
-    ~StopOnExit() {
-      stop.store(true);
-      thread.join();
-    }
-  } stop_on_exit{stop, player};
-  int overlapping_runs = 0;  // tool runs during which the store committed games
-  for (int round = 0; round < 4; ++round) {
-    // A hang guard, not a speed limit: a store that acknowledges nothing for a minute is broken.
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (acked_now().size() < static_cast<std::size_t>(3 * (round + 1))) {
-      ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "the store acknowledged no game for 60 s";
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    const std::set<GameId> before = acked_now();
-    const ToolRun games = run_tool("db export " + path + " --table games");
-    const ToolRun check = run_tool("db check " + path);
-    const ToolRun stats = run_tool("db stats " + path);
-    const ToolRun report_run = run_tool("db report " + path + " --player 1");
-    overlapping_runs += acked_now().size() > before.size() ? 1 : 0;
-    ASSERT_EQ(games.exit_code, 0) << games.output;
-    EXPECT_EQ(check.exit_code, 0) << check.output;
-    EXPECT_NE(check.output.find("sound"), std::string::npos) << check.output;
-    EXPECT_EQ(stats.exit_code, 0) << stats.output;
-    EXPECT_EQ(report_run.exit_code, 0) << report_run.output;
-    for (GameId id : before) {
-      EXPECT_NE(games.output.find(export_row_start(id, 1)), std::string::npos)
-          << "acknowledged game " << id << " is missing from the export";
-    }
+  testing::play_game(*store, 1, testing::GameShape{});
+  ASSERT_TRUE(store->wait_idle(std::chrono::seconds(30)));
+  const std::string socket = dir.file("control.sock");  // nobody listens there
+  for (const std::string command : {"check", "stats", "export", "report"}) {
+    const std::string extra = command == "export"   ? " --table games"
+                              : command == "report" ? " --player 1"
+                                                    : "";
+    const auto begun = std::chrono::steady_clock::now();
+    const ToolRun run = run_tool("db " + command + " " + path + extra + " --socket " + socket);
+    EXPECT_LT(std::chrono::steady_clock::now() - begun, std::chrono::seconds(10)) << command;  // a hang guard
+    EXPECT_EQ(run.exit_code, 1) << command << ": " << run.output;
+    EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << command << ": " << run.output;
+    EXPECT_NE(run.output.find("in use by a running service"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find(socket), std::string::npos) << run.output;
+    EXPECT_EQ(run.output.find("database is locked"), std::string::npos) << run.output;
   }
-  EXPECT_GT(overlapping_runs, 0);  // the tool really ran against a file being written
+  store.reset();  // the service stopped: the tool reads the file itself
+  const ToolRun check = run_tool("db check " + path + " --socket " + socket);
+  EXPECT_EQ(check.exit_code, 0) << check.output;
 }
 
 }  // namespace
