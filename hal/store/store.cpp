@@ -234,7 +234,7 @@ bool Store::wait_idle(std::chrono::milliseconds timeout) {
 }
 
 Status Store::write_copy(const std::string& dest, std::chrono::milliseconds timeout) {
-  if (disabled_ || !started_) {
+  if (disabled_) {  // set at open only: no race with this thread
     return Status::error(StatusCode::kDisabled, "no copy: the store has no open file");
   }
   std::unique_lock lock(copy_mutex_);

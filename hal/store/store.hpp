@@ -124,7 +124,7 @@ class Store {
   // Has the writer thread write a consistent copy of the file to `dest` (Database::write_copy: atomic, a
   // file that did not exist), between two transactions, and waits for it at most `timeout`. For the
   // control socket's thread and tests, not for the loop. Returns ok once `dest` is complete; kDisabled
-  // without a file or before start(); kBusy when another copy is under way or the writer did not get to it
+  // without a file; kBusy when another copy is under way or the writer did not get to it
   // within `timeout` (then it is withdrawn if not begun); or the copy's error.
   Status write_copy(const std::string& dest, std::chrono::milliseconds timeout);
   // Waits until everything queued so far is processed or `timeout` passes. Returns true when drained.
