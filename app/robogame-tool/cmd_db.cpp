@@ -5,6 +5,7 @@
 //   db report PATH --player ID [--figure OUT.png] [--script PLOT.py]
 //                                      a caregiver's report: games played/won/lost, active minutes, distance
 //                                      walked, PSI trend; the figure is drawn by scripts/plot_report.py
+// While the service has the file, each reads a consistent copy the service writes (db-copy, --socket PATH).
 // Exit codes: 0 done, 1 the database is unsound or unreadable, 2 bad usage, 3 the figure failed.
 
 #include <spawn.h>
@@ -13,6 +14,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +28,8 @@
 
 #include "app/cli/cli.hpp"
 #include "app/robogame-tool/command.hpp"
+#include "app/robogame-tool/control_client.hpp"
+#include "app/robogame/control_protocol.hpp"
 #include "hal/store/database.hpp"
 #include "hal/store/path_codec.hpp"
 
@@ -44,18 +48,55 @@ int usage_error(const char* why) {
   return 2;
 }
 
-// Opens the file read-only and pins one snapshot for the whole command, so that a service writing the file
-// meanwhile (WAL, normal locking) cannot make check, stats, export or report mix two states of it.
+// The service's control socket, for reading a live file through a copy (--socket, set once by run_db).
+std::string control_socket = kDefaultControlSocket;
+
+// Asks the service (which holds the file) for a consistent copy of it, in the socket's directory, and opens
+// the copy. The copy's name is removed at once: the open descriptor keeps it readable to the end of the
+// command.
+Status open_through_service(std::unique_ptr<Database>& db) {
+  char unique[48];
+  std::snprintf(unique, sizeof unique, "%d-%08x", static_cast<int>(::getpid()),
+                static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  const std::string name = std::string(app::kCopyPrefix) + unique;
+  const auto slash = control_socket.find_last_of('/');
+  const std::string copy =
+      (slash == std::string::npos ? std::string(".") : control_socket.substr(0, slash)) + "/" + name;
+  std::string reply;
+  std::string error;
+  if (!control_request(control_socket, "db-copy " + name, reply, error)) {
+    return Status::error(store::StatusCode::kBusy, error);
+  }
+  if (reply != "ok") {
+    return Status::error(store::StatusCode::kBusy, "the service could not write a copy: " +
+                                                       reply.substr(reply.rfind("error: ", 0) == 0 ? 7 : 0));
+  }
+  Status s = Database::open_copy(copy, db);
+  ::unlink(copy.c_str());  // fails without write access to the directory; the service replaces it next time
+  return s;
+}
+
+// Opens the file and pins one snapshot for the whole command, so that check, stats, export or report never
+// mix two states of it. While a service has the file (it holds PATH.lock and SQLite's exclusive lock), the
+// command reads a consistent copy that the service writes on request (db-copy on its control socket).
 int open_or_fail(const std::string& path, std::unique_ptr<Database>& db) {
   Status s = Database::open_read_only(path, db);
+  if (s.code == store::StatusCode::kBusy) {
+    const std::string held = s.message;
+    s = open_through_service(db);
+    if (!s.is_ok()) {
+      std::fprintf(stderr,
+                   "%s: %s, and no copy could be had from it through %s (%s); run this as a user who may use "
+                   "that socket (--socket PATH for another), or stop the service\n",
+                   path.c_str(), held.c_str(), control_socket.c_str(), s.message.c_str());
+      return 1;
+    }
+  }
   if (s.is_ok()) {
     s = db->begin_snapshot();
   }
   if (!s.is_ok()) {
-    std::fprintf(stderr, "%s: %s%s\n", path.c_str(), s.message.c_str(),
-                 s.code == store::StatusCode::kBusy
-                     ? " (a process holds it exclusively: the service with [store] exclusive_locking = true?)"
-                     : "");
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str());
     return 1;
   }
   return 0;
@@ -349,6 +390,7 @@ struct DbOptions {
   std::int64_t player = 0;  // report
   std::string figure;       // report
   std::string script;       // report
+  std::string socket = kDefaultControlSocket;
 };
 
 CommandRun setup_db(CLI::App& command) {
@@ -358,6 +400,11 @@ CommandRun setup_db(CLI::App& command) {
       "exit codes: 0 done, 1 the database is unsound or unreadable, 2 bad usage, 3 the figure failed");
   const auto add_path = [&o](CLI::App* sub) {
     sub->add_option("PATH", o->path, "the game database (SQLite)")->required();
+    sub->add_option(
+           "--socket", o->socket,
+           std::string("the service's control socket, to read a live database through a copy (default ") +
+               kDefaultControlSocket + ")")
+        ->option_text("PATH");
     return sub;
   };
   CLI::App* check = add_path(command.add_subcommand("check", "whether the database is sound"));
@@ -376,6 +423,7 @@ CommandRun setup_db(CLI::App& command) {
   report->add_option("--script", o->script, "the figure script (default scripts/plot_report.py)")
       ->option_text("PLOT.py");
   return [o, check, stats, exp] {
+    control_socket = o->socket;
     if (check->parsed()) {
       return run_check(o->path);
     }
