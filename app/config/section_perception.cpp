@@ -103,6 +103,8 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.confirm_by_evidence = s.boolean("confirm_by_evidence", out.confirm_by_evidence);
   out.evidence_max_range = s.number("evidence_max_range", out.evidence_max_range, 0.1, 60.0);
   out.evidence_min_pairs = count(s, "evidence_min_pairs", out.evidence_min_pairs, 0, 1000);
+  out.evidence_far_range = s.number("evidence_far_range", out.evidence_far_range, 0.1, 60.0);
+  out.evidence_far_min_pairs = count(s, "evidence_far_min_pairs", out.evidence_far_min_pairs, 0, 1000);
   out.leg_evidence_cap = s.number("leg_evidence_cap", out.leg_evidence_cap, 0.0, 20.0);
   out.pair_evidence = s.number("pair_evidence", out.pair_evidence, 0.0, 20.0);
   out.scan_evidence_offset = s.number("scan_evidence_offset", out.scan_evidence_offset, -20.0, 20.0);

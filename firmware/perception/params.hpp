@@ -160,6 +160,11 @@ struct TrackerParams {
   bool confirm_by_evidence = true;
   double evidence_max_range = 3.0;  // m from the laser: farther tracks are confirmed by travel only
   int evidence_min_pairs = 0;       // scans with both legs a track needs before evidence confirms it
+  // Beyond evidence_max_range and up to evidence_far_range, evidence confirms only a track seen with both
+  // legs in at least evidence_far_min_pairs scans: a far leg has 3-6 returns and its shape alone says little
+  // (furniture feet at 3-5 m score as legs), while two legs at a leg's spacing, scan after scan, are rarer.
+  double evidence_far_range = 5.0;
+  int evidence_far_min_pairs = 5;
   double leg_evidence_cap = 3.0;
   double pair_evidence = 1.0;
   double scan_evidence_offset = 1.0;

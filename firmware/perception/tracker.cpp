@@ -379,8 +379,12 @@ bool PersonTracker::travel_confirms(const Track& t) const {
 
 bool PersonTracker::evidence_confirms(const Track& t) const {
   const TrackerParams& tp = params_.tracker;
-  return t.confidence >= tp.confirm_confidence && t.pair_hits >= tp.evidence_min_pairs &&
-         core::distance(t.filter.position(), laser_pose_.position) <= tp.evidence_max_range;
+  if (t.confidence < tp.confirm_confidence || t.pair_hits < tp.evidence_min_pairs) {
+    return false;
+  }
+  const double range = core::distance(t.filter.position(), laser_pose_.position);
+  return range <= tp.evidence_max_range ||
+         (range <= tp.evidence_far_range && t.pair_hits >= tp.evidence_far_min_pairs);
 }
 
 void PersonTracker::delete_and_confirm() {
