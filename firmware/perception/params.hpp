@@ -164,7 +164,7 @@ struct TrackerParams {
   // legs in at least evidence_far_min_pairs scans: a far leg has 3-6 returns and its shape alone says little
   // (furniture feet at 3-5 m score as legs), while two legs at a leg's spacing, scan after scan, are rarer.
   double evidence_far_range = 5.0;
-  int evidence_far_min_pairs = 5;
+  int evidence_far_min_pairs = 8;
   double leg_evidence_cap = 3.0;
   double pair_evidence = 1.0;
   double scan_evidence_offset = 1.0;

@@ -295,6 +295,21 @@ TEST(TrackerSim, APersonStandingStillIsConfirmedByTheEvidenceOfTheirLegs) {
   EXPECT_LT(walker_tracked_from(Params{}, standing, 5.0), 0.0);  // hand-written legs, travel only
 }
 
+// Beyond evidence_max_range (3 m) a standing person is confirmed by evidence once both legs were seen in
+// evidence_far_min_pairs scans; a far leg's shape alone (3-6 returns) does not confirm.
+TEST(TrackerSim, APersonStandingStillAt4MetresIsConfirmedByTheirPairOfLegs) {
+  Params with_model;
+  with_model.leg_model = &leg_model::builtin_leg_model();
+  const auto standing_far = [](double) { return core::Vec2{4.2, 0.4}; };
+  const double from = walker_tracked_from(with_model, standing_far, 5.0);
+  std::printf("standing person at 4.2 m tracked from %.1f s (shipped classifier)\n", from);
+  EXPECT_GE(from, 0.0);
+  EXPECT_LE(from, 1.5);
+  Params near_only = with_model;
+  near_only.tracker.evidence_far_range = near_only.tracker.evidence_max_range;
+  EXPECT_LT(walker_tracked_from(near_only, standing_far, 5.0), 0.0);
+}
+
 // ... and the furniture of the clutter room, seen from a standing and from a moving robot, does not add up
 // to a person with the same classifier.
 TEST(TrackerSim, ClutterStaysOutWithTheShippedClassifier) {
