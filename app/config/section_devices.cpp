@@ -40,7 +40,11 @@ void load_drives_section(ConfigReader& reader, hal::drive::DriveParams& out) {
   out.drive_heartbeat_ms =
       static_cast<std::uint16_t>(s.integer("drive_heartbeat_ms", out.drive_heartbeat_ms, 1, 1000));
   out.heartbeat_timeout = s.seconds("heartbeat_timeout_s", out.heartbeat_timeout, 0.005, 5.0);
-  out.tpdo_timeout = s.seconds("tpdo_timeout_s", out.tpdo_timeout, 0.005, 5.0);
+  if (s.has("tpdo_timeout_s")) {
+    (void)s.number("tpdo_timeout_s", 0.0, -1e300, 1e300);  // read, so it is not reported as unknown as well
+    s.error("tpdo_timeout_s",
+            "removed: the core alone judges the drives' TPDO1s stale, [safety] drives_timeout_s");
+  }
   out.master_heartbeat_ms =
       static_cast<std::uint16_t>(s.integer("master_heartbeat_ms", out.master_heartbeat_ms, 1, 1000));
   out.drive_consumer_ms =

@@ -19,7 +19,6 @@ void BuiltinWorld::read(core::TimePoint now, controller::Inputs& in) {
   in.new_scan = nullptr;
   in.laser = {true, now};
   in.odometry = pose_;
-  in.measured_twist = twist_;
   in.drives = {true, now};
   in.ball_in_cup = true;
   in.cup = {true, now};

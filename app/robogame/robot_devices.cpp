@@ -178,12 +178,10 @@ void RobotDevices::read(core::TimePoint now, controller::Inputs& in) {
     bus_->read(now);
     odometry_.update(bus_->feedback());
     in.odometry = odometry_.pose();
-    in.measured_twist = odometry_.twist();
     in.drives = bus_->status();
   } else {
     in.drives = {false, {}};
     in.odometry = odometry_.pose();
-    in.measured_twist = core::Twist2{};
   }
 
   // Cup switch.

@@ -22,10 +22,9 @@ struct Inputs {
   const core::LaserScan* new_scan = nullptr;
   DeviceStatus laser;
 
-  // Wheel odometry: the base's pose in the odometry frame and its measured body velocity, as of
-  // drives.stamp (the time of the drive feedback they were integrated to).
+  // Wheel odometry: the base's pose in the odometry frame, as of drives.stamp (the time of the drive
+  // feedback it was integrated to).
   core::Pose2 odometry;
-  core::Twist2 measured_twist;
   DeviceStatus drives;
 
   // The cup switch after debouncing: true while the ball sits in the cup.

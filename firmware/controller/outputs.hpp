@@ -16,7 +16,7 @@ enum StopReason : std::uint32_t {
   kStopLaserStale = 1U << 0,
   kStopDrivesStale = 1U << 1,
   kStopCupStale = 1U << 2,
-  kStopDeviceFault = 1U << 3,
+  // 1U << 3 was "device fault", never set: a device's own fault is DeviceStatus::ok = false, a stale reason.
   kStopLoopOverrun = 1U << 4,
   kStopNotStarted = 1U << 5,
   kStopBadInput = 1U << 6,  // odometry or time not usable (non-finite pose, time going backwards)

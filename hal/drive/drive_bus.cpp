@@ -34,7 +34,6 @@ const char* fault_cause_names(std::uint32_t causes, char* out, std::size_t size)
     const char* name;
   } kNames[] = {
       {kFaultHeartbeatStale, "heartbeat stale"},
-      {kFaultTpdoStale, "TPDO stale"},
       {kFaultEmcy, "EMCY"},
       {kFaultDriveFault, "drive fault"},
       {kFaultLeftOperation, "left operation"},
@@ -317,8 +316,9 @@ void DriveBus::advance_drive(core::TimePoint now, Drive& d) {
       }
       break;
     case DrivePhase::kEnabling:
+      // Enabled once a TPDO1 sent during this phase says so (not one left over from before it).
       if (d.report.tpdo_seen && d.report.state == DriveState::kOperationEnabled &&
-          core::age(now, d.report.last_tpdo) <= params_.tpdo_timeout) {
+          d.report.last_tpdo >= d.phase_since) {
         enter(now, d, DrivePhase::kEnabled);
       } else if (in_phase > params_.enable_timeout) {
         set_error(
@@ -343,9 +343,6 @@ std::uint32_t DriveBus::running_causes(core::TimePoint now, Drive& d) const {
   std::uint32_t causes = d.tick_causes;
   if (!d.report.heartbeat_seen || core::age(now, d.report.last_heartbeat) > params_.heartbeat_timeout) {
     causes |= kFaultHeartbeatStale;
-  }
-  if (!d.report.tpdo_seen || core::age(now, d.report.last_tpdo) > params_.tpdo_timeout) {
-    causes |= kFaultTpdoStale;
   }
   if (d.report.state == DriveState::kFault || d.report.state == DriveState::kFaultReactionActive) {
     causes |= kFaultDriveFault;

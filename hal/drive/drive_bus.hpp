@@ -8,10 +8,12 @@
 //
 // Bring-up per drive: NMT reset node -> wait for boot-up -> SDO configuration (or mapping check) -> NMT start
 // -> CiA 402 enable sequence. Setpoints reach the motors only while all three drives are operation enabled
-// and fresh. On any fault (a drive's heartbeat or TPDO stale, EMCY, fault state, leaving operation enabled,
-// bus-off, transport failure) every drive gets a quick stop on that same tick; after the cause has been gone
-// for recovery_hold the drives are brought up again (fault reset, re-enable; full reconfiguration for a drive
-// that rebooted) without restarting the service.
+// (running). Whether their TPDO1s are too old is the core's verdict ([safety] drives_timeout_s, on
+// status().stamp), not the bus's: a drive whose TPDO1s stop gets zero setpoints from the core, and a quick
+// stop here once its heartbeat is stale too. On any fault (a drive's heartbeat stale, EMCY, fault state,
+// leaving operation enabled, bus-off, transport failure) every drive gets a quick stop on that same tick;
+// after the cause has been gone for recovery_hold the drives are brought up again (fault reset, re-enable;
+// full reconfiguration for a drive that rebooted) without restarting the service.
 //
 // Setpoints are motor-shaft rpm in the OpenRobotino wheel order (firmware/motion's WheelSpeeds).
 
@@ -48,7 +50,6 @@ struct DriveParams {
 
   std::uint16_t drive_heartbeat_ms = 50;                        // 0x1017, the drives' heartbeat period
   core::Duration heartbeat_timeout = core::from_seconds(0.15);  // a drive's heartbeat older than this: fault
-  core::Duration tpdo_timeout = core::from_seconds(0.1);        // a drive's TPDO1 older than this: fault
   std::uint16_t master_heartbeat_ms = 50;                       // our heartbeat period
   std::uint16_t drive_consumer_ms = 150;  // 0x1016: a drive stops this long after our last heartbeat
 
@@ -78,7 +79,7 @@ enum class DrivePhase : std::uint8_t {
 enum FaultCause : std::uint32_t {
   kFaultNone = 0,
   kFaultHeartbeatStale = 1U << 0,
-  kFaultTpdoStale = 1U << 1,
+  // 1U << 1 was "TPDO stale": the core judges the TPDO1s' age (status().stamp).
   kFaultEmcy = 1U << 2,
   kFaultDriveFault = 1U << 3,     // statusword: fault or fault reaction active
   kFaultLeftOperation = 1U << 4,  // left operation enabled or NMT operational, or rebooted
@@ -121,13 +122,13 @@ struct WheelFeedback {
   std::array<double, kDrives> motor_rpm{};
   std::array<std::int32_t, kDrives> position_counts{};
   core::TimePoint stamp{};       // the oldest of the three latest TPDO1s
-  bool valid = false;            // all three running and fresh
+  bool valid = false;            // all three running (the core judges the stamp's age)
   bool positions_valid = false;  // position_counts came from TPDO2 of all three
 };
 
 enum class BusPhase : std::uint8_t {
   kBringUp,   // some drive not yet operation enabled; targets are 0
-  kRunning,   // all enabled and fresh: setpoints go out
+  kRunning,   // all operation enabled: setpoints go out
   kStopping,  // a fault: quick stop to every drive until the cause has been gone for recovery_hold
 };
 
@@ -156,7 +157,7 @@ class DriveBus {
   // call it only while running().
   bool disable_step(core::TimePoint now);
 
-  // The bus's phase, and whether setpoints go out (all three enabled and fresh). Never fail.
+  // The bus's phase, and whether setpoints go out (all three operation enabled). Never fail.
   BusPhase phase() const { return bus_phase_; }
   bool running() const { return bus_phase_ == BusPhase::kRunning; }
   // What the bus saw, for the core to judge: ok while running; stamp = the oldest of the latest TPDO1s.

@@ -6,7 +6,7 @@ t + detection bound + one tick until the fault is cleared, every wheel setpoint 
 service's candump log is zero; afterwards every device is ok again and the robot moves again. Detection
 bounds (service defaults): laser unplug, bus-off: 0 (the hang-up / error frame is read on the next tick);
 laser stall: the core's laser_timeout_s 0.3 s, counted from the newest scan's stamp (before the stall); a drive's heartbeat: heartbeat_timeout_s 0.15 s; a silent drive (no TPDO1
-or heartbeat): tpdo_timeout_s 0.1 s; a drive fault (EMCY): 0, and the service's fault reset brings drive 2
+or heartbeat): the core's drives_timeout_s 0.1 s; a drive fault (EMCY): 0, and the service's fault reset brings drive 2
 back to operation enabled (seen by the rig); cup bounce: 6 bursts of
 the 30 ms chatter within the flap window, 0.25 s. Laser garbage (junk and 3 scans with a wrong checksum)
 must not be taken for data: the robot stops within laser_timeout + 3 scan periods + one tick of the junk and
@@ -31,7 +31,7 @@ FAULTS = [
     ("laser unplug", "laser unplug", "laser replug", 0.0, 1.5),
     ("laser stall", "laser stall 1500", None, 0.3, 1.2),
     ("drive heartbeat lost", "drive 2 heartbeat-off", "drive 2 heartbeat-on", 0.15, 1.0),
-    # Nothing from drive 2 (no TPDO1, no heartbeat): its TPDO1 is tpdo_timeout_s (0.1 s) old first.
+    # Nothing from drive 2 (no TPDO1, no heartbeat): its TPDO1 is drives_timeout_s (0.1 s) old first.
     ("drive silent", "drive 2 silent", "drive 2 ok", 0.1, 1.0),
     # Drive 2 faults (EMCY 0x2310, fault reaction, fault): the EMCY is read on the next tick; the service
     # quick-stops all drives, resets the fault after recovery_hold_s (0.5 s) and enables them again.

@@ -137,7 +137,6 @@ controller::Inputs World::inputs() const {
     in.laser.stamp = now();  // no scan yet: the laser has just started
   }
   in.odometry = robot_.odometry();
-  in.measured_twist = robot_.measured_twist();
   in.drives = {true, now()};
   in.ball_in_cup = ball_in_cup_;
   in.cup = {true, now()};

@@ -138,6 +138,16 @@ TEST(Config, EveryDeviceReopensOnTheOneBackoffOfTheDevicesSection) {
   EXPECT_NE(old.errors[0].message.find("[devices] reopen_max_s"), std::string::npos) << old.errors[0].message;
 }
 
+// One judge per fact (issue 16): the drive bus no longer judges the TPDO1s' age besides the core's
+// drives_timeout_s; a file that still sets the bus's key is told where the one threshold is.
+TEST(Config, TheDriveBusTpdoTimeoutIsRefusedNamingTheCoresTimeout) {
+  const LoadResult old = load_config_text("[drives]\ntpdo_timeout_s = 0.1\n", "t");
+  ASSERT_EQ(old.errors.size(), 1U);
+  EXPECT_EQ(old.errors[0].key, "drives.tpdo_timeout_s");
+  EXPECT_NE(old.errors[0].message.find("[safety] drives_timeout_s"), std::string::npos)
+      << old.errors[0].message;
+}
+
 // One judge per fact (issue 16): the laser driver no longer has a staleness threshold of its own, which
 // masked the core's laser_timeout_s; a file that still sets it is told where the one threshold is.
 TEST(Config, TheLaserDriversOwnStalenessKeyIsRefusedNamingTheCoresTimeout) {

@@ -136,13 +136,19 @@ TEST(DriveBus, RecoversOnceTheHeartbeatIsBack) {
   }
 }
 
-TEST(DriveBus, SilentDriveIsATpdoAndHeartbeatFault) {
+// One judge per fact: the TPDO1s' age is the core's to judge (drives_timeout_s, on status().stamp); the bus
+// stops a silent drive for its stale heartbeat only, and meanwhile reports the last TPDO1's stamp as it was.
+TEST(DriveBus, SilentDriveIsAHeartbeatFaultAndItsTpdoAgeIsLeftToTheCore) {
   DriveRig rig;
   ASSERT_TRUE(rig.ok()) << rig.error;
   ASSERT_TRUE(rig.bring_up());
   rig.emulator->drive(2).set_silent(true);
+  rig.tick();
+  const robogame::core::TimePoint last_stamp = rig.bus->status().stamp;
   ASSERT_TRUE(rig.run_until([&] { return !rig.bus->running(); }, 20));
-  EXPECT_NE(rig.bus->report(2).causes & kFaultTpdoStale, 0U);
+  EXPECT_EQ(rig.bus->report(2).causes, kFaultHeartbeatStale);
+  EXPECT_EQ(rig.bus->status().stamp, last_stamp);
+  EXPECT_GT(robogame::core::age(rig.now, last_stamp), robogame::core::from_seconds(0.1));
   EXPECT_TRUE(contains(rig.bus->error(), "drive node 3")) << rig.bus->error();
   rig.emulator->drive(2).set_silent(false);
   ASSERT_TRUE(rig.run_until([&] { return rig.bus->running(); })) << rig.bus->error();

@@ -139,7 +139,7 @@ TEST_F(EndToEnd, BringUpProfileAndEveryFaultInTheCandumpLog) {
   // 2. Node 3 falls silent altogether.
   emulator_->drive(2).set_silent(true);
   ASSERT_TRUE(stopped());
-  EXPECT_NE(bus_->stop_causes() & kFaultTpdoStale, 0U);
+  EXPECT_NE(bus_->stop_causes() & kFaultHeartbeatStale, 0U);
   for (int i = 0; i < 10; ++i) {
     tick();
   }

@@ -180,15 +180,13 @@ TEST_F(RobotDevicesTest, SetpointsReachTheMotorsOnlyWithoutAStopReasonAndOdometr
   }
   EXPECT_EQ(drives_->drive(0).target_velocity(), static_cast<std::int32_t>(std::lround(out_.wheel_rpm[0])));
   EXPECT_NE(drives_->drive(0).target_velocity(), 0);
-  EXPECT_NEAR(in_.measured_twist.vx, 0.2, 0.01);
-  EXPECT_NEAR(in_.measured_twist.vy, 0.0, 0.01);
   // About 2 s at 0.2 m/s, less the ramp-up.
   EXPECT_GT(in_.odometry.position.x - start.position.x, 0.3);
   EXPECT_LT(in_.odometry.position.x - start.position.x, 0.45);
   EXPECT_NEAR(in_.odometry.position.y, start.position.y, 0.01);
 
   // The tick a stop reason appears, the setpoints the drives receive are zero.
-  out_.stop_reasons = controller::kStopDeviceFault;
+  out_.stop_reasons = controller::kStopDrivesStale;
   tick();
   EXPECT_TRUE(all_targets(0));
 }
