@@ -23,6 +23,7 @@ struct LoopConfig {
   double health_interval_s = 10.0;      // seconds between health lines in the log
   bool realtime = false;                // SCHED_FIFO and mlockall for the service (a warning when refused)
   std::int64_t realtime_priority = 50;  // SCHED_FIFO priority when realtime
+  bool realtime_required = false;       // realtime refused: the service exits instead of running without
 };
 
 struct LogConfig {

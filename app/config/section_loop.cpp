@@ -8,6 +8,10 @@ void load_loop_section(ConfigReader& reader, LoopConfig& out) {
   out.health_interval_s = s.number("health_interval_s", out.health_interval_s, 0.5, 3600.0);
   out.realtime = s.boolean("realtime", out.realtime);
   out.realtime_priority = s.integer("realtime_priority", out.realtime_priority, 1, 99);
+  out.realtime_required = s.boolean("realtime_required", out.realtime_required);
+  if (out.realtime_required && !out.realtime) {
+    s.error("realtime_required", "needs realtime = true (it makes a refused SCHED_FIFO fatal)");
+  }
 }
 
 void load_log_section(ConfigReader& reader, LogConfig& out) {

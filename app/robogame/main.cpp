@@ -283,7 +283,7 @@ int main(int argc, char** argv) {
     devices = &robot;
   }
   app::ServiceLoop loop({cfg.loop.rate_hz, cfg.loop.health_interval_s, cfg.loop.realtime,
-                         static_cast<int>(cfg.loop.realtime_priority)},
+                         static_cast<int>(cfg.loop.realtime_priority), cfg.loop.realtime_required},
                         cfg.controller, *devices, {&notifier, &operator_state, recorder.get()});
   recorder->load(loop.controller());
   recorder->start();

@@ -97,12 +97,23 @@ int ServiceLoop::run(const std::atomic<bool>& stop, std::optional<core::Duration
     // created from here on starts as SCHED_OTHER too (SCHED_RESET_ON_FORK).
     std::string refused;
     if (!hal::lock_memory(refused)) {
+      if (params_.realtime_required) {
+        error = refused +
+                "; [loop] realtime_required = true: not running with unlocked memory (the unit's "
+                "LimitMEMLOCK, or CAP_IPC_LOCK)";
+        return 1;
+      }
       spdlog::warn("loop: {}; memory is not locked ([loop] realtime)", refused);
     }
     if (hal::make_this_thread_realtime(params_.realtime_priority, refused)) {
       spdlog::info("loop: SCHED_FIFO priority {} for the loop thread", params_.realtime_priority);
+    } else if (params_.realtime_required) {
+      error = refused +
+              "; [loop] realtime_required = true: not running the loop under SCHED_OTHER (the "
+              "unit's LimitRTPRIO must reach realtime_priority, or CAP_SYS_NICE)";
+      return 1;
     } else {
-      spdlog::warn("loop: {}; running without ([loop] realtime_priority)", refused);
+      spdlog::warn("loop: {}; running without, under SCHED_OTHER ([loop] realtime_priority)", refused);
     }
   }
   hal::PeriodicTimer timer;

@@ -27,9 +27,11 @@ struct ServiceLoopParams {
   double rate_hz = 50.0;
   double health_interval_s = 10.0;
   // [loop] realtime: run() puts its own thread (only that one) under SCHED_FIFO at realtime_priority and
-  // locks the process's memory; a refusal is a warning and the loop runs without.
+  // locks the process's memory; a refusal is a warning and the loop runs without, unless
+  // realtime_required: then run() returns 1 at once with the refusal in `error` (the robot's setting).
   bool realtime = false;
   int realtime_priority = 50;
+  bool realtime_required = false;
 };
 
 class ServiceLoop {
@@ -40,7 +42,7 @@ class ServiceLoop {
               Devices& devices, ServiceLoopLinks links = {});
 
   // Runs ticks until `stop` becomes true or `duration` has passed (when given). Returns 0 on a clean stop,
-  // 1 when the timer cannot be created (with `error` set).
+  // 1 when the timer cannot be created or a required real time was refused (with `error` set).
   int run(const std::atomic<bool>& stop, std::optional<core::Duration> duration, std::string& error);
 
   // One tick for the deadline `deadline`, started at `now`, after `missed` missed deadlines. Public so that

@@ -16,6 +16,19 @@ TEST(Config, ShippedFileIsValid) {
   EXPECT_EQ(r.config.robot.model, "robotino3");
 }
 
+// The shipped file is the robot's: its loop thread must run SCHED_FIFO, and a refusal must end the service
+// rather than let it play under SCHED_OTHER; the code's defaults (simulator, tests) ask for neither.
+TEST(Config, TheShippedFileRequiresRealTimeForTheLoopAndTheDefaultsDoNot) {
+  const LoadResult r = load_config_file(ROBOGAME_SHIPPED_CONFIG);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.config.loop.realtime);
+  EXPECT_TRUE(r.config.loop.realtime_required);
+  EXPECT_FALSE(LoopConfig{}.realtime);
+  EXPECT_FALSE(LoopConfig{}.realtime_required);
+  EXPECT_TRUE(has_error(load_config_text("[loop]\nrealtime = false\nrealtime_required = true\n", "t"),
+                        "loop.realtime_required", "needs realtime = true"));
+}
+
 TEST(Config, EmptyTextGivesDefaults) {
   const LoadResult r = load_config_text("", "empty");
   EXPECT_TRUE(r.ok());

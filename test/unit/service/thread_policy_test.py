@@ -5,7 +5,9 @@ Runs `robogame --builtin-player` with [loop] realtime = true, started the way th
 (under SCHED_FIFO, as CPUSchedulingPolicy=fifo did), and reads /proc/PID/task/*/stat while it plays: the
 loop's thread (the main thread) must be SCHED_FIFO at [loop] realtime_priority, every other thread
 (logger, store writer, device opener, control server, signal reporter) SCHED_OTHER, and the memory locked
-(VmLck > 0). A second run with realtime = false: every thread SCHED_OTHER, nothing locked.
+(VmLck > 0). A second run with realtime = false: every thread SCHED_OTHER, nothing locked. A third run
+with realtime_required = true as user nobody with RLIMIT_RTPRIO 0 (SCHED_FIFO refused): the service must
+exit 1 with the refusal and realtime_required in its log, before its loop runs.
 Exit 77 (skipped) when this machine refuses SCHED_FIFO to the test itself. With --sanitized (an
 AddressSanitizer build, whose runtime makes mlockall a no-op because of its shadow memory) VmLck is not
 checked.
@@ -13,6 +15,7 @@ checked.
     thread_policy_test.py ROBOGAME_BINARY WORK_DIR [--sanitized]
 """
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -63,13 +66,19 @@ def locked_kib(pid):
     return -1
 
 
-def run_service(binary, work, realtime, start_fifo):
+NOBODY = 65534
+
+
+def run_service(binary, work, realtime, start_fifo, required=False, unprivileged=False):
     if os.path.isdir(work):
         shutil.rmtree(work)
     os.makedirs(work)
+    if unprivileged:
+        os.chmod(work, 0o777)
     config = os.path.join(work, "robogame.toml")
     with open(config, "w") as f:
-        f.write("[loop]\nrealtime = %s\nrealtime_priority = %d\n" % ("true" if realtime else "false", PRIORITY))
+        f.write("[loop]\nrealtime = %s\nrealtime_priority = %d\nrealtime_required = %s\n" %
+                ("true" if realtime else "false", PRIORITY, "true" if required else "false"))
         f.write('[store]\npath = "%s/robogame.db"\n' % work)
         f.write('[control]\nsocket = "%s/control.sock"\n' % work)
     env = dict(os.environ)
@@ -79,6 +88,13 @@ def run_service(binary, work, realtime, start_fifo):
     def as_unit_did():
         if start_fifo:
             os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(PRIORITY))
+        if unprivileged:
+            # No CAP_SYS_NICE and no real-time allowance: SCHED_FIFO is refused.
+            resource.setrlimit(resource.RLIMIT_RTPRIO, (0, 0))
+            if os.geteuid() == 0:
+                os.setgid(NOBODY)
+                os.setgroups([])
+                os.setuid(NOBODY)
 
     log_path = os.path.join(work, "service.log")
     log = open(log_path, "w")
@@ -119,7 +135,7 @@ def main():
         return 77
     failures = []
 
-    pid, code, seen, locked, log = run_service(binary, os.path.join(work, "realtime"), True, True)
+    pid, code, seen, locked, log = run_service(binary, os.path.join(work, "realtime"), True, True, required=True)
     print("realtime = true, started under SCHED_FIFO: exit %d, VmLck %d kB" % (code, locked))
     for tid, (name, policy, prio) in sorted(seen.items()):
         print("  %d %-16s policy %d priority %d" % (tid, name, policy, prio))
@@ -150,6 +166,16 @@ def main():
             failures.append("realtime = false, thread %d (%s): policy %d" % (tid, name, policy))
     if locked != 0:
         failures.append("realtime = false locked %d kB" % locked)
+
+    pid, code, seen, locked, log = run_service(binary, os.path.join(work, "refused"), True, False, required=True,
+                                               unprivileged=True)
+    print("realtime_required = true, SCHED_FIFO refused: exit %d" % code)
+    if code != 1:
+        failures.append("a refused required real time: exit %d, wanted 1:\n%s" % (code, log))
+    if "realtime_required = true: not running" not in log:
+        failures.append("a refused required real time: the log does not name it:\n%s" % log)
+    if "loop: running" in log:
+        failures.append("a refused required real time: the loop ran anyway:\n%s" % log)
 
     for f in failures:
         print("FAIL: " + f)
