@@ -94,14 +94,20 @@ void load_cup_section(ConfigReader& reader, hal::gpio::CupSwitchParams& out) {
     }
   }
   out.rig_initial_active = s.boolean("rig_initial_active", out.rig_initial_active);
-  out.debounce.debounce = std::chrono::milliseconds(s.integer(
-      "debounce_ms", std::chrono::duration_cast<std::chrono::milliseconds>(out.debounce.debounce).count(), 1,
+  if (s.has("debounce_ms")) {
+    (void)s.number("debounce_ms", 0.0, -1e300, 1e300);  // read, so it is not reported as unknown as well
+    s.error(
+        "debounce_ms",
+        "removed: the core alone settles the cup's level, [game] cup_settle_s (the flap check's burst gap is "
+        "[cup] burst_gap_ms)");
+  }
+  out.monitor.burst_gap = std::chrono::milliseconds(s.integer(
+      "burst_gap_ms", std::chrono::duration_cast<std::chrono::milliseconds>(out.monitor.burst_gap).count(), 1,
       1000));
-  out.debounce.flap_window = s.seconds("flap_window_s", out.debounce.flap_window, 0.1, 60.0);
-  out.debounce.flap_bursts = static_cast<unsigned>(s.integer("flap_bursts", out.debounce.flap_bursts, 2, 64));
-  out.debounce.flap_edges = static_cast<unsigned>(s.integer("flap_edges", out.debounce.flap_edges, 2, 64));
-  out.debounce.stuck_active_after =
-      s.seconds("stuck_active_s", out.debounce.stuck_active_after, 0.0, 86400.0);
+  out.monitor.flap_window = s.seconds("flap_window_s", out.monitor.flap_window, 0.1, 60.0);
+  out.monitor.flap_bursts = static_cast<unsigned>(s.integer("flap_bursts", out.monitor.flap_bursts, 2, 64));
+  out.monitor.flap_edges = static_cast<unsigned>(s.integer("flap_edges", out.monitor.flap_edges, 2, 64));
+  out.monitor.stuck_active_after = s.seconds("stuck_active_s", out.monitor.stuck_active_after, 0.0, 86400.0);
   out.max_events_per_poll =
       static_cast<unsigned>(s.integer("max_events_per_poll", out.max_events_per_poll, 1, 4096));
 }

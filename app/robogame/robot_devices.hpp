@@ -2,8 +2,9 @@
 // The robot's real devices as the loop's `Devices`: the wheel drives (DriveBus over a CanTransport, "can0"
 // or the rig's "unix:/path"), the cup switch (GPIO line or the rig's event FIFO) and the laser (hal/urg's
 // UrgDriver on a serial device). Each tick read() fills controller::Inputs with what the adapters report
-// (status and stamps, a new scan, wheel odometry, the debounced cup level) and write() sends the wheel
-// setpoints: the core's Outputs::wheel_rpm, or zero on every wheel when the tick has any stop reason.
+// (status and stamps, a new scan, wheel odometry, the cup level as read (the core settles it)) and write()
+// sends the wheel setpoints: the core's Outputs::wheel_rpm, or zero on every wheel when the tick has any stop
+// reason.
 //
 // A device that cannot be opened (or whose transport the peer closed) is reported missing: its status is
 // not ok, so the core stops the robot, and the adapter is opened again with a doubling back-off between

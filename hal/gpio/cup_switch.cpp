@@ -53,7 +53,7 @@ int request_flags(const CupSwitchParams& p) {
 }  // namespace
 
 CupSwitch::CupSwitch(const CupSwitchParams& params, int fd, gpiod_chip* chip, gpiod_line* line)
-    : params_(params), fd_(fd), chip_(chip), line_(line), debouncer_(params.debounce) {}
+    : params_(params), fd_(fd), chip_(chip), line_(line), monitor_(params.monitor) {}
 
 CupSwitch::~CupSwitch() {
   if (line_ != nullptr) {
@@ -75,7 +75,7 @@ std::unique_ptr<CupSwitch> CupSwitch::from_event_fd(core::TimePoint now, int fd,
   }
   auto sw = std::unique_ptr<CupSwitch>(new CupSwitch(params, fd, nullptr, nullptr));
   sw->edge_level_ = params.rig_initial_active;
-  sw->debouncer_.start(now, params.rig_initial_active);
+  sw->monitor_.start(now, params.rig_initial_active);
   sw->last_good_poll_ = now;
   return sw;
 }
@@ -132,7 +132,7 @@ std::unique_ptr<CupSwitch> CupSwitch::open(core::TimePoint now, const CupSwitchP
     return nullptr;
   }
   auto sw = std::unique_ptr<CupSwitch>(new CupSwitch(params, fd, chip, line));
-  sw->debouncer_.start(now, value == 1);
+  sw->monitor_.start(now, value == 1);
   sw->last_good_poll_ = now;
   return sw;
 }
@@ -170,13 +170,13 @@ void CupSwitch::poll(core::TimePoint now) {
       at = now;
     }
     edge_level_ = event.event_type == GPIOD_LINE_EVENT_RISING_EDGE;
-    debouncer_.edge(at);
+    monitor_.edge(at);
   }
-  bool level = debouncer_.level();
+  bool level = monitor_.level();
   if (!read_level(level)) {
     ok = false;
   }
-  debouncer_.update(now, level);
+  monitor_.update(now, level);
   source_ok_ = ok;
   if (ok) {
     last_good_poll_ = now;
@@ -185,7 +185,7 @@ void CupSwitch::poll(core::TimePoint now) {
 
 core::DeviceStatus CupSwitch::status(core::TimePoint now) const {
   core::DeviceStatus s;
-  s.ok = source_ok_ && !debouncer_.flapping() && !debouncer_.stuck(now);
+  s.ok = source_ok_ && !monitor_.flapping() && !monitor_.stuck(now);
   s.stamp = last_good_poll_;
   return s;
 }

@@ -1,9 +1,9 @@
 #pragma once
 // The ball-in-cup switch. Two ways to open it, the rest is shared (event decoding by libgpiod's
-// gpiod_line_event_read_fd, debounce, health):
+// gpiod_line_event_read_fd, the level as read, health; the level's settle time is the core's):
 //   gpio:    a GPIO line through libgpiod 1.6: chip by name, path, label or number; line by name or offset;
 //            both-edge events with the configured bias and active-low; the level read at start and
-//            re-read after each debounce.
+//            on every poll.
 //   event fd: any fd carrying 16-byte struct gpioevent_data records (a pipe or FIFO from the rig). The level
 //            is then the one the latest edge type says (rising = active), starting at rig_initial_active.
 // poll(now) never blocks; the event fd can be polled for POLLIN by the loop.
@@ -31,7 +31,7 @@ struct CupSwitchParams {
   bool active_low = true;          // pressed pulls the line to ground
   Bias bias = Bias::kPullUp;
   bool rig_initial_active = false;  // the level of an event-fd source before its first edge
-  DebounceParams debounce;
+  SwitchMonitorParams monitor;
   unsigned max_events_per_poll = 64;  // the rest stays queued for the next tick
 };
 
@@ -56,20 +56,21 @@ class CupSwitch {
   CupSwitch(const CupSwitch&) = delete;
   CupSwitch& operator=(const CupSwitch&) = delete;
 
-  // Takes in every pending edge event and advances the debounce to `now`. Never fails; errors are counted
-  // and make status() not ok.
+  // Takes in every pending edge event and reads the level at `now`. Never fails; errors are counted and
+  // make status() not ok.
   void poll(core::TimePoint now);
 
-  // Debounced: true while the ball sits in the cup. Never fails.
-  bool ball_in_cup() const { return debouncer_.level(); }
-  // The debouncer's health verdicts (docs/gpio.md). Never fail.
-  bool flapping() const { return debouncer_.flapping(); }
-  bool stuck(core::TimePoint now) const { return debouncer_.stuck(now); }
+  // The level as last read, not settled (the core settles it: [game] cup_settle_s): true while the ball
+  // sits in the cup, or bounces. Never fails.
+  bool ball_in_cup() const { return monitor_.level(); }
+  // The monitor's health verdicts (docs/gpio.md). Never fail.
+  bool flapping() const { return monitor_.flapping(); }
+  bool stuck(core::TimePoint now) const { return monitor_.stuck(now); }
   // What the switch saw, for the core to judge: ok unless flapping, stuck or the source failed; stamp =
   // the latest poll that read the source successfully. Never fails.
   core::DeviceStatus status(core::TimePoint now) const;
-  // The debouncer, the counters and the event fd (to poll for POLLIN). Never fail.
-  const Debouncer& debouncer() const { return debouncer_; }
+  // The monitor, the counters and the event fd (to poll for POLLIN). Never fail.
+  const SwitchMonitor& monitor() const { return monitor_; }
   const CupSwitchCounters& counters() const { return counters_; }
   int fd() const { return fd_; }
 
@@ -84,7 +85,7 @@ class CupSwitch {
   bool edge_level_ = false;  // event-fd source: the level the latest edge says
   bool source_ok_ = true;
   core::TimePoint last_good_poll_{};
-  Debouncer debouncer_;
+  SwitchMonitor monitor_;
   CupSwitchCounters counters_;
 };
 

@@ -2,29 +2,29 @@
 
 namespace robogame::hal::gpio {
 
-void Debouncer::start(core::TimePoint now, bool level) {
+void SwitchMonitor::start(core::TimePoint now, bool level) {
   level_ = level;
   changed_at_ = now;
-  pending_ = false;
+  edge_since_update_ = false;
   flapping_ = false;
   recent_edges_.clear();
   recent_bursts_.clear();
 }
 
-void Debouncer::edge(core::TimePoint at) {
+void SwitchMonitor::edge(core::TimePoint at) {
   ++edges_;
-  if (!any_edge_ || at - last_edge_ >= params_.debounce) {
+  if (!any_edge_ || at - last_edge_ >= params_.burst_gap) {
     recent_bursts_.push_overwrite(at);
   }
   any_edge_ = true;
-  pending_ = true;
+  edge_since_update_ = true;
   if (at > last_edge_) {
     last_edge_ = at;
   }
   recent_edges_.push_overwrite(at);
 }
 
-bool Debouncer::update(core::TimePoint now, bool line_level) {
+bool SwitchMonitor::update(core::TimePoint now, bool line_level) {
   // Forget edges older than the flap window, then judge flapping.
   for (auto* ring : {&recent_edges_, &recent_bursts_}) {
     while (!ring->empty() && now - ring->oldest() > params_.flap_window) {
@@ -38,27 +38,21 @@ bool Debouncer::update(core::TimePoint now, bool line_level) {
   } else if (recent_edges_.empty()) {
     flapping_ = false;
   }
-  if (!pending_ && line_level != level_) {
-    // The line moved without an event (the kernel's event queue overflowed): debounce it like an edge.
-    ++missed_edges_;
-    pending_ = true;
-    last_edge_ = now;
-  }
-  if (!pending_ || now - last_edge_ < params_.debounce) {
-    return false;
-  }
-  pending_ = false;
+  const bool had_edge = edge_since_update_;
+  edge_since_update_ = false;
   if (line_level == level_) {
-    ++glitches_;
     return false;
+  }
+  if (!had_edge) {
+    ++missed_edges_;  // the line moved without an event (the kernel's event queue overflowed)
   }
   level_ = line_level;
-  changed_at_ = last_edge_;
+  changed_at_ = had_edge ? last_edge_ : now;
   return true;
 }
 
-bool Debouncer::stuck(core::TimePoint now) const {
-  return params_.stuck_active_after > core::Duration::zero() && level_ && !pending_ &&
+bool SwitchMonitor::stuck(core::TimePoint now) const {
+  return params_.stuck_active_after > core::Duration::zero() && level_ &&
          now - changed_at_ > params_.stuck_active_after;
 }
 

@@ -17,7 +17,7 @@ TEST(ConfigDevices, DefaultsAreTheModulesOwn) {
   EXPECT_EQ(r.config.drives.node_ids, (std::array<std::uint8_t, 3>{1, 2, 3}));
   EXPECT_EQ(r.config.drives.drive_consumer_ms, hal::drive::DriveParams{}.drive_consumer_ms);
   EXPECT_DOUBLE_EQ(r.config.drives.max_motor_rpm, r.config.robot.max_motor_rpm);
-  EXPECT_EQ(r.config.cup.debounce.debounce, std::chrono::milliseconds(20));
+  EXPECT_EQ(r.config.cup.monitor.burst_gap, std::chrono::milliseconds(20));
   EXPECT_EQ(r.config.cup.bias, hal::gpio::Bias::kPullUp);
 }
 
@@ -37,7 +37,7 @@ sdo_timeout_s = 0.25
 source = "fifo:/run/robogame-rig/cup"
 line = "cup-switch"
 bias = "pull-down"
-debounce_ms = 35
+burst_gap_ms = 35
 )",
                                         "devices");
   expect_no_errors(r, "devices");
@@ -50,7 +50,7 @@ debounce_ms = 35
   EXPECT_EQ(r.config.cup.source, "fifo:/run/robogame-rig/cup");
   EXPECT_EQ(r.config.cup.line, "cup-switch");
   EXPECT_EQ(r.config.cup.bias, hal::gpio::Bias::kPullDown);
-  EXPECT_EQ(r.config.cup.debounce.debounce, std::chrono::milliseconds(35));
+  EXPECT_EQ(r.config.cup.monitor.burst_gap, std::chrono::milliseconds(35));
 }
 
 TEST(ConfigDevices, NamesEachBadKey) {
@@ -68,7 +68,7 @@ mapping = "guess"
 [cup]
 source = "serial"
 bias = "up"
-debounce_ms = 0
+burst_gap_ms = 0
 )",
                                         "bad");
   EXPECT_TRUE(has_error(r, "can.interface", "SocketCAN")) << r.errors.size();
@@ -79,7 +79,16 @@ debounce_ms = 0
   EXPECT_TRUE(has_error(r, "drives.mapping", ""));
   EXPECT_TRUE(has_error(r, "cup.source", "fifo:"));
   EXPECT_TRUE(has_error(r, "cup.bias", ""));
-  EXPECT_TRUE(has_error(r, "cup.debounce_ms", ""));
+  EXPECT_TRUE(has_error(r, "cup.burst_gap_ms", ""));
+}
+
+// One judge per fact: the cup's level is settled by the game's cup_settle_s alone; a file that still sets
+// the hal's debounce is told where the one threshold is.
+TEST(ConfigDevices, TheCupDebounceIsRefusedNamingTheCoresSettleTime) {
+  const LoadResult old = load_config_text("[cup]\ndebounce_ms = 20\n", "t");
+  ASSERT_EQ(old.errors.size(), 1U);
+  EXPECT_EQ(old.errors[0].key, "cup.debounce_ms");
+  EXPECT_NE(old.errors[0].message.find("[game] cup_settle_s"), std::string::npos) << old.errors[0].message;
 }
 
 TEST(ConfigDevices, TheHeadSectionIsReadAndChecked) {

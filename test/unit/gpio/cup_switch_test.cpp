@@ -25,7 +25,7 @@ struct CupRig {
     emulator = std::make_unique<rig::EmulatedCupSwitch>(fds[1], emu_params);
     sw = CupSwitch::from_event_fd(at_ms(0), fds[0], params, error);
   }
-  // Steps both in 1 ms steps up to `until_ms`; returns the first time the debounced level was `level`, or -1.
+  // Steps both in 1 ms steps up to `until_ms`; returns the first time the level was `level`, or -1.
   std::int64_t run(std::int64_t from_ms, std::int64_t until_ms, bool level) {
     std::int64_t first = -1;
     for (std::int64_t t = from_ms; t <= until_ms; ++t) {
@@ -44,43 +44,45 @@ struct CupRig {
   std::unique_ptr<CupSwitch> sw;
 };
 
-TEST(CupSwitch, BouncyHandOverIsSeenOnceWithinTheDebounceTime) {
-  CupSwitchParams params;
-  params.debounce.debounce = milliseconds(20);
-  CupRig rig(params);
+// The level is reported as read at each poll, with no settle time of the hal's own (the game's
+// cup_settle_s is the one threshold): a bouncy hand-over shows within the bounce (at most 6 ms) and one
+// 5 ms poll, not after a 20 ms debounce as before.
+TEST(CupSwitch, AHandOverIsSeenAtTheNextPollAndHoldsAfterTheBounce) {
+  CupRig rig;
   ASSERT_TRUE(rig.sw) << rig.error;
   EXPECT_FALSE(rig.sw->ball_in_cup());
   rig.emulator->set_ball_in_cup(at_ms(100), true);
   const std::int64_t seen = rig.run(0, 200, true);
-  // The bounce lasts at most 6 ms; stable 20 ms later it counts, at the next 5 ms poll.
-  EXPECT_GE(seen, 120);
-  EXPECT_LE(seen, 100 + 6 + 20 + 5);
+  EXPECT_GE(seen, 100);
+  EXPECT_LE(seen, 110);  // within the bounce and one poll
+  EXPECT_TRUE(rig.sw->ball_in_cup());
   EXPECT_EQ(rig.emulator->edges_written(), 7U);  // 3 reversals: the bounce really was on the wire
   EXPECT_EQ(rig.sw->counters().events, 7U);
   rig.emulator->set_ball_in_cup(at_ms(300), false);
   const std::int64_t released = rig.run(201, 400, false);
-  EXPECT_GE(released, 320);
-  EXPECT_LE(released, 331);
+  EXPECT_GE(released, 300);
+  EXPECT_LE(released, 310);
+  EXPECT_FALSE(rig.sw->ball_in_cup());
   EXPECT_TRUE(rig.sw->status(at_ms(400)).ok);
 }
 
-TEST(CupSwitch, OnlyOneChangePerHandOver) {
+TEST(CupSwitch, EveryPollAfterTheBounceShowsTheHandOversLevel) {
   CupRig rig;
   ASSERT_TRUE(rig.sw) << rig.error;
-  int changes = 0;
-  bool last = rig.sw->ball_in_cup();
+  bool set = false;
   for (std::int64_t t = 0; t < 3000; ++t) {
     if (t % 500 == 100) {
-      rig.emulator->set_ball_in_cup(at_ms(t), (t / 500) % 2 == 0);
+      set = (t / 500) % 2 == 0;
+      rig.emulator->set_ball_in_cup(at_ms(t), set);
     }
     rig.emulator->step(at_ms(t));
     if (t % 5 == 0) {
       rig.sw->poll(at_ms(t));
-      changes += rig.sw->ball_in_cup() != last ? 1 : 0;
-      last = rig.sw->ball_in_cup();
+      if (t % 500 >= 110 || (t >= 600 && t % 500 < 100)) {
+        ASSERT_EQ(rig.sw->ball_in_cup(), set) << "at " << t << " ms";
+      }
     }
   }
-  EXPECT_EQ(changes, 6);
   EXPECT_GE(rig.sw->counters().events, 6U * 7U);
 }
 
@@ -99,7 +101,7 @@ TEST(CupSwitch, FlappingSwitchIsReportedNotOk) {
 
 TEST(CupSwitch, StuckSwitchIsReportedNotOk) {
   CupSwitchParams params;
-  params.debounce.stuck_active_after = std::chrono::seconds(2);
+  params.monitor.stuck_active_after = std::chrono::seconds(2);
   CupRig rig(params);
   ASSERT_TRUE(rig.sw) << rig.error;
   rig.emulator->set_ball_in_cup(at_ms(10), true);

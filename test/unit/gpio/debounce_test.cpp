@@ -11,77 +11,43 @@ core::TimePoint at_ms(std::int64_t ms) {
   return core::time_from_ns(ms * 1'000'000);
 }
 
-TEST(Debouncer, TheLevelReadAtStartCountsAtOnce) {
-  Debouncer d{DebounceParams{}};
+TEST(SwitchMonitor, TheLevelReadAtStartCountsAtOnce) {
+  SwitchMonitor d{SwitchMonitorParams{}};
   d.start(at_ms(0), true);
   EXPECT_TRUE(d.level());
   EXPECT_FALSE(d.update(at_ms(5), true));
   EXPECT_TRUE(d.level());
 }
 
-TEST(Debouncer, BounceIsFilteredAndTheNewLevelCountsOnceStable) {
-  DebounceParams p;
-  p.debounce = milliseconds(20);
-  Debouncer d{p};
+// One judge per fact: the hal reports the level as read, bounce and all; the game's cup_settle_s alone
+// decides when a new level counts (GameTest covers the settle).
+TEST(SwitchMonitor, TheLevelIsTheLineAsReadWithNoSettleTime) {
+  SwitchMonitor d{SwitchMonitorParams{}};
   d.start(at_ms(0), false);
-  // A press at 100 ms bouncing for 6 ms: edges at 100, 101, 103, 104, 106; the contact ends closed.
-  int changes = 0;
-  bool line = false;
-  for (std::int64_t t = 95; t <= 140; ++t) {
-    for (std::int64_t e : {100, 101, 103, 104, 106}) {
-      if (e == t) {
-        d.edge(at_ms(t));
-        line = !line;
-      }
-    }
-    changes += d.update(at_ms(t), line) ? 1 : 0;
-    if (t < 126) {
-      EXPECT_FALSE(d.level()) << "at " << t << " ms: bounce leaked through";
-    }
-  }
-  EXPECT_EQ(changes, 1);
+  d.edge(at_ms(100));
+  EXPECT_TRUE(d.update(at_ms(101), true));  // at once, not 20 ms later
   EXPECT_TRUE(d.level());
-  EXPECT_EQ(d.changed_at(), at_ms(106));  // when it really settled
-}
-
-TEST(Debouncer, ARealPressIsSeenWithinTheDebounceTime) {
-  DebounceParams p;
-  p.debounce = milliseconds(20);
-  Debouncer d{p};
-  d.start(at_ms(0), false);
-  d.edge(at_ms(50));
-  EXPECT_FALSE(d.update(at_ms(69), true));  // 19 ms: not yet
-  EXPECT_TRUE(d.update(at_ms(70), true));   // 20 ms stable: it counts
-  EXPECT_TRUE(d.level());
-}
-
-TEST(Debouncer, AGlitchShorterThanTheDebounceTimeNeverShows) {
-  Debouncer d{DebounceParams{}};
-  d.start(at_ms(0), false);
-  d.edge(at_ms(10));
-  EXPECT_FALSE(d.update(at_ms(12), true));
-  d.edge(at_ms(14));  // released again after 4 ms
-  for (std::int64_t t = 15; t < 60; ++t) {
-    EXPECT_FALSE(d.update(at_ms(t), false));
-  }
+  EXPECT_EQ(d.changed_at(), at_ms(100));  // the edge's own time
+  d.edge(at_ms(102));                     // a bounce shows too
+  EXPECT_TRUE(d.update(at_ms(103), false));
   EXPECT_FALSE(d.level());
-  EXPECT_EQ(d.glitches(), 1U);
+  EXPECT_FALSE(d.update(at_ms(104), false));
+  EXPECT_EQ(d.missed_edges(), 0U);
 }
 
-TEST(Debouncer, ALevelChangeWithoutAnEdgeIsStillDebounced) {
-  Debouncer d{DebounceParams{}};
+TEST(SwitchMonitor, ALevelChangeWithoutAnEdgeIsCounted) {
+  SwitchMonitor d{SwitchMonitorParams{}};
   d.start(at_ms(0), false);
-  EXPECT_FALSE(d.update(at_ms(10), true));  // the event was lost: the re-read level shows it
-  EXPECT_FALSE(d.update(at_ms(20), true));
-  EXPECT_TRUE(d.update(at_ms(30), true));
+  EXPECT_TRUE(d.update(at_ms(10), true));  // the event was lost: the re-read level shows it
+  EXPECT_EQ(d.changed_at(), at_ms(10));
   EXPECT_EQ(d.missed_edges(), 1U);
 }
 
-TEST(Debouncer, FlappingIsDetectedAndClearsWhenQuiet) {
-  DebounceParams p;
+TEST(SwitchMonitor, FlappingIsDetectedAndClearsWhenQuiet) {
+  SwitchMonitorParams p;
   p.flap_bursts = 6;
   p.flap_window = std::chrono::seconds(1);
-  Debouncer d{p};
+  SwitchMonitor d{p};
   d.start(at_ms(0), false);
   bool line = false;
   for (int i = 0; i < 5; ++i) {  // 5 separate changes in 500 ms: busy play, not yet flapping
@@ -100,8 +66,8 @@ TEST(Debouncer, FlappingIsDetectedAndClearsWhenQuiet) {
   EXPECT_FALSE(d.flapping());
 }
 
-TEST(Debouncer, BouncyHandOversAreNotFlapping) {
-  Debouncer d{DebounceParams{}};
+TEST(SwitchMonitor, BouncyHandOversAreNotFlapping) {
+  SwitchMonitor d{SwitchMonitorParams{}};
   d.start(at_ms(0), false);
   // Two hand-overs in one second, each bouncing with 7 edges within 6 ms.
   for (std::int64_t start : {100, 600}) {
@@ -115,10 +81,10 @@ TEST(Debouncer, BouncyHandOversAreNotFlapping) {
   EXPECT_FALSE(d.flapping());
 }
 
-TEST(Debouncer, ChatterThatNeverSettlesIsFlapping) {
-  DebounceParams p;
+TEST(SwitchMonitor, ChatterThatNeverSettlesIsFlapping) {
+  SwitchMonitorParams p;
   p.flap_edges = 48;
-  Debouncer d{p};
+  SwitchMonitor d{p};
   d.start(at_ms(0), false);
   for (std::int64_t t = 0; t < 50; ++t) {  // an edge every 5 ms: one endless burst
     d.edge(at_ms(100 + 5 * t));
@@ -126,13 +92,12 @@ TEST(Debouncer, ChatterThatNeverSettlesIsFlapping) {
   d.update(at_ms(350), false);
   EXPECT_EQ(d.recent_bursts(), 1U);
   EXPECT_TRUE(d.flapping());
-  EXPECT_FALSE(d.level());  // and never settled
 }
 
-TEST(Debouncer, StuckActiveIsReported) {
-  DebounceParams p;
+TEST(SwitchMonitor, StuckActiveIsReported) {
+  SwitchMonitorParams p;
   p.stuck_active_after = std::chrono::seconds(10);
-  Debouncer d{p};
+  SwitchMonitor d{p};
   d.start(at_ms(0), false);
   d.edge(at_ms(100));
   d.update(at_ms(200), true);
@@ -140,7 +105,7 @@ TEST(Debouncer, StuckActiveIsReported) {
   EXPECT_FALSE(d.stuck(at_ms(10'000)));
   EXPECT_TRUE(d.stuck(at_ms(10'101)));
   p.stuck_active_after = core::Duration::zero();
-  Debouncer off{p};
+  SwitchMonitor off{p};
   off.start(at_ms(0), true);
   EXPECT_FALSE(off.stuck(at_ms(1'000'000)));
 }

@@ -191,7 +191,7 @@ TEST_F(RobotDevicesTest, SetpointsReachTheMotorsOnlyWithoutAStopReasonAndOdometr
   EXPECT_TRUE(all_targets(0));
 }
 
-TEST_F(RobotDevicesTest, CupLevelIsDebouncedFromTheRigFifo) {
+TEST_F(RobotDevicesTest, CupLevelComesFromTheRigFifo) {
   start_emulators();
   ASSERT_TRUE(open_devices());
   tick();
