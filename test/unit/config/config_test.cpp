@@ -16,6 +16,19 @@ TEST(Config, ShippedFileIsValid) {
   EXPECT_EQ(r.config.robot.model, "robotino3");
 }
 
+// The shipped file is the robot's: its loop thread must run SCHED_FIFO, and a refusal must end the service
+// rather than let it play under SCHED_OTHER; the code's defaults (simulator, tests) ask for neither.
+TEST(Config, TheShippedFileRequiresRealTimeForTheLoopAndTheDefaultsDoNot) {
+  const LoadResult r = load_config_file(ROBOGAME_SHIPPED_CONFIG);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.config.loop.realtime);
+  EXPECT_TRUE(r.config.loop.realtime_required);
+  EXPECT_FALSE(LoopConfig{}.realtime);
+  EXPECT_FALSE(LoopConfig{}.realtime_required);
+  EXPECT_TRUE(has_error(load_config_text("[loop]\nrealtime = false\nrealtime_required = true\n", "t"),
+                        "loop.realtime_required", "needs realtime = true"));
+}
+
 TEST(Config, EmptyTextGivesDefaults) {
   const LoadResult r = load_config_text("", "empty");
   EXPECT_TRUE(r.ok());
@@ -154,6 +167,16 @@ TEST(Config, EveryDeviceReopensOnTheOneBackoffOfTheDevicesSection) {
   ASSERT_EQ(old.errors.size(), 1U);
   EXPECT_EQ(old.errors[0].key, "laser.backoff_max_s");
   EXPECT_NE(old.errors[0].message.find("[devices] reopen_max_s"), std::string::npos) << old.errors[0].message;
+}
+
+// One judge per fact (issue 16): the drive bus no longer judges the TPDO1s' age besides the core's
+// drives_timeout_s; a file that still sets the bus's key is told where the one threshold is.
+TEST(Config, TheDriveBusTpdoTimeoutIsRefusedNamingTheCoresTimeout) {
+  const LoadResult old = load_config_text("[drives]\ntpdo_timeout_s = 0.1\n", "t");
+  ASSERT_EQ(old.errors.size(), 1U);
+  EXPECT_EQ(old.errors[0].key, "drives.tpdo_timeout_s");
+  EXPECT_NE(old.errors[0].message.find("[safety] drives_timeout_s"), std::string::npos)
+      << old.errors[0].message;
 }
 
 // One judge per fact (issue 16): the laser driver no longer has a staleness threshold of its own, which
