@@ -62,7 +62,6 @@ class OutageInjector {
       case 1:
         in.drives.stamp = frozen_.drives.stamp;
         in.odometry = frozen_.odometry;
-        in.measured_twist = frozen_.measured_twist;
         break;
       default:
         in.cup.stamp = frozen_.cup.stamp;
