@@ -67,7 +67,6 @@ bool is_comment_or_blank(const std::string& line) {
 
 // Limits of what a recording may say: longer ranges than any laser here measures (the float in LaserScan
 // would turn 1e100 into inf), times beyond the nanosecond clock's +-292 years, wheel counters beyond 2^50.
-constexpr double kMaxRecordedRange = 1000.0;  // metres
 constexpr double kMaxRecordedTime = 9.0e9;    // seconds
 constexpr double kMaxWheelTicks = 1.0e15;
 
@@ -153,16 +152,6 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
     error = line_error(line_number(), "bad scan geometry fields 4-8");
     return false;
   }
-  if (!std::isfinite(angle_min) || !std::isfinite(increment) || std::abs(angle_min) > core::kTwoPi ||
-      std::abs(increment) > core::kTwoPi) {
-    error = line_error(line_number(), "angle_min and angle_increment must be finite angles (|a| <= 2 pi)");
-    return false;
-  }
-  if (!(range_min >= 0.0 && range_min <= range_max && range_max <= kMaxRecordedRange)) {
-    error = line_error(line_number(), "range_min and range_max must satisfy 0 <= range_min <= range_max <= " +
-                                          std::to_string(static_cast<int>(kMaxRecordedRange)) + " m");
-    return false;
-  }
   if (n < 1 || n > static_cast<double>(core::kMaxBeams) || n != std::floor(n)) {
     error =
         line_error(line_number(), "beam count " + f[7] + " outside 1.." + std::to_string(core::kMaxBeams));
@@ -205,7 +194,7 @@ bool RecordingReader::parse_csv(const std::string& line, RecordedScan& out, std:
   s.count = static_cast<std::uint16_t>(count);
   for (std::size_t i = 0; i < count; ++i) {
     double r = 0.0;
-    if (!to_double(f[8 + i], r) || (std::isfinite(r) && r > kMaxRecordedRange)) {
+    if (!to_double(f[8 + i], r) || (std::isfinite(r) && r > kMaxRangeM)) {
       error = line_error(line_number(), "bad range '" + f[8 + i] + "' at beam " + std::to_string(i));
       return false;
     }
@@ -264,7 +253,7 @@ bool RecordingReader::parse_dat(const std::string& line, RecordedScan& out, std:
   s.count = kBeams;
   for (std::size_t i = 0; i < kBeams; ++i) {
     double mm = 0.0;
-    if (!to_double(f[kHeader + i], mm) || !std::isfinite(mm) || mm > kMaxRecordedRange * 1e3) {
+    if (!to_double(f[kHeader + i], mm) || !std::isfinite(mm) || mm > kMaxRangeM * 1e3) {
       error = line_error(line_number(), "bad range '" + f[kHeader + i] + "' at beam " + std::to_string(i));
       return false;
     }

@@ -149,6 +149,7 @@ TEST(RecordingReader, RefusesNonsenseGeometryNamingTheField) {
 }
 
 }  // namespace
+
 // Found by the recordings fuzz target: a scan line whose geometry or ranges are out of limits was read as a
 // scan (a range of 1e100 became inf in the float array, an infinite wheel counter a NaN pose).
 TEST(RecordingReader, RefusesScansOutsideTheGeometryLimits) {
@@ -158,12 +159,10 @@ TEST(RecordingReader, RefusesScansOutsideTheGeometryLimits) {
   };
   const std::vector<Case> cases = {
       {"1.0,1.0,laser,-1.5,0.5,0.02,10.0,3,1.0,1e100,2.0", "line 1: bad range '1e100' at beam 1"},
-      {"1.0,1.0,laser,nan,0.5,0.02,10.0,3,1.0,1.5,2.0",
-       "line 1: angle_min and angle_increment must be finite"},
-      {"1.0,1.0,laser,-1.5,inf,0.02,10.0,3,1.0,1.5,2.0",
-       "line 1: angle_min and angle_increment must be finite"},
-      {"1.0,1.0,laser,-1.5,0.5,5.0,1.0,3,1.0,1.5,2.0", "line 1: range_min and range_max must satisfy"},
-      {"1.0,1.0,laser,-1.5,0.5,0.02,inf,3,1.0,1.5,2.0", "line 1: range_min and range_max must satisfy"},
+      {"1.0,1.0,laser,nan,0.5,0.02,10.0,3,1.0,1.5,2.0", "line 1: angle_min nan is not a finite angle"},
+      {"1.0,1.0,laser,-1.5,inf,0.02,10.0,3,1.0,1.5,2.0", "line 1: angle increment inf is not positive"},
+      {"1.0,1.0,laser,-1.5,0.5,5.0,1.0,3,1.0,1.5,2.0", "line 1: range_min 5.0 and range_max 1.0 are not"},
+      {"1.0,1.0,laser,-1.5,0.5,0.02,inf,3,1.0,1.5,2.0", "line 1: range_min 0.02 and range_max inf are not"},
       {"1e300,1.0,laser,-1.5,0.5,0.02,10.0,3,1.0,1.5,2.0", "line 1: bad t"},
   };
   for (const Case& c : cases) {

@@ -53,7 +53,7 @@ usage_error "legs train: --out is required" legs train
 usage_error "--trees: '0' is not an integer" legs evaluate --trees 0
 usage_error "--trees: '12x'" legs evaluate --trees 12x
 usage_error "db export: --table: 'ages' is not one of cases, games" db export x.db --table ages
-usage_error "db report: --player: '0' is not an integer" db report x.db --player 0
+usage_error "db report: --player: '-1' is not an integer" db report x.db --player -1
 usage_error "db-fill: --cases is required" db-fill "$tmp/new.db"
 usage_error "--cases: '1e3'" db-fill "$tmp/new.db" --cases 1e3
 usage_error "ctl: REQUEST is required" ctl
