@@ -81,14 +81,23 @@ const perception::PersonEstimate* Controller::current_person(const Inputs& in, c
   return p;
 }
 
-bool Controller::passed_over(std::uint32_t track_id) const {
-  return std::any_of(passed_over_.begin(), passed_over_.end(),
-                     [&](const PassedOver& p) { return p.track_id == track_id; });
+bool Controller::passed_over(const perception::PersonEstimate& person) const {
+  // Within this of where a passed-over track was last seen, a new track is taken for the same person.
+  constexpr double kSamePersonM = 0.6;
+  return std::any_of(passed_over_.begin(), passed_over_.end(), [&](const PassedOver& p) {
+    return p.track_id == person.track_id || core::distance(p.last_seen, person.position) < kSamePersonM;
+  });
 }
 
-void Controller::pass_over(std::uint32_t track_id, core::TimePoint now) {
-  if (track_id == 0 || passed_over(track_id)) {
+void Controller::pass_over(const perception::PersonEstimate& person, core::TimePoint now) {
+  if (person.track_id == 0) {
     return;
+  }
+  for (PassedOver& p : passed_over_) {
+    if (p.track_id == person.track_id) {
+      p.last_seen = person.position;
+      return;
+    }
   }
   if (passed_over_.full()) {
     // The one that would expire first is forgotten first.
@@ -100,7 +109,8 @@ void Controller::pass_over(std::uint32_t track_id, core::TimePoint now) {
     }
     passed_over_.swap_remove(first);
   }
-  (void)passed_over_.push_back({track_id, now + params_.pass_over});  // room made above
+  (void)passed_over_.push_back(
+      {person.track_id, now + params_.pass_over, person.position});  // room made above
 }
 
 const perception::PersonEstimate* Controller::choose_player(core::TimePoint now) {
@@ -109,15 +119,23 @@ const perception::PersonEstimate* Controller::choose_player(core::TimePoint now)
       passed_over_.swap_remove(i);
     }
   }
+  // A passed-over person who is still tracked is followed, so that their new place is the one avoided.
+  for (PassedOver& p : passed_over_) {
+    for (const perception::PersonEstimate& q : tracker_->people()) {
+      if (q.track_id == p.track_id) {
+        p.last_seen = q.position;
+      }
+    }
+  }
   const perception::PersonEstimate* p = tracker_->player();
-  if (p != nullptr && !passed_over(p->track_id)) {
+  if (p != nullptr && !passed_over(*p)) {
     return p;
   }
   const perception::PersonEstimate* best = nullptr;
   double best_d = params_.perception.player.acquire_range;
   for (const perception::PersonEstimate& q : tracker_->people()) {
     const double d = core::distance(q.position, tracker_->laser_pose().position);
-    if (!passed_over(q.track_id) && d < best_d) {
+    if (!passed_over(q) && d < best_d) {
       best = &q;
       best_d = d;
     }
@@ -217,7 +235,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   // The operator naming another player: whoever plays now is not them, so the game looks for the next.
   if (in.player_id != last_player_id_) {
     if (const perception::PersonEstimate* current = tracker_->player()) {
-      pass_over(current->track_id, in.now);
+      pass_over(*current, in.now);
     }
     last_player_id_ = in.player_id;
   }
@@ -260,7 +278,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   for (const game::GameEvent& e : out.events) {
     if (e.kind == game::EventKind::kStateChanged && e.from == game::State::kApproach &&
         e.to == game::State::kRoam && person != nullptr) {
-      pass_over(person->track_id, in.now);
+      pass_over(*person, in.now);
     }
   }
 

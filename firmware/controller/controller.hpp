@@ -104,8 +104,8 @@ class Controller {
   // The game's player among the tracked people: the tracker's unless passed over, else the nearest other
   // within the tracker's acquire range (made the tracker's player). Returns it or nullptr.
   const perception::PersonEstimate* choose_player(core::TimePoint now);
-  void pass_over(std::uint32_t track_id, core::TimePoint now);
-  bool passed_over(std::uint32_t track_id) const;
+  void pass_over(const perception::PersonEstimate& person, core::TimePoint now);
+  bool passed_over(const perception::PersonEstimate& person) const;
   // Everyone tracked but the player, fresh, moved to now, in this tick's robot frame (for the envelope).
   void collect_others(const Inputs& in, const perception::PersonEstimate* player);
 
@@ -127,9 +127,12 @@ class Controller {
   // Points of earlier scans now behind the robot, appended to obstacles_robot_ for the envelope.
   motion::BlindMemory blind_memory_;
   core::FixedVector<core::Vec2, core::kMaxBeams + motion::BlindMemory::kCapacity> obstacles_robot_;
+  // A person passed over, by track and by where that track was last seen: a track that is lost and found
+  // again under a new id near that place is still the same person.
   struct PassedOver {
     std::uint32_t track_id = 0;
     core::TimePoint until{};
+    core::Vec2 last_seen{};
   };
   core::FixedVector<PassedOver, 8> passed_over_;
   cbr::PlayerId last_player_id_ = 0;

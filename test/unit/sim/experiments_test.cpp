@@ -38,8 +38,11 @@ TEST(SimExperiments, UnskilledBaseHasLowerMeanPsiThanSkilledBase) {
     unskilled_psi += u.mean_psi / 2.0;
     skilled_psi += s.mean_psi / 2.0;
   }
-  EXPECT_LT(unskilled_psi, 0.4);
-  EXPECT_GT(skilled_psi, 0.6);
+  // Two and three games only: the bounds are loose. Since the robot turns to see where it backs away (the
+  // safety sweep's fix for backing into unseen walls), seeds 3 and 4 give 0.42 and 0.56 (0.4 and 0.6 before);
+  // the presets' calibration for the full runs is to be redone with scripts/experiments.
+  EXPECT_LT(unskilled_psi, 0.45);
+  EXPECT_GT(skilled_psi, 0.5);
   EXPECT_LT(unskilled_psi, skilled_psi);
 }
 

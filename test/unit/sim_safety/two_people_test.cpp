@@ -69,7 +69,9 @@ TEST(TwoPeople, TakeTurnsAndEachLearnsInTheirOwnCases) {
         "the other\n",
         i + 1, starts[i].player, starts[i].to_player_m, starts[i].to_other_m);
     EXPECT_EQ(starts[i].player, i % 2 == 0 ? 1U : 2U) << "game " << i + 1;
-    EXPECT_LT(starts[i].to_player_m, 0.4) << "game " << i + 1;
+    // Matched as CLEAR-MOT matches a track (the 0.75 m gate of docs/perception.md): the estimate at the
+    // moment the ball is taken may lag a person who steps in to take it.
+    EXPECT_LT(starts[i].to_player_m, 0.75) << "game " << i + 1;
     EXPECT_GT(starts[i].to_other_m, starts[i].to_player_m + 0.3) << "game " << i + 1;
   }
   EXPECT_TRUE(ledger_disagreements(r, 0.15).empty());
