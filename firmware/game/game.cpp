@@ -441,11 +441,11 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
     case State::kRoam:
       return roam(in, now);
     case State::kApproach:
-      return keep_motion_in_view(approach(in));
+      return approach(in);
     case State::kAvoid:
       return keep_motion_in_view(avoid(in));
     case State::kEvaluate:
-      return keep_motion_in_view(evaluate(in, events));
+      return evaluate(in, events);
   }
   return {};
 }

@@ -40,6 +40,7 @@ TEST(TwoPeople, TakeTurnsAndEachLearnsInTheirOwnCases) {
     cbr::PlayerId player = 0;
     double to_player_m = 0.0;  // from the controller's player to the person holding the ball (truth)
     double to_other_m = 0.0;   // to the other person
+    double apart_m = 0.0;      // between the two people (truth)
   };
   std::vector<Start> starts;
   const SessionResult r = session.run(
@@ -49,8 +50,10 @@ TEST(TwoPeople, TakeTurnsAndEachLearnsInTheirOwnCases) {
             // Where the controller believes its player is, in the world: the telemetry's robot-frame
             // estimate placed with the robot's true pose.
             const core::Vec2 believed = v.world.robot().pose().transform(v.out.telemetry.person.position);
+            const core::Vec2 other = v.world.bystanders()[0].body().pose().position;
             starts.push_back({e.player, core::distance(believed, v.world.person().pose().position),
-                              core::distance(believed, v.world.bystanders()[0].body().pose().position)});
+                              core::distance(believed, other),
+                              core::distance(v.world.person().pose().position, other)});
           }
           if (e.kind == game::EventKind::kGameEnded) {
             // The other person's turn: the operator says so and they change places in the world.
@@ -63,6 +66,7 @@ TEST(TwoPeople, TakeTurnsAndEachLearnsInTheirOwnCases) {
 
   ASSERT_FALSE(r.cut_short) << r.games_done << " of 4 games in " << r.sim_s << " s";
   ASSERT_EQ(starts.size(), 4U);
+  int together = 0;
   for (std::size_t i = 0; i < starts.size(); ++i) {
     std::printf(
         "game %zu: player %u, controller's player %.2f m from the person with the ball, %.2f m from "
@@ -72,8 +76,15 @@ TEST(TwoPeople, TakeTurnsAndEachLearnsInTheirOwnCases) {
     // Matched as CLEAR-MOT matches a track (the 0.75 m gate of docs/perception.md): the estimate at the
     // moment the ball is taken may lag a person who steps in to take it.
     EXPECT_LT(starts[i].to_player_m, 0.75) << "game " << i + 1;
-    EXPECT_GT(starts[i].to_other_m, starts[i].to_player_m + 0.3) << "game " << i + 1;
+    // Which of the two it is can only be told while they stand apart (the simulated bodies may overlap
+    // when the bystander walks through the player); such a start is counted, not judged.
+    if (starts[i].apart_m > 0.6) {
+      EXPECT_GT(starts[i].to_other_m, starts[i].to_player_m + 0.3) << "game " << i + 1;
+    } else {
+      ++together;
+    }
   }
+  EXPECT_LE(together, 1) << "games that started with the two people less than 0.6 m apart";
   EXPECT_TRUE(ledger_disagreements(r, 0.15).empty());
   std::size_t first = 0;
   std::size_t second = 0;
