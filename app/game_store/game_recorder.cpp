@@ -5,8 +5,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "firmware/perception/tracker.hpp"
-
 namespace robogame::app {
 
 namespace {
@@ -43,7 +41,6 @@ std::unique_ptr<GameRecorder> GameRecorder::open(const GameRecorderParams& param
   r->disabled_ = !status.is_ok();
   r->open_status_ = status.code;
   const std::size_t cases = std::max<std::size_t>(params.store.max_cases_per_evaluation, 1);
-  r->changes_.resize(cases);
   r->updates_.resize(cases);
   r->removed_.resize(cases);
   return r;
@@ -53,7 +50,7 @@ std::size_t GameRecorder::load(controller::Controller& controller) {
   if (disabled_ || !store_) {
     return 0;
   }
-  cbr::CaseBase& base = controller.case_base();
+  const cbr::CaseBase& base = controller.case_base();
   std::vector<cbr::Case> arena(base.capacity() - base.size());
   std::size_t count = 0;
   std::size_t total = 0;
@@ -64,7 +61,7 @@ std::size_t GameRecorder::load(controller::Controller& controller) {
   }
   std::size_t loaded = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    if (base.load(arena[i]) == cbr::LoadStatus::kOk) {
+    if (controller.load_case(arena[i]) == cbr::LoadStatus::kOk) {
       ++loaded;
     }
   }
@@ -96,8 +93,7 @@ std::int32_t GameRecorder::game_ms(core::TimePoint t) const {
   return static_cast<std::int32_t>(std::clamp<std::int64_t>(ms, 0, INT32_MAX));
 }
 
-void GameRecorder::record(const controller::Inputs& in, const controller::Outputs& out,
-                          controller::Controller& controller) {
+void GameRecorder::record(const controller::Inputs& in, const controller::Outputs& out) {
   if (!store_) {
     return;  // closed
   }
@@ -109,6 +105,8 @@ void GameRecorder::record(const controller::Inputs& in, const controller::Output
     }
     return false;
   };
+  // The changes go with the tick's period end; without one (the core's carry-over) they are stored apart.
+  std::span<const cbr::CaseChange> changes = out.case_changes;
   for (std::size_t i = 0; i < out.events.size(); ++i) {
     const game::GameEvent& e = out.events[i];
     switch (e.kind) {
@@ -116,7 +114,8 @@ void GameRecorder::record(const controller::Inputs& in, const controller::Output
         on_game_started(e);
         break;
       case game::EventKind::kPeriodEnded:
-        on_period_ended(e, controller.case_base(), in_game_ && game_ends_after(i));
+        on_period_ended(e, changes, in_game_ && game_ends_after(i));
+        changes = {};
         break;
       case game::EventKind::kGameEnded:
         on_game_ended(e, e.result);
@@ -125,7 +124,8 @@ void GameRecorder::record(const controller::Inputs& in, const controller::Output
         break;
     }
   }
-  sample_path(in, out, controller);
+  submit_apart(changes, in.now);
+  sample_path(in, out);
 }
 
 void GameRecorder::on_game_started(const game::GameEvent& e) {
@@ -148,39 +148,50 @@ void GameRecorder::on_game_started(const game::GameEvent& e) {
   count(store_->submit_game_start(game_));
 }
 
-DrainedChanges drain_case_changes(cbr::CaseBase& cases, std::span<cbr::CaseChange> scratch,
-                                  std::span<store::CaseUpdate> updates, std::span<cbr::CaseId> removed,
-                                  std::int64_t wall_ns) {
-  DrainedChanges d;
-  for (;;) {
-    // Each change goes to one of the two: ask for no more than both still have room for.
-    const std::size_t room =
-        std::min({scratch.size(), updates.size() - d.updates, removed.size() - d.removed});
-    const std::size_t got = room > 0 ? cases.export_changes(scratch.first(room)) : 0;
-    if (got == 0) {
-      return d;
-    }
-    for (const cbr::CaseChange& change : scratch.first(got)) {
-      if (change.kind == cbr::CaseChange::Kind::kUpsert) {
+SplitChanges split_case_changes(std::span<const cbr::CaseChange> changes,
+                                std::span<store::CaseUpdate> updates, std::span<cbr::CaseId> removed,
+                                std::int64_t wall_ns) {
+  SplitChanges d;
+  for (const cbr::CaseChange& change : changes) {
+    if (change.kind == cbr::CaseChange::Kind::kUpsert) {
+      if (d.updates < updates.size()) {
         updates[d.updates++] = store::CaseUpdate{change.value, wall_ns};
-      } else {
-        removed[d.removed++] = change.value.id;
       }
+    } else if (d.removed < removed.size()) {
+      removed[d.removed++] = change.value.id;
     }
   }
+  return d;
 }
 
-DrainedChanges GameRecorder::drain_changes(cbr::CaseBase& cases, core::TimePoint t) {
-  const DrainedChanges d = drain_case_changes(cases, changes_, updates_, removed_, wall_ns(t));
-  if (cases.pending_changes() > 0) {
-    ++counters_.cases_deferred;  // the rest goes with the next period
-  }
+SplitChanges GameRecorder::take_changes(std::span<const cbr::CaseChange> changes, core::TimePoint t) {
+  // Each change goes to one of the two buffers, so a head of their size always fits. The rest first: the
+  // head may be held in the buffers until the game's end in this tick. Their order does not matter to
+  // the store: one hand-out never names a case twice.
+  const std::size_t head = std::min(changes.size(), updates_.size());
+  submit_apart(changes.subspan(head), t);
+  const SplitChanges d = split_case_changes(changes.first(head), updates_, removed_, wall_ns(t));
   counters_.case_updates += d.updates;
   return d;
 }
 
-void GameRecorder::on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases, bool game_ends_now) {
-  const DrainedChanges d = drain_changes(cases, e.time);
+void GameRecorder::submit_apart(std::span<const cbr::CaseChange> changes, core::TimePoint t) {
+  for (std::size_t i = 0; i < changes.size(); i += updates_.size()) {
+    const std::span<const cbr::CaseChange> chunk =
+        changes.subspan(i, std::min(updates_.size(), changes.size() - i));
+    const SplitChanges d = split_case_changes(chunk, updates_, removed_, wall_ns(t));
+    counters_.case_updates += d.updates;
+    counters_.cases_apart += chunk.size();
+    // Game 0: the cases alone, in a transaction of their own (no PSI sample).
+    count(store_->submit_evaluation(0, store::PsiSample{},
+                                    std::span<const store::CaseUpdate>(updates_.data(), d.updates),
+                                    std::span<const cbr::CaseId>(removed_.data(), d.removed)));
+  }
+}
+
+void GameRecorder::on_period_ended(const game::GameEvent& e, std::span<const cbr::CaseChange> changes,
+                                   bool game_ends_now) {
+  const SplitChanges d = take_changes(changes, e.time);
   const store::GameId id = in_game_ ? game_.id : e.game_id;
   const store::PsiSample psi{e.period > 0 ? e.period - 1 : 0, in_game_ ? game_ms(e.time) : 0, e.psi};
   periods_ = std::max(periods_, e.period);
@@ -218,8 +229,7 @@ void GameRecorder::on_game_ended(const game::GameEvent& e, game::Result result) 
   count(store_->submit_game_end(game_));
 }
 
-void GameRecorder::sample_path(const controller::Inputs& in, const controller::Outputs& out,
-                               const controller::Controller& controller) {
+void GameRecorder::sample_path(const controller::Inputs& in, const controller::Outputs& out) {
   if (!in_game_ || in.now < next_path_) {
     return;
   }
@@ -227,10 +237,9 @@ void GameRecorder::sample_path(const controller::Inputs& in, const controller::O
   store::PathSample& s = path_[path_count_++];
   s = store::PathSample{};
   s.t_ms = game_ms(in.now);
-  const perception::PersonEstimate* person = in.person != nullptr ? in.person : controller.tracker().player();
-  if (out.telemetry.person_present && person != nullptr) {
-    s.person_x = static_cast<float>(person->position.x);
-    s.person_y = static_cast<float>(person->position.y);
+  if (out.telemetry.person_present) {
+    s.person_x = static_cast<float>(out.telemetry.person_odometry.x);
+    s.person_y = static_cast<float>(out.telemetry.person_odometry.y);
   }
   s.robot_x = static_cast<float>(in.odometry.position.x);
   s.robot_y = static_cast<float>(in.odometry.position.y);
@@ -248,7 +257,7 @@ void GameRecorder::flush_path() {
   }
 }
 
-bool GameRecorder::close(core::TimePoint now, cbr::CaseBase& cases) {
+bool GameRecorder::close(core::TimePoint now, controller::Controller& controller) {
   if (!store_) {
     return true;
   }
@@ -259,11 +268,10 @@ bool GameRecorder::close(core::TimePoint now, cbr::CaseBase& cases) {
     end.psi = last_psi_;
     on_game_ended(end, game::Result::kAbandoned);
   }
-  // Cases made since the last period end (a game cut short) are kept too, in a transaction of their own.
-  if (const DrainedChanges d = drain_changes(cases, now); d.updates + d.removed > 0) {
-    count(store_->submit_evaluation(0, store::PsiSample{},
-                                    std::span<const store::CaseUpdate>(updates_.data(), d.updates),
-                                    std::span<const cbr::CaseId>(removed_.data(), d.removed)));
+  // Cases made since the last period end (a game cut short) are kept too, in transactions of their own.
+  for (std::span<const cbr::CaseChange> rest = controller.export_remaining_case_changes(); !rest.empty();
+       rest = controller.export_remaining_case_changes()) {
+    submit_apart(rest, now);
   }
   bool drained = true;
   if (!disabled_) {

@@ -5,11 +5,12 @@
 //          one log line and the game starts from an empty base; a store that cannot open at all disables
 //          persistence and the game goes on without it)
 //   load   the stored case base into the controller's fixed arena; game ids continue after the stored ones
-//   record once per tick after Controller::step: game start, one evaluation per period (the case updates
-//          drained from the case base and the PSI), path samples while a game runs, game end. Never blocks,
-//          never allocates: a submission the store's queue refuses is counted, not waited for.
-//   close  a game still running is ended as abandoned (the operator stopped it); everything queued is
-//          committed, then the store is closed.
+//   record once per tick after Controller::step, from that tick's Inputs and Outputs only: game start,
+//          one evaluation per period (the case changes the tick handed out and the PSI), path samples
+//          while a game runs, game end. Never blocks, never allocates: a submission the store's queue
+//          refuses is counted, not waited for.
+//   close  a game still running is ended as abandoned (the operator stopped it); the case changes the core
+//          has not handed out yet are stored; everything queued is committed, then the store is closed.
 // on_durable(id) is called on the store's writer thread once game `id` is committed (docs/storage.md,
 // invariant A): the service logs `committed game ID`, the simulator prints it.
 
@@ -40,24 +41,26 @@ struct GameRecorderCounters {
   std::uint64_t games_started = 0;
   std::uint64_t games_ended = 0;
   std::uint64_t evaluations = 0;
-  std::uint64_t case_updates = 0;    // handed to the store with the evaluations
-  std::uint64_t path_samples = 0;    // taken (handed to the store in batches)
-  std::uint64_t refused = 0;         // submissions the store refused: queue full, disabled or invalid
-  std::uint64_t cases_deferred = 0;  // periods that left changes in the case base for the next one
+  std::uint64_t case_updates = 0;  // handed to the store with the evaluations
+  std::uint64_t path_samples = 0;  // taken (handed to the store in batches)
+  std::uint64_t refused = 0;       // submissions the store refused: queue full, disabled or invalid
+  // Case changes stored apart from their period: the core's carry-over (more than one tick hands out),
+  // more than max_cases_per_evaluation in one tick, the rest at close.
+  std::uint64_t cases_apart = 0;
 };
 
-// What drain_case_changes() moved out of a case base.
-struct DrainedChanges {
+// How many changes split_case_changes() wrote.
+struct SplitChanges {
   std::size_t updates = 0;  // written to the front of `updates`
   std::size_t removed = 0;  // written to the front of `removed`
 };
 
-// Moves the case base's pending changes (export_changes) into `updates` (upserts, stamped `wall_ns`) and
-// `removed` (ids of evicted cases), as many as both fit; the rest stays pending for the next call.
-// `scratch` is the export buffer. Never allocates. Returns the counts; never fails.
-DrainedChanges drain_case_changes(cbr::CaseBase& cases, std::span<cbr::CaseChange> scratch,
-                                  std::span<store::CaseUpdate> updates, std::span<cbr::CaseId> removed,
-                                  std::int64_t wall_ns);
+// Splits case changes (as the core hands them out) into the store's form: `updates` (upserts, stamped
+// `wall_ns`) and `removed` (ids of evicted cases). Both must hold changes.size() entries (checked: what
+// does not fit is left out and not counted). Never allocates. Returns the counts; never fails.
+SplitChanges split_case_changes(std::span<const cbr::CaseChange> changes,
+                                std::span<store::CaseUpdate> updates, std::span<cbr::CaseId> removed,
+                                std::int64_t wall_ns);
 
 class GameRecorder {
  public:
@@ -74,22 +77,23 @@ class GameRecorder {
   GameRecorder& operator=(const GameRecorder&) = delete;
 
   // Start-up, before start() and the first tick: copies the stored cases of every player into the
-  // controller's case base and makes its game ids continue after the stored ones. Logs one line. Returns
-  // the number of cases loaded (0 when the store is disabled or empty).
+  // controller's case base (Controller::load_case) and makes its game ids continue after the stored ones.
+  // Logs one line. Returns the number of cases loaded (0 when the store is disabled or empty).
   std::size_t load(controller::Controller& controller);
   // Starts the store's writer thread. Returns nothing; a disabled store stays disabled.
   void start();
 
-  // One tick, after Controller::step with `in` and `out`: submits this tick's game events and path sample.
+  // One tick, after Controller::step with `in` and `out`: submits this tick's game events, the case
+  // changes it handed out (out.case_changes) and the path sample. Reads nothing else of the controller.
   // Never blocks, never allocates, never fails (refusals are counted).
-  void record(const controller::Inputs& in, const controller::Outputs& out,
-              controller::Controller& controller);
+  void record(const controller::Inputs& in, const controller::Outputs& out);
 
-  // Ends a running game as abandoned at `now`, submits the case changes still pending in `cases` (made
-  // since the last period end), lets the writer commit everything queued (at most params.close_timeout)
-  // and closes the store. Returns true when the queue was drained in time (events the store gave up on are
-  // in its counters); false when it timed out. Later calls do nothing.
-  bool close(core::TimePoint now, cbr::CaseBase& cases);
+  // Ends a running game as abandoned at `now`, submits the case changes the controller has not handed out
+  // yet (Controller::export_remaining_case_changes: made since the last period end), lets the writer
+  // commit everything queued (at most params.close_timeout) and closes the store. Returns true when the
+  // queue was drained in time (events the store gave up on are in its counters); false when it timed out.
+  // Later calls do nothing.
+  bool close(core::TimePoint now, controller::Controller& controller);
 
   bool enabled() const { return !disabled_; }
   // How opening the store ended: kOk, or why it is disabled (kBusy: another process writes the file).
@@ -114,12 +118,16 @@ class GameRecorder {
   std::int32_t game_ms(core::TimePoint t) const;
   void count(store::SubmitResult r);
   void on_game_started(const game::GameEvent& e);
-  DrainedChanges drain_changes(cbr::CaseBase& cases, core::TimePoint t);
-  // `game_ends_now`: the game's end comes in the same tick; the period then goes into its transaction.
-  void on_period_ended(const game::GameEvent& e, cbr::CaseBase& cases, bool game_ends_now);
+  // The first of `changes` that the buffers hold, in the store's form; the rest are stored apart.
+  SplitChanges take_changes(std::span<const cbr::CaseChange> changes, core::TimePoint t);
+  // Changes in cases-only transactions of at most the buffers' size each.
+  void submit_apart(std::span<const cbr::CaseChange> changes, core::TimePoint t);
+  // `changes`: what the tick handed out with the period. `game_ends_now`: the game's end comes in the
+  // same tick; the period then goes into its transaction.
+  void on_period_ended(const game::GameEvent& e, std::span<const cbr::CaseChange> changes,
+                       bool game_ends_now);
   void on_game_ended(const game::GameEvent& e, game::Result result);
-  void sample_path(const controller::Inputs& in, const controller::Outputs& out,
-                   const controller::Controller& controller);
+  void sample_path(const controller::Inputs& in, const controller::Outputs& out);
   void flush_path();
 
   GameRecorderParams params_;
@@ -136,13 +144,12 @@ class GameRecorder {
   core::TimePoint next_path_{};
   std::uint32_t periods_ = 0;
   float last_psi_ = 0.5F;
-  // The last period, drained and waiting for the game end of the same tick.
+  // The last period, taken and waiting for the game end of the same tick.
   bool period_held_ = false;
   store::PsiSample held_psi_{};
-  DrainedChanges held_{};
+  SplitChanges held_{};
 
-  // Buffers sized at open: the loop side never allocates.
-  std::vector<cbr::CaseChange> changes_;
+  // Buffers sized at open (max_cases_per_evaluation): the loop side never allocates.
   std::vector<store::CaseUpdate> updates_;
   std::vector<cbr::CaseId> removed_;
   std::array<store::PathSample, store::Store::kPathSamplesPerMessage> path_{};

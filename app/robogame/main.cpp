@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
     }
   }
   // Everything queued reaches the file (a game under way is stored as abandoned) before the exit.
-  recorder->close(hal::monotonic_now(), loop.controller().case_base());
+  recorder->close(hal::monotonic_now(), loop.controller());
   control.stop();
   if (code != 0) {
     spdlog::error("loop: {}", error);

@@ -48,7 +48,7 @@ void ServiceLoop::tick(core::TimePoint deadline, core::TimePoint now, std::uint6
   controller_.step(inputs_, outputs_);
   devices_.write(now, outputs_);
   if (recorder_ != nullptr) {
-    recorder_->record(inputs_, outputs_, controller_);  // after the setpoints are out: never blocks
+    recorder_->record(inputs_, outputs_);  // after the setpoints are out: never blocks
   }
   const core::TimePoint done = hal::monotonic_now();
   const core::Duration work = done - now;

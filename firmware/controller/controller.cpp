@@ -282,6 +282,8 @@ void Controller::step(const Inputs& in, Outputs& out) {
     }
   }
 
+  out.case_changes = hand_out_case_changes();
+
   std::uint32_t flags = 0;
   if (out.stop_reasons != kStopNone) {
     // Every stop reason, the operator's hold included, stops on this tick: the drives get zero setpoints
@@ -321,6 +323,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   t.person_distance_m = gi.person_present ? gi.person.position.norm() : 0.0;
   t.person = gi.person_present ? gi.person : core::Pose2{};
   t.person_track_id = person != nullptr ? person->track_id : 0;
+  t.person_odometry = person != nullptr ? person->position : core::Vec2{};
   t.ball_in_cup = game_.ball_in_cup();
   t.obstacle_points = static_cast<std::uint32_t>(obstacles_robot_.size());
   t.shape_flags = flags;
@@ -333,6 +336,23 @@ void Controller::step(const Inputs& in, Outputs& out) {
   face_.step({last_now_, t.state, t.avoid_ends_game, t.person_present, t.person_distance_m,
               out.stop_reasons & ~kStopHeld, in.operator_hold, out.events.span()},
              out.face);
+}
+
+std::span<const cbr::CaseChange> Controller::hand_out_case_changes() {
+  const game::GameCounters& g = game_.counters();
+  const std::uint64_t periods = g.periods_positive + g.periods_negative;
+  if (periods == periods_handed_out_ && !case_changes_carried_) {
+    return {};  // between periods the changes (new cases) wait for the period's end
+  }
+  periods_handed_out_ = periods;
+  return export_remaining_case_changes();
+}
+
+std::span<const cbr::CaseChange> Controller::export_remaining_case_changes() {
+  const std::size_t n = cases_->export_changes(case_changes_);
+  // At most one new case per tick against kCaseChangesPerTick out: a carry-over ends within a few ticks.
+  case_changes_carried_ = cases_->pending_changes() > 0;
+  return {case_changes_.data(), n};
 }
 
 }  // namespace robogame::controller

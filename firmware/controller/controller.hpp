@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <memory>
 #include <span>
 
@@ -77,10 +78,16 @@ class Controller {
   // clock as well.
   void step(const Inputs& in, Outputs& out);
 
-  // The case base: load persisted cases before the first step; drain export_changes() after steps that
-  // report EventKind::kCasesChanged (or at any time).
-  cbr::CaseBase& case_base() { return *cases_; }
+  // The case base, to read. Its changes leave the core only through Outputs::case_changes (and
+  // export_remaining_case_changes at the end), so that nothing outside drains it behind the tick's back.
   const cbr::CaseBase& case_base() const { return *cases_; }
+  // Start-up, before the first step: one persisted case into the case base (cbr::CaseBase::load: not
+  // marked changed). Returns kOk or why it was refused.
+  cbr::LoadStatus load_case(const cbr::Case& c) { return cases_->load(c); }
+  // The end of a run (the service stops, a simulated session ends), not for the tick: exports the next of
+  // the changes no tick has handed out (cases made in a period cut short, the rest of a carry-over) into
+  // the buffer Outputs::case_changes points to, which it overwrites. Call until it returns an empty span.
+  std::span<const cbr::CaseChange> export_remaining_case_changes();
   const game::Game& game() const { return game_; }
   game::Game& game() { return game_; }
   const perception::PersonTracker& tracker() const { return *tracker_; }
@@ -93,6 +100,10 @@ class Controller {
   // Odometry samples kept for pairing scans with the pose at their stamp: 1.28 s of 50 Hz ticks, well
   // beyond the laser's 60-80 ms delivery lag and its staleness timeout.
   static constexpr std::size_t kOdometryHistoryCapacity = 64;
+  // The most case changes one tick hands out (Outputs::case_changes). A period's end changes every case
+  // visited in it, at most one new case per tick of Evaluate: more than this is rare, and the rest then
+  // follows on the next ticks.
+  static constexpr std::size_t kCaseChangesPerTick = 256;
 
  private:
   std::uint32_t stale_reasons(const Inputs& in) const;
@@ -108,6 +119,9 @@ class Controller {
   bool passed_over(const perception::PersonEstimate& person) const;
   // Everyone tracked but the player, fresh, moved to now, in this tick's robot frame (for the envelope).
   void collect_others(const Inputs& in, const perception::PersonEstimate* player);
+  // This tick's share of the case base's changes: after a period ended (they are the period's result)
+  // and on the ticks after it until none is left pending.
+  std::span<const cbr::CaseChange> hand_out_case_changes();
 
   ControllerParams params_;
   std::unique_ptr<cbr::DefaultCaseBase> owned_cases_;
@@ -142,6 +156,10 @@ class Controller {
   bool started_ = false;
   std::uint64_t envelope_overrides_ = 0;
   face::Face face_{params_.face};  // after params_: reads its table
+  // Outputs::case_changes points here; owned by the core so that the tick allocates nothing.
+  std::array<cbr::CaseChange, kCaseChangesPerTick> case_changes_{};
+  std::uint64_t periods_handed_out_ = 0;  // periods ended (won or lost) whose changes went out
+  bool case_changes_carried_ = false;     // the last hand-out left changes pending: more on the next tick
 };
 
 }  // namespace robogame::controller

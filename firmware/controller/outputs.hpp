@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "firmware/cbr/case.hpp"
 #include "firmware/core/pose2.hpp"
@@ -34,11 +35,13 @@ struct Telemetry {
   double period_elapsed_s = 0.0;
   cbr::CaseId case_id = 0;  // the case PSI came from on this tick (Evaluate), 0 otherwise
   std::uint32_t case_count = 0;
-  std::uint32_t pending_case_changes = 0;
+  std::uint32_t pending_case_changes = 0;  // in the case base after this tick's hand-out (case_changes)
   bool person_present = false;
   double person_distance_m = 0.0;
   core::Pose2 person;  // as the game was given it: this tick's robot frame, heading relative to the robot's
   std::uint32_t person_track_id = 0;
+  // The same person as its estimate gives it: odometry frame, at its latest scan (the stored path).
+  core::Vec2 person_odometry;
   bool ball_in_cup = false;  // the level the game accepted (after its own settle time)
   std::uint32_t obstacle_points = 0;
   std::uint32_t shape_flags = 0;  // motion::ShapeFlag | motion::EnvelopeFlag of this tick's command
@@ -54,8 +57,13 @@ struct Outputs {
   std::uint32_t stop_reasons = kStopNone;
   Telemetry telemetry;
   // This tick's game events, in order (state changes, game and period results, case-base notices), for
-  // the log and the storage queue. The case data itself is drained from Controller::case_base().
+  // the log and the storage queue.
   game::EventList events;
+  // The case base's changes handed out on this tick (upserts and removals, cbr::CaseBase::export_changes
+  // order), for the store: on the tick a period ends they are that period's result; when there were more
+  // than Controller::kCaseChangesPerTick the rest follows on the next ticks (pending_case_changes > 0), so
+  // none is lost. Points into the controller; valid until its next step. Empty on most ticks.
+  std::span<const cbr::CaseChange> case_changes;
   // The head's expression and frame for this tick (docs/head.md).
   face::FaceOutput face;
 };

@@ -930,7 +930,7 @@ int run_play(const Options& o) {
   core::TimePoint last_now{};
   const SessionResult r = session.run([&](const TickView& v) {
     if (recorder) {
-      recorder->record(v.in, v.out, *ctrl);
+      recorder->record(v.in, v.out);
       last_now = v.in.now;
     }
     const double t = v.world.time_s();
@@ -976,7 +976,7 @@ int run_play(const Options& o) {
           face_name.empty() ? "-" : std::string(face_name).c_str());
     }
   });
-  if (recorder && !recorder->close(last_now, ctrl->case_base())) {
+  if (recorder && !recorder->close(last_now, *ctrl)) {
     std::fprintf(stderr, "robogame-sim: %s: not every game could be committed\n", o.db.c_str());
     return 1;
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
 #include <span>
 #include <vector>
@@ -312,6 +313,11 @@ class World {
     for (const game::GameEvent& e : out.events) {
       events.push_back(e);
     }
+    if (!out.case_changes.empty()) {
+      changes.insert(changes.end(), out.case_changes.begin(), out.case_changes.end());
+      hand_outs.push_back({ticks, out.case_changes.size(), out.telemetry.pending_case_changes});
+    }
+    ++ticks;
     robot = motion::integrate(robot, out.command, dt);
     person.position += person_velocity * dt;
     now += core::from_seconds(dt);
@@ -339,9 +345,19 @@ class World {
     ASSERT_EQ(out.telemetry.state, game::State::kEvaluate);
   }
 
+  // A tick that handed out case changes: which tick, how many, how many were left pending.
+  struct HandOut {
+    std::size_t tick = 0;
+    std::size_t count = 0;
+    std::size_t pending = 0;
+  };
+
   Controller controller;
   Outputs out;
   std::vector<game::GameEvent> events;
+  std::vector<cbr::CaseChange> changes;  // every Outputs::case_changes, in order
+  std::vector<HandOut> hand_outs;
+  std::size_t ticks = 0;
   core::TimePoint now = core::time_from_ns(5'000'000'000);
   double dt = 0.02;
   core::Pose2 robot{0.0, 0.0, 0.0};
@@ -419,16 +435,96 @@ TEST(Controller, AWholeGameReachesTheEventsTheTelemetryAndTheCaseBase) {
   EXPECT_EQ(kinds, (std::vector<K>{K::kStateChanged, K::kGameStarted, K::kStateChanged, K::kStateChanged,
                                    K::kPeriodEnded, K::kCasesChanged, K::kGameEnded, K::kStateChanged}));
   EXPECT_GT(w.out.telemetry.transitions, 3U);
-  cbr::CaseBase& cases = w.controller.case_base();
+  // The period's cases came out on the tick it ended, all of them, and nothing before.
+  const cbr::CaseBase& cases = w.controller.case_base();
   ASSERT_GT(cases.size(), 0U);
-  std::vector<cbr::CaseChange> changes(cases.size() + 4);
-  const std::size_t n = cases.export_changes(changes);
-  EXPECT_EQ(n, cases.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_EQ(changes[i].kind, cbr::CaseChange::Kind::kUpsert);
-    EXPECT_FLOAT_EQ(changes[i].value.psi, 0.7F);
-    EXPECT_EQ(changes[i].value.player, 1U);
+  ASSERT_EQ(w.hand_outs.size(), 1U);
+  EXPECT_EQ(w.hand_outs[0].pending, 0U);
+  EXPECT_EQ(cases.pending_changes(), 0U);
+  ASSERT_EQ(w.changes.size(), cases.size());
+  for (const cbr::CaseChange& change : w.changes) {
+    EXPECT_EQ(change.kind, cbr::CaseChange::Kind::kUpsert);
+    EXPECT_FLOAT_EQ(change.value.psi, 0.7F);
+    EXPECT_EQ(change.value.player, 1U);
+    EXPECT_EQ(change.value.visits, 1U);
   }
+}
+
+// New cases wait for their period's end; a run that stops in the middle of a period gets them from
+// export_remaining_case_changes.
+TEST(Controller, CasesOfAPeriodCutShortComeOutAtTheEndOfTheRun) {
+  World w{ControllerParams{}};
+  w.play_until_evaluate();
+  w.run(2.0);
+  const cbr::CaseBase& cases = w.controller.case_base();
+  ASSERT_GT(cases.size(), 0U);
+  EXPECT_TRUE(w.hand_outs.empty());
+  EXPECT_EQ(w.out.telemetry.pending_case_changes, cases.size());
+  std::size_t exported = 0;
+  for (auto rest = w.controller.export_remaining_case_changes(); !rest.empty();
+       rest = w.controller.export_remaining_case_changes()) {
+    for (const cbr::CaseChange& change : rest) {
+      EXPECT_EQ(change.kind, cbr::CaseChange::Kind::kUpsert);
+      EXPECT_EQ(change.value.visits, 0U);  // not yet updated: the period did not end
+    }
+    exported += rest.size();
+  }
+  EXPECT_EQ(exported, cases.size());
+  EXPECT_EQ(cases.pending_changes(), 0U);
+}
+
+// Cases 0.1 degree wide and a person turning on the spot: a new case on every tick of Evaluate, so the lost
+// period ends with far more changed cases than one tick hands out. The first kCaseChangesPerTick come on
+// the tick of the period's end, the rest on the ticks right after; every case comes out with its update.
+TEST(Controller, MoreCaseChangesThanOneTickHoldsAreCarriedOverToTheNextTicks) {
+  ControllerParams params;
+  params.cbr.heading_radius_rad = 0.001;
+  World w{params};
+  w.play_until_evaluate();
+  const int ticks = static_cast<int>((params.game.evaluation_period_s + 2.0) / w.dt);
+  for (int i = 0; i < ticks; ++i) {
+    w.person.heading = core::wrap_angle(w.person.heading + 0.01);
+    w.tick();
+  }
+  const std::size_t period_end = w.hand_outs.empty() ? 0 : w.hand_outs[0].tick;
+  std::size_t updated = 0;
+  for (const game::GameEvent& e : w.events) {
+    if (e.kind == game::EventKind::kPeriodEnded) {
+      updated = e.count;
+      break;
+    }
+  }
+  constexpr std::size_t kPerTick = Controller::kCaseChangesPerTick;
+  ASSERT_GT(updated, 2 * kPerTick) << "the test needs a period with more changes than a tick holds";
+  ASSERT_GE(w.hand_outs.size(), 3U);
+  EXPECT_EQ(w.hand_outs[0].count, kPerTick);
+  EXPECT_GT(w.hand_outs[0].pending, 0U);
+  for (std::size_t i = 1; i < w.hand_outs.size(); ++i) {
+    EXPECT_EQ(w.hand_outs[i].tick, period_end + i) << "carried over on the very next ticks";
+    EXPECT_LE(w.hand_outs[i].count, kPerTick);
+  }
+  EXPECT_EQ(w.hand_outs.back().pending, 0U);
+  EXPECT_EQ(w.out.telemetry.pending_case_changes, 0U);
+  // Every case of the base came out, each time as it was then; the last copy of each is the base's now,
+  // except for cases the next period made after their copy went out, which the next period's end brings.
+  std::map<cbr::CaseId, cbr::Case> last;
+  for (const cbr::CaseChange& change : w.changes) {
+    ASSERT_EQ(change.kind, cbr::CaseChange::Kind::kUpsert);  // no eviction in a base this size
+    last[change.value.id] = change.value;
+  }
+  const cbr::CaseBase& cases = w.controller.case_base();
+  std::size_t same = 0;
+  for (const cbr::Case& c : cases.cases()) {
+    const auto it = last.find(c.id);
+    ASSERT_NE(it, last.end()) << "case " << c.id << " never came out";
+    if (c.visits == 1U) {  // updated by the lost period
+      EXPECT_EQ(it->second.visits, 1U);
+      EXPECT_EQ(it->second.psi, c.psi);
+      ++same;
+    }
+  }
+  EXPECT_EQ(same, updated);
+  EXPECT_EQ(last.size(), cases.size());
 }
 
 TEST(Controller, StaleInputStopsAtOnceAndMotionRampsUpAfterwards) {
@@ -676,6 +772,7 @@ TEST(Controller, TicksDoNotAllocateWithTheTrackerRunning) {
   est.track_id = 4;
   est.position = {1.6, 0.0};
   est.heading = core::kPi;
+  std::size_t changes_handed_out = 0;
   test::AllocationScope scope;
   for (int i = 0; i < 3000; ++i) {
     Inputs in = fresh_inputs(now);
@@ -691,11 +788,13 @@ TEST(Controller, TicksDoNotAllocateWithTheTrackerRunning) {
       in.person = &est;
     }
     c.step(in, out);
+    changes_handed_out += out.case_changes.size();
     robot = motion::integrate(robot, out.command, 0.02);
     now += core::from_seconds(0.02);
   }
   EXPECT_EQ(scope.allocations(), 0U);
   EXPECT_GT(c.game().counters().games_started, 0U);
+  EXPECT_GT(changes_handed_out, 0U);  // the hand-out of a period's cases is part of what allocates nothing
   EXPECT_GT(c.tracker().counters().scans, 50U);
 }
 

@@ -85,7 +85,8 @@ Stored read_back(const std::string& path) {
 class RecordedService {
  public:
   explicit RecordedService(const std::string& db_path,
-                           const std::function<void(GameRecorderParams&)>& adjust = {}) {
+                           const std::function<void(GameRecorderParams&)>& adjust = {},
+                           const controller::ControllerParams& controller_params = {}) {
     GameRecorderParams params;
     params.store.database.path = db_path;
     if (adjust) {
@@ -98,14 +99,15 @@ class RecordedService {
     BuiltinPlayerParams player;
     player.enabled = true;
     world_ = std::make_unique<BuiltinWorld>(player);
-    loop_ = std::make_unique<ServiceLoop>(ServiceLoopParams{50.0, 3600.0}, controller::ControllerParams{},
-                                          *world_, ServiceLoopLinks{nullptr, nullptr, recorder_.get()});
+    loop_ = std::make_unique<ServiceLoop>(ServiceLoopParams{50.0, 3600.0}, controller_params, *world_,
+                                          ServiceLoopLinks{nullptr, nullptr, recorder_.get()});
     loaded_ = recorder_->load(loop_->controller());
   }
 
   void tick() {
     loop_->tick(now_, now_, 0);
     now_ += loop_->period();
+    most_changes_in_a_tick_ = std::max(most_changes_in_a_tick_, loop_->last_outputs().case_changes.size());
   }
   // Ticks until `n` games have ended in all (the player handed the ball back and the game, after its cup
   // settle time, saw it). Returns whether they did.
@@ -130,6 +132,7 @@ class RecordedService {
   std::unique_ptr<BuiltinWorld> world_;
   std::unique_ptr<ServiceLoop> loop_;
   std::size_t loaded_ = 0;
+  std::size_t most_changes_in_a_tick_ = 0;  // in Outputs::case_changes
   core::TimePoint now_ = core::time_from_ns(1'000'000'000);
 
  private:
@@ -150,7 +153,7 @@ TEST(GameRecorder, TheGamesInTheDatabaseAreExactlyTheOnesReportedCommitted) {
     ASSERT_TRUE(service.play_games(3));
     // A fourth game under way when the service stops: stored as abandoned.
     ASSERT_TRUE(service.run_until_state(game::State::kEvaluate));
-    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller().case_base()));
+    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller()));
     committed = service.committed();
     cases_in_base = service.loop_->controller().case_base().size();
     const GameRecorderCounters& c = service.recorder_->counters();
@@ -199,7 +202,7 @@ TEST(GameRecorder, ASecondStartLoadsTheCaseBaseAndContinuesTheGameIds) {
     service.recorder_->start();
     ASSERT_TRUE(service.play_games(2));
     ASSERT_TRUE(service.run_until_state(game::State::kRoam));
-    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller().case_base()));
+    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller()));
     const auto cases = service.loop_->controller().case_base().cases();
     first_cases.assign(cases.begin(), cases.end());
     EXPECT_EQ(service.committed(), (std::vector<store::GameId>{1, 2}));
@@ -222,7 +225,7 @@ TEST(GameRecorder, ASecondStartLoadsTheCaseBaseAndContinuesTheGameIds) {
   second.recorder_->start();
   ASSERT_TRUE(second.play_games(1));
   ASSERT_TRUE(second.run_until_state(game::State::kRoam));
-  EXPECT_TRUE(second.recorder_->close(second.now_, second.loop_->controller().case_base()));
+  EXPECT_TRUE(second.recorder_->close(second.now_, second.loop_->controller()));
   EXPECT_EQ(second.committed(), (std::vector<store::GameId>{3}));
   EXPECT_EQ(read_back(path).games.size(), 3U);
 }
@@ -246,7 +249,7 @@ TEST(GameRecorder, ADamagedFileIsMovedAsideWithOneLogLineAndTheGameStartsEmpty) 
     service.recorder_->start();
     ASSERT_TRUE(service.play_games(1));
     ASSERT_TRUE(service.run_until_state(game::State::kRoam));
-    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller().case_base()));
+    EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller()));
     EXPECT_EQ(service.committed(), (std::vector<store::GameId>{1}));
   }
   spdlog::set_default_logger(previous);
@@ -366,8 +369,8 @@ TEST(GameRecorder, RecordingAGameAllocatesNothing) {
   EXPECT_EQ(allocations, 0U);
   EXPECT_EQ(service.recorder_->counters().games_ended, 1U);
   EXPECT_EQ(service.recorder_->counters().refused, 0U);
-  EXPECT_TRUE(service.recorder_->close(
-      service.now_, service.loop_->controller().case_base()));  // starts the writer, commits, closes
+  EXPECT_TRUE(service.recorder_->close(service.now_,
+                                       service.loop_->controller()));  // starts the writer, commits, closes
   EXPECT_EQ(service.committed(), (std::vector<store::GameId>{1}));
 }
 
@@ -424,7 +427,7 @@ TEST(GameRecorder, EvictedCasesLeaveTheFileSoItHoldsExactlyTheCoresBase) {
   auto st = store::Store::open(params, status, report);
   ASSERT_TRUE(status.is_ok()) << status.message;
   st->start();
-  std::vector<cbr::CaseChange> scratch(64);
+  std::vector<cbr::CaseChange> exported(64);
   std::vector<store::CaseUpdate> updates(64);
   std::vector<cbr::CaseId> removed(64);
   std::uint64_t removals_stored = 0;
@@ -446,9 +449,12 @@ TEST(GameRecorder, EvictedCasesLeaveTheFileSoItHoldsExactlyTheCoresBase) {
         now += core::from_seconds(0.5);
       }
       base->end_period(period % 2 == 0 ? cbr::Outcome::kPositive : cbr::Outcome::kNegative, 40, now);
-      const DrainedChanges d =
-          drain_case_changes(*base, scratch, updates, removed, 1'700'000'000'000'000'000);
+      // As the controller hands them out on the tick of the period's end.
+      const std::size_t n = base->export_changes(exported);
       EXPECT_EQ(base->pending_changes(), 0U);
+      const SplitChanges d = split_case_changes(std::span<const cbr::CaseChange>(exported.data(), n), updates,
+                                                removed, 1'700'000'000'000'000'000);
+      EXPECT_EQ(d.updates + d.removed, n);
       removals_stored += d.removed;
       const store::PsiSample psi{period, static_cast<std::int32_t>(period * 1000), 0.5F};
       const std::span<const store::CaseUpdate> u(updates.data(), d.updates);
@@ -489,6 +495,63 @@ TEST(GameRecorder, EvictedCasesLeaveTheFileSoItHoldsExactlyTheCoresBase) {
     EXPECT_EQ(reloaded->load(arena[i]), cbr::LoadStatus::kOk);
   }
   expect_same_cases(by_id({reloaded->cases().begin(), reloaded->cases().end()}), core, "after the restart");
+}
+
+// The cases of a closed file, sorted by id.
+std::vector<cbr::Case> cases_in_closed_file(const std::string& path) {
+  std::vector<cbr::Case> out;
+  std::unique_ptr<store::Database> db;
+  const store::Status st = store::Database::open_read_only(path, db);
+  EXPECT_TRUE(st.is_ok()) << st.message;
+  if (st.is_ok()) {
+    EXPECT_TRUE(db->for_each_case([&](const store::CaseUpdate& u) { out.push_back(u.value); }).is_ok());
+  }
+  return by_id(out);
+}
+
+// Plays `games` games, then a game cut short by the stop, and checks that the file holds the core's base
+// field by field: a change lost between the core and the file (more in one tick than the core hands out,
+// more than the recorder's buffers) shows as a missing or stale case.
+void expect_every_change_stored(RecordedService& service, const std::string& path, std::uint64_t games) {
+  service.recorder_->start();
+  ASSERT_TRUE(service.play_games(games));
+  ASSERT_TRUE(service.run_until_state(game::State::kEvaluate));
+  for (int i = 0; i < 100; ++i) {
+    service.tick();  // new cases in a period the stop cuts short
+  }
+  EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller()));
+  const cbr::CaseBase& base = service.loop_->controller().case_base();
+  const std::vector<cbr::Case> core = by_id({base.cases().begin(), base.cases().end()});
+  EXPECT_EQ(base.pending_changes(), 0U);
+  EXPECT_EQ(service.recorder_->counters().refused, 0U);
+  const std::vector<cbr::Case> file = cases_in_closed_file(path);
+  expect_same_cases(file, core, "after the stop");
+}
+
+// Cases 2 mm wide: the scripted player's walk makes a new case on almost every tick of Evaluate, so a lost
+// period of 20 s ends with about a thousand changed cases, far more than one tick hands out. The rest
+// comes on the next ticks and is stored apart; none is lost.
+TEST(GameRecorder, MoreCaseChangesThanOneTickHandsOutAreAllStored) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  controller::ControllerParams tiny_cases;
+  tiny_cases.cbr.position_radius_m = 0.002;
+  RecordedService service(path, {}, tiny_cases);
+  expect_every_change_stored(service, path, 2);  // the second game loses its first period
+  EXPECT_EQ(service.most_changes_in_a_tick_, controller::Controller::kCaseChangesPerTick);
+  EXPECT_GT(service.recorder_->counters().cases_apart, controller::Controller::kCaseChangesPerTick);
+  EXPECT_GT(service.loop_->controller().case_base().size(), 2 * controller::Controller::kCaseChangesPerTick);
+}
+
+// Buffers of 7 cases (max_cases_per_evaluation): a period's changes go in several transactions, none lost.
+TEST(GameRecorder, MoreCaseChangesThanTheRecordersBuffersAreAllStored) {
+  TempDir dir;
+  const std::string path = dir.file("robogame.db");
+  RecordedService service(path, [](GameRecorderParams& p) { p.store.max_cases_per_evaluation = 7; });
+  expect_every_change_stored(service, path, 3);
+  EXPECT_GT(service.most_changes_in_a_tick_, 7U);
+  EXPECT_GT(service.recorder_->counters().cases_apart, 0U);
+  EXPECT_EQ(service.recorder_->store_counters().cases_dropped, 0U);
 }
 
 }  // namespace
