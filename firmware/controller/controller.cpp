@@ -350,7 +350,8 @@ std::span<const cbr::CaseChange> Controller::hand_out_case_changes() {
 
 std::span<const cbr::CaseChange> Controller::export_remaining_case_changes() {
   const std::size_t n = cases_->export_changes(case_changes_);
-  // At most one new case per tick against kCaseChangesPerTick out: a carry-over ends within a few ticks.
+  // A tick adds at most two changes (a new case and the one it evicted) against kCaseChangesPerTick out:
+  // a carry-over ends within a few ticks.
   case_changes_carried_ = cases_->pending_changes() > 0;
   return {case_changes_.data(), n};
 }

@@ -101,8 +101,8 @@ class Controller {
   // beyond the laser's 60-80 ms delivery lag and its staleness timeout.
   static constexpr std::size_t kOdometryHistoryCapacity = 64;
   // The most case changes one tick hands out (Outputs::case_changes). A period's end changes every case
-  // visited in it, at most one new case per tick of Evaluate: more than this is rare, and the rest then
-  // follows on the next ticks.
+  // visited in it (at most one new case per tick of Evaluate, and the one it evicted): more than this is
+  // rare, and the rest then follows on the next ticks.
   static constexpr std::size_t kCaseChangesPerTick = 256;
 
  private:
