@@ -543,6 +543,28 @@ TEST(GameRecorder, MoreCaseChangesThanOneTickHandsOutAreAllStored) {
   EXPECT_GT(service.loop_->controller().case_base().size(), 2 * controller::Controller::kCaseChangesPerTick);
 }
 
+// The carry-over and the cases stored apart on the loop's side allocate nothing either (the store not
+// started, as in RecordingAGameAllocatesNothing: its writer thread allocates).
+TEST(GameRecorder, CarriedOverCaseChangesAllocateNothing) {
+  TempDir dir;
+  controller::ControllerParams tiny_cases;
+  tiny_cases.cbr.position_radius_m = 0.002;
+  RecordedService service(dir.file("robogame.db"), {}, tiny_cases);
+  service.tick();  // first tick: start-up work allowed
+  std::size_t allocations = 0;
+  {
+    test::AllocationScope scope;
+    if (!service.play_games(2)) {
+      ADD_FAILURE() << "no games";
+    }
+    allocations = scope.allocations();
+  }
+  EXPECT_EQ(allocations, 0U);
+  EXPECT_EQ(service.most_changes_in_a_tick_, controller::Controller::kCaseChangesPerTick);
+  EXPECT_GT(service.recorder_->counters().cases_apart, 0U);
+  EXPECT_TRUE(service.recorder_->close(service.now_, service.loop_->controller()));
+}
+
 // Buffers of 7 cases (max_cases_per_evaluation): a period's changes go in several transactions, none lost.
 TEST(GameRecorder, MoreCaseChangesThanTheRecordersBuffersAreAllStored) {
   TempDir dir;
