@@ -24,7 +24,7 @@
 #include "firmware/motion/kinematics.hpp"
 #include "hal/can/can_transport.hpp"
 #include "hal/drive/drive_bus.hpp"
-#include "hal/drive/wheel_odometry.hpp"
+#include "firmware/motion/wheel_odometry.hpp"
 #include "hal/gpio/cup_switch.hpp"
 #include "hal/head/head_display.hpp"
 #include "hal/urg/urg_driver.hpp"
@@ -177,7 +177,7 @@ class RobotDevices final : public Devices {
   bool head_shown_ = false;  // the frame of head_changes_ is on the chip
   std::uint32_t head_changes_ = 0;
 
-  hal::drive::WheelOdometry odometry_;  // survives a reopened bus: the pose holds across the gap
+  motion::WheelOdometry odometry_;  // survives a reopened bus: the pose holds across the gap
 
   // Last member: destroyed (its thread joined) first, while everything its jobs touch still exists.
   DeviceOpener opener_;

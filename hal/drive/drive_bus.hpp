@@ -24,6 +24,7 @@
 #include "firmware/core/device_status.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
+#include "firmware/motion/wheel_odometry.hpp"
 #include "firmware/protocol/cia402/cia301.hpp"
 #include "firmware/protocol/cia402/cia402.hpp"
 #include "hal/can/can_transport.hpp"
@@ -117,14 +118,10 @@ struct DriveCounters {
   std::uint64_t clamped_setpoints = 0;
 };
 
-// What the odometry needs from the drives.
-struct WheelFeedback {
-  std::array<double, kDrives> motor_rpm{};
-  std::array<std::int32_t, kDrives> position_counts{};
-  core::TimePoint stamp{};       // the oldest of the three latest TPDO1s
-  bool valid = false;            // all three running (the core judges the stamp's age)
-  bool positions_valid = false;  // position_counts came from TPDO2 of all three
-};
+// What the odometry (firmware/motion) needs from the drives: stamp = the oldest of the three latest TPDO1s,
+// valid while all three run, positions from TPDO2 of all three.
+using WheelFeedback = motion::WheelSample;
+static_assert(motion::kWheels == kDrives);
 
 enum class BusPhase : std::uint8_t {
   kBringUp,   // some drive not yet operation enabled; targets are 0

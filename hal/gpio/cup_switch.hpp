@@ -13,13 +13,17 @@
 #include <string>
 
 #include "firmware/core/device_status.hpp"
+#include "firmware/core/switch_monitor.hpp"
 #include "firmware/core/time.hpp"
-#include "hal/gpio/debounce.hpp"
 
 struct gpiod_chip;
 struct gpiod_line;
 
 namespace robogame::hal::gpio {
+
+// The edge bookkeeping is pure and lives in the core; the adapter feeds it.
+using core::SwitchMonitor;
+using core::SwitchMonitorParams;
 
 enum class Bias : std::uint8_t { kAsIs, kDisable, kPullUp, kPullDown };
 

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <limits>
 
-#include "hal/drive/wheel_odometry.hpp"
+#include "firmware/motion/wheel_odometry.hpp"
 #include "test/unit/drive/harness.hpp"
 
 namespace robogame::hal::drive {
 namespace {
+
+using motion::WheelOdometry;
 
 TEST(WheelOdometry, StraightAheadOnTheEmulatedDrives) {
   test::DriveRig rig;

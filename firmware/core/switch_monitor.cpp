@@ -1,6 +1,6 @@
-#include "hal/gpio/debounce.hpp"
+#include "firmware/core/switch_monitor.hpp"
 
-namespace robogame::hal::gpio {
+namespace robogame::core {
 
 void SwitchMonitor::start(core::TimePoint now, bool level) {
   level_ = level;
@@ -56,4 +56,4 @@ bool SwitchMonitor::stuck(core::TimePoint now) const {
          now - changed_at_ > params_.stuck_active_after;
 }
 
-}  // namespace robogame::hal::gpio
+}  // namespace robogame::core

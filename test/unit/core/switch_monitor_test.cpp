@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "hal/gpio/debounce.hpp"
+#include "firmware/core/switch_monitor.hpp"
 
-namespace robogame::hal::gpio {
+namespace robogame::core {
 namespace {
 
 using std::chrono::milliseconds;
@@ -111,4 +111,4 @@ TEST(SwitchMonitor, StuckActiveIsReported) {
 }
 
 }  // namespace
-}  // namespace robogame::hal::gpio
+}  // namespace robogame::core

@@ -1,6 +1,6 @@
 #pragma once
-// The cup switch's line as the hal saw it, and the switch's health. Pure: edges and time come in, nothing
-// is read here.
+// A switch's line as its adapter saw it (hal/gpio's cup switch), and the switch's health. Pure: edges and
+// time come in, nothing is read here, so it lives in the core.
 //
 // The level is the line's level as last read, with no settle time: whether a new level counts is decided
 // by the core alone (the game's [game] cup_settle_s), one threshold for one fact. What stays here is what
@@ -11,7 +11,7 @@
 #include "firmware/core/ring_buffer.hpp"
 #include "firmware/core/time.hpp"
 
-namespace robogame::hal::gpio {
+namespace robogame::core {
 
 struct SwitchMonitorParams {
   // Edges closer than this belong to one burst (one hand-over, however much it bounces): for the flap
@@ -67,4 +67,4 @@ class SwitchMonitor {
   std::uint64_t missed_edges_ = 0;
 };
 
-}  // namespace robogame::hal::gpio
+}  // namespace robogame::core
