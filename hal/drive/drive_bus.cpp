@@ -1,5 +1,6 @@
 #include "hal/drive/drive_bus.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -594,6 +595,35 @@ bool DriveBus::disable_step(core::TimePoint now) {
   send(now, encode_sync());
   ++disable_cycles_;
   return disable_cycles_ >= 2;
+}
+
+bool DriveBus::stop_step(core::TimePoint now, core::Duration ramp_limit) {
+  if (stop_phase_ == StopPhase::kIdle) {
+    stop_started_ = now;
+    stop_phase_ = running() ? StopPhase::kRamp : StopPhase::kDone;
+  }
+  if (stop_phase_ == StopPhase::kRamp) {
+    read(now);
+    if (!running()) {
+      stop_phase_ = StopPhase::kDone;  // a fault stopped the drives meanwhile: they got a quick stop
+    } else {
+      const bool standing = std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) {
+        return std::fabs(d.report.velocity_rpm) < kStandingRpm;
+      });
+      if (!standing && now - stop_started_ < ramp_limit) {
+        write(now, std::array<double, kDrives>{});
+        return false;
+      }
+      stop_phase_ = StopPhase::kDisable;
+    }
+  }
+  if (stop_phase_ == StopPhase::kDisable) {
+    if (!disable_step(now)) {
+      return false;
+    }
+    stop_phase_ = StopPhase::kDone;
+  }
+  return true;
 }
 
 core::DeviceStatus DriveBus::status() const {

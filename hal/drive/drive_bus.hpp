@@ -153,6 +153,16 @@ class DriveBus {
   // sent; never fails (send failures are counted). Drives stopped by a fault are left in their quick stop:
   // call it only while running().
   bool disable_step(core::TimePoint now);
+  // The whole orderly stop (SIGTERM), one call per period instead of read() and write(): takes in the
+  // frames, sends zero setpoints until every wheel turns slower than kStandingRpm or `ramp_limit` has
+  // passed since the first call, then runs disable_step() to its end. Returns true when the stop is
+  // complete: at once when the drives were not running at the first call, and as soon as a fault
+  // quick-stops them meanwhile (they are left in their quick stop). Never fails; disabled() says whether
+  // the disable sequence went out.
+  bool stop_step(core::TimePoint now, core::Duration ramp_limit);
+  // True once disable_step() has sent both of its cycles. Never fails.
+  bool disabled() const { return disable_cycles_ >= 2; }
+  static constexpr double kStandingRpm = 1.0;
 
   // The bus's phase, and whether setpoints go out (all three operation enabled). Never fail.
   BusPhase phase() const { return bus_phase_; }
@@ -226,6 +236,9 @@ class DriveBus {
   bool master_heartbeat_sent_ = false;
   bool started_ = false;
   unsigned disable_cycles_ = 0;  // disable_step() calls so far: 0, 1 (disable operation sent), 2 (done)
+  enum class StopPhase : std::uint8_t { kIdle, kRamp, kDisable, kDone };
+  StopPhase stop_phase_ = StopPhase::kIdle;  // stop_step()'s progress
+  core::TimePoint stop_started_{};
   DriveCounters counters_;
   char error_[200] = "";
 };

@@ -129,6 +129,13 @@ PollResult UrgDriver::poll(core::TimePoint now, short revents) {
   return result;
 }
 
+bool UrgDriver::open(core::TimePoint now) {
+  if (state_ == UrgState::kClosed) {
+    try_open(now);
+  }
+  return state_ != UrgState::kClosed;
+}
+
 void UrgDriver::try_open(core::TimePoint now) {
   ++counters_.open_attempts;
   if (port_.open(params_.device, params_.baud) != serial::SerialStatus::kOk) {

@@ -120,6 +120,11 @@ class UrgDriver {
   // polled it, kNoEvents to let the driver look (one poll(2) with zero timeout). Returns kScan with the new
   // scan, kFault when the port was just closed, else kIdle; never blocks, never throws.
   PollResult poll(core::TimePoint now, short revents = kNoEvents);
+  // Opens the port now, whatever the back-off, and sends the wake-up bytes; the connect sequence then runs
+  // in poll(). For an owner with its own reopen policy (the service's device supervisor), which calls it on
+  // a helper thread (libserialport allocates) and never polls a closed driver. Returns true when the port
+  // is open; false when closed, with last_fault() kOpenFailed or kIoError and last_error() saying why.
+  bool open(core::TimePoint now);
   // The latest time at which poll() must be called again even without input. Never fails.
   core::TimePoint next_deadline() const { return deadline_; }
   // The port's fd to wait on (POLLIN), -1 while closed. Never fails.

@@ -154,6 +154,67 @@ TEST(DriveBus, SilentDriveIsAHeartbeatFaultAndItsTpdoAgeIsLeftToTheCore) {
   ASSERT_TRUE(rig.run_until([&] { return rig.bus->running(); })) << rig.bus->error();
 }
 
+// The orderly stop is the bus's own: zero setpoints until the wheels stand, then disable operation and
+// shutdown, one period each; the caller only steps it.
+TEST(DriveBus, OrderlyStopRampsToStandstillThenDisablesEveryDrive) {
+  DriveRig rig;
+  ASSERT_TRUE(rig.ok()) << rig.error;
+  ASSERT_TRUE(rig.bring_up());
+  rig.setpoints = {900.0, 900.0, -900.0};
+  for (int i = 0; i < 50; ++i) {
+    rig.tick();
+  }
+  ASSERT_GT(rig.emulator->drive(0).velocity_actual(), 800.0);
+  int ramp_steps = 0;
+  int steps = 0;
+  while (!rig.bus->stop_step(rig.now, robogame::core::from_seconds(2.0))) {
+    ++steps;
+    rig.emulator->step(rig.now);
+    if (rig.emulator->drive(0).state() == DriveState::kOperationEnabled) {
+      ++ramp_steps;
+      EXPECT_EQ(rig.emulator->drive(0).target_velocity(), 0) << "step " << steps;
+    }
+    rig.now += test::kTick;
+    ASSERT_LT(steps, 200);
+  }
+  rig.emulator->step(rig.now);
+  EXPECT_TRUE(rig.bus->disabled());
+  EXPECT_GT(ramp_steps, 2) << "the wheels were turning: zero setpoints first";
+  for (std::size_t i = 0; i < kDrives; ++i) {
+    EXPECT_LT(std::fabs(rig.emulator->drive(i).velocity_actual()), DriveBus::kStandingRpm) << i;
+    EXPECT_EQ(rig.emulator->drive(i).state(), DriveState::kReadyToSwitchOn) << i;
+  }
+  EXPECT_TRUE(rig.bus->stop_step(rig.now, robogame::core::from_seconds(2.0))) << "done stays done";
+}
+
+TEST(DriveBus, OrderlyStopDisablesAfterTheRampLimitEvenIfTheWheelsStillTurn) {
+  DriveRig rig;
+  ASSERT_TRUE(rig.ok()) << rig.error;
+  ASSERT_TRUE(rig.bring_up());
+  rig.setpoints = {3000.0, 3000.0, 3000.0};
+  for (int i = 0; i < 50; ++i) {
+    rig.tick();
+  }
+  const robogame::core::TimePoint first = rig.now;
+  while (!rig.bus->stop_step(rig.now, std::chrono::milliseconds(60))) {
+    rig.emulator->step(rig.now);
+    rig.now += test::kTick;
+    ASSERT_LT(rig.now - first, robogame::core::from_seconds(1.0));
+  }
+  EXPECT_TRUE(rig.bus->disabled());
+  // 60 ms of ramp (three or four periods), then the two disable periods.
+  EXPECT_LE(rig.now - first, std::chrono::milliseconds(60) + 3 * test::kTick);
+}
+
+TEST(DriveBus, OrderlyStopOfABusThatIsNotRunningIsImmediateAndSendsNothing) {
+  DriveRig rig;
+  ASSERT_TRUE(rig.ok()) << rig.error;
+  const std::uint64_t sent = rig.transport->counters().tx_frames;
+  EXPECT_TRUE(rig.bus->stop_step(rig.now, robogame::core::from_seconds(0.5)));
+  EXPECT_FALSE(rig.bus->disabled());
+  EXPECT_EQ(rig.transport->counters().tx_frames, sent);
+}
+
 TEST(DriveBus, EmcyStopsAllAndRecovers) {
   DriveRig rig;
   ASSERT_TRUE(rig.ok()) << rig.error;
