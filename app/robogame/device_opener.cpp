@@ -2,7 +2,7 @@
 
 namespace robogame::app {
 
-DeviceOpener::~DeviceOpener() {
+void DeviceOpener::stop() {
   if (thread_.joinable()) {
     stop_.store(true, std::memory_order_release);
     wake_.fetch_add(1, std::memory_order_release);

@@ -1,14 +1,14 @@
 #pragma once
-// A helper thread that does the work of opening (and disposing of) devices for RobotDevices, so that the
-// loop thread neither allocates nor frees on a reopen: the transport and bus objects, libserialport's port
-// structures and the CAN log's writer thread are made and destroyed here.
+// The one helper thread that does the work of opening (and disposing of) devices for the DeviceSupervisor,
+// so that the loop thread neither allocates nor frees on a reopen: the transport and bus objects,
+// libserialport's port structures and the CAN log's writer thread are made and destroyed here.
 //
-// One slot per job. The loop thread calls request(job, now) when the slot is idle; the helper runs the
-// job's function with that `now` and marks the slot done; the loop sees done(job) on a later tick, takes
-// the results (plain moves of pointers, no allocation) and calls release(job). Between request() and
-// release() the job's function owns whatever it touches; the loop does not look at those objects. The
-// slot states are atomics with acquire/release ordering, so the results written by the job are visible
-// to the loop once done() is true. request() and done() never block and never allocate.
+// One slot per job (one job per supervised device). The loop thread calls request(job, now) when the slot is
+// idle; the helper runs the job's function with that `now` and marks the slot done; the loop sees done(job)
+// on a later tick, takes the results (plain moves of pointers, no allocation) and calls release(job). Between
+// request() and release() the job's function owns whatever it touches; the loop does not look at those
+// objects. The slot states are atomics with acquire/release ordering, so the results written by the job are
+// visible to the loop once done() is true. request() and done() never block and never allocate.
 
 #include <array>
 #include <atomic>
@@ -24,19 +24,23 @@ namespace robogame::app {
 
 class DeviceOpener {
  public:
-  enum Job : std::size_t { kDrives = 0, kCup = 1, kLaser = 2, kJobCount = 3 };
+  using Job = std::size_t;
+  static constexpr std::size_t kJobCount = 4;  // jobs 0 .. kJobCount - 1
   using JobFunction = std::function<void(core::TimePoint now)>;
 
   DeviceOpener() = default;
   // Stops and joins the thread (a running job finishes first).
-  ~DeviceOpener();
+  ~DeviceOpener() { stop(); }
   DeviceOpener(const DeviceOpener&) = delete;
   DeviceOpener& operator=(const DeviceOpener&) = delete;
 
-  // Start-up: the function that runs for `job`. Must be set before start().
+  // Start-up: the function that runs for `job` (< kJobCount). Must be set before start().
   void set_job(Job job, JobFunction fn) { jobs_[job] = std::move(fn); }
   // Starts the thread. Returns nothing; a second call does nothing.
   void start();
+  // Stops and joins the thread (jobs already requested run first). Returns nothing; a second call, or one
+  // before start(), does nothing.
+  void stop();
 
   // Loop side. Asks for `job` to run with `now`. Returns false (nothing happens) when the slot is not idle.
   bool request(Job job, core::TimePoint now);

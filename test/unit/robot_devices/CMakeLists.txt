@@ -1,3 +1,6 @@
+# The supervisor's lifecycle with fake devices (no emulator, no pty): a plain unit test.
+robogame_add_test(device_supervisor_test SOURCES device_supervisor_test.cpp
+                  LIBS robogame_service robogame_alloc_counter)
 # Label host (native run only): the laser is a pty opened through libserialport: the pty shim is preloaded as in
 # test/unit/urg (ROBOGAME_PTY_PRELOAD).
 if(ROBOGAME_BUILD_TESTS)
