@@ -1,7 +1,7 @@
 #pragma once
 // The robot's three supervised devices as LifecycleDevices (device_lifecycle.hpp): each wraps its hal
 // adapter, fills its part of controller::Inputs with what the adapter saw, and leaves every judgement of
-// staleness to the core. None of them speaks a device protocol itself: the CiA 402 drives are hal/drive's,
+// staleness to the core. None of them speaks a device protocol itself: the drives' is hal/drive's,
 // SCIP is hal/urg's, the GPIO events hal/gpio's.
 //
 // Counters the health line reports are copied on the loop thread while the device is active, so that
