@@ -12,3 +12,6 @@ if(ROBOGAME_BUILD_TESTS)
   gtest_discover_tests(robot_devices_test PROPERTIES LABELS host ENVIRONMENT "LD_PRELOAD=${ROBOGAME_PTY_PRELOAD}"
                        DISCOVERY_TIMEOUT 60)
 endif()
+add_test(NAME service_speaks_no_drive_protocol
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service_speaks_no_drive_protocol.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(service_speaks_no_drive_protocol PROPERTIES LABELS "unit;host")
