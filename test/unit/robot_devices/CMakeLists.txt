@@ -1,6 +1,3 @@
-# The supervisor's lifecycle with fake devices (no emulator, no pty): a plain unit test.
-robogame_add_test(device_supervisor_test SOURCES device_supervisor_test.cpp
-                  LIBS robogame_service robogame_alloc_counter)
 # Label host (native run only): the laser is a pty opened through libserialport: the pty shim is preloaded as in
 # test/unit/urg (ROBOGAME_PTY_PRELOAD).
 if(ROBOGAME_BUILD_TESTS)
@@ -15,3 +12,6 @@ endif()
 add_test(NAME service_speaks_no_drive_protocol
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service_speaks_no_drive_protocol.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(service_speaks_no_drive_protocol PROPERTIES LABELS "unit;host")
+# The supervisor's lifecycle with fake devices (no emulator, no pty): a plain unit test.
+robogame_add_test(device_supervisor_test SOURCES device_supervisor_test.cpp
+                  LIBS robogame_service robogame_alloc_counter)
