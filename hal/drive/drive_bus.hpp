@@ -24,6 +24,7 @@
 #include "firmware/core/device_status.hpp"
 #include "firmware/core/fixed_vector.hpp"
 #include "firmware/core/time.hpp"
+#include "firmware/motion/wheel_odometry.hpp"
 #include "firmware/protocol/cia402/cia301.hpp"
 #include "firmware/protocol/cia402/cia402.hpp"
 #include "hal/can/can_transport.hpp"
@@ -117,14 +118,10 @@ struct DriveCounters {
   std::uint64_t clamped_setpoints = 0;
 };
 
-// What the odometry needs from the drives.
-struct WheelFeedback {
-  std::array<double, kDrives> motor_rpm{};
-  std::array<std::int32_t, kDrives> position_counts{};
-  core::TimePoint stamp{};       // the oldest of the three latest TPDO1s
-  bool valid = false;            // all three running (the core judges the stamp's age)
-  bool positions_valid = false;  // position_counts came from TPDO2 of all three
-};
+// What the odometry (firmware/motion) needs from the drives: stamp = the oldest of the three latest TPDO1s,
+// valid while all three run, positions from TPDO2 of all three.
+using WheelFeedback = motion::WheelSample;
+static_assert(motion::kWheels == kDrives);
 
 enum class BusPhase : std::uint8_t {
   kBringUp,   // some drive not yet operation enabled; targets are 0
@@ -156,6 +153,16 @@ class DriveBus {
   // sent; never fails (send failures are counted). Drives stopped by a fault are left in their quick stop:
   // call it only while running().
   bool disable_step(core::TimePoint now);
+  // The whole orderly stop (SIGTERM), one call per period instead of read() and write(): takes in the
+  // frames, sends zero setpoints until every wheel turns slower than kStandingRpm or `ramp_limit` has
+  // passed since the first call, then runs disable_step() to its end. Returns true when the stop is
+  // complete: at once when the drives were not running at the first call, and as soon as a fault
+  // quick-stops them meanwhile (they are left in their quick stop). Never fails; disabled() says whether
+  // the disable sequence went out.
+  bool stop_step(core::TimePoint now, core::Duration ramp_limit);
+  // True once disable_step() has sent both of its cycles. Never fails.
+  bool disabled() const { return disable_cycles_ >= 2; }
+  static constexpr double kStandingRpm = 1.0;
 
   // The bus's phase, and whether setpoints go out (all three operation enabled). Never fail.
   BusPhase phase() const { return bus_phase_; }
@@ -229,6 +236,9 @@ class DriveBus {
   bool master_heartbeat_sent_ = false;
   bool started_ = false;
   unsigned disable_cycles_ = 0;  // disable_step() calls so far: 0, 1 (disable operation sent), 2 (done)
+  enum class StopPhase : std::uint8_t { kIdle, kRamp, kDisable, kDone };
+  StopPhase stop_phase_ = StopPhase::kIdle;  // stop_step()'s progress
+  core::TimePoint stop_started_{};
   DriveCounters counters_;
   char error_[200] = "";
 };

@@ -15,3 +15,9 @@ if(ROBOGAME_BUILD_TESTS)
   gtest_discover_tests(robot_devices_test PROPERTIES LABELS unit ENVIRONMENT "${robot_devices_preload}"
                        DISCOVERY_TIMEOUT 60)
 endif()
+add_test(NAME service_speaks_no_drive_protocol
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service_speaks_no_drive_protocol.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(service_speaks_no_drive_protocol PROPERTIES LABELS "unit;host")
+# The supervisor's lifecycle with fake devices (no emulator, no pty): a plain unit test.
+robogame_add_test(device_supervisor_test SOURCES device_supervisor_test.cpp
+                  LIBS robogame_service robogame_alloc_counter)
