@@ -22,7 +22,8 @@ long frame_of(const std::vector<double>& scan_times, double t) {
 }  // namespace
 
 ClearMotResult score_clear_mot(const std::vector<double>& scan_times, const std::vector<PositionRow>& tracks,
-                               const std::vector<PositionRow>& labels, double gate, double settle_s) {
+                               const std::vector<PositionRow>& labels, double gate, double settle_s,
+                               int min_returns) {
   ClearMotResult result;
   std::map<long, std::vector<const PositionRow*>> labels_of;
   std::map<long, std::vector<const PositionRow*>> tracks_of;
@@ -103,7 +104,9 @@ ClearMotResult score_clear_mot(const std::vector<double>& scan_times, const std:
     for (std::size_t i = 0; i < frame_labels.size(); ++i) {
       const PositionRow& l = *frame_labels[i];
       const bool settled = l.t - first_seen[l.id] >= settle_s - 1e-9;
+      const bool seen = settled && (l.returns < 0 || l.returns >= min_returns);
       result.settled_labels += settled ? 1 : 0;
+      result.seen_settled_labels += seen ? 1 : 0;
       if (match_of_label[i] < 0) {
         ++result.misses;
         continue;
@@ -111,6 +114,7 @@ ClearMotResult score_clear_mot(const std::vector<double>& scan_times, const std:
       const PositionRow& t = *frame_tracks[static_cast<std::size_t>(match_of_label[i])];
       ++result.matches;
       result.settled_matches += settled ? 1 : 0;
+      result.seen_settled_matches += seen ? 1 : 0;
       distance_sum += std::hypot(t.x - l.x, t.y - l.y);
       const auto prev = last_track_of_label.find(l.id);
       if (prev != last_track_of_label.end() && prev->second != t.id) {

@@ -22,6 +22,11 @@ struct ClearMotResult {
   // it has had settle_s to find a person.
   std::size_t settled_labels = 0;
   std::size_t settled_matches = 0;
+  // The same for the settled labels the scan shows: those with at least min_returns returns on the
+  // person's legs (PositionRow::returns; a label without the count is taken as shown). A person hidden
+  // behind someone or something is no fair target for a tracker of that scan.
+  std::size_t seen_settled_labels = 0;
+  std::size_t seen_settled_matches = 0;
 };
 
 // Scores `tracks` (rows t,track_id,x,y) against `labels` (t,id,x,y) with a match gate of `gate` metres.
@@ -29,8 +34,10 @@ struct ClearMotResult {
 // whose t is not after the label's t, and a track row to the scan whose t equals its own. Per frame, matches
 // kept from the previous frame (same label id and track id, still within the gate) are kept; the rest is
 // assigned by minimum total distance. Labels less than settle_s after the first label of their id are left
-// out of settled_labels and settled_matches only. Returns the totals.
+// out of settled_labels and settled_matches only; labels with fewer than min_returns returns also out of
+// seen_settled_labels and seen_settled_matches. Returns the totals.
 ClearMotResult score_clear_mot(const std::vector<double>& scan_times, const std::vector<PositionRow>& tracks,
-                               const std::vector<PositionRow>& labels, double gate, double settle_s = 0.0);
+                               const std::vector<PositionRow>& labels, double gate, double settle_s = 0.0,
+                               int min_returns = 1);
 
 }  // namespace robogame::recordings

@@ -67,7 +67,7 @@ bool is_comment_or_blank(const std::string& line) {
 
 // Limits of what a recording may say: longer ranges than any laser here measures (the float in LaserScan
 // would turn 1e100 into inf), times beyond the nanosecond clock's +-292 years, wheel counters beyond 2^50.
-constexpr double kMaxRecordedTime = 9.0e9;    // seconds
+constexpr double kMaxRecordedTime = 9.0e9;  // seconds
 constexpr double kMaxWheelTicks = 1.0e15;
 
 std::string line_error(int line, const std::string& what) {
@@ -305,7 +305,11 @@ std::optional<core::Pose2> OdometryTable::at(double t) const {
                      core::wrap_angle(a.heading + w * core::angle_difference(b.heading, a.heading))};
 }
 
-bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {
+namespace {
+
+// load_positions and load_labels: with_returns reads the labels' optional fifth column.
+bool load_position_rows(const std::string& path, std::vector<PositionRow>& rows, std::string& error,
+                        bool with_returns) {
   rows.clear();
   std::map<std::pair<double, long>, int> first_line;  // (t, id) -> the line it was first seen on
   return read_csv_rows(path, error, [&](int n, const std::vector<std::string>& fields, std::string& err) {
@@ -320,6 +324,16 @@ bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std
       return false;
     }
     r.id = std::lround(id);
+    if (with_returns && fields.size() >= 5) {
+      double returns = 0.0;
+      if (!to_double(fields[4], returns) || !(returns >= 0.0 && returns <= 1e6) ||
+          returns != std::floor(returns)) {
+        err = path + ": " +
+              line_error(n, "returns (fifth column) '" + fields[4] + "' is not a whole number >= 0");
+        return false;
+      }
+      r.returns = static_cast<int>(returns);
+    }
     // One position per id and scan: a second one would be scored as a second person or a second track.
     const auto [at, fresh] = first_line.emplace(std::make_pair(r.t, r.id), n);
     if (!fresh) {
@@ -331,6 +345,16 @@ bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std
     rows.push_back(r);
     return true;
   });
+}
+
+}  // namespace
+
+bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {
+  return load_position_rows(path, rows, error, false);
+}
+
+bool load_labels(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {
+  return load_position_rows(path, rows, error, true);
 }
 
 bool load_leg_labels(const std::string& path, std::vector<PositionRow>& rows, std::string& error) {

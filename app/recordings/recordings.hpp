@@ -87,10 +87,16 @@ struct PositionRow {
   long id = 0;
   double x = 0.0;
   double y = 0.0;
+  // Labels only (load_labels): the scan's returns on the person's legs from a fifth column (robogame-sim
+  // record writes it), -1 when the file has none.
+  int returns = -1;
 };
 
 // Reads the first four columns of every non-comment line. Returns false with `error` on a bad line.
 bool load_positions(const std::string& path, std::vector<PositionRow>& rows, std::string& error);
+// The same for a labels file, also reading a fifth column `returns` where a line has one (a whole number
+// >= 0). Returns false with `error` on a bad line.
+bool load_labels(const std::string& path, std::vector<PositionRow>& rows, std::string& error);
 
 // Reads a leg labels file (t,x,y per line: a leg's centre in the laser frame, t = the scan it labels) into
 // rows with id 0. Returns false with `error` on a bad line.

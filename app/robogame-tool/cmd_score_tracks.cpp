@@ -20,7 +20,9 @@ constexpr const char* kDescription =
     "read from --scans. Without --scans they are the tracks' times, and a label more than 0.1 s after\n"
     "the latest of them is taken to belong to a scan without tracks. Files whose names end in .gz are\n"
     "read gzip-compressed. --from-first-seen S adds to the line the labels and matches counting only\n"
-    "labels at least S seconds after their id's first label (the scores themselves count every label).\n"
+    "labels at least S seconds after their id's first label (the scores themselves count every label),\n"
+    "and the same for the labels the scan shows: a fifth column of the truth file (robogame-sim record\n"
+    "writes the returns on the person's legs there) below --min-returns N (1) leaves a label out of it.\n"
     "A truth file without labels, a --scans file without scans and an id twice in one scan (tracks or\n"
     "labels) are errors (exit 1): there is nothing to score, or the score would not mean what it says.";
 
@@ -30,6 +32,7 @@ struct ScoreOptions {
   std::string scans_path;
   double gate = 0.75;
   double from_first_seen = -1.0;  // not asked for
+  int min_returns = 1;
 };
 
 int run_score(const ScoreOptions& o) {
@@ -42,7 +45,7 @@ int run_score(const ScoreOptions& o) {
   std::vector<recordings::PositionRow> tracks;
   std::vector<recordings::PositionRow> labels;
   if (!recordings::load_positions(tracks_path, tracks, error) ||
-      !recordings::load_positions(truth_path, labels, error)) {
+      !recordings::load_labels(truth_path, labels, error)) {
     std::fprintf(stderr, "score-tracks: %s\n", error.c_str());
     return 1;
   }
@@ -90,15 +93,17 @@ int run_score(const ScoreOptions& o) {
     std::fprintf(stderr, "score-tracks: %s: no scan could be read: nothing to score\n", scans_path.c_str());
     return 1;
   }
-  const recordings::ClearMotResult r =
-      recordings::score_clear_mot(scan_times, tracks, labels, gate, std::max(from_first_seen, 0.0));
+  const recordings::ClearMotResult r = recordings::score_clear_mot(
+      scan_times, tracks, labels, gate, std::max(from_first_seen, 0.0), o.min_returns);
   std::printf(
       "frames %zu labels %zu matches %zu misses %zu false_positives %zu id_switches %zu motp %.4f m "
       "mota %.4f",
       r.frames, r.labels, r.matches, r.misses, r.false_positives, r.id_switches, r.motp, r.mota);
   if (from_first_seen >= 0.0) {
-    std::printf(" from_first_seen %.1f s: labels %zu matches %zu", from_first_seen, r.settled_labels,
-                r.settled_matches);
+    std::printf(
+        " from_first_seen %.1f s: labels %zu matches %zu seen (returns >= %d): labels %zu matches %zu",
+        from_first_seen, r.settled_labels, r.settled_matches, o.min_returns, r.seen_settled_labels,
+        r.seen_settled_matches);
   }
   std::printf("\n");
   return 0;
@@ -120,6 +125,11 @@ CommandRun setup_score(CLI::App& command) {
                   "also count labels at least S seconds after their id's first label")
       ->option_text("S")
       ->check(cli::number_in(0.0, 1e9, "a number of seconds"));
+  command
+      .add_option("--min-returns", o->min_returns,
+                  "a label with fewer returns on the legs (fifth truth column) is not in the seen share")
+      ->option_text("N")
+      ->check(cli::number_in(0.0, 1e6, "a number of returns"));
   return [o] { return run_score(*o); };
 }
 

@@ -42,6 +42,29 @@ struct OutFile {
   }
 };
 
+// How many of the scan's returns lie on one of `legs` (world frame): beams that the scan kept (no dropout,
+// in range) whose exact hit (`exact`, the noise-free cast of the same scan) is on a leg's circle.
+int returns_on_legs(const core::LaserScan& scan, std::span<const double> exact, const core::Pose2& laser_pose,
+                    const std::array<Circle, 2>& legs) {
+  constexpr double kOnCircle = 1e-6;  // m: an exact hit lies on the circle up to rounding
+  int returns = 0;
+  for (std::size_t i = 0; i < scan.count; ++i) {
+    if (!scan.valid(i) || !std::isfinite(exact[i])) {
+      continue;
+    }
+    const double bearing =
+        laser_pose.heading + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    const core::Vec2 hit = laser_pose.position + core::Vec2{std::cos(bearing), std::sin(bearing)} * exact[i];
+    for (const Circle& leg : legs) {
+      if (std::abs((hit - leg.centre).norm() - leg.radius) < kOnCircle) {
+        ++returns;
+        break;
+      }
+    }
+  }
+  return returns;
+}
+
 }  // namespace
 
 RecordingSummary run_recording(const RecordingSpec& spec,
@@ -61,6 +84,7 @@ RecordingSummary record_world(ScenarioWorld& world, std::uint64_t laser_seed, do
   std::vector<Circle> circles;
   std::vector<BodyTruth> bodies;
   std::vector<LabelRow> labels;
+  std::vector<double> exact(params.steps);
   std::set<int> ids;
   RecordingSummary summary;
   for (std::size_t k = 0; k < scans; ++k) {
@@ -73,10 +97,11 @@ RecordingSummary record_world(ScenarioWorld& world, std::uint64_t laser_seed, do
     bodies.clear();
     world.append_bodies(bodies);
     labels.clear();
+    laser.cast(laser_pose, world.scene().segments, circles, exact);
     for (const BodyTruth& b : bodies) {
       const core::Vec2 local = laser_pose.inverse_transform(b.position);
       if (in_view(params, local)) {
-        labels.push_back({b.id, local});
+        labels.push_back({b.id, local, returns_on_legs(*scan, exact, laser_pose, b.legs)});
         ids.insert(b.id);
       }
     }
@@ -113,7 +138,8 @@ bool write_recording(const RecordingSpec& spec, const std::string& dir, Recordin
                "# t,t_header,frame,angle_min,angle_increment,range_min,range_max,n,ranges... "
                "(robogame-sim record --scenario %s --seed %llu)\n",
                std::string(scenario_name(spec.scenario)).c_str(), static_cast<unsigned long long>(spec.seed));
-  std::fprintf(gt.f, "# t,id,x,y (body centre, laser frame)\n");
+  std::fprintf(gt.f,
+               "# t,id,x,y,returns (body centre, laser frame; the scan's returns on the person's legs)\n");
   if (odometry) {
     std::fprintf(odometry->f, "# t,x,y,heading (the laser's pose in the frame of its first pose)\n");
   }
@@ -133,7 +159,7 @@ bool write_recording(const RecordingSpec& spec, const std::string& dir, Recordin
     }
     std::fputc('\n', scans.f);
     for (const LabelRow& l : frame.labels) {
-      std::fprintf(gt.f, "%s,%d,%.4f,%.4f\n", t_text, l.id, l.position.x, l.position.y);
+      std::fprintf(gt.f, "%s,%d,%.4f,%.4f,%d\n", t_text, l.id, l.position.x, l.position.y, l.returns);
     }
     if (odometry) {
       std::fprintf(odometry->f, "%s,%.5f,%.5f,%.6f\n", t_text, frame.odometry.position.x,

@@ -2,8 +2,10 @@
 // `robogame-sim record`: a scenario (scenario.hpp) seen by the simulated URG-04LX, written as a labelled
 // recording in the layouts robogame-tool reads (test/data/laser/README.md):
 //  - scans.csv: the laser CSV layout, one scan per 0.1 s, t from 0 (no return = inf);
-//  - gt.csv: t,id,x,y, every person's body centre in the laser frame whose centre lies within the laser's
-//    angles and range (occluded or not), t = the scan's t;
+//  - gt.csv: t,id,x,y,returns, every person's body centre in the laser frame whose centre lies within the
+//    laser's angles and range (occluded or not), t = the scan's t; returns = how many of the scan's returns
+//    lie on that person's legs (0: hidden behind someone or something, a label nobody could place from the
+//    scan; `score-tracks --min-returns` leaves such labels out of its visible share);
 //  - odometry.csv (the scenarios whose row says odometry: the driving and the roaming robot, not the
 //    following one): t,x,y,heading, the laser's pose in the frame of its pose at t = 0 (exact: the
 //    simulated robot does not slip), which `robogame-tool track --odometry` reads with the laser at the
@@ -26,10 +28,11 @@ struct RecordingSpec {
   double duration_s = 60.0;
 };
 
-// One person's label: body centre in the laser frame.
+// One person's label: body centre in the laser frame, and the scan's returns on their legs.
 struct LabelRow {
   int id = 0;
   core::Vec2 position;
+  int returns = 0;
 };
 
 struct RecordedFrame {

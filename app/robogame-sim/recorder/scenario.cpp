@@ -664,7 +664,7 @@ void ScenarioWorld::append_bodies(std::vector<BodyTruth>& bodies) const {
       continue;
     }
     for (std::size_t i = 0; i < offsets(w).size(); ++i) {
-      bodies.push_back({w.ids[i], w.bodies[i].position()});
+      bodies.push_back({w.ids[i], w.bodies[i].position(), w.bodies[i].legs()});
     }
   }
 }

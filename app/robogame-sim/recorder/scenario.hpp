@@ -121,10 +121,11 @@ inline std::string_view scenario_name(ScenarioKind kind) {
 // The scenarios' names separated by ", " (for usage lines). Returns them.
 std::string scenario_names();
 
-// A person's body centre (world frame) with the id its labels carry.
+// A person's body centre and leg circles (world frame) with the id its labels carry.
 struct BodyTruth {
   int id = 0;
   core::Vec2 position;
+  std::array<Circle, 2> legs;
 };
 
 class ScenarioWorld {
