@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <memory>
 #include <string>
@@ -234,6 +235,56 @@ TEST(ClearMot, SettledCountsLeaveOutEachPersonsFirstSeconds) {
   EXPECT_EQ(settled.false_positives, all.false_positives);
   EXPECT_EQ(settled.settled_labels, 4U + 2U);  // person 1 from 1.0 s, person 2 from 2.0 s
   EXPECT_EQ(settled.settled_matches, 6U);      // not person 1's match at 0.5 s
+}
+
+// Labels the scan does not show (fewer than min_returns returns on the person's legs) are left out of the
+// seen share only; labels without a count are taken as shown.
+TEST(ClearMot, TheSeenShareLeavesOutLabelsWithoutReturns) {
+  const std::vector<double> scan_times{0.0, 0.1, 0.2, 0.3};
+  std::vector<PositionRow> labels;
+  std::vector<PositionRow> tracks;
+  for (const double t : scan_times) {
+    const bool hidden = t > 0.15;  // person 1 walks behind something at 0.2 s and is not tracked there
+    labels.push_back({t, 1, 1.0, 0.0, hidden ? 0 : 12});
+    labels.push_back({t, 2, 3.0, 0.0, t < 0.05 ? 2 : -1});
+    if (!hidden) {
+      tracks.push_back({t, 7, 1.0, 0.05});
+    }
+    tracks.push_back({t, 8, 3.0, 0.05});
+  }
+  const ClearMotResult r = score_clear_mot(scan_times, tracks, labels, 0.75, 0.0, 3);
+  EXPECT_EQ(r.labels, 8U);
+  EXPECT_EQ(r.matches, 6U);
+  EXPECT_EQ(r.misses, 2U);  // the scores count every label
+  EXPECT_EQ(r.settled_labels, 8U);
+  EXPECT_EQ(r.settled_matches, 6U);
+  EXPECT_EQ(r.seen_settled_labels, 5U);  // not person 1 hidden (0 returns) nor person 2 with 2 returns
+  EXPECT_EQ(r.seen_settled_matches, 5U);
+  const ClearMotResult any = score_clear_mot(scan_times, tracks, labels, 0.75, 0.0, 1);
+  EXPECT_EQ(any.seen_settled_labels, 6U);
+}
+
+TEST(Recordings, LabelsReadTheirReturnsFromAFifthColumn) {
+  const std::string path = testing::TempDir() + "labels_with_returns.csv";
+  {
+    std::ofstream out(path);
+    out << "# t,id,x,y,returns\n0.0,1,1.0,2.0,7\n0.0,2,3.0,4.0\n0.1,1,1.0,2.0,1.5\n";
+  }
+  std::vector<PositionRow> rows;
+  std::string error;
+  EXPECT_FALSE(load_labels(path, rows, error));
+  EXPECT_NE(error.find("line 4:"), std::string::npos) << error;
+  EXPECT_NE(error.find("'1.5' is not a whole number >= 0"), std::string::npos) << error;
+  {
+    std::ofstream out(path);
+    out << "0.0,1,1.0,2.0,7\n0.0,2,3.0,4.0\n";
+  }
+  ASSERT_TRUE(load_labels(path, rows, error)) << error;
+  ASSERT_EQ(rows.size(), 2U);
+  EXPECT_EQ(rows[0].returns, 7);
+  EXPECT_EQ(rows[1].returns, -1);
+  ASSERT_TRUE(load_positions(path, rows, error)) << error;
+  EXPECT_EQ(rows[0].returns, -1);  // a tracks file's fifth column is a velocity, not a count
 }
 
 TEST(Recordings, ReportsABadLineAndReadsOn) {

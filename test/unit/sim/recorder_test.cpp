@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -288,6 +289,48 @@ TEST(SimRecorder, StandingPeopleStandOnTheirLegs) {
     stepped = stepped || range.second > range.first + 0.01;
   }
   EXPECT_TRUE(stepped);
+}
+
+// Each label carries the scan's returns on that person's legs: a person in full view shows many, a person
+// standing right behind someone else's leg none (labelled all the same: in view by angle and range), and
+// gt.csv's fifth column holds the count as load_labels reads it.
+TEST(SimRecorder, LabelsCountTheReturnsOnThePersonsLegs) {
+  ScenarioWorld world(ScenarioKind::kEmpty, 3);
+  const core::Pose2 laser = world.robot().compose(LaserParams{}.mount);
+  const core::Vec2 ahead = core::unit_vector(laser.heading);
+  const int near_id = world.add_standing_person(laser.position + ahead * 0.7, laser.heading + core::kPi);
+  std::vector<BodyTruth> bodies;
+  world.append_bodies(bodies);
+  ASSERT_EQ(bodies.size(), 1U);
+  // Behind the near person's first leg, facing along the beam so that both legs stay in its shadow.
+  const core::Vec2 to_leg = (bodies[0].legs[0].centre - laser.position) *
+                            (1.0 / core::distance(bodies[0].legs[0].centre, laser.position));
+  const int hidden_id =
+      world.add_standing_person(laser.position + to_leg * 3.0, std::atan2(to_leg.y, to_leg.x));
+  const core::Vec2 aside = core::unit_vector(laser.heading - 1.0);
+  const int seen_id = world.add_standing_person(laser.position + aside * 3.0, laser.heading + core::kPi);
+  std::map<int, std::pair<int, int>> returns;  // id -> least and most returns over the scans
+  record_world(world, 5, 2.0, [&](const RecordedFrame& frame) {
+    for (const LabelRow& l : frame.labels) {
+      auto [range, fresh] = returns.try_emplace(l.id, l.returns, l.returns);
+      range->second.first = std::min(range->second.first, l.returns);
+      range->second.second = std::max(range->second.second, l.returns);
+    }
+  });
+  ASSERT_EQ(returns.size(), 3U);
+  EXPECT_GE(returns[near_id].first, 20);  // two legs at 0.7 m, 0.35 deg apart: dozens of beams
+  EXPECT_EQ(returns[hidden_id].second, 0);
+  EXPECT_GE(returns[seen_id].first, 6);
+  EXPECT_LT(returns[seen_id].second, returns[near_id].first);
+
+  const std::filesystem::path dir =
+      record("returns", {.scenario = ScenarioKind::kStanding, .seed = 2, .duration_s = 3.0});
+  std::vector<recordings::PositionRow> labels;
+  std::string error;
+  ASSERT_TRUE(recordings::load_labels((dir / "gt.csv").string(), labels, error)) << error;
+  ASSERT_FALSE(labels.empty());
+  EXPECT_TRUE(std::all_of(labels.begin(), labels.end(), [](const auto& l) { return l.returns >= 0; }));
+  EXPECT_TRUE(std::any_of(labels.begin(), labels.end(), [](const auto& l) { return l.returns > 0; }));
 }
 
 // Runs the tracker as `robogame-tool track` does and scores it as `score-tracks` does. Returns the scores
