@@ -46,6 +46,7 @@ usage_error "--colour" track --scans x --out y --colour red
 usage_error "score-tracks: --gate: 'inf' is not" score-tracks --tracks a --truth b --gate inf
 usage_error "score-tracks: --gate: '-1'" score-tracks --tracks a --truth b --gate -1
 usage_error "--from-first-seen: 'nan'" score-tracks --tracks a --truth b --from-first-seen nan
+usage_error "--min-returns: '-1' is not a number of returns" score-tracks --tracks a --truth b --min-returns -1
 usage_error "face: A subcommand is required" face
 usage_error "'frown' is not a command" face frown
 usage_error "NAME is required" face show
