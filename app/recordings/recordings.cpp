@@ -67,7 +67,7 @@ bool is_comment_or_blank(const std::string& line) {
 
 // Limits of what a recording may say: longer ranges than any laser here measures (the float in LaserScan
 // would turn 1e100 into inf), times beyond the nanosecond clock's +-292 years, wheel counters beyond 2^50.
-constexpr double kMaxRecordedTime = 9.0e9;  // seconds
+constexpr double kMaxRecordedTime = 9.0e9;    // seconds
 constexpr double kMaxWheelTicks = 1.0e15;
 
 std::string line_error(int line, const std::string& what) {
