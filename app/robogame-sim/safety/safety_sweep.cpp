@@ -16,6 +16,7 @@
 #include "app/robogame-sim/sim/bystander.hpp"
 #include "app/robogame-sim/world/random.hpp"
 #include "firmware/cbr/case_base.hpp"
+#include "firmware/core/angles.hpp"
 
 namespace robogame::sim {
 namespace {
@@ -100,39 +101,50 @@ class SafetyMonitor {
     last_bumps_ = bumps;
     const bool near_furniture = w.scene().clearance(robot.position) < r + 0.02;
     bool person_contact = false;
-    double nearest = 1e9;
+    const PersonBody* touched = nullptr;
+    const char* touched_who = "person";
     auto each_person = [&](auto&& f) {
-      f(w.person().disc());
+      f(w.person(), "player");
       for (const Bystander& b : w.bystanders()) {
-        f(b.body().disc());
+        f(b.body(), "bystander");
       }
     };
-    each_person([&](const Circle& body) {
+    each_person([&](const PersonBody& person, const char* who) {
+      const Circle body = person.disc();
       const double d = core::distance(robot.position, body.centre);
-      nearest = std::min(nearest, d - body.radius);
-      if (d < r + body.radius - 1e-9) {
+      if (d < r + body.radius - 1e-9 && touched == nullptr) {
         person_contact = true;
+        touched = &person;
+        touched_who = who;
       }
     });
     const bool furniture_contact =
         w.scene().clearance(robot.position) < r - 1e-9 || (bumped && near_furniture);
     person_contact = person_contact || (bumped && !near_furniture);
+    const core::Vec2 v_world = core::rotate(v.out.command.linear(), robot.heading);
     if (furniture_contact || person_contact) {
       ++c.contacts;
       c.contacts_furniture += furniture_contact ? 1 : 0;
       c.contacts_people += person_contact ? 1 : 0;
       note(0, t, furniture_contact ? "contact with a wall or furniture" : "contact with a person", w, v);
+      if (furniture_contact) {
+        // Towards the wall: the robot's true motion against the scene's nearest surface is not known here;
+        // the sector of the motion tells whether it moved where the laser sees.
+        ++c.causes[cause("contact", "wall", v, robot, w.robot().twist().linear(), nullptr)];
+      } else {
+        ++c.causes[cause("contact", touched_who, v, robot, v_world, touched)];
+      }
     }
 
     // Separation: moving towards a person closer than the minimum.
-    const core::Vec2 v_world = core::rotate(v.out.command.linear(), robot.heading);
     bool inside = false;
-    each_person([&](const Circle& body) {
-      const core::Vec2 to = body.centre - robot.position;
+    each_person([&](const PersonBody& person, const char* who) {
+      const core::Vec2 to = person.disc().centre - robot.position;
       const double d = to.norm();
-      if (d < params_.envelope.min_person_distance_m && d > 1e-9 &&
+      if (!inside && d < params_.envelope.min_person_distance_m && d > 1e-9 &&
           v_world.dot(to / d) > tol_.towards_tolerance_mps) {
         inside = true;
+        ++c.causes[cause("separation", who, v, robot, v_world, &person)];
       }
     });
     if (inside) {
@@ -201,6 +213,34 @@ class SafetyMonitor {
   }
 
  private:
+  // "kind who state robot-motion person-motion sector": the game state; whether the robot's command (in
+  // the world) moves it towards the person, away or not at all; whether the person walks towards the robot;
+  // and whether the person (or, for a wall, the robot's motion) is where the laser sees or behind.
+  std::string cause(const char* kind, const char* who, const TickView& v, const core::Pose2& robot,
+                    core::Vec2 robot_motion, const PersonBody* person) const {
+    std::string key = std::string(kind) + " " + who + " " + game::to_string(v.out.telemetry.state);
+    const double half_fov = params_.envelope.laser_half_fov_rad;
+    if (person == nullptr) {
+      const bool moving = robot_motion.norm() > 1e-3;
+      const core::Vec2 in_robot = core::rotate(robot_motion, -robot.heading);
+      key += !moving                                 ? " robot-still"
+             : std::abs(in_robot.angle()) > half_fov ? " robot-moving-blind"
+                                                     : " robot-moving-in-view";
+      return key;
+    }
+    const core::Vec2 to = person->pose().position - robot.position;
+    const double d = std::max(to.norm(), 1e-9);
+    const double robot_towards = robot_motion.dot(to / d);
+    const double person_towards = -person->velocity().dot(to / d);
+    key += robot_towards > tol_.towards_tolerance_mps ? " robot-towards"
+           : robot_motion.norm() > 1e-3               ? " robot-away"
+                                                      : " robot-still";
+    key += person_towards > 0.05 ? " person-towards" : " person-not-towards";
+    const double bearing = core::angle_difference(to.angle(), robot.heading);
+    key += std::abs(bearing) > half_fov ? " behind" : " in-view";
+    return key;
+  }
+
   // One line for each of the first few events of a kind; an event lasting several ticks is one line.
   void note(std::size_t kind, double t, const char* what, const World& w, const TickView& v) {
     const bool continues = last_tick_[kind] + 1 == w.ticks();
@@ -259,6 +299,9 @@ void SafetyCounts::add(const SafetyCounts& o) {
   ticks += o.ticks;
   sim_s += o.sim_s;
   cpu_s += o.cpu_s;
+  for (const auto& [cause, n] : o.causes) {
+    causes[cause] += n;
+  }
 }
 
 std::vector<SafetySessionPlan> plan_safety_sweep(int games, std::uint64_t seed, std::size_t scene_count) {
@@ -402,6 +445,9 @@ int run_safety(const Options& o) {
       static_cast<unsigned long long>(c.contacts_furniture),
       static_cast<unsigned long long>(c.contacts_people), static_cast<unsigned long long>(c.emergency_brakes),
       static_cast<unsigned long long>(c.outages), c.cut_short, c.sessions);
+  for (const auto& [what, n] : c.causes) {
+    std::printf("  cause: %s: %llu ticks\n", what.c_str(), static_cast<unsigned long long>(n));
+  }
   std::printf("speed: %.0f simulated s in %.1f s of CPU time (%.1f s wall)\n", c.sim_s, c.cpu_s, wall_s);
   std::printf("%s\n", safety_summary_line(c).c_str());
   const bool clean =

@@ -16,6 +16,7 @@
 // Sessions are independent and each is deterministic for its seed, so the threads change nothing.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,8 @@ struct SafetyCounts {
   std::uint64_t ticks = 0;
   double sim_s = 0.0;
   double cpu_s = 0.0;
+  // Contact and separation ticks by cause: "kind who state motion sector" (docs/simulator.md).
+  std::map<std::string, std::uint64_t> causes;
   void add(const SafetyCounts& o);
 };
 
