@@ -440,12 +440,14 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
   switch (state_) {
     case State::kRoam:
       return roam(in, now);
+    // Every state that moves by the person keeps its motion where the laser sees: the approach's detour
+    // and the field's retreat go backwards as often as Avoid does.
     case State::kApproach:
-      return approach(in);
+      return keep_motion_in_view(approach(in));
     case State::kAvoid:
       return keep_motion_in_view(avoid(in));
     case State::kEvaluate:
-      return evaluate(in, events);
+      return keep_motion_in_view(evaluate(in, events));
   }
   return {};
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -495,6 +496,32 @@ TEST_F(GameTest, TurnsToSeeWhereItBacksAwayInsteadOfFacingThePerson) {
   ball = false;
   const core::Twist2 f = run(8);
   EXPECT_GT(f.omega, 0.0);  // facing the person, who is slightly to the left
+}
+
+TEST_F(GameTest, TurnsToSeeWhereItBacksAwayWhileApproaching) {
+  // The person close ahead, turned to the robot's left: the waiting point 0.7 m in front of them lies
+  // behind the robot on its right. Facing the person would turn left, into the blind back-up.
+  person = core::Pose2{0.3, 0.05, core::kPi + 0.4};
+  reach_approach();
+  const core::Twist2 v = run(1);
+  ASSERT_EQ(game->state(), State::kApproach);
+  ASSERT_LT(v.vx, 0.0);
+  ASSERT_GT(std::abs(std::atan2(v.vy, v.vx)), params.motion_view_rad);
+  EXPECT_LT(v.omega, -0.2);  // towards the motion (back and to the right), not towards the person (left)
+}
+
+TEST_F(GameTest, TurnsToSeeWhereTheFieldMovesItInEvaluate) {
+  // A learnt PSI of 1 puts the field's minimum 2 m out: the robot backs away from the person 1.2 m ahead,
+  // slightly to the left. It turns towards its motion, not to the person.
+  person = {1.2, 0.05, core::kPi};
+  ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.05F, .heading = 3.14F, .psi = 1.0F}),
+            cbr::LoadStatus::kOk);
+  reach_evaluate();
+  const core::Twist2 v = run(1);
+  ASSERT_LT(v.vx, -0.05);
+  ASSERT_GT(std::abs(std::atan2(v.vy, v.vx)), params.motion_view_rad);
+  EXPECT_GT(std::abs(v.omega), 0.2);
+  EXPECT_EQ(v.omega > 0.0, v.vy > 0.0);  // the turn's side is the motion's side
 }
 
 TEST_F(GameTest, RestsAfterAGameBeforeApproachingAgain) {
