@@ -127,7 +127,11 @@ bool collect_obstacles(const EnvelopeParams& params, const core::LaserScan& scan
   if (trig.count() != n) {
     return false;
   }
-  const double excl2 = params.person_exclusion_radius_m * params.person_exclusion_radius_m;
+  // Never wider than the room the minimum distance leaves beside the robot: a point dropped as the person
+  // could otherwise be a chair leg the robot drives into while it stands at the minimum distance.
+  const double excl = std::max(
+      0.0, std::min(params.person_exclusion_radius_m, params.min_person_distance_m - params.robot_radius_m));
+  const double excl2 = excl * excl;
   // The mount's rotation once per scan; each beam is then its range times the table's direction.
   const double mc = std::cos(laser_mount.heading);
   const double ms = std::sin(laser_mount.heading);

@@ -16,18 +16,19 @@
 namespace robogame::motion {
 
 struct EnvelopeParams {
-  double robot_radius_m = 0.23;             // Robotino 3 is 0.45 m across
-  double min_person_distance_m = 0.45;      // robot centre to person centre: never closer on our own motion
-  double slow_radius_m = 1.2;               // inside it the speed cap falls towards near_person_speed
-  double near_person_speed = 0.3;           // m/s cap at min_person_distance
-  double approach_rate = 2.0;               // 1/s: speed towards the person <= rate * (distance - minimum)
-  double obstacle_stop_distance_m = 0.15;   // from the robot's surface: no motion towards anything closer
-  double obstacle_brake_decel = 0.8;        // m/s^2: speed towards an obstacle <= sqrt(2 a (free - stop))
-  double corridor_margin_m = 0.05;          // added to the robot radius for the swept corridor
-  double person_exclusion_radius_m = 0.35;  // laser points this close to the person are the person
-  double laser_half_fov_rad = 2.0;          // motion beyond this angle from ahead is blind (URG: 2.09)
-  double unseen_speed = 0.3;                // m/s cap for motion in blind directions
-  BlindMemoryParams memory;                 // obstacles kept after they leave the laser's view
+  double robot_radius_m = 0.23;            // Robotino 3 is 0.45 m across
+  double min_person_distance_m = 0.45;     // robot centre to person centre: never closer on our own motion
+  double slow_radius_m = 1.2;              // inside it the speed cap falls towards near_person_speed
+  double near_person_speed = 0.3;          // m/s cap at min_person_distance
+  double approach_rate = 2.0;              // 1/s: speed towards the person <= rate * (distance - minimum)
+  double obstacle_stop_distance_m = 0.15;  // from the robot's surface: no motion towards anything closer
+  double obstacle_brake_decel = 0.8;       // m/s^2: speed towards an obstacle <= sqrt(2 a (free - stop))
+  double corridor_margin_m = 0.05;         // added to the robot radius for the swept corridor
+  // Laser points this close to the person are the person (at most min_person_distance_m - robot_radius_m).
+  double person_exclusion_radius_m = 0.35;
+  double laser_half_fov_rad = 2.0;  // motion beyond this angle from ahead is blind (URG: 2.09)
+  double unseen_speed = 0.3;        // m/s cap for motion in blind directions
+  BlindMemoryParams memory;         // obstacles kept after they leave the laser's view
 };
 
 // Envelope flags (bit set) telling why a command was reduced.
@@ -68,9 +69,10 @@ EnvelopeResult apply_envelope(const EnvelopeParams& params, const EnvelopeContex
                               const core::Twist2& twist);
 
 // Converts a scan into obstacle points in the robot frame (laser_mount: the laser's pose on the robot),
-// dropping invalid beams and points within the exclusion radius of the person. `trig` must be prepared
-// for the scan's geometry (one table serves every scan of a sensor, so no trigonometry per beam). Returns
-// false when out was too small (out then holds the first out.capacity() points, the rest are lost) or
+// dropping invalid beams and points within the exclusion radius of the person (never more than
+// min_person_distance_m - robot_radius_m, so that no dropped point can be under the robot). `trig` must be
+// prepared for the scan's geometry (one table serves every scan of a sensor, so no trigonometry per beam).
+// Returns false when out was too small (out then holds the first out.capacity() points, the rest are lost) or
 // when trig was not prepared for this many beams (out is then empty).
 bool collect_obstacles(const EnvelopeParams& params, const core::LaserScan& scan,
                        const core::BeamTrigTable& trig, const core::Pose2& laser_mount,

@@ -137,6 +137,27 @@ TEST(Envelope, CollectObstaclesDropsThePersonAndInvalidBeams) {
   EXPECT_EQ(tiny.size(), 1U);
 }
 
+TEST(Envelope, CollectObstaclesKeepsAPointBesideThePersonThatTheRobotCouldTouch) {
+  // The person 0.6 m ahead; a chair leg 0.25 m from their centre, on the robot's side, within the
+  // configured exclusion radius (0.35 m). Standing at the minimum distance (0.45 m) from the person, the
+  // robot's rim could be at that leg: it is an obstacle, not the person. The person's own leg is dropped.
+  const EnvelopeParams p;
+  ASSERT_GT(p.person_exclusion_radius_m, 0.25);
+  core::LaserScan scan;
+  scan.angle_min = 0.0;
+  scan.angle_increment = 0.3;
+  scan.count = 2;
+  scan.ranges[0] = 0.6F;  // the person's leg, at their centre
+  scan.ranges[1] = 0.4F;  // (0.38, 0.12): 0.25 m from the person's centre
+  core::BeamTrigTable trig;
+  ASSERT_TRUE(trig.prepare(scan));
+  core::FixedVector<core::Vec2, 8> out;
+  ASSERT_TRUE(collect_obstacles(p, scan, trig, core::Pose2{}, core::Vec2{0.6, 0.0}, out));
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_NEAR(out[0].x, 0.4 * std::cos(0.3), 1e-6);
+  EXPECT_NEAR(core::distance(out[0], {0.6, 0.0}), 0.25, 0.01);
+}
+
 TEST(Envelope, CollectObstaclesTurnsWithTheMountAndRefusesAnUnpreparedTable) {
   const EnvelopeParams p;
   core::LaserScan scan;
