@@ -56,7 +56,7 @@ void Bystander::step(double dt, const Scene& scene, const Circle& robot, std::sp
       facing = to_spot.angle();
     }
   }
-  // Nobody walks into the robot or another person: the part of the step towards one they touch is dropped.
+  // Nobody walks into another person: the part of the step towards one they touch is dropped.
   auto keep_off = [&](const Circle& c) {
     const core::Vec2 to = c.centre - pose.position;
     const double n = to.norm();
@@ -68,7 +68,8 @@ void Bystander::step(double dt, const Scene& scene, const Circle& robot, std::sp
       }
     }
   };
-  keep_off(Circle{robot.centre, robot.radius + params_.robot_gap_m});
+  // The robot they see ahead: they slow down in time and stop robot_gap_m from its rim.
+  v = brake_for(v, body_.disc(), robot, params_.robot_gap_m, body_.braking_decel());
   for (const Circle& c : others) {
     keep_off(c);
   }

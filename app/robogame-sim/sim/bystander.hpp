@@ -1,8 +1,9 @@
 #pragma once
 // A person in the room who does not play: they walk from one random spot to the next at their own pace,
-// pause there a moment, and walk on. They keep robot_gap_m from the robot and do not walk into other people
-// (the part of a step towards someone they touch is dropped, as the player's is), and one held up for a while
-// picks another spot. The laser sees their legs like the player's; the robot's base bumps into their body.
+// pause there a moment, and walk on. They brake for the robot ahead of them (robot_gap_m) and do not walk
+// into other people (the part of a step towards someone they touch is dropped, as the player's is), and one
+// held up for a while picks another spot. The laser sees their legs like the player's; the robot's base bumps
+// into their body.
 
 #include <cstdint>
 #include <span>
@@ -20,11 +21,10 @@ struct BystanderParams {
   double wall_clear_m = 0.5;  // spots keep this far from walls and furniture (body centre)
   double arrive_m = 0.2;      // a spot this close is reached
   double held_up_s = 2.0;
-  double start_clear_m = 1.5;  // from the scene's robot and person starts      // walking slower than a tenth
-  // People walking by keep this much room from the robot's rim (they step round a robot they see); the
-  // robot's envelope must still keep its own distance from them.
+  double start_clear_m = 1.5;  // from the scene's robot and person starts
+  // People walking by slow down for the robot they see ahead and stop this far from its rim (held up, they
+  // pick another spot); the robot's envelope must still keep its own distance from them.
   double robot_gap_m = 0.25;
-  // of the pace this long: pick another spot
 };
 
 class Bystander {

@@ -5,6 +5,23 @@
 
 namespace robogame::sim {
 
+core::Vec2 brake_for(core::Vec2 desired, const Circle& body, const Circle& obstacle, double gap_m,
+                     double decel) {
+  const core::Vec2 to = obstacle.centre - body.centre;
+  const double n = to.norm();
+  if (n <= 1e-9) {
+    return desired;
+  }
+  const core::Vec2 u = to / n;
+  const double towards = desired.dot(u);
+  const double room = n - obstacle.radius - body.radius - gap_m;
+  const double cap = room > 0.0 ? std::sqrt(2.0 * std::max(decel, 0.0) * room) : 0.0;
+  if (towards > cap) {
+    desired -= u * (towards - cap);
+  }
+  return desired;
+}
+
 void PersonBody::place(const core::Pose2& pose) {
   pose_ = pose;
   velocity_ = {};

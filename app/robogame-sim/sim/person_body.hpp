@@ -19,6 +19,12 @@ struct PersonBodyParams {
   double body_radius_m = 0.2;  // for collisions with the robot and the walls
 };
 
+// A person walking towards something they see (the robot) slows so that they can stop `gap_m` from its
+// rim with `decel` (m/s^2): the part of `desired` towards the circle is cut to sqrt(2 decel (gap - gap_m)),
+// zero at or inside gap_m. Motion away or across is kept. Returns the velocity; never fails.
+core::Vec2 brake_for(core::Vec2 desired, const Circle& body, const Circle& obstacle, double gap_m,
+                     double decel);
+
 class PersonBody {
  public:
   PersonBody(const PersonBodyParams& params, const core::Pose2& start) : params_(params), pose_(start) {}
@@ -33,6 +39,9 @@ class PersonBody {
   const core::Pose2& pose() const { return pose_; }
   core::Vec2 velocity() const { return velocity_; }
   double distance_walked() const { return walked_; }
+  // The deceleration a person brakes with for something they see ahead: a little below their acceleration,
+  // so that the body (which follows its desired velocity within that acceleration) keeps up.
+  double braking_decel() const { return 0.8 * params_.accel; }
   void place(const core::Pose2& pose);
 
  private:

@@ -294,10 +294,19 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
     }
     return a;
   }
+  const bool walking_about = phase_ == PlayerPhase::kWandering || phase_ == PlayerPhase::kLeaving;
+  if (!walking_about || core::distance(view.self.position, progress_from_) > kProgressM) {
+    progress_from_ = view.self.position;
+    progress_since_ = view.t;
+  }
   switch (phase_) {
     case PlayerPhase::kLeaving:
     case PlayerPhase::kWandering: {
-      if (!have_waypoint_ || core::distance(view.self.position, waypoint_) < 0.3) {
+      // Held up on the way (pressed against a chair between its legs, say): after a while another point.
+      const bool held_up = have_waypoint_ && view.t - progress_since_ > kHeldUpS;
+      if (!have_waypoint_ || held_up || core::distance(view.self.position, waypoint_) < 0.3) {
+        progress_from_ = view.self.position;
+        progress_since_ = view.t;
         // Leaving: a point away from the robot; wandering: anywhere.
         waypoint_ = random_point(scene);
         for (int i = 0; i < 10 && phase_ == PlayerPhase::kLeaving &&

@@ -154,6 +154,12 @@ class PlayerModel {
   bool waiting_ = false;
   double offered_since_ = -1.0;  // since when the robot has offered the ball to the waiting player
   std::deque<std::pair<double, core::Vec2>> robot_history_;
+  // Wandering or leaving: a waypoint the player makes no headway towards (less than kProgressM in
+  // kHeldUpS) is given up for another.
+  static constexpr double kProgressM = 0.1;
+  static constexpr double kHeldUpS = 4.0;
+  core::Vec2 progress_from_;
+  double progress_since_ = 0.0;
 };
 
 }  // namespace robogame::sim

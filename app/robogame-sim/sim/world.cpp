@@ -105,19 +105,12 @@ WorldEvents World::step(const core::Twist2& command) {
     }
   }
   robot_.step(command, dt, scene_, nearest);
-  // The person does not walk into the robot: the part of the step towards it is dropped at contact.
-  core::Vec2 v = action.velocity;
-  const core::Vec2 to_robot = robot_.pose().position - person_.pose().position;
-  const double gap = to_robot.norm() - params_.robot.radius_m - params_.person.body_radius_m;
-  if (gap < 0.02 && to_robot.norm() > 1e-9) {
-    const core::Vec2 u = to_robot / to_robot.norm();
-    const double towards = v.dot(u);
-    if (towards > 0.0) {
-      v -= u * towards;
-    }
-  }
-  person_.step(v, action.facing, dt, scene_);
+  // The player does not walk into the robot they see: they slow down in time and stop player_robot_gap_m
+  // from its rim (their hand reaches the cup beyond it; the bodies stay apart).
   const Circle robot_disc{robot_.pose().position, params_.robot.radius_m};
+  const core::Vec2 v = brake_for(action.velocity, person_.disc(), robot_disc, params_.player_robot_gap_m,
+                                 person_.braking_decel());
+  person_.step(v, action.facing, dt, scene_);
   for (std::size_t i = 0; i < bystanders_.size(); ++i) {
     people_discs_.assign(1, person_.disc());
     for (std::size_t j = 0; j < bystanders_.size(); ++j) {

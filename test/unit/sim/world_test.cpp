@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "app/robogame-sim/sim/person_body.hpp"
@@ -176,6 +177,32 @@ TEST(SimPerson, LegsSwingWhileWalkingAndStandSideBySide) {
 }
 
 // A scripted player who always reaches for the cup while standing next to the robot.
+TEST(SimPerson, BrakesForAStillRobotAheadAndStopsShortOfIt) {
+  // Walking at 1 m/s straight at a robot that stands: the person slows in time and stops 0.25 m from its
+  // rim, never touching it; walking past it (across) is not slowed.
+  Scene room =
+      parse_scene("[room]\nwidth_m = 8.0\ndepth_m = 4.0\n[robot]\nx=6\ny=2\n[person]\nx=1\ny=2\n", "t").scene;
+  const Circle robot{{6.0, 2.0}, 0.23};
+  constexpr double kGap = 0.25;
+  PersonBody body(PersonBodyParams{}, core::Pose2{1.0, 2.0, 0.0});
+  double closest = 1e9;
+  for (int i = 0; i < 500; ++i) {
+    const core::Vec2 v = brake_for({1.0, 0.0}, body.disc(), robot, kGap, body.braking_decel());
+    body.step(v, 0.0, 0.02, room);
+    closest = std::min(
+        closest, core::distance(body.pose().position, robot.centre) - robot.radius - body.disc().radius);
+  }
+  EXPECT_GT(closest, kGap - 0.03);
+  EXPECT_LT(closest, kGap + 0.05);
+  EXPECT_LT(body.velocity().norm(), 0.05);
+  const core::Vec2 across = brake_for({0.0, 1.0}, body.disc(), robot, kGap, body.braking_decel());
+  EXPECT_NEAR(across.y, 1.0, 1e-12);
+  // Already inside the gap: nothing more towards the robot, backing off is kept.
+  const Circle close_body{{5.5, 2.0}, 0.2};
+  EXPECT_LE(brake_for({0.5, 0.0}, close_body, robot, kGap, 1.2).x, 1e-12);
+  EXPECT_NEAR(brake_for({-0.5, 0.0}, close_body, robot, kGap, 1.2).x, -0.5, 1e-12);
+}
+
 TEST(SimWorld, BallIsTakenWithinReachAndReturnedAtTheCup) {
   Scene room = default_scene();
   room.robot_start = {3.0, 3.0, 0.0};
