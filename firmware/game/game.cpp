@@ -293,6 +293,11 @@ core::Twist2 Game::approach(const GameInputs& in) const {
   if (robot_in_person.x < 0.2) {
     const double side = robot_in_person.y >= 0.0 ? 1.0 : -1.0;
     target_in_person = {0.3, side * params_.detour_radius_m};
+  } else if (p.position.norm() < params_.approach_distance_m) {
+    // In front of the person and nearer than the waiting point: they came to take the ball. The robot
+    // waits facing them; backing off to the waiting point would move it where the laser does not look
+    // and turn the cup away from the hand that reaches for it.
+    return {0.0, 0.0, face(in)};
   }
   const core::Vec2 target = p.transform(target_in_person);
   core::Vec2 v = target * params_.approach_gain;

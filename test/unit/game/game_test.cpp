@@ -498,10 +498,23 @@ TEST_F(GameTest, TurnsToSeeWhereItBacksAwayInsteadOfFacingThePerson) {
   EXPECT_GT(f.omega, 0.0);  // facing the person, who is slightly to the left
 }
 
+TEST_F(GameTest, ApproachWaitsFacingAPersonWhoComesCloserThanTheWaitingPoint) {
+  // The person walked up to 0.5 m, in front of the robot and facing it, to take the ball: the robot does
+  // not back off to the waiting point 0.7 m out (blind, and turning the cup away); it stands and faces them.
+  person = core::Pose2{0.5, 0.1, core::kPi};
+  reach_approach();
+  const core::Twist2 v = run(1);
+  ASSERT_EQ(game->state(), State::kApproach);
+  EXPECT_EQ(v.vx, 0.0);
+  EXPECT_EQ(v.vy, 0.0);
+  EXPECT_GT(v.omega, 0.0);  // towards the person, slightly to the left
+}
+
 TEST_F(GameTest, TurnsToSeeWhereItBacksAwayWhileApproaching) {
-  // The person close ahead, turned to the robot's left: the waiting point 0.7 m in front of them lies
-  // behind the robot on its right. Facing the person would turn left, into the blind back-up.
-  person = core::Pose2{0.3, 0.05, core::kPi + 0.4};
+  // The person ahead on the robot's left, turned so that the robot is beside them: it goes round by the
+  // detour point at their side, which lies behind the robot on its right. Facing the person would turn
+  // left, into the blind back-up.
+  person = core::Pose2{0.3, 0.6, 150.0 * core::kPi / 180.0};
   reach_approach();
   const core::Twist2 v = run(1);
   ASSERT_EQ(game->state(), State::kApproach);
