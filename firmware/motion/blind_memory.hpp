@@ -17,8 +17,11 @@ namespace robogame::motion {
 
 struct BlindMemoryParams {
   bool enabled = true;
-  double radius_m = 1.5;         // points farther from the robot than this are forgotten
-  double max_age_s = 30.0;       // and points older than this (a chair moved, a person walked off)
+  double radius_m = 1.5;  // points farther from the robot than this are forgotten
+  // And points older than this (a chair moved, a person walked off). Long: walls do not move, and the
+  // sweep found a robot that stood its ground in Evaluate for minutes creep back into a wall it had seen
+  // 30 s before and forgotten. A phantom kept too long only keeps the robot off empty floor.
+  double max_age_s = 300.0;
   std::size_t decimation = 2;    // every n-th point of a scan is remembered (a wall needs no full resolution)
   double fov_margin_rad = 0.15;  // points this close inside the edge of the view are still remembered
 };

@@ -65,6 +65,29 @@ TEST(BlindMemory, AWallTheRobotTurnedItsBackOnStopsItBackingIntoIt) {
   EXPECT_DOUBLE_EQ(blind.twist.vx, -0.3);
 }
 
+TEST(BlindMemory, AWallSeenMinutesAgoIsStillThere) {
+  // The robot stands facing the player for two minutes with its back to a wall it saw on the way in: the
+  // wall is still remembered and still brakes it.
+  const EnvelopeParams env;
+  BlindMemory memory;
+  const auto wall = wall_ahead();
+  const core::Pose2 facing_wall{1.0, 2.0, 0.3};
+  const core::Pose2 turned{1.0, 2.0, 0.3 + core::kPi};
+  memory.on_new_scan(env.memory, env.laser_half_fov_rad, wall, facing_wall, turned, at(0.1));
+  const std::size_t remembered = memory.size();
+  ASSERT_GT(remembered, 0U);
+  const std::vector<core::Vec2> nothing;
+  for (int s = 1; s <= 120; ++s) {
+    memory.on_new_scan(env.memory, env.laser_half_fov_rad, nothing, turned, turned, at(0.1 + s));
+  }
+  EXPECT_EQ(memory.size(), remembered);
+  core::FixedVector<core::Vec2, BlindMemory::kCapacity> obstacles;
+  ASSERT_TRUE(memory.append_in_robot_frame(turned, obstacles));
+  // 0.8 m behind: the robot's swept disc (0.28 m) has 0.52 m before it.
+  EXPECT_NEAR(free_distance(obstacles.span(), {-1.0, 0.0}, env.robot_radius_m + env.corridor_margin_m), 0.52,
+              1e-6);
+}
+
 TEST(BlindMemory, ForgetsWhatIsInViewTooFarOrTooOld) {
   const EnvelopeParams env;
   BlindMemory memory;
