@@ -27,14 +27,21 @@ std::vector<core::Vec2> wall_ahead() {
   return w;
 }
 
+// The robot facing the wall, and turned round on the spot: its new scan sees nothing of the wall.
+const core::Pose2 kFacingWall{1.0, 2.0, 0.3};
+const core::Pose2 kTurned{1.0, 2.0, 0.3 + core::kPi};
+
+// The memory after the scan of the wall ahead, taken before the robot turned round, at 0.1 s.
+void remember_wall_then_turn(const EnvelopeParams& env, BlindMemory& memory) {
+  memory.on_new_scan(env.memory, env.laser_half_fov_rad, wall_ahead(), kFacingWall, kTurned, at(0.1));
+}
+
 TEST(BlindMemory, AWallTheRobotTurnedItsBackOnStopsItBackingIntoIt) {
   const EnvelopeParams env;
   BlindMemory memory;
   const auto wall = wall_ahead();
-  const core::Pose2 facing_wall{1.0, 2.0, 0.3};
-  // The robot turned round on the spot; its new scan sees nothing of the wall.
-  const core::Pose2 turned{1.0, 2.0, 0.3 + core::kPi};
-  memory.on_new_scan(env.memory, env.laser_half_fov_rad, wall, facing_wall, turned, at(0.1));
+  const core::Pose2& turned = kTurned;
+  remember_wall_then_turn(env, memory);
   EXPECT_EQ(memory.size(), wall.size() / 2 + 1);  // every second point
   core::FixedVector<core::Vec2, BlindMemory::kCapacity> obstacles;
   ASSERT_TRUE(memory.append_in_robot_frame(turned, obstacles));
@@ -70,10 +77,8 @@ TEST(BlindMemory, AWallSeenMinutesAgoIsStillThere) {
   // wall is still remembered and still brakes it.
   const EnvelopeParams env;
   BlindMemory memory;
-  const auto wall = wall_ahead();
-  const core::Pose2 facing_wall{1.0, 2.0, 0.3};
-  const core::Pose2 turned{1.0, 2.0, 0.3 + core::kPi};
-  memory.on_new_scan(env.memory, env.laser_half_fov_rad, wall, facing_wall, turned, at(0.1));
+  const core::Pose2& turned = kTurned;
+  remember_wall_then_turn(env, memory);
   const std::size_t remembered = memory.size();
   ASSERT_GT(remembered, 0U);
   const std::vector<core::Vec2> nothing;
