@@ -58,8 +58,10 @@ void load_game_section(ConfigReader& reader, game::GameParams& out) {
   out.approach_gain = s.number("approach_gain", out.approach_gain, 0.05, 20.0);
   out.detour_radius_m = s.number("detour_radius_m", out.detour_radius_m, 0.2, 5.0);
   out.rest_after_game_s = s.number("rest_after_game_s", out.rest_after_game_s, 0.0, 3600.0);
+  out.approach_timeout_s = s.number("approach_timeout_s", out.approach_timeout_s, 0.0, 3600.0);
   out.face_gain = s.number("face_gain", out.face_gain, 0.0, 20.0);
   out.max_face_rate = s.number("max_face_rate", out.max_face_rate, 0.0, 6.0);
+  out.motion_view_rad = s.number("motion_view_rad", out.motion_view_rad, 0.0, std::numbers::pi);
   out.max_periods_per_game =
       static_cast<std::uint32_t>(s.integer("max_periods_per_game", out.max_periods_per_game, 0, 1000));
   const std::string rule = s.choice("psi_rule", game::to_string(out.psi_rule), {"paper", "success_band"});
@@ -165,6 +167,10 @@ void load_field_section(ConfigReader& reader, field::FieldParams& out) {
 
 void load_game_core_sections(ConfigReader& reader, controller::ControllerParams& out) {
   load_game_section(reader, out.game);
+  // The controller's, but it belongs with the game's timing: how long a person not to be played with now
+  // is left alone.
+  ConfigSection game_table = reader.section("game");
+  out.pass_over = game_table.seconds("pass_over_s", out.pass_over, 0.0, 3600.0);
   load_cbr_section(reader, out.cbr);
   load_motion_section(reader, out.limits);
   load_envelope_section(reader, out.envelope);
@@ -172,7 +178,6 @@ void load_game_core_sections(ConfigReader& reader, controller::ControllerParams&
   load_field_section(reader, out.field);
   // The robot waits in front of the person, never inside the envelope's minimum distance.
   if (out.game.approach_distance_m < out.envelope.min_person_distance_m) {
-    ConfigSection game_table = reader.section("game");
     game_table.error("approach_distance_m", "must be at least envelope.min_person_distance_m");
     out.game.approach_distance_m =
         std::max(game::GameParams{}.approach_distance_m, out.envelope.min_person_distance_m);

@@ -48,6 +48,13 @@ TEST(ConfigGame, ShippedFileStatesTheCodeDefaults) {
   EXPECT_DOUBLE_EQ(c.game.face_gain, d.game.face_gain);
   EXPECT_DOUBLE_EQ(c.game.max_face_rate, d.game.max_face_rate);
   EXPECT_EQ(c.game.max_periods_per_game, d.game.max_periods_per_game);
+  EXPECT_DOUBLE_EQ(c.game.approach_timeout_s, d.game.approach_timeout_s);
+  EXPECT_DOUBLE_EQ(c.game.motion_view_rad, d.game.motion_view_rad);
+  EXPECT_EQ(c.pass_over, d.pass_over);
+  EXPECT_EQ(c.game.psi_rule, d.game.psi_rule);
+  EXPECT_FLOAT_EQ(c.game.success_band_low, d.game.success_band_low);
+  EXPECT_FLOAT_EQ(c.game.success_band_high, d.game.success_band_high);
+  EXPECT_FLOAT_EQ(c.game.success_band_step, d.game.success_band_step);
 
   EXPECT_DOUBLE_EQ(c.cbr.position_radius_m, d.cbr.position_radius_m);
   EXPECT_DOUBLE_EQ(c.cbr.heading_radius_rad, d.cbr.heading_radius_rad);
@@ -98,6 +105,9 @@ learning_rate = 60
 evaluation_period_s = 15
 max_periods_per_game = 4
 new_case_takes_current_psi = false
+approach_timeout_s = 30
+motion_view_rad = 0
+pass_over_s = 15
 [cbr]
 position_radius_m = 0.3
 heading_radius_deg = 45
@@ -121,6 +131,9 @@ attractor = { weight = -1.2, mean_x_m = 1.8, mean_y_m = 0.1, sigma_along_m = 1.1
   EXPECT_DOUBLE_EQ(c.game.evaluation_period_s, 15.0);
   EXPECT_EQ(c.game.max_periods_per_game, 4U);
   EXPECT_FALSE(c.game.new_case_takes_current_psi);
+  EXPECT_DOUBLE_EQ(c.game.approach_timeout_s, 30.0);
+  EXPECT_DOUBLE_EQ(c.game.motion_view_rad, 0.0);
+  EXPECT_EQ(c.pass_over, core::from_seconds(15.0));
   EXPECT_DOUBLE_EQ(c.cbr.position_radius_m, 0.3);
   EXPECT_NEAR(c.cbr.heading_radius_rad, M_PI / 4.0, 1e-12);
   EXPECT_DOUBLE_EQ(c.limits.max_linear_speed, 0.5);
@@ -146,6 +159,9 @@ TEST(ConfigGame, BadValuesAreNamedAndFallBackToDefaults) {
 learning_rate = 140
 initial_psi = "half"
 approach_distance_m = 0.4
+approach_timeout_s = -1
+motion_view_rad = 3.5
+pass_over_s = 4000
 [cbr]
 heading_radius_deg = 0
 [envelope]
@@ -166,6 +182,9 @@ elbow = { weight = 1.0 }
   EXPECT_TRUE(has_error(r, "game.learning_rate", "140 is out of range: allowed 0 to 100"));
   EXPECT_TRUE(has_error(r, "game.initial_psi", "expected a number, got a string"));
   EXPECT_TRUE(has_error(r, "game.approach_distance_m", "at least envelope.min_person_distance_m"));
+  EXPECT_TRUE(has_error(r, "game.approach_timeout_s", "-1 is out of range: allowed 0 to 3600"));
+  EXPECT_TRUE(has_error(r, "game.motion_view_rad", "out of range"));
+  EXPECT_TRUE(has_error(r, "game.pass_over_s", "4000 is out of range: allowed 0 to 3600"));
   EXPECT_TRUE(has_error(r, "cbr.heading_radius_deg", "out of range: allowed 1 to 180"));
   EXPECT_TRUE(has_error(r, "envelope.min_person_distance_m", "larger than robot_radius_m"));
   EXPECT_TRUE(has_error(r, "roam.max_leg_s", "at least min_leg_s"));
@@ -174,11 +193,14 @@ elbow = { weight = 1.0 }
   EXPECT_TRUE(has_error(r, "field.psi0.body.weight", "only the attractor is negated"));
   EXPECT_TRUE(has_error(r, "field.psi0.body.colour", "unknown key"));
   EXPECT_TRUE(has_error(r, "field.psi1.elbow", "unknown key"));
-  EXPECT_EQ(r.errors.size(), 11U);
+  EXPECT_EQ(r.errors.size(), 14U);
   const controller::ControllerParams d;
   const controller::ControllerParams& c = r.config.controller;
   EXPECT_EQ(c.game.learning_rate, d.game.learning_rate);
   EXPECT_FLOAT_EQ(c.game.initial_psi, d.game.initial_psi);
+  EXPECT_DOUBLE_EQ(c.game.approach_timeout_s, d.game.approach_timeout_s);
+  EXPECT_DOUBLE_EQ(c.game.motion_view_rad, d.game.motion_view_rad);
+  EXPECT_EQ(c.pass_over, d.pass_over);
   EXPECT_DOUBLE_EQ(c.cbr.heading_radius_rad, d.cbr.heading_radius_rad);
   EXPECT_DOUBLE_EQ(c.envelope.robot_radius_m, d.envelope.robot_radius_m);
   EXPECT_DOUBLE_EQ(c.envelope.min_person_distance_m, d.envelope.min_person_distance_m);
