@@ -30,7 +30,9 @@ constexpr int kAdaptGames = 40;
 constexpr int kScheduleGames = 50;  // section 4.4: 10 + 40
 // Runs per learning rate: one closed-loop run orders neighbouring rates by chance (docs/experiments.md).
 constexpr int kLearningRateSeeds = 5;
-constexpr int kTrainSeeds = 5;  // train: bases per player, seeds seed .. seed + 4
+// train: bases per player, seeds seed .. seed + 9. One 40-game base spreads by about 0.1 in mean PSI from
+// seed to seed; over ten the mean moves by about 0.03, below the 0.05 the presets are calibrated to.
+constexpr int kTrainSeeds = 10;
 constexpr double kMaxSessionS = 4.0 * 3600.0;
 // An unusable --scene file is a usage error, as a bad option or --config is in main().
 constexpr int kExitBadInput = 2;

@@ -51,7 +51,7 @@ void add_options(CLI::App& command, Options& o) {
       ->transform(cli::integer_in(1, 100000));
   command
       .add_option("--seeds", o.seeds,
-                  "learning-rate, train: runs from --seed on, averaged (default 5), 1 to 1000")
+                  "learning-rate, train: runs from --seed on, averaged (default 5 and 10), 1 to 1000")
       ->option_text("N")
       ->transform(cli::integer_in(1, 1000));
   command.add_option("--db", o.db, "play: keep the case base and game history in this SQLite file")

@@ -13,8 +13,8 @@ constexpr double kCuriousAfterS = 6.0;
 constexpr double kWaitingAcceptAfterS = 1.0;
 
 // The hand-back time of the two ends of the scale: median in evaluation periods and the spread of its
-// logarithm. Set so that training an empty base ends near the paper's mean PSI (0.25 unskilled, 0.74
-// skilled: docs/experiments.md): a base's PSI settles near the share of periods won.
+// logarithm. With the play parts below they are set so that training an empty base ends near the paper's
+// mean PSI (0.25 unskilled, 0.74 skilled: docs/experiments.md, "Calibrating the presets").
 constexpr double kUnskilledPeriods = 1.1;
 constexpr double kUnskilledSpread = 0.6;
 constexpr double kSkilledPeriods = 0.45;
@@ -31,7 +31,8 @@ SkillParts unskilled_parts() {
   p.walking_speed = 0.45;
   p.reaction_time = 0.8;
   p.reach_m = 0.40;
-  p.persistence = 0.6;
+  // Attention: pauses of 1 s in half of the chase's seconds (0.6 trained bases 0.03 above the paper's).
+  p.persistence = 0.5;
   p.periods_needed = kUnskilledPeriods;
   p.handback_spread = kUnskilledSpread;
   p.pickup_s = 2.0;
