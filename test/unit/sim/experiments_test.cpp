@@ -5,7 +5,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,7 +23,7 @@ using Cases = cbr::CaseBaseStorage<4096>;
 
 // Section 4.1 / 5.1: a base trained by an unskilled player has a lower mean PSI than one trained by a
 // skilled player (paper: 0.25 and 0.74). Averaged over two seeds, like the learning-rate test below: one
-// reduced closed-loop run of two games spreads over 0.15-0.40 from seed to seed (unskilled, seeds 1-6).
+// reduced closed-loop run of two games spreads over 0.15-0.72 from seed to seed (unskilled, seeds 1-6).
 TEST(SimExperiments, UnskilledBaseHasLowerMeanPsiThanSkilledBase) {
   const std::uint64_t seeds[2] = {3, 4};
   double unskilled_psi = 0.0;
@@ -38,11 +42,12 @@ TEST(SimExperiments, UnskilledBaseHasLowerMeanPsiThanSkilledBase) {
     unskilled_psi += u.mean_psi / 2.0;
     skilled_psi += s.mean_psi / 2.0;
   }
-  // Two and three games only: the bounds are loose. Since the robot turns to see where it backs away (the
-  // safety sweep's fix for backing into unseen walls), seeds 3 and 4 give 0.42 and 0.56 (0.4 and 0.6 before);
-  // the presets' calibration for the full runs is to be redone with scripts/experiments.
-  EXPECT_LT(unskilled_psi, 0.45);
-  EXPECT_GT(skilled_psi, 0.5);
+  // Two and three games only, so not the full runs' 0.25 and 0.74, but their order with a margin. With the
+  // calibrated presets seeds 3 and 4 give 0.23 and 0.68 (seeds 1-6: unskilled 0.15-0.72, mean 0.38;
+  // skilled 0.58-0.78, mean 0.70).
+  EXPECT_LT(unskilled_psi, 0.35);
+  EXPECT_GT(skilled_psi, 0.6);
+  EXPECT_GT(skilled_psi - unskilled_psi, 0.3);
   EXPECT_LT(unskilled_psi, skilled_psi);
 }
 
@@ -155,6 +160,90 @@ TEST(SimExperiments, GamesToMidwayCountsGamesUntilTheMovingAverageCrosses) {
   // No change of level, or too few games: -1.
   EXPECT_EQ(games_to_midway(std::vector<double>(12, 0.4), 5, 5, 3), -1);
   EXPECT_EQ(games_to_midway(rising, 5, 8, 3), -1);
+}
+
+// The comma-separated rows of a file, the header first.
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::istringstream fields_in(line);
+    for (std::string f; std::getline(fields_in, f, ',');)
+      fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+// `robogame-sim population` reduced to its smallest run: two players (skill 0.1 and 0.9), 5 games at their
+// skill and 5 after the change, under both rules. The files have one row per player and rule and one per
+// game, and the game adapts to skill: the skilled player's games are harder (higher PSI) under both rules.
+TEST(SimExperiments, PopulationWritesOneRowPerPlayerAndRuleAndHarderGamesForTheSkilled) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "sim_population";
+  std::filesystem::remove_all(dir);
+  Options o;
+  o.command = "population";
+  o.out = dir.string();
+  o.seed = 1;
+  o.scale = 0.1;
+  o.quiet = true;
+  o.no_figures = true;
+  ASSERT_EQ(run_population(o), 0);
+
+  const auto players = read_csv(dir / "population.csv");
+  ASSERT_EQ(players.size(), 5U);
+  EXPECT_EQ(players[0], (std::vector<std::string>{"player", "skill", "rule", "success_rate",
+                                                  "games_to_midway", "sigma"}));
+  std::map<std::string, double> success;  // by rule and player
+  for (std::size_t i = 1; i < players.size(); ++i) {
+    const auto& row = players[i];
+    ASSERT_EQ(row.size(), 6U) << "row " << i;
+    EXPECT_EQ(row[0], i % 2 == 1 ? "1" : "2");
+    EXPECT_DOUBLE_EQ(std::stod(row[1]), i % 2 == 1 ? 0.1 : 0.9);
+    EXPECT_EQ(row[2], i <= 2 ? "paper" : "success_band");
+    const double rate = std::stod(row[3]);
+    EXPECT_GE(rate, 0.0);
+    EXPECT_LE(rate, 1.0);
+    const int midway = std::stoi(row[4]);
+    EXPECT_TRUE(midway == -1 || (midway >= 1 && midway <= 5)) << midway;
+    EXPECT_GE(std::stod(row[5]), 0.0);
+    success[row[2] + row[0]] = rate;
+  }
+  EXPECT_GE(success["paper2"], success["paper1"]);
+
+  const auto games = read_csv(dir / "population_games.csv");
+  ASSERT_EQ(games.size(), 1U + 2U * 2U * 10U);
+  EXPECT_EQ(games[0], (std::vector<std::string>{"player", "skill", "rule", "game", "skill_played",
+                                                "periods_won", "periods_lost", "mean_psi"}));
+  std::map<std::string, double> psi_at_own_skill;  // mean over games 1-5, by rule and player
+  std::map<std::string, int> won;                  // periods of games 3-5, by rule and player
+  std::map<std::string, int> played;
+  for (std::size_t i = 1; i < games.size(); ++i) {
+    const auto& row = games[i];
+    ASSERT_EQ(row.size(), 8U) << "row " << i;
+    const std::string key = row[2] + row[0];
+    const int game = std::stoi(row[3]);
+    // After game 5 both players' skill moves by 0.4 to the middle: 0.1 -> 0.5, 0.9 -> 0.5.
+    EXPECT_DOUBLE_EQ(std::stod(row[4]), game <= 5 ? std::stod(row[1]) : 0.5) << "row " << i;
+    if (game <= 5) {
+      psi_at_own_skill[key] += std::stod(row[7]) / 5.0;
+    }
+    if (game >= 3 && game <= 5) {
+      won[key] += std::stoi(row[5]);
+      played[key] += std::stoi(row[5]) + std::stoi(row[6]);
+    }
+  }
+  // The success rate is the share of periods won in the second half of the games at the player's skill.
+  for (const auto& [key, rate] : success) {
+    ASSERT_GT(played[key], 0) << key;
+    EXPECT_NEAR(rate, static_cast<double>(won[key]) / played[key], 1e-5) << key;
+  }
+  // Seed 1 gave 0.28 and 0.68 (paper), 0.45 and 0.52 (success_band): the band rule's small steps move
+  // PSI less in five games.
+  EXPECT_GT(psi_at_own_skill["paper2"], psi_at_own_skill["paper1"] + 0.1);
+  EXPECT_GT(psi_at_own_skill["success_band2"], psi_at_own_skill["success_band1"]);
+  std::filesystem::remove_all(dir);
 }
 
 // The hand-back time is drawn per game: a skilled player sometimes needs more than one period and an
