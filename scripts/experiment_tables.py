@@ -10,6 +10,7 @@ import os
 import re
 import statistics
 import sys
+import tomllib
 
 PAPER_SIGMA = {0: (273, 0.00), 20: (248, 0.18), 40: (249, 0.23), 60: (259, 0.27), 80: (230, 0.29),
                100: (251, 0.38)}
@@ -18,6 +19,13 @@ PAPER_SIGMA = {0: (273, 0.00), 20: (248, 0.18), 40: (249, 0.23), 60: (259, 0.27)
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+def case_size(config_path):
+    """The case resolution of a robogame.toml's [cbr] table, as the tables name it."""
+    with open(config_path, "rb") as f:
+        cbr = tomllib.load(f)["cbr"]
+    return "%g m, %g deg" % (cbr["position_radius_m"], cbr["heading_radius_deg"])
 
 
 def read_json(path):
@@ -128,8 +136,9 @@ def main():
         "train": train_table(a.data),
         "train_runs": train_runs_table(a.data),
         "adapt": adapt_table(a.data),
-        "table1": learning_rate_table(a.data, "0.4 m, 30 deg"),
-        "table1_fine": learning_rate_table(os.path.join(a.data, "fine"), "0.25 m, 20 deg"),
+        "table1": learning_rate_table(a.data, case_size("config/robogame.toml")),
+        "table1_fine": learning_rate_table(os.path.join(a.data, "fine"),
+                                           case_size(os.path.join(a.data, "fine", "robogame.toml"))),
         "population": summary,
         "population_players": detail,
     }
