@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -205,7 +206,7 @@ TrainResult play_on(const Options& o, const Scene& scene, PlayerPreset preset, i
         if (history != nullptr)
           history->tick(v.game);
       },
-      o.controller, player_id);
+      o.controller, player_id, o.player_parts);
   if (r.session.cut_short) {
     std::fprintf(stderr, "robogame-sim: %s: only %d of %d games were completed in %.0f simulated minutes\n",
                  label.c_str(), r.session.games_done, games, kMaxSessionS / 60.0);
@@ -263,7 +264,8 @@ std::vector<cbr::Case> cases_of(const cbr::CaseBase& cases, cbr::PlayerId player
 TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                             int learning_rate, cbr::CaseBase& cases,
                             const std::function<void(const TickView&)>& on_tick,
-                            const controller::ControllerParams& base, cbr::PlayerId player_id) {
+                            const controller::ControllerParams& base, cbr::PlayerId player_id,
+                            const std::optional<SkillParts>& parts) {
   SimGameSettings g;
   g.base = base;
   g.learning_rate = learning_rate;
@@ -276,6 +278,9 @@ TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, 
   plan.seed = seed;
   plan.player_id = player_id;
   plan.max_sim_s = kMaxSessionS;
+  if (parts) {
+    plan.parts_of_game = [fixed = *parts](int) { return fixed; };
+  }
   Session session(scene, world_params(g), plan, *ctrl);
   TrainResult r;
   r.session = session.run(on_tick);
@@ -287,8 +292,9 @@ TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, 
 
 int run_train(const Options& o) {
   const PlayerPreset preset = o.player.value_or(PlayerPreset::kUnskilled);
-  if (preset != PlayerPreset::kUnskilled && preset != PlayerPreset::kSkilled) {
-    std::fprintf(stderr, "robogame-sim: train: --player must be unskilled or skilled\n");
+  if (!o.player_parts && preset != PlayerPreset::kUnskilled && preset != PlayerPreset::kSkilled) {
+    std::fprintf(
+        stderr, "robogame-sim: train: --player must be unskilled or skilled (or a table of --player-file)\n");
     return 2;
   }
   Scene scene;
@@ -300,11 +306,13 @@ int run_train(const Options& o) {
   }
   const int games = o.games.value_or(scaled(o, kTrainGames));
   const int seeds = o.seeds.value_or(kTrainSeeds);
-  const std::string name(preset_name(preset));
+  const std::string name = o.player_parts ? o.player_name : std::string(preset_name(preset));
   std::printf("robogame-sim train: seeds %llu..%llu, player %s, %d games, L = %d, scene %s\n",
               static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.seed + seeds - 1),
               name.c_str(), games, o.learning_rate, scene.name.c_str());
-  const double paper = preset == PlayerPreset::kUnskilled ? 0.25 : 0.74;
+  // The paper's mean PSI for its two players; a player of --player-file has none.
+  const std::optional<double> paper =
+      o.player_parts ? std::nullopt : std::optional<double>(preset == PlayerPreset::kUnskilled ? 0.25 : 0.74);
   // The first seed's base is the one drawn (figure 6); the means over every seed's base say what the
   // player trains, since one closed-loop run of 40 games spreads by about 0.1 from seed to seed.
   TrainResult first;
@@ -348,18 +356,19 @@ int run_train(const Options& o) {
   j["mean_psi_runs"] = mean_runs;
   j["mean_psi_min"] = mean_min;
   j["mean_psi_max"] = mean_max;
-  j["paper_mean_psi"] = paper;
+  if (paper) {
+    j["paper_mean_psi"] = *paper;
+  }
   j["simulated_s"] = r.session.sim_s;
   j["speed_factor"] = r.session.speed_factor;
   if (!write(o.out + "/train_" + name + ".json", json_file_text(j)) ||
       !write(o.out + "/train_" + name + "_runs.csv", runs_csv.str())) {
     return 1;
   }
-  std::printf(
-      "train %s: mean PSI %.3f over %zu cases (seed %llu), %.3f over %d seeds (%.3f .. %.3f; paper: "
-      "%.2f)\n",
-      name.c_str(), r.mean_psi, r.cases, static_cast<unsigned long long>(o.seed), mean_runs, seeds, mean_min,
-      mean_max, paper);
+  const std::string paper_text = paper ? "; paper: " + fmt_num(*paper) : std::string();
+  std::printf("train %s: mean PSI %.3f over %zu cases (seed %llu), %.3f over %d seeds (%.3f .. %.3f%s)\n",
+              name.c_str(), r.mean_psi, r.cases, static_cast<unsigned long long>(o.seed), mean_runs, seeds,
+              mean_min, mean_max, paper_text.c_str());
   print_speed(r.session);
   figures(o, "plot_cases.py");
   std::printf("data and figures in %s\n", o.out.c_str());

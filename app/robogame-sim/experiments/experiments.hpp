@@ -4,6 +4,8 @@
 // Each returns the process exit code: 0 done, 1 failed (message on stderr), 2 usage.
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,12 +27,13 @@ struct TrainResult {
 // seeded by `seed`, its other parameters from `base`; `on_tick` (may be empty) sees every tick. Returns the
 // result; never fails (a session that cannot finish is cut short after four simulated hours and says so in
 // session.cut_short).
-// `player_id` is the id the controller files the person's cases under.
+// `player_id` is the id the controller files the person's cases under; `parts`, when set, are the player's
+// skill parts in every game instead of the preset's (train --player-file).
 TrainResult train_case_base(const Scene& scene, PlayerPreset preset, int games, std::uint64_t seed,
                             int learning_rate, cbr::CaseBase& cases,
                             const std::function<void(const TickView&)>& on_tick = {},
                             const controller::ControllerParams& base = controller::ControllerParams{},
-                            cbr::PlayerId player_id = 1);
+                            cbr::PlayerId player_id = 1, const std::optional<SkillParts>& parts = {});
 
 // Mean PSI of one person's cases; 0.5 when they have none.
 double mean_psi_of(const cbr::CaseBase& cases, cbr::PlayerId player);

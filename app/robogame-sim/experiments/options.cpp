@@ -44,7 +44,7 @@ void add_options(CLI::App& command, Options& o) {
       ->option_text("NAME");
   command
       .add_option("--player-file", o.player_file,
-                  "play: players as [player.NAME] tables of skill parts (docs/simulator.md)")
+                  "play, train: players as [player.NAME] tables of skill parts (docs/simulator.md)")
       ->option_text("FILE");
   command.add_option("--games", o.games, "games to play (each command has its default), 1 to 100000")
       ->option_text("N")

@@ -21,7 +21,7 @@ struct Options {
   std::optional<int> games;            // --games N (each experiment has its own default)
   std::optional<int> seeds;            // --seeds N (learning-rate: runs per L, seeds seed .. seed + N - 1)
   std::optional<PlayerPreset> player;  // --player NAME
-  // --player-file FILE with --player NAME naming one of its [player.NAME] tables (play)
+  // --player-file FILE with --player NAME naming one of its [player.NAME] tables (play, train)
   std::string player_file;
   std::optional<SkillParts> player_parts;
   std::string player_name;  // --player NAME as given

@@ -176,6 +176,26 @@ std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& path
   return rows;
 }
 
+// train --player-file: the parts given replace the preset's in every game, so a base trained with the
+// skilled parts under the unskilled preset is the skilled preset's base, case for case.
+TEST(SimExperiments, TrainingWithGivenPartsPlaysThosePartsInsteadOfThePresets) {
+  auto given = std::make_unique<Cases>();
+  auto skilled = std::make_unique<Cases>();
+  auto unskilled = std::make_unique<Cases>();
+  const TrainResult g = train_case_base(default_scene(), PlayerPreset::kUnskilled, 2, 5, 40, *given, {},
+                                        controller::ControllerParams{}, 1, skilled_parts());
+  const TrainResult s = train_case_base(default_scene(), PlayerPreset::kSkilled, 2, 5, 40, *skilled);
+  const TrainResult u = train_case_base(default_scene(), PlayerPreset::kUnskilled, 2, 5, 40, *unskilled);
+  ASSERT_EQ(g.session.games_done, 2);
+  ASSERT_EQ(g.cases, s.cases);
+  EXPECT_EQ(g.session.ticks, s.session.ticks);
+  for (std::size_t i = 0; i < g.cases; ++i) {
+    EXPECT_EQ(given->cases()[i].x, skilled->cases()[i].x);
+    EXPECT_EQ(given->cases()[i].psi, skilled->cases()[i].psi);
+  }
+  EXPECT_NE(g.session.ticks, u.session.ticks);
+}
+
 // `robogame-sim population` reduced to its smallest run: two players (skill 0.1 and 0.9), 5 games at their
 // skill and 5 after the change, under both rules. The files have one row per player and rule and one per
 // game, and the game adapts to skill: the skilled player's games are harder (higher PSI) under both rules.

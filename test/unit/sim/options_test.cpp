@@ -156,6 +156,29 @@ TEST(SimOptions, PlayerFileDefinesMorePlayers) {
   EXPECT_NE(error.find("player.other.speed"), std::string::npos) << error;
 }
 
+// The calibration's player file (docs/experiments.md) states the shipped presets' parts exactly, so that
+// its variants differ from the presets only in the parts they name; each of its tables is valid.
+TEST(SimOptions, CalibrationPlayersStateTheShippedPresets) {
+  const std::string path = std::string(ROBOGAME_SOURCE_DIR) + "/config/players/calibration.toml";
+  const std::pair<const char*, SkillParts> shipped[] = {{"unskilled_shipped", unskilled_parts()},
+                                                        {"skilled_shipped", skilled_parts()}};
+  for (const auto& [name, want] : shipped) {
+    std::string error;
+    const auto o = parse_options({"train", "--player-file", path, "--player", name}, error);
+    ASSERT_TRUE(o) << error;
+    const SkillParts& got = *o->player_parts;
+    EXPECT_EQ(got.walking_speed, want.walking_speed) << name;
+    EXPECT_EQ(got.reaction_time, want.reaction_time) << name;
+    EXPECT_EQ(got.reach_m, want.reach_m) << name;
+    EXPECT_EQ(got.persistence, want.persistence) << name;
+    EXPECT_EQ(got.periods_needed, want.periods_needed) << name;
+    EXPECT_EQ(got.handback_spread, want.handback_spread) << name;
+    EXPECT_EQ(got.pickup_s, want.pickup_s) << name;
+    EXPECT_EQ(got.sideways, want.sideways) << name;
+    EXPECT_EQ(got.waits, want.waits) << name;
+  }
+}
+
 // --config takes the game core's parameters from a robogame.toml: the simulated games then run with them
 // (the world's evaluation period too), --learning-rate still wins, and a bad file is refused line by line.
 TEST(SimOptions, ConfigFileSetsTheGameCoreAndBadFilesSayWhy) {
