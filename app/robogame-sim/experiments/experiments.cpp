@@ -311,8 +311,8 @@ int run_train(const Options& o) {
               static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.seed + seeds - 1),
               name.c_str(), games, o.learning_rate, scene.name.c_str());
   // The paper's mean PSI for its two players; a player of --player-file has none.
-  const std::optional<double> paper =
-      o.player_parts ? std::nullopt : std::optional<double>(preset == PlayerPreset::kUnskilled ? 0.25 : 0.74);
+  const bool has_paper = !o.player_parts;
+  const double paper = preset == PlayerPreset::kUnskilled ? 0.25 : 0.74;
   // The first seed's base is the one drawn (figure 6); the means over every seed's base say what the
   // player trains, since one closed-loop run of 40 games spreads by about 0.1 from seed to seed.
   TrainResult first;
@@ -356,8 +356,8 @@ int run_train(const Options& o) {
   j["mean_psi_runs"] = mean_runs;
   j["mean_psi_min"] = mean_min;
   j["mean_psi_max"] = mean_max;
-  if (paper) {
-    j["paper_mean_psi"] = *paper;
+  if (has_paper) {
+    j["paper_mean_psi"] = paper;
   }
   j["simulated_s"] = r.session.sim_s;
   j["speed_factor"] = r.session.speed_factor;
@@ -365,7 +365,7 @@ int run_train(const Options& o) {
       !write(o.out + "/train_" + name + "_runs.csv", runs_csv.str())) {
     return 1;
   }
-  const std::string paper_text = paper ? "; paper: " + fmt_num(*paper) : std::string();
+  const std::string paper_text = has_paper ? "; paper: " + fmt_num(paper) : std::string();
   std::printf("train %s: mean PSI %.3f over %zu cases (seed %llu), %.3f over %d seeds (%.3f .. %.3f%s)\n",
               name.c_str(), r.mean_psi, r.cases, static_cast<unsigned long long>(o.seed), mean_runs, seeds,
               mean_min, mean_max, paper_text.c_str());
