@@ -44,14 +44,14 @@ void add_options(CLI::App& command, Options& o) {
       ->option_text("NAME");
   command
       .add_option("--player-file", o.player_file,
-                  "play: players as [player.NAME] tables of skill parts (docs/simulator.md)")
+                  "play, train: players as [player.NAME] tables of skill parts (docs/simulator.md)")
       ->option_text("FILE");
   command.add_option("--games", o.games, "games to play (each command has its default), 1 to 100000")
       ->option_text("N")
       ->transform(cli::integer_in(1, 100000));
   command
       .add_option("--seeds", o.seeds,
-                  "learning-rate, train: runs from --seed on, averaged (default 5), 1 to 1000")
+                  "learning-rate, train: runs from --seed on, averaged (default 5 and 10), 1 to 1000")
       ->option_text("N")
       ->transform(cli::integer_in(1, 1000));
   command.add_option("--db", o.db, "play: keep the case base and game history in this SQLite file")
