@@ -17,7 +17,7 @@ constexpr double kWaitingAcceptAfterS = 1.0;
 // mean PSI (0.25 unskilled, 0.74 skilled: docs/experiments.md, "Calibrating the presets").
 constexpr double kUnskilledPeriods = 1.1;
 constexpr double kUnskilledSpread = 0.6;
-constexpr double kSkilledPeriods = 0.45;
+constexpr double kSkilledPeriods = 0.38;
 constexpr double kSkilledSpread = 0.8;
 
 double lerp(double a, double b, double s) {
