@@ -254,14 +254,34 @@ void Database::rollback() {
 }
 
 Status Database::configure(const DatabaseParams& params) {
+  if (Status s = configure_for_checks(params); !s.is_ok()) {
+    return s;
+  }
+  return configure_for_writes(params);
+}
+
+Status Database::configure_for_checks(const DatabaseParams& params) {
   case_log_fold_rows_ = std::max(params.case_log_fold_rows, 1);
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, params.busy_timeout_ms);
+  // A failed check closes the connection: a checkpoint then would write the WAL's pages into the file.
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
   // Must precede the first access in WAL mode: the WAL index then lives in this connection's heap (the VFS
   // has no shared memory), and the connection holds the file's lock until it closes.
   if (Status s = exec("PRAGMA locking_mode=EXCLUSIVE", "set exclusive locking"); !s.is_ok()) {
     return s;
   }
+  if (Status s = exec("PRAGMA cell_size_check=ON", "enable cell size checks"); !s.is_ok()) {
+    return s;
+  }
+  return exec("PRAGMA query_only=ON", "set query_only");
+}
+
+Status Database::configure_for_writes(const DatabaseParams& params) {
+  if (Status s = exec("PRAGMA query_only=OFF", "clear query_only"); !s.is_ok()) {
+    return s;
+  }
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, nullptr);
   // page_size only takes effect before the first table is created, i.e. on a new file.
   const std::string page_size = "PRAGMA page_size=" + std::to_string(params.page_size);
   if (Status s = exec(page_size.c_str(), "set page size"); !s.is_ok()) {
@@ -286,10 +306,7 @@ Status Database::configure(const DatabaseParams& params) {
   if (Status s = exec(checkpoint.c_str(), "set checkpoint interval"); !s.is_ok()) {
     return s;
   }
-  if (Status s = exec("PRAGMA synchronous=FULL", "set synchronous=FULL"); !s.is_ok()) {
-    return s;
-  }
-  return exec("PRAGMA cell_size_check=ON", "enable cell size checks");
+  return exec("PRAGMA synchronous=FULL", "set synchronous=FULL");
 }
 
 namespace {
@@ -360,13 +377,23 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
     if (sqlite3_db_readonly(handle, "main") == 1) {
       return read_only_error(params.path);
     }
-    if (Status s = db->configure(params); !s.is_ok()) {
+    // Everything is read and checked before the first write: a damaged file is moved aside as it was,
+    // and a refused one (a newer schema) is left so.
+    if (Status s = db->configure_for_checks(params); !s.is_ok()) {
       return s;
     }
-    if (Status s = db->migrate(report); !s.is_ok()) {
+    std::int64_t version = 0;
+    if (Status s = db->read_schema_version(version); !s.is_ok()) {
       return s;
     }
-    if (Status s = db->check(); !s.is_ok()) {
+    report.schema_version_found = static_cast<int>(version);
+    if (Status s = db->check_as_of(version); !s.is_ok()) {
+      return s;
+    }
+    if (Status s = db->configure_for_writes(params); !s.is_ok()) {
+      return s;
+    }
+    if (Status s = db->migrate(version); !s.is_ok()) {
       return s;
     }
     std::vector<GameId> running;

@@ -171,8 +171,22 @@ class Database {
  private:
   explicit Database(sqlite3* db) : db_(db) {}
   Status exec(const char* sql, const char* what);
+  // configure_for_checks() then configure_for_writes(): both. Returns ok or the error.
   Status configure(const DatabaseParams& params);
-  Status migrate(OpenReport& report);
+  // The settings under which open() checks a file before anything may write it: exclusive locking, cell
+  // size checks, query_only and no checkpoint when the connection closes, so that a file found damaged is
+  // moved aside exactly as it was. Returns ok or the error.
+  Status configure_for_checks(const DatabaseParams& params);
+  // Lifts query_only and switches to the service's journal (WAL, synchronous=FULL): the first writes to the
+  // file, for a rollback-journal file its header. Returns ok or the error.
+  Status configure_for_writes(const DatabaseParams& params);
+  // The file's user_version, without writing: ok, kUnsupported (newer than this build) or kCorrupt (negative,
+  // or 0 with tables present).
+  Status read_schema_version(std::int64_t& version);
+  // Brings a file of schema `version` (read_schema_version) to this build's. Returns ok or the error.
+  Status migrate(std::int64_t version);
+  // check() of a file of schema `version`: the tables up to that version. Returns as check().
+  Status check_as_of(std::int64_t version);
   Status error(const char* what, int rc);
   // Ok when the file's user_version is this build's; kUnsupported (newer) or kCorrupt otherwise.
   Status expect_schema_version(const std::string& path);

@@ -242,6 +242,10 @@ void remove_salvage_copy(const std::string& scratch) {
 using namespace detail;
 
 Status Database::check() {
+  return check_as_of(kSchemaVersion);
+}
+
+Status Database::check_as_of(std::int64_t version) {
   {
     Statement st(db_, "PRAGMA quick_check");
     if (st.prepare_rc() != SQLITE_OK) {
@@ -263,10 +267,13 @@ Status Database::check() {
       return Status::error(StatusCode::kCorrupt, "quick_check: " + problems);
     }
   }
-  // Each table as the migrations create it: a flipped bit in the schema text that still parses (a column
-  // renamed) would otherwise surface later as "no such column", taken for an I/O problem.
+  if (version <= 0) {
+    return Status::ok();  // a new file: no table yet (read_schema_version made sure)
+  }
+  // Each table as the migrations up to `version` create it: a flipped bit in the schema text that still
+  // parses (a column renamed) would otherwise surface later as "no such column", taken for an I/O problem.
   std::vector<SchemaRow> canonical;
-  if (!canonical_schema(canonical)) {
+  if (!canonical_schema(canonical, version)) {
     return Status::error(StatusCode::kIoError, "build the reference schema: out of memory");
   }
   for (const SchemaRow& want : canonical) {
@@ -284,8 +291,12 @@ Status Database::check() {
                            "the schema of table " + want.name + " differs from this build's");
     }
   }
-  // Row checksums: SQLite verifies structure, not values.
+  // Row checksums: SQLite verifies structure, not values. A table a later migration adds is not there yet.
   const auto scan = [&](const char* sql, const char* table, auto&& verify) -> Status {
+    if (std::none_of(canonical.begin(), canonical.end(),
+                     [&](const SchemaRow& row) { return row.name == table; })) {
+      return Status::ok();
+    }
     Statement st(db_, sql);
     return verified_rows(st, table, verify, fail_with_sqlite_error());
   };

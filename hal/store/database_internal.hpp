@@ -260,13 +260,14 @@ int insert_path(sqlite3* db, GameId game, std::int64_t samples, std::span<const 
 
 // ---- The reference schema (database_schema.cpp) ----
 // The tables as this build creates them (name, root page, CREATE statement), from an in-memory database
-// built by the migrations. Returns false when SQLite cannot build it (out of memory).
+// built by the migrations up to schema `version`. Returns false when SQLite cannot build it (out of memory)
+// or `version` has no table.
 struct SchemaRow {
   std::string name;
   std::int64_t rootpage = 0;
   std::string sql;
 };
-bool canonical_schema(std::vector<SchemaRow>& out);
+bool canonical_schema(std::vector<SchemaRow>& out, std::int64_t version = kSchemaVersion);
 
 // ---- Salvage (database_check.cpp) ----
 // Opens a scratch copy (`scratch`, with its -wal) of the moved-aside file `damaged` for salvage, with the

@@ -44,13 +44,13 @@ const char* const kMigrations[] = {
 };
 static_assert(std::size(kMigrations) == kSchemaVersion, "one migration per schema version");
 
-bool canonical_schema(std::vector<SchemaRow>& out) {
+bool canonical_schema(std::vector<SchemaRow>& out, std::int64_t version) {
   out.clear();
   sqlite3* mem = nullptr;
   bool ok =
       sqlite3_open_v2(":memory:", &mem, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) == SQLITE_OK;
-  for (const char* migration : kMigrations) {
-    ok = ok && sqlite3_exec(mem, migration, nullptr, nullptr, nullptr) == SQLITE_OK;
+  for (std::int64_t v = 0; v < std::min<std::int64_t>(version, kSchemaVersion); ++v) {
+    ok = ok && sqlite3_exec(mem, kMigrations[v], nullptr, nullptr, nullptr) == SQLITE_OK;
   }
   if (ok) {
     Statement st(mem, "SELECT name, rootpage, sql FROM sqlite_schema WHERE type = 'table' ORDER BY rootpage");
@@ -67,8 +67,8 @@ bool canonical_schema(std::vector<SchemaRow>& out) {
 
 using namespace detail;
 
-Status Database::migrate(OpenReport& report) {
-  std::int64_t version = 0;
+Status Database::read_schema_version(std::int64_t& version) {
+  version = 0;
   std::int64_t tables = 0;
   {
     Statement st(db_, "PRAGMA user_version");
@@ -86,7 +86,6 @@ Status Database::migrate(OpenReport& report) {
     }
     tables = st.i64(0);
   }
-  report.schema_version_found = static_cast<int>(version);
   if (version > kSchemaVersion) {
     return Status::error(StatusCode::kUnsupported,
                          "schema version " + std::to_string(version) + " is newer than this build's " +
@@ -96,6 +95,10 @@ Status Database::migrate(OpenReport& report) {
     return Status::error(StatusCode::kCorrupt, "schema version " + std::to_string(version) + " with " +
                                                    std::to_string(tables) + " tables present");
   }
+  return Status::ok();
+}
+
+Status Database::migrate(std::int64_t version) {
   if (version == kSchemaVersion) {
     return Status::ok();
   }

@@ -4,8 +4,8 @@
 //  - a file that opens is consistent: FUZZ_CHECK() passes, the cases and games can be read, every case loaded
 //    holds finite numbers and a PSI in [0, 1], and opening it again finds nothing to repair;
 //  - a file that is refused (newer schema, invalid) is left exactly as it was;
-//  - a file that is moved aside is kept under the name reported, byte for byte apart from the header
-//    fields SQLite rewrites when it switches the file to WAL, and a fresh store opens in its place;
+//  - a file that is moved aside is kept under the name reported, byte for byte, and a fresh store opens in
+//    its place;
 //  - open never leaves a Database behind when it fails.
 
 #include <sys/stat.h>
@@ -36,34 +36,6 @@ namespace {
 std::vector<std::uint8_t> slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// SQLite rewrites five fields of the file header when open() switches a rollback-journal file to WAL
-// (before the checks find it corrupt): the file format versions (bytes 18, 19), the change counter
-// (24-27), the version-valid-for number (92-95) and the number of the SQLite version that wrote it
-// (96-99). Every other byte must be the input's.
-bool same_apart_from_journal_switch(std::vector<std::uint8_t> kept, std::vector<std::uint8_t> input) {
-  if (kept.size() != input.size()) {
-    return false;
-  }
-  for (std::size_t i : {18U, 19U, 24U, 25U, 26U, 27U, 92U, 93U, 94U, 95U, 96U, 97U, 98U, 99U}) {
-    if (i < kept.size()) {
-      kept[i] = input[i] = 0;
-    }
-  }
-  if (kept == input) {
-    return true;
-  }
-  // Which bytes changed, for the finding's report.
-  int shown = 0;
-  for (std::size_t i = 0; i < kept.size() && shown < 24; ++i) {
-    if (kept[i] != input[i]) {
-      std::fprintf(stderr, "moved-aside file: byte %zu (page %zu) %02x -> %02x\n", i, i / 512 + 1, input[i],
-                   kept[i]);
-      ++shown;
-    }
-  }
-  return false;
 }
 
 void check_consistent(store::Database& db) {
@@ -118,7 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_consistent(*db);
     if (report.moved_aside) {
       FUZZ_CHECK(!report.moved_to.empty() && report.moved_to != params.path);
-      FUZZ_CHECK(same_apart_from_journal_switch(slurp(report.moved_to), input));
+      FUZZ_CHECK(slurp(report.moved_to) == input);
     }
     db.reset();
     std::unique_ptr<store::Database> again;

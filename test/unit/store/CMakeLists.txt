@@ -1,6 +1,9 @@
 robogame_add_test(store_test SOURCES store_test.cpp LIBS robogame_store robogame_alloc_counter)
 robogame_add_test(store_fault_test SOURCES fault_test.cpp LIBS robogame_store robogame_fault_vfs)
 robogame_add_test(store_corrupt_test SOURCES corrupt_test.cpp LIBS robogame_store)
+if(TARGET store_corrupt_test)
+  target_compile_definitions(store_corrupt_test PRIVATE ROBOGAME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # The kill -9 loop (its child is a fork of the test process). Label crash (not unit): it forks, so it stays
 # out of the cross runs under qemu-user.

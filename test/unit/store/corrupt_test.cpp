@@ -128,6 +128,62 @@ TEST(Corrupt, FlippedBitInTheHeaderOrABtreePageIsDetected) {
   }
 }
 
+// Opens `path` (damaged) with Database::open and expects it moved aside exactly as `original`.
+void expect_moved_aside_byte_for_byte(const std::string& path, const std::vector<char>& original) {
+  DatabaseParams params;
+  params.path = path;
+  std::unique_ptr<Database> db;
+  OpenReport report;
+  const Status status = Database::open(params, db, report);
+  ASSERT_TRUE(status.is_ok()) << status.message;
+  ASSERT_TRUE(report.moved_aside);
+  EXPECT_TRUE(read_all(report.moved_to) == original) << "the moved-aside file differs from the damaged one";
+  EXPECT_FALSE(std::filesystem::exists(report.moved_to + "-journal"));
+}
+
+// A file in rollback-journal mode (written by SQLite's own shell, or restored from an old copy) is checked
+// before open() switches it to WAL: the switch rewrites header bytes, and the moved-aside copy must be the
+// damaged file as it was. An older schema is not migrated before the check either.
+TEST(Corrupt, ADamagedRollbackJournalFileIsMovedAsideByteForByte) {
+  for (const bool older_schema : {false, true}) {
+    SCOPED_TRACE(older_schema ? "schema version 1" : "this build's schema");
+    TempDir dir;
+    const std::string path = dir.file("game.db");
+    make_database(path, 3);
+    {
+      sqlite3* raw = nullptr;
+      ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+      const char* sql = older_schema
+                            ? "DROP TABLE case_log; PRAGMA user_version=1; PRAGMA journal_mode=DELETE"
+                            : "PRAGMA journal_mode=DELETE";
+      EXPECT_EQ(sqlite3_exec(raw, sql, nullptr, nullptr, nullptr), SQLITE_OK);
+      sqlite3_close(raw);
+    }
+    std::vector<char> bytes = read_all(path);
+    ASSERT_GT(bytes.size(), 19U);
+    ASSERT_EQ(bytes[18], 1);  // rollback journal
+    const std::string marker(kMarkerName);
+    const auto at = std::search(bytes.begin(), bytes.end(), marker.begin(), marker.end());
+    ASSERT_NE(at, bytes.end());
+    *(at + 3) = static_cast<char>(*(at + 3) ^ 0x04);  // caught by the row checksum only
+    write_all(path, bytes);
+    expect_moved_aside_byte_for_byte(path, bytes);
+  }
+}
+
+// The store fuzzer's finding (test/fuzz/store/corpus/regression_damaged_rollback_journal_file.db): a
+// damaged rollback-journal file whose moved-aside copy had its journal-mode header bytes rewritten.
+TEST(Corrupt, TheFuzzersDamagedRollbackJournalFileIsMovedAsideByteForByte) {
+  const std::vector<char> input =
+      read_all(std::string(ROBOGAME_SOURCE_DIR) +
+               "/test/fuzz/store/corpus/regression_damaged_rollback_journal_file.db");
+  ASSERT_EQ(input.size(), 5120U);
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  write_all(path, input);
+  expect_moved_aside_byte_for_byte(path, input);
+}
+
 TEST(Corrupt, AFileThatIsNoDatabaseIsMovedAside) {
   TempDir dir;
   const std::string path = dir.file("game.db");
