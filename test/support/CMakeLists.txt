@@ -7,3 +7,7 @@ add_library(robogame_fault_vfs STATIC fault_vfs.cpp)
 target_link_libraries(robogame_fault_vfs PUBLIC robogame_store PRIVATE robogame_warnings)
 
 robogame_add_test(alloc_counter_test SOURCES alloc_counter_test.cpp LIBS robogame_alloc_counter)
+
+# A program run as a child process with its output read by the test (the service and tool tests).
+add_library(robogame_child_process STATIC child_process.cpp)
+target_link_libraries(robogame_child_process PRIVATE robogame_warnings)

@@ -3,12 +3,10 @@
 // the signals that used to end the service on the spot. docs/reliability.md lists each case. The time
 // bounds only turn a hang into a failure.
 #include <gtest/gtest.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -20,118 +18,18 @@
 #include <string>
 #include <vector>
 
+#include "test/support/child_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-// One child process with its stdout and stderr in one pipe.
-class Child {
- public:
-  explicit Child(const std::vector<std::string>& args) {
-    int out[2];
-    if (::pipe(out) != 0) {
-      return;
-    }
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(out[1], STDOUT_FILENO);
-      ::dup2(out[1], STDERR_FILENO);
-      ::close(out[0]);
-      ::close(out[1]);
-      ::unsetenv("JOURNAL_STREAM");
-      ::unsetenv("NOTIFY_SOCKET");
-      std::vector<char*> argv;
-      for (const std::string& a : args) {
-        argv.push_back(const_cast<char*>(a.c_str()));
-      }
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    ::close(out[1]);
-    out_ = out[0];
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-    if (out_ >= 0) {
-      ::close(out_);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
+using Child = robogame::testing::ChildProcess;
+using Outcome = robogame::testing::ChildOutcome;
 
-  pid_t pid() const { return pid_; }
-  const std::string& log() const { return log_; }
-
-  // Reads what the child wrote within `timeout_ms`. False at the end of its output.
-  bool read_some(int timeout_ms) {
-    pollfd p{out_, POLLIN, 0};
-    if (::poll(&p, 1, timeout_ms) <= 0) {
-      return true;
-    }
-    char buf[4096];
-    const ssize_t n = ::read(out_, buf, sizeof buf);
-    if (n <= 0) {
-      return false;
-    }
-    log_.append(buf, static_cast<std::size_t>(n));
-    return true;
-  }
-  // Reads until `text` is in the output, or the limit passes or the output ends. Returns whether it is.
-  bool wait_for_text(const std::string& text, std::chrono::milliseconds limit) {
-    const auto give_up = Clock::now() + limit;
-    while (log_.find(text) == std::string::npos && Clock::now() < give_up && read_some(100)) {
-    }
-    return log_.find(text) != std::string::npos;
-  }
-  bool running() {
-    int status = 0;
-    if (reaped_ || ::waitpid(pid_, &status, WNOHANG) == 0) {
-      return !reaped_;
-    }
-    reaped_ = true;
-    status_ = status;
-    return false;
-  }
-  // The exit code, or -1 when it was killed by a signal or outlived `limit` (then it is killed).
-  int wait_exit(std::chrono::milliseconds limit) {
-    const auto give_up = Clock::now() + limit;
-    while (running() && Clock::now() < give_up) {
-      read_some(50);
-    }
-    if (running()) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, &status_, 0);
-      reaped_ = true;
-      return -1;
-    }
-    while (read_some(50)) {
-    }
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  bool reaped_ = false;
-  int status_ = 0;
-  std::string log_;
-};
-
-struct Outcome {
-  int code;
-  std::string log;
-};
-
-Outcome run(std::vector<std::string> args, std::chrono::milliseconds limit = std::chrono::seconds(20)) {
-  Child child(args);
-  const int code = child.wait_exit(limit);
-  return {code, child.log()};
+Outcome run(const std::vector<std::string>& args,
+            std::chrono::milliseconds limit = std::chrono::seconds(20)) {
+  return robogame::testing::run_child(args, limit);
 }
 
 std::string text_of(const fs::path& path) {
