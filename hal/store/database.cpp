@@ -94,6 +94,35 @@ bool file_is_empty_or_missing(const std::string& path) {
   return ::stat(path.c_str(), &st) != 0 || st.st_size == 0;
 }
 
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) {
+    return "a directory";
+  }
+  if (S_ISFIFO(mode)) {
+    return "a FIFO";
+  }
+  if (S_ISSOCK(mode)) {
+    return "a socket";
+  }
+  if (S_ISBLK(mode)) {
+    return "a block device";
+  }
+  return "a character device";
+}
+
+// Ok when `path` is a regular file (a symbolic link to one too) or does not exist; kInvalid otherwise. A
+// device has no size, so it would pass for an empty file and get a new database written over it (a typo
+// naming /dev/mmcblk0 would overwrite the card), with the journal and the lock file created in /dev.
+Status expect_regular_file_or_none(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) {
+    return Status::ok();  // a missing file is created; other stat errors surface when it is opened
+  }
+  return Status::error(StatusCode::kInvalid, path + " is " + file_kind(st.st_mode) +
+                                                 ", not a regular file: no database is read or written there "
+                                                 "(check [store] path)");
+}
+
 std::string directory_of(const std::string& path) {
   const auto slash = path.find_last_of('/');
   if (slash == std::string::npos) {
@@ -351,6 +380,10 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
   if (!params.vfs.empty() && sqlite3_vfs_find(params.vfs.c_str()) == nullptr) {
     return Status::error(StatusCode::kInvalid, "unknown SQLite VFS '" + params.vfs + "'");
   }
+  if (Status s = expect_regular_file_or_none(params.path); !s.is_ok()) {
+    spdlog::error("store: cannot use {}: {}", params.path, s.message);
+    return s;
+  }
   int lock_fd = -1;
   if (Status s = lock_writer(params.path, lock_fd); !s.is_ok()) {
     spdlog::error("store: cannot use {}: {}", params.path, s.message);
@@ -514,6 +547,9 @@ Status Database::open_read_only(const std::string& path, std::unique_ptr<Databas
   if (!file_exists(path)) {
     return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
   }
+  if (Status s = expect_regular_file_or_none(path); !s.is_ok()) {
+    return s;
+  }
   // A shared flock on PATH.lock: refused while a writer (the service) holds it exclusively, and it keeps a
   // writer from starting on the file while this reader has it. No lock file: no writer ever had the file.
   const std::string lock_path = path + ".lock";
@@ -578,6 +614,9 @@ Status Database::open_copy(const std::string& path, std::unique_ptr<Database>& o
   out.reset();
   if (!file_exists(path)) {
     return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
+  }
+  if (Status s = expect_regular_file_or_none(path); !s.is_ok()) {
+    return s;
   }
   register_vfs();
   // immutable: SQLite takes no lock and looks for no WAL; true of a copy, which nobody writes.

@@ -77,9 +77,10 @@ class Database {
   // PATH.corrupt-YYYYmmddTHHMMSSZ (with its -wal), logged at error level, its verifiable rows are copied into
   // a fresh file, and that fresh file is opened. Any other failure (ENOSPC, EIO, EROFS, EACCES, a read-only
   // file) leaves the file in place and returns the error. Returns ok with `out` set; kUnsupported when the
-  // file has a newer schema (left untouched); kBusy when another process has the file open for writing (it
-  // holds PATH.lock, see below); kIoError for a file that cannot be opened, read or written, or when moving
-  // aside or creating the fresh file fails (then `out` is null). Never throws.
+  // file has a newer schema (left untouched); kInvalid when `params.path` exists and is not a regular file
+  // (a device, a FIFO, a directory: nothing is created beside it); kBusy when another process has the file
+  // open for writing (it holds PATH.lock, see below); kIoError for a file that cannot be opened, read or
+  // written, or when moving aside or creating the fresh file fails (then `out` is null). Never throws.
   //
   // One writer: a writing Database holds an exclusive flock(2) on PATH.lock (created beside the file, never
   // written) for its lifetime, so a second service or simulator on the same file is refused instead of

@@ -323,6 +323,45 @@ TEST(StartUp, AFullDiskAtStartKeepsTheFileAndItsCasesAndMarksTheGameLater) {
 // the cause, and leaves the file alone. As root (CI) file modes do not apply to the test process, so the
 // open runs in a child that has given up root for the unprivileged uid 65534; otherwise the file is made
 // 0444 for the test's own user.
+// A path that names a directory, a FIFO or a device: a device has no size and passed for an empty file, so
+// SQLite wrote a new database (and PATH-journal, PATH.lock beside it) into whatever was there.
+TEST(StartUp, APathThatIsNotARegularFileIsRefusedAndNothingIsCreatedBesideIt) {
+  TempDir dir;
+  const std::string fifo = dir.file("game.fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  const std::string folder = dir.file("game.dir");
+  ASSERT_TRUE(std::filesystem::create_directory(folder));
+  const std::string link = dir.file("link.db");
+  std::filesystem::create_symlink(fifo, link);
+  for (const auto& [path, kind] : {std::pair{fifo, "a FIFO"}, {folder, "a directory"}, {link, "a FIFO"}}) {
+    SCOPED_TRACE(path);
+    DatabaseParams params;
+    params.path = path;
+    std::unique_ptr<Database> db;
+    OpenReport report;
+    const Status s = Database::open(params, db, report);
+    EXPECT_EQ(s.code, StatusCode::kInvalid) << s.message;
+    EXPECT_NE(s.message.find(std::string(kind) + ", not a regular file"), std::string::npos) << s.message;
+    EXPECT_EQ(db, nullptr);
+    EXPECT_FALSE(report.moved_aside);
+    EXPECT_FALSE(report.was_empty_file);
+    std::unique_ptr<Database> reader;
+    EXPECT_EQ(Database::open_read_only(path, reader).code, StatusCode::kInvalid);
+    EXPECT_EQ(Database::open_copy(path, reader).code, StatusCode::kInvalid);
+    for (const char* companion : {".lock", "-journal", "-wal"}) {
+      EXPECT_FALSE(std::filesystem::exists(path + companion)) << companion;
+    }
+  }
+  // The store disables persistence with the reason.
+  StoreParams params;
+  params.database.path = fifo;
+  Status status;
+  OpenReport report;
+  auto store = Store::open(params, status, report);
+  EXPECT_EQ(status.code, StatusCode::kInvalid);
+  EXPECT_NE(status.message.find("not a regular file"), std::string::npos) << status.message;
+}
+
 TEST(StartUp, ADatabaseThisProcessCannotWriteIsRefusedAtOpenAndLeftInPlace) {
   TempDir dir;
   const std::string path = dir.file("game.db");
