@@ -171,6 +171,42 @@ TEST(Corrupt, ADamagedRollbackJournalFileIsMovedAsideByteForByte) {
   }
 }
 
+// A damaged file with committed transactions still in its WAL: the failed check closes its connection
+// without a checkpoint, so the file and its -wal are moved aside as they were (a checkpoint would have
+// written the WAL's pages into the file and removed the WAL).
+TEST(Corrupt, ADamagedFileIsMovedAsideWithItsWalAsTheyWere) {
+  TempDir dir;
+  const std::string path = dir.file("game.db");
+  make_database(path, 3);
+  std::vector<char> bytes = read_all(path);
+  const std::string marker(kMarkerName);
+  const auto at = std::search(bytes.begin(), bytes.end(), marker.begin(), marker.end());
+  ASSERT_NE(at, bytes.end());
+  *(at + 3) = static_cast<char>(*(at + 3) ^ 0x04);  // caught by the row checksum only
+  write_all(path, bytes);
+  {
+    // Another page changed in the WAL, left there: no checkpoint when this connection closes.
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    sqlite3_db_config(raw, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+    EXPECT_EQ(sqlite3_exec(raw, "PRAGMA journal_mode=WAL; UPDATE games SET duration_ns = duration_ns + 1",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  const std::vector<char> file = read_all(path);
+  const std::vector<char> wal = read_all(path + "-wal");
+  ASSERT_FALSE(wal.empty());
+  DatabaseParams params;
+  params.path = path;
+  std::unique_ptr<Database> db;
+  OpenReport report;
+  ASSERT_TRUE(Database::open(params, db, report).is_ok());
+  ASSERT_TRUE(report.moved_aside);
+  EXPECT_TRUE(read_all(report.moved_to) == file) << "the moved-aside file differs from the damaged one";
+  EXPECT_TRUE(read_all(report.moved_to + "-wal") == wal) << "the moved-aside WAL differs";
+}
+
 // The store fuzzer's finding (test/fuzz/store/corpus/regression_damaged_rollback_journal_file.db): a
 // damaged rollback-journal file whose moved-aside copy had its journal-mode header bytes rewritten.
 TEST(Corrupt, TheFuzzersDamagedRollbackJournalFileIsMovedAsideByteForByte) {
