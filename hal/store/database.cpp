@@ -94,6 +94,35 @@ bool file_is_empty_or_missing(const std::string& path) {
   return ::stat(path.c_str(), &st) != 0 || st.st_size == 0;
 }
 
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) {
+    return "a directory";
+  }
+  if (S_ISFIFO(mode)) {
+    return "a FIFO";
+  }
+  if (S_ISSOCK(mode)) {
+    return "a socket";
+  }
+  if (S_ISBLK(mode)) {
+    return "a block device";
+  }
+  return "a character device";
+}
+
+// Ok when `path` is a regular file (a symbolic link to one too) or does not exist; kInvalid otherwise. A
+// device has no size, so it would pass for an empty file and get a new database written over it (a typo
+// naming /dev/mmcblk0 would overwrite the card), with the journal and the lock file created in /dev.
+Status expect_regular_file_or_none(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) {
+    return Status::ok();  // a missing file is created; other stat errors surface when it is opened
+  }
+  return Status::error(StatusCode::kInvalid, path + " is " + file_kind(st.st_mode) +
+                                                 ", not a regular file: no database is read or written there "
+                                                 "(check [store] path)");
+}
+
 std::string directory_of(const std::string& path) {
   const auto slash = path.find_last_of('/');
   if (slash == std::string::npos) {
@@ -254,14 +283,34 @@ void Database::rollback() {
 }
 
 Status Database::configure(const DatabaseParams& params) {
+  if (Status s = configure_for_checks(params); !s.is_ok()) {
+    return s;
+  }
+  return configure_for_writes(params);
+}
+
+Status Database::configure_for_checks(const DatabaseParams& params) {
   case_log_fold_rows_ = std::max(params.case_log_fold_rows, 1);
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, params.busy_timeout_ms);
+  // A failed check closes the connection: a checkpoint then would write the WAL's pages into the file.
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
   // Must precede the first access in WAL mode: the WAL index then lives in this connection's heap (the VFS
   // has no shared memory), and the connection holds the file's lock until it closes.
   if (Status s = exec("PRAGMA locking_mode=EXCLUSIVE", "set exclusive locking"); !s.is_ok()) {
     return s;
   }
+  if (Status s = exec("PRAGMA cell_size_check=ON", "enable cell size checks"); !s.is_ok()) {
+    return s;
+  }
+  return exec("PRAGMA query_only=ON", "set query_only");
+}
+
+Status Database::configure_for_writes(const DatabaseParams& params) {
+  if (Status s = exec("PRAGMA query_only=OFF", "clear query_only"); !s.is_ok()) {
+    return s;
+  }
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, nullptr);
   // page_size only takes effect before the first table is created, i.e. on a new file.
   const std::string page_size = "PRAGMA page_size=" + std::to_string(params.page_size);
   if (Status s = exec(page_size.c_str(), "set page size"); !s.is_ok()) {
@@ -286,10 +335,7 @@ Status Database::configure(const DatabaseParams& params) {
   if (Status s = exec(checkpoint.c_str(), "set checkpoint interval"); !s.is_ok()) {
     return s;
   }
-  if (Status s = exec("PRAGMA synchronous=FULL", "set synchronous=FULL"); !s.is_ok()) {
-    return s;
-  }
-  return exec("PRAGMA cell_size_check=ON", "enable cell size checks");
+  return exec("PRAGMA synchronous=FULL", "set synchronous=FULL");
 }
 
 namespace {
@@ -334,6 +380,10 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
   if (!params.vfs.empty() && sqlite3_vfs_find(params.vfs.c_str()) == nullptr) {
     return Status::error(StatusCode::kInvalid, "unknown SQLite VFS '" + params.vfs + "'");
   }
+  if (Status s = expect_regular_file_or_none(params.path); !s.is_ok()) {
+    spdlog::error("store: cannot use {}: {}", params.path, s.message);
+    return s;
+  }
   int lock_fd = -1;
   if (Status s = lock_writer(params.path, lock_fd); !s.is_ok()) {
     spdlog::error("store: cannot use {}: {}", params.path, s.message);
@@ -360,13 +410,23 @@ Status Database::open(const DatabaseParams& params, std::unique_ptr<Database>& o
     if (sqlite3_db_readonly(handle, "main") == 1) {
       return read_only_error(params.path);
     }
-    if (Status s = db->configure(params); !s.is_ok()) {
+    // Everything is read and checked before the first write: a damaged file is moved aside as it was,
+    // and a refused one (a newer schema) is left so.
+    if (Status s = db->configure_for_checks(params); !s.is_ok()) {
       return s;
     }
-    if (Status s = db->migrate(report); !s.is_ok()) {
+    std::int64_t version = 0;
+    if (Status s = db->read_schema_version(version); !s.is_ok()) {
       return s;
     }
-    if (Status s = db->check(); !s.is_ok()) {
+    report.schema_version_found = static_cast<int>(version);
+    if (Status s = db->check_as_of(version); !s.is_ok()) {
+      return s;
+    }
+    if (Status s = db->configure_for_writes(params); !s.is_ok()) {
+      return s;
+    }
+    if (Status s = db->migrate(version); !s.is_ok()) {
       return s;
     }
     std::vector<GameId> running;
@@ -487,6 +547,9 @@ Status Database::open_read_only(const std::string& path, std::unique_ptr<Databas
   if (!file_exists(path)) {
     return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
   }
+  if (Status s = expect_regular_file_or_none(path); !s.is_ok()) {
+    return s;
+  }
   // A shared flock on PATH.lock: refused while a writer (the service) holds it exclusively, and it keeps a
   // writer from starting on the file while this reader has it. No lock file: no writer ever had the file.
   const std::string lock_path = path + ".lock";
@@ -551,6 +614,9 @@ Status Database::open_copy(const std::string& path, std::unique_ptr<Database>& o
   out.reset();
   if (!file_exists(path)) {
     return Status::error(StatusCode::kIoError, "cannot open " + path + ": no such file");
+  }
+  if (Status s = expect_regular_file_or_none(path); !s.is_ok()) {
+    return s;
   }
   register_vfs();
   // immutable: SQLite takes no lock and looks for no WAL; true of a copy, which nobody writes.

@@ -77,9 +77,10 @@ class Database {
   // PATH.corrupt-YYYYmmddTHHMMSSZ (with its -wal), logged at error level, its verifiable rows are copied into
   // a fresh file, and that fresh file is opened. Any other failure (ENOSPC, EIO, EROFS, EACCES, a read-only
   // file) leaves the file in place and returns the error. Returns ok with `out` set; kUnsupported when the
-  // file has a newer schema (left untouched); kBusy when another process has the file open for writing (it
-  // holds PATH.lock, see below); kIoError for a file that cannot be opened, read or written, or when moving
-  // aside or creating the fresh file fails (then `out` is null). Never throws.
+  // file has a newer schema (left untouched); kInvalid when `params.path` exists and is not a regular file
+  // (a device, a FIFO, a directory: nothing is created beside it); kBusy when another process has the file
+  // open for writing (it holds PATH.lock, see below); kIoError for a file that cannot be opened, read or
+  // written, or when moving aside or creating the fresh file fails (then `out` is null). Never throws.
   //
   // One writer: a writing Database holds an exclusive flock(2) on PATH.lock (created beside the file, never
   // written) for its lifetime, so a second service or simulator on the same file is refused instead of
@@ -171,8 +172,22 @@ class Database {
  private:
   explicit Database(sqlite3* db) : db_(db) {}
   Status exec(const char* sql, const char* what);
+  // configure_for_checks() then configure_for_writes(): both. Returns ok or the error.
   Status configure(const DatabaseParams& params);
-  Status migrate(OpenReport& report);
+  // The settings under which open() checks a file before anything may write it: exclusive locking, cell
+  // size checks, query_only and no checkpoint when the connection closes, so that a file found damaged is
+  // moved aside exactly as it was. Returns ok or the error.
+  Status configure_for_checks(const DatabaseParams& params);
+  // Lifts query_only and switches to the service's journal (WAL, synchronous=FULL): the first writes to the
+  // file, for a rollback-journal file its header. Returns ok or the error.
+  Status configure_for_writes(const DatabaseParams& params);
+  // The file's user_version, without writing: ok, kUnsupported (newer than this build) or kCorrupt (negative,
+  // or 0 with tables present).
+  Status read_schema_version(std::int64_t& version);
+  // Brings a file of schema `version` (read_schema_version) to this build's. Returns ok or the error.
+  Status migrate(std::int64_t version);
+  // check() of a file of schema `version`: the tables up to that version. Returns as check().
+  Status check_as_of(std::int64_t version);
   Status error(const char* what, int rc);
   // Ok when the file's user_version is this build's; kUnsupported (newer) or kCorrupt otherwise.
   Status expect_schema_version(const std::string& path);
