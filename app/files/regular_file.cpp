@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace robogame::files {
 namespace {
@@ -30,17 +31,10 @@ const char* kind_of(mode_t mode) {
   return "not a plain file";
 }
 
-bool refuse_kind(mode_t mode, std::string_view what, std::string& error) {
-  if (S_ISREG(mode)) {
-    return false;
-  }
-  // Appended piece by piece: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string.
-  error = "the ";
-  error += what;
-  error += " is ";
-  error += kind_of(mode);
-  error += ", not a regular file";
-  return true;
+std::string wrong_kind_cause(mode_t mode) {
+  std::string cause = kind_of(mode);
+  cause += ", not a regular file";
+  return cause;
 }
 
 std::string too_large(std::string_view what, std::size_t max_bytes) {
@@ -52,39 +46,70 @@ std::string too_large(std::string_view what, std::size_t max_bytes) {
   return out;
 }
 
-std::string unreadable(std::string_view what) {
-  std::string out = "cannot read the ";
+std::string failure(std::string_view what, const OpenedFile& opened) {
+  // Appended piece by piece: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string.
+  std::string out = opened.wrong_kind ? "the " : "cannot read the ";
   out += what;
-  out += ": ";
-  out += std::strerror(errno);
+  out += opened.wrong_kind ? " is " : ": ";
+  out += opened.cause;
+  return out;
+}
+
+OpenedFile failed(bool wrong_kind, std::string cause, int fd) {
+  if (fd >= 0) {
+    ::close(fd);
+  }
+  OpenedFile out;
+  out.wrong_kind = wrong_kind;
+  out.cause = std::move(cause);
   return out;
 }
 
 }  // namespace
 
-bool read_regular_file(const std::string& path, std::string_view what, std::size_t max_bytes,
-                       std::string& text, std::string& error) {
-  text.clear();
+OpenedFile open_regular_file(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
-    error = unreadable(what);
-    return false;
+    return failed(false, std::strerror(errno), -1);
   }
   // Checked before open(): opening a FIFO for reading blocks until a writer comes.
-  if (refuse_kind(st.st_mode, what, error)) {
-    return false;
+  if (!S_ISREG(st.st_mode)) {
+    return failed(true, wrong_kind_cause(st.st_mode), -1);
   }
   // O_NONBLOCK and the second check cover a file swapped for a FIFO between stat() and open().
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
   if (fd < 0) {
-    error = unreadable(what);
+    return failed(false, std::strerror(errno), -1);
+  }
+  if (::fstat(fd, &st) != 0) {
+    return failed(false, std::strerror(errno), fd);
+  }
+  if (!S_ISREG(st.st_mode)) {
+    return failed(true, wrong_kind_cause(st.st_mode), fd);
+  }
+  // A regular file never blocks; the flag goes so that streaming readers see ordinary reads.
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0 || ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
+    return failed(false, std::strerror(errno), fd);
+  }
+  OpenedFile out;
+  out.fd = fd;
+  return out;
+}
+
+bool read_regular_file(const std::string& path, std::string_view what, std::size_t max_bytes,
+                       std::string& text, std::string& error) {
+  text.clear();
+  const OpenedFile opened = open_regular_file(path);
+  if (opened.fd < 0) {
+    error = failure(what, opened);
     return false;
   }
+  const int fd = opened.fd;
+  struct stat st {};
   bool ok = true;
   if (::fstat(fd, &st) != 0) {
-    error = unreadable(what);
-    ok = false;
-  } else if (refuse_kind(st.st_mode, what, error)) {
+    error = failure(what, failed(false, std::strerror(errno), -1));
     ok = false;
   } else if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
     error = too_large(what, max_bytes);
@@ -98,7 +123,7 @@ bool read_regular_file(const std::string& path, std::string_view what, std::size
       continue;
     }
     if (n < 0) {
-      error = unreadable(what);
+      error = failure(what, failed(false, std::strerror(errno), -1));
       ok = false;
       break;
     }

@@ -22,4 +22,16 @@ inline constexpr std::size_t kMaxLegModelBytes = 4 * 1024 * 1024;  // the leg cl
 bool read_regular_file(const std::string& path, std::string_view what, std::size_t max_bytes,
                        std::string& text, std::string& error);
 
+// A descriptor opened by open_regular_file, or why there is none.
+struct OpenedFile {
+  int fd = -1;              // blocking, close-on-exec; the caller closes it
+  bool wrong_kind = false;  // the path exists but is no regular file
+  std::string cause;        // when fd < 0: strerror's text, or "a FIFO, not a regular file" and the like
+};
+
+// Opens `path` for reading when it is a regular file (symbolic links followed), for readers that stream a
+// file of any size (recordings, captures). Never blocks on a FIFO or device: those are refused before they
+// are opened. Never throws.
+OpenedFile open_regular_file(const std::string& path);
+
 }  // namespace robogame::files

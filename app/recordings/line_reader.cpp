@@ -1,15 +1,21 @@
 #include "app/recordings/line_reader.hpp"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cerrno>
 #include <cstring>
+
+#include "app/files/regular_file.hpp"
 
 namespace robogame::recordings {
 
 namespace {
 
 constexpr std::size_t kBufferBytes = 64 * 1024;
+// Far above any line of a recording (a scan of 1088 beams is about 10 kB), and a bound on what one line of
+// a file that is no recording (a binary file, a file of zeros) can take of the memory.
+constexpr std::size_t kMaxLineBytes = 1024 * 1024;
 
 // What went wrong in zlib's words, without the file name zlib puts in front of its messages.
 std::string zlib_cause(gzFile file, const std::string& path, int& code) {
@@ -52,11 +58,17 @@ bool LineReader::open(const std::string& path, std::string& error) {
   path_ = path;
   failed_ = false;
   line_number_ = 0;
-  errno = 0;
+  // Only regular files: a FIFO would block the reader for ever, /dev/zero would never end.
+  const files::OpenedFile opened = files::open_regular_file(path);
+  if (opened.fd < 0) {
+    error = "cannot open '" + path + "': " + (opened.wrong_kind ? "it is " : "") + opened.cause;
+    return false;
+  }
   // zlib reads a file that is not gzip data as it is, so one handle serves plain and compressed files.
-  file_ = gzopen(path.c_str(), "rb");
+  file_ = gzdopen(opened.fd, "rb");
   if (file_ == nullptr) {
-    error = "cannot open '" + path + "': " + (errno != 0 ? std::strerror(errno) : "out of memory");
+    ::close(opened.fd);
+    error = "cannot open '" + path + "': out of memory";
     return false;
   }
   // gzdirect looks at the first bytes: a ".gz" that is not gzip data (empty, cut to a byte, or never
@@ -94,6 +106,14 @@ bool LineReader::next(std::string& line, std::string& error) {
       line.append(start, available);
       begin_ = end_;
       read_any = true;
+      if (line.size() > kMaxLineBytes) {
+        error = path_ + ": line " + std::to_string(line_number_ + 1) + " is longer than " +
+                std::to_string(kMaxLineBytes) + " bytes (not a text recording?)";
+        line.clear();
+        failed_ = true;
+        close();
+        return false;
+      }
     }
     const int got = gzread(file_, buffer_.data(), static_cast<unsigned>(buffer_.size()));
     if (got > 0) {

@@ -5,7 +5,7 @@ target_compile_definitions(robogame-tool PRIVATE ROBOGAME_VERSION="${PROJECT_VER
 target_link_libraries(robogame-tool PRIVATE robogame_cli robogame_warnings)
 # Libraries that commands need are linked here, one line each.
 target_link_libraries(robogame-tool PRIVATE robogame_recordings robogame_perception robogame_config)
-target_link_libraries(robogame-tool PRIVATE robogame_scip robogame_json)
+target_link_libraries(robogame-tool PRIVATE robogame_scip robogame_json robogame_files)
 target_link_libraries(robogame-tool PRIVATE robogame_store)
 target_link_libraries(robogame-tool PRIVATE robogame_leg_model robogame_leg_training)
 target_compile_definitions(robogame-tool PRIVATE

@@ -2,6 +2,8 @@
 // and prints one JSON object per reply. Rejected and truncated replies carry an "error" field; decoding goes
 // on after them. A summary goes to stderr.
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -9,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/files/regular_file.hpp"
 #include "app/json/scip_reply_json.hpp"
 #include "app/robogame-tool/command.hpp"
 #include "firmware/protocol/scip/decoder.hpp"
@@ -35,10 +38,22 @@ void print_reply(const scip::Reply& r, std::string& out) {
 }
 
 int run_scip_decode(const std::string& path) {
-  std::FILE* in = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
-  if (in == nullptr) {
-    std::fprintf(stderr, "scip-decode: cannot open '%s': %s\n", path.c_str(), std::strerror(errno));
-    return 1;
+  std::FILE* in = stdin;
+  if (path != "-") {
+    // A named capture must be a regular file: a FIFO would block, /dev/zero never end. A live stream
+    // comes through standard input ("-").
+    const files::OpenedFile opened = files::open_regular_file(path);
+    in = opened.fd >= 0 ? ::fdopen(opened.fd, "rb") : nullptr;
+    if (in == nullptr) {
+      const std::string cause = opened.fd >= 0 ? std::strerror(errno) : opened.cause;
+      if (opened.fd >= 0) {
+        ::close(opened.fd);
+      }
+      std::fprintf(stderr, "scip-decode: cannot open '%s': %s%s%s\n", path.c_str(),
+                   opened.wrong_kind ? "it is " : "", cause.c_str(),
+                   opened.wrong_kind ? " (read a stream from standard input with -)" : "");
+      return 1;
+    }
   }
   scip::Decoder decoder;
   std::vector<char> buf(65536);

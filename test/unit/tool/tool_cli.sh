@@ -135,4 +135,24 @@ grep -q "cannot open '$tmp/none.csv': No such file or directory" "$tmp/out" || {
 grep -q "cannot write '$tmp/no/dir/t.csv': No such file or directory" "$tmp/out" || { cat "$tmp/out"; fail "unwritable out: no reason"; }
 "$tool" scip-decode "$tmp/none.bin" >"$tmp/out" 2>&1
 grep -q "cannot open '$tmp/none.bin': No such file or directory" "$tmp/out" || { cat "$tmp/out"; fail "scip-decode: no reason"; }
+# Only regular files are read as recordings or captures: a FIFO would block for ever, /dev/zero never end
+# (before: track read one endless line into memory, scip-decode never ended). timeout turns a hang into a
+# failure here.
+mkfifo "$tmp/fifo"
+timeout 20 "$tool" track --scans "$tmp/fifo" --out "$tmp/t.csv" >"$tmp/out" 2>&1
+[ $? -eq 1 ] || { cat "$tmp/out"; fail "track on a FIFO: expected exit 1"; }
+grep -q "cannot open '$tmp/fifo': it is a FIFO, not a regular file" "$tmp/out" || { cat "$tmp/out"; fail "track on a FIFO: not said"; }
+timeout 20 "$tool" track --scans /dev/zero --out "$tmp/t.csv" >"$tmp/out" 2>&1
+[ $? -eq 1 ] || { cat "$tmp/out"; fail "track on /dev/zero: expected exit 1"; }
+grep -q "cannot open '/dev/zero': it is a character device, not a regular file" "$tmp/out" || { cat "$tmp/out"; fail "track on /dev/zero: not said"; }
+head -c 2000000 /dev/zero | tr '\0' 'a' > "$tmp/oneline.csv"
+timeout 20 "$tool" track --scans "$tmp/oneline.csv" --out "$tmp/t.csv" >"$tmp/out" 2>&1
+[ $? -eq 1 ] || { cat "$tmp/out"; fail "track on a 2 MB line: expected exit 1"; }
+grep -q "oneline.csv: line 1 is longer than 1048576 bytes" "$tmp/out" || { cat "$tmp/out"; fail "track on a 2 MB line: not said"; }
+timeout 20 "$tool" scip-decode "$tmp/fifo" >"$tmp/out" 2>&1
+[ $? -eq 1 ] || { cat "$tmp/out"; fail "scip-decode on a FIFO: expected exit 1"; }
+grep -q "cannot open '$tmp/fifo': it is a FIFO, not a regular file (read a stream from standard input with -)" "$tmp/out" || { cat "$tmp/out"; fail "scip-decode on a FIFO: not said"; }
+timeout 20 "$tool" scip-decode /dev/zero >"$tmp/out" 2>&1
+[ $? -eq 1 ] || { cat "$tmp/out"; fail "scip-decode on /dev/zero: expected exit 1"; }
+grep -q "it is a character device" "$tmp/out" || { cat "$tmp/out"; fail "scip-decode on /dev/zero: not said"; }
 echo "tool_cli: all cases pass"
