@@ -137,8 +137,8 @@ def main():
         "train_runs": train_runs_table(a.data),
         "adapt": adapt_table(a.data),
         "table1": learning_rate_table(a.data, case_size("config/robogame.toml")),
-        "table1_fine": learning_rate_table(os.path.join(a.data, "fine"),
-                                           case_size(os.path.join(a.data, "fine", "robogame.toml"))),
+        "table1_paper_n": learning_rate_table(os.path.join(a.data, "paper_n"),
+                                              case_size(os.path.join(a.data, "paper_n", "robogame.toml"))),
         "population": summary,
         "population_players": detail,
     }
