@@ -12,27 +12,8 @@
 namespace robogame::files {
 namespace {
 
-const char* kind_of(mode_t mode) {
-  if (S_ISDIR(mode)) {
-    return "a directory";
-  }
-  if (S_ISFIFO(mode)) {
-    return "a FIFO";
-  }
-  if (S_ISCHR(mode)) {
-    return "a character device";
-  }
-  if (S_ISBLK(mode)) {
-    return "a block device";
-  }
-  if (S_ISSOCK(mode)) {
-    return "a socket";
-  }
-  return "not a plain file";
-}
-
 std::string wrong_kind_cause(mode_t mode) {
-  std::string cause = kind_of(mode);
+  std::string cause = file_kind(mode);
   cause += ", not a regular file";
   return cause;
 }
@@ -66,6 +47,31 @@ OpenedFile failed(bool wrong_kind, std::string cause, int fd) {
 }
 
 }  // namespace
+
+const char* file_kind(mode_t mode) {
+  if (S_ISREG(mode)) {
+    return "a regular file";
+  }
+  if (S_ISDIR(mode)) {
+    return "a directory";
+  }
+  if (S_ISLNK(mode)) {
+    return "a symbolic link";
+  }
+  if (S_ISFIFO(mode)) {
+    return "a FIFO";
+  }
+  if (S_ISCHR(mode)) {
+    return "a character device";
+  }
+  if (S_ISBLK(mode)) {
+    return "a block device";
+  }
+  if (S_ISSOCK(mode)) {
+    return "a socket";
+  }
+  return "a file of unknown kind";
+}
 
 OpenedFile open_regular_file(const std::string& path) {
   struct stat st {};

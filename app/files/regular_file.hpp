@@ -2,6 +2,8 @@
 // Reading a whole input file that a user names (--config, --scene, [head] frames) without trusting it to be
 // a small regular file: /dev/zero would grow memory without bound, a FIFO would block the reader forever.
 
+#include <sys/types.h>
+
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -21,6 +23,10 @@ inline constexpr std::size_t kMaxLegModelBytes = 4 * 1024 * 1024;  // the leg cl
 // file: No such file or directory"; `text` is then empty. Never throws.
 bool read_regular_file(const std::string& path, std::string_view what, std::size_t max_bytes,
                        std::string& text, std::string& error);
+
+// What a file of this st_mode is, for messages: "a regular file", "a directory", "a symbolic link" (from
+// lstat), "a FIFO", "a character device", "a block device", "a socket". Never fails.
+const char* file_kind(mode_t mode);
 
 // A descriptor opened by open_regular_file, or why there is none.
 struct OpenedFile {

@@ -5,7 +5,7 @@ add_library(robogame_service STATIC service_loop.cpp tick_stats.cpp builtin_worl
 target_link_libraries(robogame_service PUBLIC robogame_controller robogame_hal_clock robogame_hal_realtime robogame_hal_systemd robogame_drive robogame_urg
                              robogame_game_store robogame_json
                              robogame_gpio robogame_head spdlog::spdlog
-                      PRIVATE robogame_warnings)
+                      PRIVATE robogame_files robogame_warnings)
 
 add_executable(robogame main.cpp)
 target_compile_definitions(robogame PRIVATE ROBOGAME_VERSION="${PROJECT_VERSION}")

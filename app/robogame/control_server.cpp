@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "app/files/regular_file.hpp"
 #include "app/robogame/control_protocol.hpp"
 
 namespace robogame::app {
@@ -19,22 +20,6 @@ namespace {
 
 std::string errno_text() {
   return std::strerror(errno);
-}
-
-const char* file_kind(mode_t mode) {
-  if (S_ISREG(mode)) {
-    return "a regular file";
-  }
-  if (S_ISDIR(mode)) {
-    return "a directory";
-  }
-  if (S_ISLNK(mode)) {
-    return "a symbolic link";
-  }
-  if (S_ISFIFO(mode)) {
-    return "a FIFO";
-  }
-  return "a device file";
 }
 
 enum class Probe { kNobody, kAnswers, kUnknown };
@@ -76,7 +61,7 @@ ControlStart ControlServer::start(const ControlServerParams& params, std::string
   struct stat st {};
   if (lstat(path.c_str(), &st) == 0) {
     if (!S_ISSOCK(st.st_mode)) {
-      error = "control socket " + path + ": " + file_kind(st.st_mode) +
+      error = "control socket " + path + ": " + files::file_kind(st.st_mode) +
               " is there, not a socket; it is left alone (check [control] socket)";
       return ControlStart::kFailed;
     }
