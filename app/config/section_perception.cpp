@@ -106,6 +106,7 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.evidence_min_pairs = count(s, "evidence_min_pairs", out.evidence_min_pairs, 0, 1000);
   out.evidence_far_range = s.number("evidence_far_range", out.evidence_far_range, 0.1, 60.0);
   out.evidence_far_min_pairs = count(s, "evidence_far_min_pairs", out.evidence_far_min_pairs, 0, 1000);
+  out.evidence_far_min_hits = count(s, "evidence_far_min_hits", out.evidence_far_min_hits, 0, 1000);
   out.leg_evidence_cap = s.number("leg_evidence_cap", out.leg_evidence_cap, 0.0, 20.0);
   out.pair_evidence = s.number("pair_evidence", out.pair_evidence, 0.0, 20.0);
   out.scan_evidence_offset = s.number("scan_evidence_offset", out.scan_evidence_offset, -20.0, 20.0);

@@ -170,8 +170,14 @@ struct TrackerParams {
   // Beyond evidence_max_range and up to evidence_far_range, evidence confirms only a track seen with both
   // legs in at least evidence_far_min_pairs scans: a far leg has 3-6 returns and its shape alone says little
   // (furniture feet at 3-5 m score as legs), while two legs at a leg's spacing, scan after scan, are rarer.
-  double evidence_far_range = 5.0;
+  // Up to the URG-04LX's 5.6 m since the steady rule below (5 m before: people at 5-5.6 m were never found).
+  double evidence_far_range = 5.6;
   int evidence_far_min_pairs = 8;
+  // ... or a track measured in at least this many scans (0 = off): someone standing side-on or half
+  // turned at 3-5 m shows one leg, or both legs as one blob, scan after scan, and never the pairs. The
+  // people-free recordings' far tentative tracks (furniture seen from the moving robot, shipped and
+  // held-out models) flicker and die within 8-15 scans (docs/perception.md, "Far steady tracks").
+  int evidence_far_min_hits = 20;
   double leg_evidence_cap = 3.0;
   double pair_evidence = 1.0;
   double scan_evidence_offset = 1.0;

@@ -387,8 +387,9 @@ bool PersonTracker::evidence_confirms(const Track& t) const {
     return false;
   }
   const double range = core::distance(t.filter.position(), laser_pose_.position);
+  const bool steady = tp.evidence_far_min_hits > 0 && t.hits >= tp.evidence_far_min_hits;
   return range <= tp.evidence_max_range ||
-         (range <= tp.evidence_far_range && t.pair_hits >= tp.evidence_far_min_pairs);
+         (range <= tp.evidence_far_range && (t.pair_hits >= tp.evidence_far_min_pairs || steady));
 }
 
 void PersonTracker::remember(const Track& t) {
