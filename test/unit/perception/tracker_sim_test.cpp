@@ -310,6 +310,24 @@ TEST(TrackerSim, APersonStandingStillAt4MetresIsConfirmedByTheirPairOfLegs) {
   EXPECT_LT(walker_tracked_from(near_only, standing_far, 5.0), 0.0);
 }
 
+// Side-on at 3.5 and 4.3 m (facing across the beams, shifting by a millimetre a second) the legs are one
+// behind the other: one leg, or both as one blob, in scan after scan and seldom a pair. Such a steady far
+// track is confirmed once it has legs in evidence_far_min_hits scans; with the pair rule alone it is not.
+TEST(TrackerSim, APersonStandingSideOnAt4MetresIsConfirmedByASteadyTrack) {
+  Params with_model;
+  with_model.leg_model = &leg_model::builtin_leg_model();
+  Params pairs_only = with_model;
+  pairs_only.tracker.evidence_far_min_hits = 0;
+  for (const double x : {3.5, 4.3}) {
+    const auto side_on = [x](double t) { return core::Vec2{x, 0.2 + 0.001 * t}; };
+    const double from = walker_tracked_from(with_model, side_on, 6.0);
+    std::printf("side-on person at %.1f m tracked from %.1f s (shipped classifier)\n", x, from);
+    EXPECT_GE(from, 1.9) << x << " m";  // not before 20 scans with legs
+    EXPECT_LE(from, 3.0) << x << " m";
+    EXPECT_LT(walker_tracked_from(pairs_only, side_on, 6.0), 0.0) << x << " m";
+  }
+}
+
 // ... and the furniture of the clutter room, seen from a standing and from a moving robot, does not add up
 // to a person with the same classifier.
 TEST(TrackerSim, ClutterStaysOutWithTheShippedClassifier) {
