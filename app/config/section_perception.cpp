@@ -118,6 +118,7 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.birth_single_min_probability =
       s.number("birth_single_min_probability", out.birth_single_min_probability, 0.01, 0.99);
   out.tentative_miss_limit = count(s, "tentative_miss_limit", out.tentative_miss_limit, 0, 1000);
+  out.tentative_far_miss_limit = count(s, "tentative_far_miss_limit", out.tentative_far_miss_limit, 0, 1000);
   out.confirmed_miss_limit = count(s, "confirmed_miss_limit", out.confirmed_miss_limit, 0, 1000);
   out.max_position_sigma = s.number("max_position_sigma", out.max_position_sigma, 0.01, 10.0);
   out.heading_min_speed = s.number("heading_min_speed", out.heading_min_speed, 0.0, 5.0);

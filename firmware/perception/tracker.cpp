@@ -120,10 +120,15 @@ PersonEstimate PersonTracker::predicted_at(const PersonEstimate& person, core::T
 }
 
 int PersonTracker::miss_limit(const Track& t) const {
+  const TrackerParams& tp = params_.tracker;
   if (!t.confirmed) {
-    return params_.tracker.tentative_miss_limit;
+    // Far legs come and go (3-6 returns, refused or merged now and then): a far tentative track that has
+    // gathered evidence keeps it through a few more misses.
+    const bool far = core::distance(t.filter.position(), laser_pose_.position) > tp.evidence_max_range;
+    return far && t.confidence >= 0.0 ? std::max(tp.tentative_miss_limit, tp.tentative_far_miss_limit)
+                                      : tp.tentative_miss_limit;
   }
-  return t.id == player_id_ ? params_.player.player_miss_limit : params_.tracker.confirmed_miss_limit;
+  return t.id == player_id_ ? params_.player.player_miss_limit : tp.confirmed_miss_limit;
 }
 
 bool PersonTracker::leg_is_static(std::size_t leg) const {

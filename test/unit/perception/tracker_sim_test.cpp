@@ -328,6 +328,35 @@ TEST(TrackerSim, APersonStandingSideOnAt4MetresIsConfirmedByASteadyTrack) {
   }
 }
 
+// A far person hidden for half a second before their track is confirmed (someone walking between, or legs
+// refused for a few scans): the tentative track keeps through tentative_far_miss_limit misses and is
+// confirmed soon after they are seen again; dropped at its third miss, it starts again from zero.
+TEST(TrackerSim, AFarTentativeTrackKeepsThroughAShortGap) {
+  const auto confirmed_at = [](int far_miss_limit) {
+    Params params;
+    params.leg_model = &leg_model::builtin_leg_model();
+    params.tracker.tentative_far_miss_limit = far_miss_limit;
+    auto tracker = std::make_unique<PersonTracker>(params);
+    std::vector<Walker> walkers(1);
+    walkers[0].path = [](double t) { return core::Vec2{4.3, 0.2 + 0.001 * t}; };  // side-on, as above
+    int scan = 0;
+    const auto screen_from_1_to_1_5_s = [&scan](sim::Scene& scene) {
+      const double t = kScanPeriod * scan++;
+      if (t >= 1.0 - 1e-9 && t < 1.5 - 1e-9) {
+        scene.segments.push_back({{2.0, -0.3}, {2.0, 0.7}});
+      }
+    };
+    return tracked_from(run(walkers, 6.0, *tracker, screen_from_1_to_1_5_s), 0);
+  };
+  const double kept = confirmed_at(Params{}.tracker.tentative_far_miss_limit);
+  const double restarted = confirmed_at(Params{}.tracker.tentative_miss_limit);
+  std::printf("far person hidden 1.0-1.5 s: tracked from %.1f s (%.1f s when dropped at the third miss)\n",
+              kept, restarted);
+  EXPECT_GE(kept, 2.0);
+  EXPECT_LE(kept, 3.0);
+  EXPECT_TRUE(restarted < 0.0 || restarted > kept + 0.5) << "dropped at the third miss: " << restarted;
+}
+
 // ... and the furniture of the clutter room, seen from a standing and from a moving robot, does not add up
 // to a person with the same classifier.
 TEST(TrackerSim, ClutterStaysOutWithTheShippedClassifier) {
