@@ -332,13 +332,14 @@ TEST(TrackerSim, APersonStandingSideOnAt4MetresIsConfirmedByASteadyTrack) {
 // refused for a few scans): the tentative track keeps through tentative_far_miss_limit misses and is
 // confirmed soon after they are seen again; dropped at its third miss, it starts again from zero.
 TEST(TrackerSim, AFarTentativeTrackKeepsThroughAShortGap) {
-  const auto confirmed_at = [](int far_miss_limit) {
-    Params params;
-    params.leg_model = &leg_model::builtin_leg_model();
-    params.tracker.tentative_far_miss_limit = far_miss_limit;
-    auto tracker = std::make_unique<PersonTracker>(params);
+  Params with_model;
+  with_model.leg_model = &leg_model::builtin_leg_model();
+  const auto confirmed_at = [&with_model](int far_miss_limit) {
     std::vector<Walker> walkers(1);
     walkers[0].path = [](double t) { return core::Vec2{4.3, 0.2 + 0.001 * t}; };  // side-on, as above
+    Params params = with_model;
+    params.tracker.tentative_far_miss_limit = far_miss_limit;
+    auto tracker = std::make_unique<PersonTracker>(params);
     int scan = 0;
     const auto screen_from_1_to_1_5_s = [&scan](sim::Scene& scene) {
       const double t = kScanPeriod * scan++;
