@@ -192,10 +192,10 @@ struct TrackerParams {
   // (general_tracking_moving_1: 47 labels matched instead of 30; breezyslam_exp1 stays free of people,
   // with 4 it is not).
   int tentative_miss_limit = 3;
-  // ... and for a tentative track beyond evidence_max_range whose confidence is not negative: a far
-  // person's legs are refused, merged or below min_points in some scans, and a track dropped at its third
-  // miss starts again from zero, short of the 20 scans of evidence_far_min_hits (synthetic waiting seed 1:
-  // 24.5 -> 29.2 % of the labels; docs/perception.md "Far steady tracks").
+  // ... and, when evidence confirms, for a tentative track beyond evidence_max_range whose confidence is not
+  // negative: a far person's legs are refused, merged or below min_points in some scans, and a track dropped
+  // at its third miss starts again from zero, short of the 20 scans of evidence_far_min_hits (synthetic
+  // waiting seed 1: 24.5 -> 29.2 % of the labels; docs/perception.md "Far steady tracks").
   int tentative_far_miss_limit = 6;
   int confirmed_miss_limit = 5;     // consecutive misses that drop a confirmed track (0.5 s at 10 Hz)
   double max_position_sigma = 0.8;  // m, a track that has become this uncertain is dropped

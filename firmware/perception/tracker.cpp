@@ -123,10 +123,12 @@ int PersonTracker::miss_limit(const Track& t) const {
   const TrackerParams& tp = params_.tracker;
   if (!t.confirmed) {
     // Far legs come and go (3-6 returns, refused or merged now and then): a far tentative track that has
-    // gathered evidence keeps it through a few more misses.
+    // gathered evidence keeps it through a few more misses, towards evidence_far_min_hits. Not without
+    // evidence: kept longer, travel alone confirmed a corridor ghost (breezyslam_exp1, hand-written legs).
     const bool far = core::distance(t.filter.position(), laser_pose_.position) > tp.evidence_max_range;
-    return far && t.confidence >= 0.0 ? std::max(tp.tentative_miss_limit, tp.tentative_far_miss_limit)
-                                      : tp.tentative_miss_limit;
+    return far && by_evidence() && t.confidence >= 0.0
+               ? std::max(tp.tentative_miss_limit, tp.tentative_far_miss_limit)
+               : tp.tentative_miss_limit;
   }
   return t.id == player_id_ ? params_.player.player_miss_limit : tp.confirmed_miss_limit;
 }
