@@ -62,6 +62,11 @@ void load_game_section(ConfigReader& reader, game::GameParams& out) {
   out.face_gain = s.number("face_gain", out.face_gain, 0.0, 20.0);
   out.max_face_rate = s.number("max_face_rate", out.max_face_rate, 0.0, 6.0);
   out.motion_view_rad = s.number("motion_view_rad", out.motion_view_rad, 0.0, std::numbers::pi);
+  out.stuck_escape_s = s.number("stuck_escape_s", out.stuck_escape_s, 0.0, 600.0);
+  out.escape_duration_s = s.number("escape_duration_s", out.escape_duration_s, 0.1, 30.0);
+  out.escape_speed = s.number("escape_speed", out.escape_speed, 0.05, 1.0);
+  out.max_escapes_per_game =
+      static_cast<std::uint32_t>(s.integer("max_escapes_per_game", out.max_escapes_per_game, 0, 1000));
   out.max_periods_per_game =
       static_cast<std::uint32_t>(s.integer("max_periods_per_game", out.max_periods_per_game, 0, 1000));
   const std::string rule =

@@ -214,6 +214,19 @@ void Controller::move_obstacles_to(const core::Pose2& odometry) {
   (void)blind_memory_.append_in_robot_frame(odometry, obstacles_robot_);  // room for a full memory
 }
 
+void Controller::feel_stall(const Inputs& in, bool drives_fresh, double dt) {
+  if (!stall_.update(motion::StallParams{}, previous_command_, in.odometry, drives_fresh, dt)) {
+    return;
+  }
+  core::FixedVector<core::Vec2, motion::StallDetector::kMaxFeltPoints> felt;
+  (void)motion::StallDetector::felt_points(previous_command_, in.odometry,
+                                           params_.envelope.laser_half_fov_rad,
+                                           params_.envelope.robot_radius_m + 0.01, felt);  // room for all
+  for (const core::Vec2 p : felt) {
+    (void)blind_memory_.add_felt(p, in.now);  // a full memory counts the point dropped
+  }
+}
+
 void Controller::step(const Inputs& in, Outputs& out) {
   out.events.clear();
   out.telemetry = Telemetry{};
@@ -240,6 +253,9 @@ void Controller::step(const Inputs& in, Outputs& out) {
   }
   if (odometry_ok && in.drives.ok) {
     (void)odometry_history_.add(in.drives.stamp, in.odometry);  // a repeated sample is not added again
+  }
+  if (odometry_ok) {
+    feel_stall(in, (out.stop_reasons & kStopDrivesStale) == 0U, dt);
   }
   // The scan was taken before this tick (on the robot 60-80 ms): its points and legs belong to the pose
   // the base had then, not to this tick's.
@@ -271,6 +287,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
   gi.odometry = in.odometry;
   gi.swept_radius = params_.envelope.robot_radius_m + params_.envelope.corridor_margin_m;
   gi.held = in.operator_hold;
+  gi.motion_refused = motion_refused_;
   if (person != nullptr) {
     // The person now, by the tracker's motion model from its latest scan (at most person_timeout ahead).
     const perception::PersonEstimate ahead = tracker_->predicted_at(*person, in.now);
@@ -308,6 +325,7 @@ void Controller::step(const Inputs& in, Outputs& out) {
     // on any stop reason anyway (app/robogame), so a ramp down here would never reach them. The next
     // tick without one ramps up from this zero.
     out.command = core::Twist2{};
+    motion_refused_ = false;
   } else {
     motion::EnvelopeContext ctx;
     if (gi.person_present) {
@@ -320,6 +338,14 @@ void Controller::step(const Inputs& in, Outputs& out) {
         params_.limits, params_.model, params_.envelope, ctx, previous_command_, desired, dt);
     out.command = shaped.twist;
     flags = shaped.flags;
+    // Refused: the envelope cut a wanted motion to under a quarter (a stop on a stop reason is not the
+    // envelope's refusal and does not count).
+    constexpr double kWantedMinSpeed = 0.05;
+    constexpr std::uint32_t kEnvelopeCuts = motion::kEnvObstacleStop | motion::kEnvObstacleSlow |
+                                            motion::kEnvPersonApproach | motion::kEnvUnseenPerson;
+    const double wanted = desired.linear().norm();
+    motion_refused_ = wanted >= kWantedMinSpeed && (flags & kEnvelopeCuts) != 0U &&
+                      shaped.twist.linear().norm() < 0.25 * wanted;
     if ((flags & motion::kShapeEnvelopeOverride) != 0U) {
       ++envelope_overrides_;
     }

@@ -18,6 +18,7 @@
 #include "firmware/motion/kinematics.hpp"
 #include "firmware/motion/limits.hpp"
 #include "firmware/motion/roam.hpp"
+#include "firmware/motion/stall.hpp"
 #include "firmware/perception/params.hpp"
 
 namespace robogame::perception {
@@ -115,6 +116,10 @@ class Controller {
   void update_obstacles(const Inputs& in, const perception::PersonEstimate* person,
                         const core::Pose2& scan_pose);
   void move_obstacles_to(const core::Pose2& odometry);
+  // A base commanded to move whose odometry stays put pushes against something the laser has not seen
+  // (motion::StallDetector): where it felt it joins the blind memory, so that the envelope stops the
+  // motion into it as for a remembered wall.
+  void feel_stall(const Inputs& in, bool drives_fresh, double dt);
   // The game's player among the tracked people: the tracker's unless passed over, else the nearest other
   // within the tracker's acquire range (made the tracker's player). Returns it or nullptr.
   const perception::PersonEstimate* choose_player(core::TimePoint now);
@@ -161,6 +166,8 @@ class Controller {
   core::FixedVector<motion::PersonSighting, perception::kMaxTracks> sightings_;
   core::FixedVector<core::Vec2, motion::PersonMemory::kMaxCandidates> unseen_robot_;
   core::Twist2 previous_command_;
+  bool motion_refused_ = false;  // the envelope refused the game's wanted motion on the previous tick
+  motion::StallDetector stall_;  // the base pushing against something unseen
   core::TimePoint last_now_{};
   bool started_ = false;
   std::uint64_t envelope_overrides_ = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "firmware/core/angles.hpp"
+#include "firmware/motion/envelope.hpp"
 
 namespace robogame::game {
 
@@ -189,6 +190,9 @@ void Game::start_game(const GameInputs& in, core::TimePoint now, core::IFixedVec
     adaptive_rate_ = params_.adaptive_rate_max;
   }
   period_ = 0;
+  escapes_this_game_ = 0;
+  escape_until_ = now;
+  refused_ = false;
   ++counters_.games_started;
   push(events, make(EventKind::kGameStarted));
   avoid_ends_game_ = false;
@@ -344,6 +348,54 @@ core::Twist2 Game::avoid(const GameInputs& in) const {
   return {away.x * params_.avoid_speed, away.y * params_.avoid_speed, face(in)};
 }
 
+bool Game::stuck(const GameInputs& in, core::TimePoint now) {
+  if (!in.motion_refused || now < escape_until_) {
+    refused_ = false;  // moving, or escaping: an escape refused in turn counts from its end
+    return false;
+  }
+  if (!refused_) {
+    refused_ = true;
+    refused_since_ = now;
+  }
+  return params_.stuck_escape_s > 0.0 &&
+         core::age(now, refused_since_) >= core::from_seconds(params_.stuck_escape_s);
+}
+
+bool Game::start_escape(const GameInputs& in, core::TimePoint now) {
+  // Sixteen directions; each scored by its free distance (up to kEnough: farther says nothing more), those
+  // with a part towards the player left out: the retreat the field wanted must not turn into an approach.
+  constexpr int kDirections = 16;
+  constexpr double kEnough = 1.5;
+  constexpr double kMinFree = 0.4;  // beyond the envelope's stop distance with room to brake
+  const core::Vec2 to_player = in.person_present && in.person.position.norm() > 1e-6
+                                   ? in.person.position / in.person.position.norm()
+                                   : core::Vec2{};
+  double best_free = 0.0;
+  core::Vec2 best;
+  for (int i = 0; i < kDirections; ++i) {
+    const core::Vec2 dir = core::unit_vector(core::kTwoPi * i / kDirections);
+    if (dir.dot(to_player) > 1e-9) {
+      continue;
+    }
+    // Ties go to the direction farthest from the player.
+    const double free = std::min(motion::free_distance(in.obstacles, dir, in.swept_radius), kEnough) -
+                        0.01 * dir.dot(to_player);
+    if (free > best_free) {
+      best_free = free;
+      best = dir;
+    }
+  }
+  refused_ = false;
+  if (best_free < kMinFree) {
+    return false;
+  }
+  escape_direction_ = core::rotate(best, in.odometry.heading);
+  escape_until_ = now + core::from_seconds(params_.escape_duration_s);
+  ++escapes_this_game_;
+  ++counters_.escapes;
+  return true;
+}
+
 core::Twist2 Game::evaluate(const GameInputs& in, core::IFixedVector<GameEvent>& events) {
   if (!in.person_present) {
     return look_for_person(in);
@@ -365,6 +417,10 @@ core::Twist2 Game::evaluate(const GameInputs& in, core::IFixedVector<GameEvent>&
   // The field is evaluated at the robot (the origin of the robot frame) around the person's pose.
   const field::GaussianSet set = field::interpolate(field_, static_cast<double>(psi_));
   const core::Vec2 v = field::velocity(field_, set, in.person, {0.0, 0.0});
+  if (escaping_) {
+    const core::Vec2 dir = core::rotate(escape_direction_, -in.odometry.heading);
+    return {dir.x * params_.escape_speed, dir.y * params_.escape_speed, face(in)};
+  }
   return {v.x, v.y, face(in)};
 }
 
@@ -466,7 +522,15 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
         } else {
           start_period(now);  // Algorithm I: Negative, update, and the next Evaluate begins
         }
+      } else if (stuck(in, now) &&
+                 (escapes_this_game_ >= params_.max_escapes_per_game || !start_escape(in, now))) {
+        // Stuck with no escape left: the game cannot go on here; nothing is learnt from this period.
+        ++counters_.games_ended_stuck;
+        cases_.discard_period();
+        end_game(Result::kAbandoned, now, events);
+        enter(State::kRoam, now, events);
       }
+      escaping_ = state_ == State::kEvaluate && now < escape_until_;
       break;
   }
 

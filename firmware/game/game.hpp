@@ -99,7 +99,17 @@ struct GameParams {
   // motion instead of facing the person, so that it sees where it goes (backing away from a person
   // straight behind it is blind: walls and people there are not seen). 0 = always face the person.
   double motion_view_rad = 1.6;
-  double max_face_rate = 1.2;              // rad/s
+  double max_face_rate = 1.2;  // rad/s
+  // Evaluate whose wanted motion the envelope has refused (GameInputs::motion_refused) for stuck_escape_s
+  // (an obstacle the field pushes the robot against, which the field itself does not know of): the robot
+  // moves for escape_duration_s at escape_speed in the freest direction that does not close in on the
+  // player. The next time it is stuck after max_escapes_per_game escapes in one game, or when no direction
+  // is free, the game ends Abandoned (nothing learnt from the period) and the robot roams: it never stands
+  // for ever where the field cannot move it. stuck_escape_s = 0: never (the robot may stand indefinitely).
+  double stuck_escape_s = 4.0;
+  double escape_duration_s = 2.0;
+  double escape_speed = 0.3;  // m/s
+  std::uint32_t max_escapes_per_game = 5;
   std::uint32_t max_periods_per_game = 0;  // 0 = unlimited (the paper's loop); else Negative ends the game
   PsiRule psi_rule = PsiRule::kPaper;
   float success_band_low = 0.4F;       // kSuccessBand: the wanted share of periods won, low end
@@ -132,6 +142,9 @@ struct GameInputs {
   core::Pose2 odometry;
   std::span<const core::Vec2> obstacles;
   double swept_radius = 0.28;
+  // The envelope refused the motion the game wanted on the previous tick (cut it to nearly nothing): the
+  // controller tells, since only it shapes the command.
+  bool motion_refused = false;
   // The operator holds the game: step() returns zero, changes nothing and the game's clock stops. The
   // other inputs are not looked at; on release the game goes on from where it stood.
   bool held = false;
@@ -149,6 +162,8 @@ struct GameCounters {
   std::uint64_t bounces_filtered = 0;
   std::uint64_t cases_refused = 0;
   std::uint64_t events_dropped = 0;
+  std::uint64_t escapes = 0;            // Evaluate moved off in a free direction after being stuck
+  std::uint64_t games_ended_stuck = 0;  // of games_abandoned: stuck with no escape left
 };
 
 class Game {
@@ -212,6 +227,11 @@ class Game {
   // No person this tick: a turn in place towards where the player was last seen, so that someone who
   // left the laser's view at its edge or behind is looked for before the lost timeout ends the game.
   core::Twist2 look_for_person(const GameInputs& in) const;
+  // Evaluate: whether the wanted motion has been refused for stuck_escape_s.
+  bool stuck(const GameInputs& in, core::TimePoint now);
+  // Starts an escape in the freest direction that does not close in on the player. Returns false when no
+  // direction is free (nothing started).
+  bool start_escape(const GameInputs& in, core::TimePoint now);
   // The twist with its turn replaced, when it moves beyond motion_view_rad, by a turn towards the motion.
   core::Twist2 keep_motion_in_view(core::Twist2 t) const;
 
@@ -258,6 +278,13 @@ class Game {
   core::Vec2 person_last_odometry_;  // where the person was last seen, odometry frame
   core::TimePoint lost_reference_{};
   bool person_ever_ = false;
+
+  bool refused_ = false;  // the wanted motion is being refused, since refused_since_
+  core::TimePoint refused_since_{};
+  core::TimePoint escape_until_{};
+  core::Vec2 escape_direction_;  // unit, odometry frame, so that it stays put while the robot turns
+  std::uint32_t escapes_this_game_ = 0;
+  bool escaping_ = false;  // this tick's Evaluate motion is the escape
 
   GameCounters counters_;
 };

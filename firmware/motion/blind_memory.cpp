@@ -46,6 +46,14 @@ void BlindMemory::on_new_scan(const BlindMemoryParams& params, double half_fov_r
   }
 }
 
+bool BlindMemory::add_felt(core::Vec2 world, core::TimePoint now) {
+  if (!points_.push_back({world, now})) {
+    ++dropped_;
+    return false;
+  }
+  return true;
+}
+
 bool BlindMemory::append_in_robot_frame(const core::Pose2& odometry,
                                         core::IFixedVector<core::Vec2>& out) const {
   // One rotation for all points (Pose2::inverse_transform would take a sine and cosine per point, every

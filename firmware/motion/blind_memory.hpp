@@ -37,6 +37,10 @@ class BlindMemory {
   void on_new_scan(const BlindMemoryParams& params, double half_fov_rad, std::span<const core::Vec2> previous,
                    const core::Pose2& previous_odometry, const core::Pose2& odometry, core::TimePoint now);
 
+  // A point the robot felt rather than saw (its base stalled against something the laser has not seen, in
+  // the odometry frame): kept and forgotten like a remembered one. Returns false when the memory is full.
+  bool add_felt(core::Vec2 world, core::TimePoint now);
+
   // Appends the remembered points in the robot frame at `odometry` to out (until out is full). Returns
   // false when out could not take them all.
   bool append_in_robot_frame(const core::Pose2& odometry, core::IFixedVector<core::Vec2>& out) const;

@@ -274,3 +274,45 @@ TEST(ConfigGame, TheControllersKinematicsFollowTheRobotSection) {
 
 }  // namespace
 }  // namespace robogame::config
+
+namespace robogame::config {
+namespace {
+
+using test::expect_no_errors;
+using test::has_error;
+
+TEST(ConfigGame, TheStuckEvaluateEscapeIsReadAndChecked) {
+  const LoadResult ok = load_config_text(R"(
+[game]
+stuck_escape_s = 6
+escape_duration_s = 1.5
+escape_speed = 0.2
+max_escapes_per_game = 2
+)",
+                                         "t");
+  expect_no_errors(ok, "t");
+  const game::GameParams& g = ok.config.controller.game;
+  EXPECT_DOUBLE_EQ(g.stuck_escape_s, 6.0);
+  EXPECT_DOUBLE_EQ(g.escape_duration_s, 1.5);
+  EXPECT_DOUBLE_EQ(g.escape_speed, 0.2);
+  EXPECT_EQ(g.max_escapes_per_game, 2U);
+  const LoadResult bad = load_config_text(R"(
+[game]
+stuck_escape_s = -1
+escape_duration_s = 0
+escape_speed = 3
+max_escapes_per_game = -2
+)",
+                                          "t");
+  EXPECT_TRUE(has_error(bad, "game.stuck_escape_s", "-1 is out of range: allowed 0 to 600"));
+  EXPECT_TRUE(has_error(bad, "game.escape_duration_s", "out of range: allowed 0.1 to 30"));
+  EXPECT_TRUE(has_error(bad, "game.escape_speed", "3 is out of range: allowed 0.05 to 1"));
+  EXPECT_TRUE(has_error(bad, "game.max_escapes_per_game", "-2 is out of range: allowed 0 to 1000"));
+  EXPECT_EQ(bad.errors.size(), 4U);
+  const game::GameParams d;
+  EXPECT_DOUBLE_EQ(bad.config.controller.game.stuck_escape_s, d.stuck_escape_s);
+  EXPECT_EQ(bad.config.controller.game.max_escapes_per_game, d.max_escapes_per_game);
+}
+
+}  // namespace
+}  // namespace robogame::config

@@ -6,6 +6,7 @@
 
 #include "firmware/core/angles.hpp"
 #include "firmware/game/game.hpp"
+#include "firmware/motion/envelope.hpp"
 
 namespace robogame::game {
 namespace {
@@ -33,6 +34,8 @@ class GameTest : public ::testing::Test {
       in.cup_valid = cup_valid;
       in.ball_in_cup = ball;
       in.held = held;
+      in.motion_refused = motion_refused;
+      in.obstacles = obstacles;
       EventList list;
       last = game->step(in, list);
       for (const GameEvent& e : list) {
@@ -110,6 +113,8 @@ class GameTest : public ::testing::Test {
   bool cup_valid = true;
   bool ball = true;
   bool held = false;
+  bool motion_refused = false;
+  std::vector<core::Vec2> obstacles;
   cbr::PlayerId player_id = 3;
 };
 
@@ -643,6 +648,88 @@ TEST_F(GameTest, TurnsToSeeWhereTheFieldMovesItInEvaluate) {
   ASSERT_GT(std::abs(std::atan2(v.vy, v.vx)), params.motion_view_rad);
   EXPECT_GT(std::abs(v.omega), 0.2);
   EXPECT_EQ(v.omega > 0.0, v.vy > 0.0);  // the turn's side is the motion's side
+}
+
+// A wall 0.45 m behind the robot (robot frame), as laser points: the field's retreat runs into it.
+std::vector<core::Vec2> wall_behind() {
+  std::vector<core::Vec2> w;
+  for (int i = -25; i <= 25; ++i) {
+    w.push_back({-0.45, 0.04 * i});
+  }
+  return w;
+}
+
+TEST_F(GameTest, AnEvaluateWhoseMotionIsRefusedMovesOffInAFreeDirectionAwayFromThePlayer) {
+  // PSI 1: the field backs the robot away from the person 1.2 m ahead, into a wall the envelope stops it
+  // at. After stuck_escape_s of refusal the robot moves sideways along the wall (free, not towards the
+  // player) for escape_duration_s, then follows the field again.
+  person = {1.2, 0.0, core::kPi};
+  ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.0F, .heading = 3.14F, .psi = 1.0F}),
+            cbr::LoadStatus::kOk);
+  reach_evaluate();
+  obstacles = wall_behind();
+  motion_refused = true;
+  run_s(params.stuck_escape_s - 0.5);
+  const core::Twist2 field = run(1);
+  ASSERT_LT(field.vx, -0.05);  // still the field's retreat, refused
+  run_s(0.6);
+  const core::Twist2 escape = run(1);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->counters().escapes, 1U);
+  EXPECT_NEAR(std::hypot(escape.vx, escape.vy), params.escape_speed, 1e-9);
+  EXPECT_LE(escape.vx, 1e-9);  // no part towards the player
+  const core::Vec2 dir = escape.linear() / params.escape_speed;
+  EXPECT_GT(motion::free_distance(obstacles, dir, 0.28), 1.0);
+  // Refused during the escape counts from its end; after it the field again.
+  run_s(params.escape_duration_s);
+  EXPECT_LT(run(1).vx, -0.05);
+  EXPECT_EQ(game->counters().escapes, 1U);
+}
+
+TEST_F(GameTest, StuckAfterEveryEscapeEndsTheGameInsteadOfStandingForEver) {
+  person = {1.2, 0.0, core::kPi};
+  ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.0F, .heading = 3.14F, .psi = 1.0F}),
+            cbr::LoadStatus::kOk);
+  reach_evaluate();
+  obstacles = wall_behind();
+  motion_refused = true;  // every escape ends refused again
+  const double cycle = params.stuck_escape_s + params.escape_duration_s;
+  run_s(cycle * params.max_escapes_per_game + 1.0);
+  ASSERT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->counters().escapes, params.max_escapes_per_game);
+  run_s(params.stuck_escape_s);
+  EXPECT_EQ(game->state(), State::kRoam);
+  EXPECT_EQ(game->counters().games_ended_stuck, 1U);
+  const std::vector<GameEvent> ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kAbandoned);
+}
+
+TEST_F(GameTest, ABoxedInEvaluateEndsTheGameAtOnceWhenStuck) {
+  // Points all round at 0.4 m: no direction is free, so the first time it is stuck the game ends.
+  person = {1.2, 0.0, core::kPi};
+  reach_evaluate();
+  for (int i = 0; i < 64; ++i) {
+    obstacles.push_back(core::unit_vector(core::kTwoPi * i / 64) * 0.4);
+  }
+  motion_refused = true;
+  run_s(params.stuck_escape_s + 0.1);
+  EXPECT_EQ(game->state(), State::kRoam);
+  EXPECT_EQ(game->counters().escapes, 0U);
+  EXPECT_EQ(game->counters().games_ended_stuck, 1U);
+}
+
+TEST_F(GameTest, ARefusalThatEndsIsNoStuckEvaluate) {
+  person = {1.2, 0.0, core::kPi};
+  reach_evaluate();
+  for (int i = 0; i < 10; ++i) {
+    motion_refused = true;
+    run_s(params.stuck_escape_s - 1.0);
+    motion_refused = false;
+    run_s(0.1);
+  }
+  EXPECT_EQ(game->counters().escapes, 0U);
+  EXPECT_EQ(game->state(), State::kEvaluate);
 }
 
 TEST_F(GameTest, LooksForAPlayerLostInEvaluateWhereTheyWereLastSeen) {

@@ -7,6 +7,7 @@
 
 #include "firmware/core/angles.hpp"
 #include "firmware/motion/envelope.hpp"
+#include "firmware/motion/stall.hpp"
 #include "test/support/alloc_counter.hpp"
 
 namespace robogame::motion {
@@ -70,6 +71,36 @@ TEST(BlindMemory, AWallTheRobotTurnedItsBackOnStopsItBackingIntoIt) {
   // Without the memory the same command only meets the blind-direction cap.
   const EnvelopeResult blind = apply_envelope(env, {}, {-0.3, 0.0, 0.0});
   EXPECT_DOUBLE_EQ(blind.twist.vx, -0.3);
+}
+
+TEST(BlindMemory, AFeltPointBehindTheFlankStopsTheSidewaysMoveIntoItUntilSeenAgain) {
+  // The base stalled moving left against a chair leg behind its left flank (never in the laser's view):
+  // the felt points stop the same move on the following ticks; scans that do not see there keep them.
+  const EnvelopeParams env;
+  BlindMemory memory;
+  const core::Pose2 odometry{1.0, 2.0, 0.3};
+  const core::Twist2 left{0.0, 0.3, 0.0};
+  core::FixedVector<core::Vec2, StallDetector::kMaxFeltPoints> felt;
+  ASSERT_TRUE(
+      StallDetector::felt_points(left, odometry, env.laser_half_fov_rad, env.robot_radius_m + 0.01, felt));
+  for (const core::Vec2 p : felt) {
+    ASSERT_TRUE(memory.add_felt(p, at(0.0)));
+  }
+  memory.on_new_scan(env.memory, env.laser_half_fov_rad, {}, odometry, odometry, at(0.1));
+  EXPECT_EQ(memory.size(), felt.size());
+  core::FixedVector<core::Vec2, BlindMemory::kCapacity> obstacles;
+  ASSERT_TRUE(memory.append_in_robot_frame(odometry, obstacles));
+  EnvelopeContext ctx;
+  ctx.obstacles = obstacles.span();
+  const EnvelopeResult r = apply_envelope(env, ctx, left);
+  EXPECT_NE(r.flags & kEnvObstacleStop, 0U);
+  EXPECT_EQ(r.twist.linear().norm(), 0.0);
+  // Moving off to the right, away from them, is free.
+  EXPECT_DOUBLE_EQ(apply_envelope(env, ctx, {0.0, -0.3, 0.0}).twist.vy, -0.3);
+  // Turned round so that the laser looks there (and sees nothing): forgotten.
+  const core::Pose2 facing{1.0, 2.0, 0.3 + 2.6};
+  memory.on_new_scan(env.memory, env.laser_half_fov_rad, {}, odometry, facing, at(0.2));
+  EXPECT_EQ(memory.size(), 0U);
 }
 
 TEST(BlindMemory, AWallSeenMinutesAgoIsStillThere) {
