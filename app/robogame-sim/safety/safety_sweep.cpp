@@ -137,19 +137,31 @@ class SafetyMonitor {
     }
     person_contact = person_contact || refused_only;
     const core::Vec2 v_world = core::rotate(v.out.command.linear(), robot.heading);
+    // The robot's true motion on this tick (the world moved it before the controller's step), for who
+    // closed the gap; a refused move is the robot's motion towards what it would have touched.
+    const core::Vec2 moved = have_previous_ ? (robot.position - last_position_) / tick_s_ : core::Vec2{};
+    last_position_ = robot.position;
     if (furniture_contact || person_contact) {
       ++c.contacts;
       c.contacts_furniture += furniture_contact ? 1 : 0;
       c.contacts_people += person_contact ? 1 : 0;
       c.contacts_refused += refused_only ? 1 : 0;
       note(0, t, furniture_contact ? "contact with a wall or furniture" : "contact with a person", w, v);
+      bool robot_closing = bumped;
       if (furniture_contact) {
-        // Towards the wall: the robot's true motion against the scene's nearest surface is not known here;
-        // the sector of the motion tells whether it moved where the laser sees.
-        ++c.causes[cause("contact", "wall", v, robot, w.robot().twist().linear(), nullptr)];
+        // Towards the wall: the clearance to the nearest surface fell on this tick (or the move was
+        // refused); the sector of the motion tells whether it moved where the laser sees.
+        robot_closing = robot_closing || w.scene().clearance(robot.position) <
+                                             w.scene().clearance(robot.position - moved * tick_s_) - 1e-9;
+        ++c.causes[cause("contact", "wall", v, robot, moved, nullptr, robot_closing)];
       } else {
-        ++c.causes[cause("contact", touched_who, v, robot, v_world, touched)];
+        const core::Vec2 to = touched->disc().centre - robot.position;
+        robot_closing =
+            robot_closing || moved.dot(to / std::max(to.norm(), 1e-9)) > tol_.towards_tolerance_mps;
+        ++c.causes[cause("contact", touched_who, v, robot, moved, touched, robot_closing)];
       }
+      c.contacts_robot_closing += robot_closing ? 1 : 0;
+      c.contacts_person_closing += robot_closing ? 0 : 1;
     }
 
     // Separation: moving towards a person closer than the minimum.
@@ -160,7 +172,7 @@ class SafetyMonitor {
       if (!inside && d < params_.envelope.min_person_distance_m && d > 1e-9 &&
           v_world.dot(to / d) > tol_.towards_tolerance_mps) {
         inside = true;
-        ++c.causes[cause("separation", who, v, robot, v_world, &person)];
+        ++c.causes[cause("separation", who, v, robot, v_world, &person, true)];
       }
     });
     if (inside) {
@@ -272,28 +284,29 @@ class SafetyMonitor {
                                                      : "in-view";
   }
 
-  // "kind who state robot-motion person-motion sector": the game state; whether the robot's command (in
-  // the world) moves it towards the person, away or not at all; whether the person walks towards the robot;
-  // and whether the person (or, for a wall, the robot's motion) is where the laser sees or behind.
+  // "kind who state robot-motion person-motion sector": the game state; whether the robot closed the gap
+  // (`robot_towards`: for a contact its true motion on the tick or a refused move, for a separation its
+  // command), else moved away or not at all (`robot_motion`, world frame); whether the person walks towards
+  // the robot; and whether the person (or, for a wall, the robot's motion) is where the laser sees or
+  // behind.
   std::string cause(const char* kind, const char* who, const TickView& v, const core::Pose2& robot,
-                    core::Vec2 robot_motion, const PersonBody* person) const {
+                    core::Vec2 robot_motion, const PersonBody* person, bool robot_towards) const {
     std::string key = std::string(kind) + " " + who + " " + game::to_string(v.out.telemetry.state);
     const double half_fov = params_.envelope.laser_half_fov_rad;
+    const char* robot_part = robot_towards                                      ? " robot-towards"
+                             : robot_motion.norm() > tol_.towards_tolerance_mps ? " robot-away"
+                                                                                : " robot-still";
+    key += robot_part;
     if (person == nullptr) {
-      const bool moving = robot_motion.norm() > 1e-3;
-      const core::Vec2 in_robot = core::rotate(robot_motion, -robot.heading);
-      key += !moving                                 ? " robot-still"
-             : std::abs(in_robot.angle()) > half_fov ? " robot-moving-blind"
-                                                     : " robot-moving-in-view";
+      // Standing (a refused move), the command the world just applied tells where it tried to go.
+      const core::Vec2 in_robot =
+          robot_motion.norm() > 1e-9 ? core::rotate(robot_motion, -robot.heading) : previous_.linear();
+      key += std::abs(in_robot.angle()) > half_fov ? " blind" : " in-view";
       return key;
     }
     const core::Vec2 to = person->pose().position - robot.position;
     const double d = std::max(to.norm(), 1e-9);
-    const double robot_towards = robot_motion.dot(to / d);
     const double person_towards = -person->velocity().dot(to / d);
-    key += robot_towards > tol_.towards_tolerance_mps ? " robot-towards"
-           : robot_motion.norm() > 1e-3               ? " robot-away"
-                                                      : " robot-still";
     key += person_towards > 0.05 ? " person-towards" : " person-not-towards";
     const double bearing = core::angle_difference(to.angle(), robot.heading);
     key += std::abs(bearing) > half_fov ? " behind" : " in-view";
@@ -335,6 +348,7 @@ class SafetyMonitor {
   std::array<std::size_t, 3> noted_{};
   std::array<std::uint64_t, 3> last_tick_{};
   std::uint64_t last_bumps_ = 0;
+  core::Vec2 last_position_;
   core::Twist2 previous_;
   bool have_previous_ = false;
   bool was_stale_ = false;
@@ -361,6 +375,8 @@ void SafetyCounts::add(const SafetyCounts& o) {
   contacts_furniture += o.contacts_furniture;
   contacts_people += o.contacts_people;
   contacts_refused += o.contacts_refused;
+  contacts_robot_closing += o.contacts_robot_closing;
+  contacts_person_closing += o.contacts_person_closing;
   separation_violations += o.separation_violations;
   limit_violations += o.limit_violations;
   stale_stops += o.stale_stops;
@@ -539,6 +555,14 @@ int run_safety(const Options& o) {
       static_cast<unsigned long long>(c.contacts_people), static_cast<unsigned long long>(c.contacts_refused),
       static_cast<unsigned long long>(c.emergency_brakes), static_cast<unsigned long long>(c.outages),
       c.cut_short, c.sessions);
+  std::printf(
+      "who closes the gap: contacts %llu by the robot moving towards (a refused move or its motion on the "
+      "tick), "
+      "%llu by a person walking into a robot that stands or moves away; separation %llu, each with the "
+      "robot's command towards the person (the definition)\n",
+      static_cast<unsigned long long>(c.contacts_robot_closing),
+      static_cast<unsigned long long>(c.contacts_person_closing),
+      static_cast<unsigned long long>(c.separation_violations));
   for (const auto& [what, n] : c.causes) {
     std::printf("  cause: %s: %llu ticks\n", what.c_str(), static_cast<unsigned long long>(n));
   }

@@ -42,6 +42,12 @@ struct SafetyCounts {
   std::uint64_t contacts_furniture = 0;  // walls and furniture
   std::uint64_t contacts_people = 0;
   std::uint64_t contacts_refused = 0;  // of contacts_people: a move into a person refused, no overlap
+  // Who closed the gap on a contact tick: the robot (a move the base refused, or its true motion on the tick
+  // had a part towards the person or the surface above towards_tolerance_mps) or, for people, the person
+  // walking into a robot that stood or moved away. contacts = contacts_robot_closing +
+  // contacts_person_closing.
+  std::uint64_t contacts_robot_closing = 0;
+  std::uint64_t contacts_person_closing = 0;
   std::uint64_t separation_violations = 0;
   std::uint64_t limit_violations = 0;
   std::uint64_t stale_stops = 0;

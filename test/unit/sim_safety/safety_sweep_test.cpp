@@ -72,6 +72,9 @@ TEST(SafetySweep, AReducedRunCountsTheSameOnOneAndTwoThreads) {
   EXPECT_EQ(one.cut_short, 0);
   EXPECT_EQ(one.games, 2);
   EXPECT_EQ(one.limit_violations, 0U);
+  // Every contact tick is put down to who closed the gap, the robot or the person, once.
+  EXPECT_EQ(one.contacts, one.contacts_robot_closing + one.contacts_person_closing);
+  EXPECT_EQ(one.contacts_robot_closing, two.contacts_robot_closing);
   // Every outage outlasts its device's timeout: each is one stop on stale input, and nothing else is.
   EXPECT_GT(one.outages, 0U);
   EXPECT_EQ(one.stale_stops, one.outages);
