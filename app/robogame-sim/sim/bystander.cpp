@@ -47,6 +47,10 @@ void Bystander::step(double dt, const Scene& scene, const Circle& robot, std::sp
       pick_spot(scene);
     }
   } else {
+    // A spot where the robot now stands (within the personal distance of its rim) is not walked to.
+    if (core::distance(spot_, robot.centre) < robot.radius + body_.disc().radius + params_.personal_gap_m) {
+      pick_spot(scene);
+    }
     const core::Vec2 to_spot = spot_ - pose.position;
     const double d = to_spot.norm();
     if (d <= params_.arrive_m) {
@@ -68,12 +72,14 @@ void Bystander::step(double dt, const Scene& scene, const Circle& robot, std::sp
       }
     }
   };
-  // The robot they see ahead: they slow down in time and stop robot_gap_m from its rim.
+  // The robot they see in their way: they walk round it at a personal distance; one that moves into their
+  // way anyway they brake for in time and stop robot_gap_m from its rim.
+  v = steer_around(v, body_.disc(), robot, params_.personal_gap_m, params_.look_ahead_m);
   v = brake_for(v, body_.disc(), robot, params_.robot_gap_m, body_.braking_decel());
   for (const Circle& c : others) {
     keep_off(c);
   }
-  body_.step(v, facing, dt, scene);
+  body_.step(v, facing, dt, scene, &robot);
   if (pause_left_s_ <= 0.0 && body_.velocity().norm() < 0.1 * speed_) {
     held_up_for_s_ += dt;
     if (held_up_for_s_ >= params_.held_up_s) {

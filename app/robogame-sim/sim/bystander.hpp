@@ -1,6 +1,7 @@
 #pragma once
 // A person in the room who does not play: they walk from one random spot to the next at their own pace,
-// pause there a moment, and walk on. They brake for the robot ahead of them (robot_gap_m) and do not walk
+// pause there a moment, and walk on. They walk round a robot in their way at a personal distance, brake for
+// one that comes into their way anyway (robot_gap_m) and do not walk
 // into other people (the part of a step towards someone they touch is dropped, as the player's is), and one
 // held up for a while picks another spot. The laser sees their legs like the player's; the robot's base bumps
 // into their body.
@@ -25,6 +26,10 @@ struct BystanderParams {
   // People walking by slow down for the robot they see ahead and stop this far from its rim (held up, they
   // pick another spot); the robot's envelope must still keep its own distance from them.
   double robot_gap_m = 0.25;
+  // And a robot in their way they walk round, passing personal_gap_m from its rim (steer_around), seen
+  // from look_ahead_m away; braking (robot_gap_m) is left for a robot that moves into their way.
+  double personal_gap_m = 0.45;
+  double look_ahead_m = 2.5;
 };
 
 class Bystander {

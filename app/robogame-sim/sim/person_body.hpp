@@ -25,13 +25,25 @@ struct PersonBodyParams {
 core::Vec2 brake_for(core::Vec2 desired, const Circle& body, const Circle& obstacle, double gap_m,
                      double decel);
 
+// A person walking by passes something in their way at a personal distance instead of walking up to it:
+// when the straight line of `desired` would come within `clearance_m` of the rim of `obstacle` (within
+// `look_ahead_m` of it), the walking direction turns to the nearer side of the circle of radius obstacle +
+// body + clearance_m, at the same speed; already inside that circle, they walk along it or away. A desired
+// velocity that leads away from it, or an obstacle beyond look_ahead_m, is kept. Returns the velocity;
+// never fails.
+core::Vec2 steer_around(core::Vec2 desired, const Circle& body, const Circle& obstacle, double clearance_m,
+                        double look_ahead_m);
+
 class PersonBody {
  public:
   PersonBody(const PersonBodyParams& params, const core::Pose2& start) : params_(params), pose_(start) {}
 
   // Moves for dt towards the desired world velocity, turning towards `facing` (radians, world frame). A step
-  // into a wall or obstacle stops the body. Returns nothing; never fails.
-  void step(core::Vec2 desired_velocity, double facing, double dt, const Scene& scene);
+  // into a wall or obstacle stops the body or slides it along; so does a step into `keep_out` when given
+  // (the robot: a person who sees it does not walk their body into it, also not when sliding along a
+  // chair). Returns nothing; never fails.
+  void step(core::Vec2 desired_velocity, double facing, double dt, const Scene& scene,
+            const Circle* keep_out = nullptr);
 
   // The two leg circles, world frame. Returns them.
   std::array<Circle, 2> legs() const;

@@ -1,5 +1,6 @@
 #include "app/robogame-sim/sim/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -105,12 +106,13 @@ WorldEvents World::step(const core::Twist2& command) {
     }
   }
   robot_.step(command, dt, scene_, nearest);
-  // The player does not walk into the robot they see: they slow down in time and stop player_robot_gap_m
-  // from its rim (their hand reaches the cup beyond it; the bodies stay apart).
+  // The player does not walk into the robot they see: they slow down in time and stop at arm's length
+  // (their hand reaches the cup beyond the rim; the bodies stay apart).
   const Circle robot_disc{robot_.pose().position, params_.robot.radius_m};
-  const core::Vec2 v = brake_for(action.velocity, person_.disc(), robot_disc, params_.player_robot_gap_m,
-                                 person_.braking_decel());
-  person_.step(v, action.facing, dt, scene_);
+  const double gap = std::max(params_.player_robot_gap_m,
+                              params_.player_cup_share * player_.reach() - params_.person.body_radius_m);
+  const core::Vec2 v = brake_for(action.velocity, person_.disc(), robot_disc, gap, person_.braking_decel());
+  person_.step(v, action.facing, dt, scene_, &robot_disc);
   for (std::size_t i = 0; i < bystanders_.size(); ++i) {
     people_discs_.assign(1, person_.disc());
     for (std::size_t j = 0; j < bystanders_.size(); ++j) {

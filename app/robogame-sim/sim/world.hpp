@@ -38,8 +38,11 @@ struct WorldParams {
   // How far beyond its body the player keeps from walls and furniture where it chooses to stand (a body
   // pressed against a wall hides its legs from the leg detector, and people do not stand like that).
   double wall_margin_m = 0.25;
-  // The player's body stops this far from the robot's rim (body to rim; their hand reaches over it).
+  // The player's body stops this far from the robot's rim (body to rim; their hand reaches over it), and
+  // coming to take or give the ball at arm's length: their centre player_cup_share of their reach beyond
+  // the rim (the cup within reach, the bodies apart), whichever is farther.
   double player_robot_gap_m = 0.05;
+  double player_cup_share = 0.8;
   double evaluation_period_s = 20.0;  // told to the player model (its scripted skill part counts periods)
   double avoid_s = 3.0;
   RobotPlantParams robot;
