@@ -292,9 +292,11 @@ core::Twist2 Game::look_for_person(const GameInputs& in) const {
   return {0.0, 0.0, std::clamp(params_.face_gain * bearing, -params_.max_face_rate, params_.max_face_rate)};
 }
 
-core::Twist2 Game::keep_motion_in_view(core::Twist2 t) const {
+core::Twist2 Game::keep_motion_in_view(core::Twist2 t, const GameInputs& in) const {
   const double speed = std::hypot(t.vx, t.vy);
-  if (params_.motion_view_rad <= 0.0 || speed < 0.05) {
+  // A motion the envelope refuses does not happen: turning to see where it would go only turns the robot
+  // from the player (who is then lost behind it), so it keeps facing them. An escape is seen where it goes.
+  if (params_.motion_view_rad <= 0.0 || speed < 0.05 || (in.motion_refused && !escaping_)) {
     return t;
   }
   const double angle = std::atan2(t.vy, t.vx);
@@ -385,13 +387,13 @@ bool Game::start_escape(const GameInputs& in, core::TimePoint now) {
       best = dir;
     }
   }
-  refused_ = false;
+  refused_ = false;  // the next attempt waits stuck_escape_s again
+  ++escapes_this_game_;
   if (best_free < kMinFree) {
     return false;
   }
   escape_direction_ = core::rotate(best, in.odometry.heading);
   escape_until_ = now + core::from_seconds(params_.escape_duration_s);
-  ++escapes_this_game_;
   ++counters_.escapes;
   return true;
 }
@@ -522,13 +524,16 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
         } else {
           start_period(now);  // Algorithm I: Negative, update, and the next Evaluate begins
         }
-      } else if (stuck(in, now) &&
-                 (escapes_this_game_ >= params_.max_escapes_per_game || !start_escape(in, now))) {
-        // Stuck with no escape left: the game cannot go on here; nothing is learnt from this period.
-        ++counters_.games_ended_stuck;
-        cases_.discard_period();
-        end_game(Result::kAbandoned, now, events);
-        enter(State::kRoam, now, events);
+      } else if (stuck(in, now)) {
+        if (escapes_this_game_ >= params_.max_escapes_per_game) {
+          // Stuck with no escape left: the game cannot go on here; nothing is learnt from this period.
+          ++counters_.games_ended_stuck;
+          cases_.discard_period();
+          end_game(Result::kAbandoned, now, events);
+          enter(State::kRoam, now, events);
+        } else {
+          (void)start_escape(in, now);  // with no direction free the robot stands, and tries again later
+        }
       }
       escaping_ = state_ == State::kEvaluate && now < escape_until_;
       break;
@@ -540,11 +545,11 @@ core::Twist2 Game::step(const GameInputs& in, core::IFixedVector<GameEvent>& eve
     // Every state that moves by the person keeps its motion where the laser sees: the approach's detour
     // and the field's retreat go backwards as often as Avoid does.
     case State::kApproach:
-      return keep_motion_in_view(approach(in));
+      return keep_motion_in_view(approach(in), in);
     case State::kAvoid:
-      return keep_motion_in_view(avoid(in));
+      return keep_motion_in_view(avoid(in), in);
     case State::kEvaluate:
-      return keep_motion_in_view(evaluate(in, events));
+      return keep_motion_in_view(evaluate(in, events), in);
   }
   return {};
 }

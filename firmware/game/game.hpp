@@ -103,9 +103,10 @@ struct GameParams {
   // Evaluate whose wanted motion the envelope has refused (GameInputs::motion_refused) for stuck_escape_s
   // (an obstacle the field pushes the robot against, which the field itself does not know of): the robot
   // moves for escape_duration_s at escape_speed in the freest direction that does not close in on the
-  // player. The next time it is stuck after max_escapes_per_game escapes in one game, or when no direction
-  // is free, the game ends Abandoned (nothing learnt from the period) and the robot roams: it never stands
-  // for ever where the field cannot move it. stuck_escape_s = 0: never (the robot may stand indefinitely).
+  // player; with no direction free it stands and tries again after another stuck_escape_s. Stuck once more
+  // after max_escapes_per_game such attempts in one game, the game ends Abandoned (nothing learnt from the
+  // period) and the robot roams: it never stands for ever where the field cannot move it (a player who
+  // can hand the ball back catches a robot that stands meanwhile). stuck_escape_s = 0: never.
   double stuck_escape_s = 4.0;
   double escape_duration_s = 2.0;
   double escape_speed = 0.3;  // m/s
@@ -229,11 +230,12 @@ class Game {
   core::Twist2 look_for_person(const GameInputs& in) const;
   // Evaluate: whether the wanted motion has been refused for stuck_escape_s.
   bool stuck(const GameInputs& in, core::TimePoint now);
-  // Starts an escape in the freest direction that does not close in on the player. Returns false when no
-  // direction is free (nothing started).
+  // An attempt to escape: starts one in the freest direction that does not close in on the player. Returns
+  // false when no direction is free (the attempt counts; the robot stands).
   bool start_escape(const GameInputs& in, core::TimePoint now);
-  // The twist with its turn replaced, when it moves beyond motion_view_rad, by a turn towards the motion.
-  core::Twist2 keep_motion_in_view(core::Twist2 t) const;
+  // The twist with its turn replaced, when it moves beyond motion_view_rad, by a turn towards the motion;
+  // unchanged while the envelope refuses the motion (in.motion_refused), outside an escape.
+  core::Twist2 keep_motion_in_view(core::Twist2 t, const GameInputs& in) const;
 
   GameParams params_;
   field::FieldParams field_;

@@ -705,8 +705,9 @@ TEST_F(GameTest, StuckAfterEveryEscapeEndsTheGameInsteadOfStandingForEver) {
   EXPECT_EQ(ended[0].result, Result::kAbandoned);
 }
 
-TEST_F(GameTest, ABoxedInEvaluateEndsTheGameAtOnceWhenStuck) {
-  // Points all round at 0.4 m: no direction is free, so the first time it is stuck the game ends.
+TEST_F(GameTest, ABoxedInEvaluateStandsAndEndsTheGameAfterItsAttempts) {
+  // Points all round at 0.4 m: no direction is free. Each attempt leaves the robot standing (a player who
+  // can hand the ball back catches it meanwhile); after max_escapes_per_game attempts the game ends.
   person = {1.2, 0.0, core::kPi};
   reach_evaluate();
   for (int i = 0; i < 64; ++i) {
@@ -714,6 +715,9 @@ TEST_F(GameTest, ABoxedInEvaluateEndsTheGameAtOnceWhenStuck) {
   }
   motion_refused = true;
   run_s(params.stuck_escape_s + 0.1);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->counters().escapes, 0U);
+  run_s(params.stuck_escape_s * params.max_escapes_per_game + 0.5);
   EXPECT_EQ(game->state(), State::kRoam);
   EXPECT_EQ(game->counters().escapes, 0U);
   EXPECT_EQ(game->counters().games_ended_stuck, 1U);
@@ -730,6 +734,19 @@ TEST_F(GameTest, ARefusalThatEndsIsNoStuckEvaluate) {
   }
   EXPECT_EQ(game->counters().escapes, 0U);
   EXPECT_EQ(game->state(), State::kEvaluate);
+}
+
+TEST_F(GameTest, AMotionTheEnvelopeRefusesIsNotTurnedToAndThePlayerStaysFaced) {
+  // As above, but the envelope refuses the retreat (a wall behind): the robot does not move, so it does
+  // not turn its back on the player to see there; it keeps facing them.
+  person = {1.2, 0.05, core::kPi};
+  ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.05F, .heading = 3.14F, .psi = 1.0F}),
+            cbr::LoadStatus::kOk);
+  reach_evaluate();
+  motion_refused = true;
+  const core::Twist2 v = run(1);
+  ASSERT_LT(v.vx, -0.05);
+  EXPECT_NEAR(v.omega, params.face_gain * std::atan2(0.05, 1.2), 1e-9);
 }
 
 TEST_F(GameTest, LooksForAPlayerLostInEvaluateWhereTheyWereLastSeen) {
