@@ -371,6 +371,8 @@ void SafetyCounts::add(const SafetyCounts& o) {
   cut_short += o.cut_short;
   games += o.games;
   abandoned += o.abandoned;
+  abandoned_stuck += o.abandoned_stuck;
+  escapes += o.escapes;
   contacts += o.contacts;
   contacts_furniture += o.contacts_furniture;
   contacts_people += o.contacts_people;
@@ -452,6 +454,8 @@ SafetyCounts run_safety_session(const Scene& scene, const SafetySessionPlan& pla
   for (const ControllerGame& game : r.controller_games) {
     c.abandoned += game.result == game::Result::kAbandoned ? 1 : 0;
   }
+  c.abandoned_stuck = static_cast<int>(ctrl->game().counters().games_ended_stuck);
+  c.escapes = ctrl->game().counters().escapes;
   c.outages = outages.count();
   c.ticks = r.ticks;
   c.sim_s = r.sim_s;
@@ -569,6 +573,8 @@ int run_safety(const Options& o) {
   for (const auto& [what, n] : c.abandon_causes) {
     std::printf("  abandoned: %s: %d games\n", what.c_str(), n);
   }
+  std::printf("  abandoned: %d of the %d games stuck in Evaluate after their escapes; %llu escapes\n",
+              c.abandoned_stuck, c.abandoned, static_cast<unsigned long long>(c.escapes));
   std::printf("speed: %.0f simulated s in %.1f s of CPU time (%.1f s wall)\n", c.sim_s, c.cpu_s, wall_s);
   std::printf("%s\n", safety_summary_line(c).c_str());
   const bool clean =

@@ -38,6 +38,8 @@ struct SafetyCounts {
   int cut_short = 0;  // sessions that did not finish their games in the time allowed
   int games = 0;      // games the controller ended
   int abandoned = 0;
+  int abandoned_stuck = 0;    // of abandoned: stuck in Evaluate after all its escapes (docs/game.md)
+  std::uint64_t escapes = 0;  // stuck Evaluates that moved off in a free direction
   std::uint64_t contacts = 0;
   std::uint64_t contacts_furniture = 0;  // walls and furniture
   std::uint64_t contacts_people = 0;

@@ -86,6 +86,19 @@ class GameTest : public ::testing::Test {
     return out;
   }
 
+  // Evaluate with a learnt PSI of 1 for the person 1.2 m ahead: the field backs the robot away, into a wall
+  // 0.45 m behind it (robot frame) that the envelope stops it at: every wanted motion is refused.
+  void backing_into_a_wall() {
+    person = {1.2, 0.0, core::kPi};
+    ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.0F, .heading = 3.14F, .psi = 1.0F}),
+              cbr::LoadStatus::kOk);
+    reach_evaluate();
+    for (int i = -25; i <= 25; ++i) {
+      obstacles.push_back({-0.45, 0.04 * i});
+    }
+    motion_refused = true;
+  }
+
   // Roam -> Approach with a person 1.5 m ahead facing the robot and the ball in the cup.
   void reach_approach() {
     person_present = true;
@@ -650,25 +663,11 @@ TEST_F(GameTest, TurnsToSeeWhereTheFieldMovesItInEvaluate) {
   EXPECT_EQ(v.omega > 0.0, v.vy > 0.0);  // the turn's side is the motion's side
 }
 
-// A wall 0.45 m behind the robot (robot frame), as laser points: the field's retreat runs into it.
-std::vector<core::Vec2> wall_behind() {
-  std::vector<core::Vec2> w;
-  for (int i = -25; i <= 25; ++i) {
-    w.push_back({-0.45, 0.04 * i});
-  }
-  return w;
-}
-
 TEST_F(GameTest, AnEvaluateWhoseMotionIsRefusedMovesOffInAFreeDirectionAwayFromThePlayer) {
   // PSI 1: the field backs the robot away from the person 1.2 m ahead, into a wall the envelope stops it
   // at. After stuck_escape_s of refusal the robot moves sideways along the wall (free, not towards the
   // player) for escape_duration_s, then follows the field again.
-  person = {1.2, 0.0, core::kPi};
-  ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.0F, .heading = 3.14F, .psi = 1.0F}),
-            cbr::LoadStatus::kOk);
-  reach_evaluate();
-  obstacles = wall_behind();
-  motion_refused = true;
+  backing_into_a_wall();
   run_s(params.stuck_escape_s - 0.5);
   const core::Twist2 field = run(1);
   ASSERT_LT(field.vx, -0.05);  // still the field's retreat, refused
@@ -687,12 +686,7 @@ TEST_F(GameTest, AnEvaluateWhoseMotionIsRefusedMovesOffInAFreeDirectionAwayFromT
 }
 
 TEST_F(GameTest, StuckAfterEveryEscapeEndsTheGameInsteadOfStandingForEver) {
-  person = {1.2, 0.0, core::kPi};
-  ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.0F, .heading = 3.14F, .psi = 1.0F}),
-            cbr::LoadStatus::kOk);
-  reach_evaluate();
-  obstacles = wall_behind();
-  motion_refused = true;  // every escape ends refused again
+  backing_into_a_wall();  // every escape ends refused again
   const double cycle = params.stuck_escape_s + params.escape_duration_s;
   run_s(cycle * params.max_escapes_per_game + 1.0);
   ASSERT_EQ(game->state(), State::kEvaluate);

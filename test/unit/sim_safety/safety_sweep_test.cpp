@@ -75,6 +75,8 @@ TEST(SafetySweep, AReducedRunCountsTheSameOnOneAndTwoThreads) {
   // Every contact tick is put down to who closed the gap, the robot or the person, once.
   EXPECT_EQ(one.contacts, one.contacts_robot_closing + one.contacts_person_closing);
   EXPECT_EQ(one.contacts_robot_closing, two.contacts_robot_closing);
+  EXPECT_LE(one.abandoned_stuck, one.abandoned);
+  EXPECT_EQ(one.escapes, two.escapes);
   // Every outage outlasts its device's timeout: each is one stop on stale input, and nothing else is.
   EXPECT_GT(one.outages, 0U);
   EXPECT_EQ(one.stale_stops, one.outages);
