@@ -6,6 +6,7 @@
 
 #include "firmware/core/angles.hpp"
 #include "firmware/game/game.hpp"
+#include "firmware/motion/envelope.hpp"
 
 namespace robogame::game {
 namespace {
@@ -33,6 +34,8 @@ class GameTest : public ::testing::Test {
       in.cup_valid = cup_valid;
       in.ball_in_cup = ball;
       in.held = held;
+      in.motion_refused = motion_refused;
+      in.obstacles = obstacles;
       EventList list;
       last = game->step(in, list);
       for (const GameEvent& e : list) {
@@ -83,6 +86,19 @@ class GameTest : public ::testing::Test {
     return out;
   }
 
+  // Evaluate with a learnt PSI of 1 for the person 1.2 m ahead: the field backs the robot away, into a wall
+  // 0.45 m behind it (robot frame) that the envelope stops it at: every wanted motion is refused.
+  void backing_into_a_wall() {
+    person = {1.2, 0.0, core::kPi};
+    ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.0F, .heading = 3.14F, .psi = 1.0F}),
+              cbr::LoadStatus::kOk);
+    reach_evaluate();
+    for (int i = -25; i <= 25; ++i) {
+      obstacles.push_back({-0.45, 0.04 * i});
+    }
+    motion_refused = true;
+  }
+
   // Roam -> Approach with a person 1.5 m ahead facing the robot and the ball in the cup.
   void reach_approach() {
     person_present = true;
@@ -110,6 +126,8 @@ class GameTest : public ::testing::Test {
   bool cup_valid = true;
   bool ball = true;
   bool held = false;
+  bool motion_refused = false;
+  std::vector<core::Vec2> obstacles;
   cbr::PlayerId player_id = 3;
 };
 
@@ -643,6 +661,86 @@ TEST_F(GameTest, TurnsToSeeWhereTheFieldMovesItInEvaluate) {
   ASSERT_GT(std::abs(std::atan2(v.vy, v.vx)), params.motion_view_rad);
   EXPECT_GT(std::abs(v.omega), 0.2);
   EXPECT_EQ(v.omega > 0.0, v.vy > 0.0);  // the turn's side is the motion's side
+}
+
+TEST_F(GameTest, AnEvaluateWhoseMotionIsRefusedMovesOffInAFreeDirectionAwayFromThePlayer) {
+  // PSI 1: the field backs the robot away from the person 1.2 m ahead, into a wall the envelope stops it
+  // at. After stuck_escape_s of refusal the robot moves sideways along the wall (free, not towards the
+  // player) for escape_duration_s, then follows the field again.
+  backing_into_a_wall();
+  run_s(params.stuck_escape_s - 0.5);
+  const core::Twist2 field = run(1);
+  ASSERT_LT(field.vx, -0.05);  // still the field's retreat, refused
+  run_s(0.6);
+  const core::Twist2 escape = run(1);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->counters().escapes, 1U);
+  EXPECT_NEAR(std::hypot(escape.vx, escape.vy), params.escape_speed, 1e-9);
+  EXPECT_LE(escape.vx, 1e-9);  // no part towards the player
+  const core::Vec2 dir = escape.linear() / params.escape_speed;
+  EXPECT_GT(motion::free_distance(obstacles, dir, 0.28), 1.0);
+  // Refused during the escape counts from its end; after it the field again.
+  run_s(params.escape_duration_s);
+  EXPECT_LT(run(1).vx, -0.05);
+  EXPECT_EQ(game->counters().escapes, 1U);
+}
+
+TEST_F(GameTest, StuckAfterEveryEscapeEndsTheGameInsteadOfStandingForEver) {
+  backing_into_a_wall();  // every escape ends refused again
+  const double cycle = params.stuck_escape_s + params.escape_duration_s;
+  run_s(cycle * params.max_escapes_per_game + 1.0);
+  ASSERT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->counters().escapes, params.max_escapes_per_game);
+  run_s(params.stuck_escape_s);
+  EXPECT_EQ(game->state(), State::kRoam);
+  EXPECT_EQ(game->counters().games_ended_stuck, 1U);
+  const std::vector<GameEvent> ended = take(EventKind::kGameEnded);
+  ASSERT_EQ(ended.size(), 1U);
+  EXPECT_EQ(ended[0].result, Result::kAbandoned);
+}
+
+TEST_F(GameTest, ABoxedInEvaluateStandsAndEndsTheGameAfterItsAttempts) {
+  // Points all round at 0.4 m: no direction is free. Each attempt leaves the robot standing (a player who
+  // can hand the ball back catches it meanwhile); after max_escapes_per_game attempts the game ends.
+  person = {1.2, 0.0, core::kPi};
+  reach_evaluate();
+  for (int i = 0; i < 64; ++i) {
+    obstacles.push_back(core::unit_vector(core::kTwoPi * i / 64) * 0.4);
+  }
+  motion_refused = true;
+  run_s(params.stuck_escape_s + 0.1);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+  EXPECT_EQ(game->counters().escapes, 0U);
+  run_s(params.stuck_escape_s * params.max_escapes_per_game + 0.5);
+  EXPECT_EQ(game->state(), State::kRoam);
+  EXPECT_EQ(game->counters().escapes, 0U);
+  EXPECT_EQ(game->counters().games_ended_stuck, 1U);
+}
+
+TEST_F(GameTest, ARefusalThatEndsIsNoStuckEvaluate) {
+  person = {1.2, 0.0, core::kPi};
+  reach_evaluate();
+  for (int i = 0; i < 10; ++i) {
+    motion_refused = true;
+    run_s(params.stuck_escape_s - 1.0);
+    motion_refused = false;
+    run_s(0.1);
+  }
+  EXPECT_EQ(game->counters().escapes, 0U);
+  EXPECT_EQ(game->state(), State::kEvaluate);
+}
+
+TEST_F(GameTest, AMotionTheEnvelopeRefusesIsNotTurnedToAndThePlayerStaysFaced) {
+  // As above, but the envelope refuses the retreat (a wall behind): the robot does not move, so it does
+  // not turn its back on the player to see there; it keeps facing them.
+  person = {1.2, 0.05, core::kPi};
+  ASSERT_EQ(cases->load({.id = 1, .player = 3, .x = 1.2F, .y = 0.05F, .heading = 3.14F, .psi = 1.0F}),
+            cbr::LoadStatus::kOk);
+  reach_evaluate();
+  motion_refused = true;
+  const core::Twist2 v = run(1);
+  ASSERT_LT(v.vx, -0.05);
+  EXPECT_NEAR(v.omega, params.face_gain * std::atan2(0.05, 1.2), 1e-9);
 }
 
 TEST_F(GameTest, LooksForAPlayerLostInEvaluateWhereTheyWereLastSeen) {
