@@ -111,6 +111,9 @@ void load_tracker(ConfigSection s, perception::TrackerParams& out) {
   out.scan_evidence_offset = s.number("scan_evidence_offset", out.scan_evidence_offset, -20.0, 20.0);
   out.static_leg_evidence = s.number("static_leg_evidence", out.static_leg_evidence, 0.0, 20.0);
   out.miss_evidence = s.number("miss_evidence", out.miss_evidence, 0.0, 20.0);
+  out.rigid_pair_evidence = s.number("rigid_pair_evidence", out.rigid_pair_evidence, 0.0, 20.0);
+  out.rigid_pair_max_change = s.number("rigid_pair_max_change", out.rigid_pair_max_change, 0.0, 0.2);
+  out.rigid_pair_min_speed = s.number("rigid_pair_min_speed", out.rigid_pair_min_speed, 0.0, 5.0);
   out.confirm_confidence = s.number("confirm_confidence", out.confirm_confidence, 0.0, 100.0);
   out.drop_confidence = s.number("drop_confidence", out.drop_confidence, -100.0, 100.0);
   out.max_confidence = s.number("max_confidence", out.max_confidence, 0.0, 100.0);

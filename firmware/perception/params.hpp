@@ -177,6 +177,18 @@ struct TrackerParams {
   double scan_evidence_offset = 1.0;
   double static_leg_evidence = 1.5;
   double miss_evidence = 0.5;
+  // A rigid pair: both legs seen in this scan and the previous one, the spacing changed by less than
+  // rigid_pair_max_change, the track moving faster than rigid_pair_min_speed. Furniture seen from a robot
+  // that moves without odometry glides through the tracker's frame with its legs' spacing fixed; a walking
+  // person's legs swing (such scans, 0.015 m and 0.1 m/s, on confirmed tracks: 24 % rigid on
+  // legs_positive_*'s walking person, 75 % on legs_negative_2's and breezyslam_exp1's ghosts with held-out
+  // models; docs/perception.md, "Evidence across scans"). A rigid pair's scan adds none of its legs' shape
+  // evidence and subtracts rigid_pair_evidence. A person standing still in the odometry frame is slower than
+  // the bound and not affected. 1 rather than 3: 3 cost synthetic standing seed 2 47 of 888 matched labels
+  // and following seed 1 25 of 764. rigid_pair_max_change = 0 turns the rule off.
+  double rigid_pair_evidence = 1.0;
+  double rigid_pair_max_change = 0.015;  // m
+  double rigid_pair_min_speed = 0.1;     // m/s
   double confirm_confidence = 6.0;
   double drop_confidence = -2.0;
   double max_confidence = 12.0;  // cap, so that a track that turns into clutter is let go in a few scans

@@ -147,6 +147,16 @@ double PersonTracker::leg_evidence(std::size_t leg) const {
   return shape - (leg_static_[leg] ? tp.static_leg_evidence : 0.0);
 }
 
+bool PersonTracker::is_rigid_pair(Track& t, int n_got, double spacing) const {
+  // Evidence across scans: a pair that moves but keeps its spacing is one rigid object moved by the
+  // robot's own motion (TrackerParams::rigid_pair_evidence).
+  const TrackerParams& tp = params_.tracker;
+  const double previous = t.pair_spacing;
+  t.pair_spacing = n_got == 2 ? spacing : -1.0;
+  return n_got == 2 && previous >= 0.0 && t.filter.velocity().norm() > tp.rigid_pair_min_speed &&
+         std::abs(spacing - previous) < tp.rigid_pair_max_change;
+}
+
 ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2& odometry) {
   if (!trig_.prepare(scan)) {
     ++counters_.rejected_scans;
@@ -309,6 +319,7 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
       n_got = 1;
     }
     if (n_got == 0) {
+      t.pair_spacing = -1.0;
       ++t.misses;
       t.confidence = std::max(t.confidence - tp.miss_evidence, -tp.max_confidence);
       t.legs_seen = 0;
@@ -324,6 +335,13 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
       leg_owner_[l] = static_cast<int>(active[a]);
       any_static = any_static || leg_static_[l];
       evidence += leg_evidence(l);
+    }
+    const double spacing = n_got == 2 ? core::distance(legs_odom_[static_cast<std::size_t>(got[0])],
+                                                       legs_odom_[static_cast<std::size_t>(got[1])])
+                                      : 0.0;
+    if (is_rigid_pair(t, n_got, spacing)) {
+      // The legs' shape says nothing of a rigid pair: it is furniture's, whatever it looks like.
+      evidence = std::min(evidence, 0.0) - tp.rigid_pair_evidence;
     }
     t.confidence = std::clamp(t.confidence + evidence, -tp.max_confidence, tp.max_confidence);
     const GaitModelParams& gp = tp.gait;

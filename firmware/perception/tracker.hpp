@@ -91,8 +91,9 @@ class PersonTracker {
     RecentPath<kMaxConfirmWindow> recent;  // filtered positions of the latest scans with legs
     int hits = 0;
     int static_hits = 0;
-    int pair_hits = 0;        // scans in which both legs were assigned
-    double confidence = 0.0;  // log-odds that this is a person (TrackerParams, "Evidence")
+    int pair_hits = 0;           // scans in which both legs were assigned
+    double pair_spacing = -1.0;  // m between the legs in the latest scan if both were seen in it, else -1
+    double confidence = 0.0;     // log-odds that this is a person (TrackerParams, "Evidence")
     int age = 0;
     int misses = 0;
     int legs_seen = 0;
@@ -132,6 +133,7 @@ class PersonTracker {
   void update_turn_rate(Track& t, double dt) const;
   bool leg_is_static(std::size_t leg) const;
   double leg_evidence(std::size_t leg) const;
+  bool is_rigid_pair(Track& t, int n_got, double spacing) const;  // also keeps the spacing for the next scan
   bool by_evidence() const;  // confirm_by_evidence, and there is a leg model to give the evidence
   bool travel_confirms(const Track& t) const;
   bool evidence_confirms(const Track& t) const;

@@ -277,6 +277,23 @@ TEST(Config, ShippedPerceptionSectionHoldsTheCodeDefaults) {
   EXPECT_DOUBLE_EQ(p.laser_mount.heading, d.laser_mount.heading);
 }
 
+TEST(Config, RigidPairKeysAreRangeChecked) {
+  perception::Params p;
+  const std::vector<std::string> good{"tracker.rigid_pair_evidence=2", "tracker.rigid_pair_max_change=0",
+                                      "tracker.rigid_pair_min_speed=0.5"};
+  EXPECT_TRUE(apply_perception_overrides(good, p).empty());
+  EXPECT_DOUBLE_EQ(p.tracker.rigid_pair_evidence, 2.0);
+  EXPECT_DOUBLE_EQ(p.tracker.rigid_pair_max_change, 0.0);
+  EXPECT_DOUBLE_EQ(p.tracker.rigid_pair_min_speed, 0.5);
+  for (const char* bad : {"tracker.rigid_pair_evidence=-1", "tracker.rigid_pair_max_change=0.3",
+                          "tracker.rigid_pair_min_speed=6"}) {
+    const std::vector<std::string> one{bad};
+    const auto errors = apply_perception_overrides(one, p);
+    ASSERT_EQ(errors.size(), 1U) << bad;
+    EXPECT_EQ(errors[0].key.rfind("perception.tracker.rigid_pair_", 0), 0U) << errors[0].key;
+  }
+}
+
 TEST(Config, PerceptionOverridesAreCheckedLikeTheFile) {
   perception::Params p;
   const std::vector<std::string> good{"tracker.kalman.sigma_acceleration=2.5", "static_map.enabled=false",

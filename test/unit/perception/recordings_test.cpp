@@ -65,18 +65,18 @@ double share_with_people(const RunResult& r) {
 
 // With the shipped classifier (which was trained on these recordings too: an in-sample check, the held-out
 // numbers are in docs/perception.md) the people-free recordings keep few people; the aim of under
-// 1 % is not met: these bounds guard what the defaults measure today (breezyslam_exp1 11.2 %, whose
+// 1 % is not met: these bounds guard what the defaults measure today (breezyslam_exp1 4.1 %, whose
 // remaining tracks are leg pairs beside the robot between 240 s and 256 s; legs_negative_2 left, rear and
-// right 0 %, 8.0 % and 1.4 %).
+// right 0 %, 3.0 % and 0 %; without the rigid-pair evidence breezyslam_exp1 9.0 % and rear 8.0 %).
 TEST(RealRecordings, PeopleFreeRecordingsWithTheShippedClassifier) {
   struct Case {
     const char* file;
     std::size_t scans;
     double max_share;
   };
-  const Case cases[] = {{"breezyslam_exp1.dat.gz", 756U, 0.15},
+  const Case cases[] = {{"breezyslam_exp1.dat.gz", 756U, 0.06},
                         {"legs/legs_negative_2_left_scan_scans.csv.gz", 435U, 0.02},
-                        {"legs/legs_negative_2_rear_scan_scans.csv.gz", 435U, 0.10},
+                        {"legs/legs_negative_2_rear_scan_scans.csv.gz", 435U, 0.05},
                         {"legs/legs_negative_2_right_scan_scans.csv.gz", 434U, 0.03}};
   for (const Case& c : cases) {
     const std::string path = data_file(c.file);

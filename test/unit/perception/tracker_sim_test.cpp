@@ -329,6 +329,51 @@ TEST(TrackerSim, ClutterStaysOutWithTheShippedClassifier) {
   }
 }
 
+// Evidence across scans: two chair legs 0.35 m apart that glide through the tracker's frame together (the
+// chair seen from a robot driving without odometry) keep their spacing scan after scan; without the
+// rigid-pair rule their shape confirms them within a second, with it they are reported in far fewer scans.
+// Slower than confirm_min_speed, so travel cannot confirm them either way.
+std::size_t scans_with_a_person_beside_a_gliding_chair(const Params& params) {
+  auto tracker = std::make_unique<PersonTracker>(params);
+  std::vector<Walker> none;
+  double t = 0.0;
+  const auto results = run(none, 8.0, *tracker, [&t](sim::Scene& scene) {
+    const core::Vec2 centre{1.2 + 0.25 * t, -0.8 + 0.1 * t};
+    scene.circles.push_back({centre + core::Vec2{0.0, 0.175}, 0.05});
+    scene.circles.push_back({centre - core::Vec2{0.0, 0.175}, 0.05});
+    t += kScanPeriod;
+  });
+  std::size_t with_people = 0;
+  for (const ScanResult& r : results) {
+    with_people += r.people.empty() ? 0 : 1;
+  }
+  return with_people;
+}
+
+TEST(TrackerSim, ARigidPairCarriedThroughTheViewIsNotConfirmedByItsShape) {
+  Params with_model;
+  with_model.leg_model = &leg_model::builtin_leg_model();
+  Params without_rule = with_model;
+  without_rule.tracker.rigid_pair_max_change = 0.0;  // off
+  const std::size_t without = scans_with_a_person_beside_a_gliding_chair(without_rule);
+  const std::size_t with = scans_with_a_person_beside_a_gliding_chair(with_model);
+  std::printf("gliding chair: a person in %zu scans without the rigid-pair rule, %zu with it (of 80)\n",
+              without, with);
+  EXPECT_GT(without, 60U);
+  EXPECT_LT(2 * with, without);  // fewer than half: noise now and then makes a scan look non-rigid
+}
+
+// ... while a person walking at the same place, whose legs swing, is still confirmed by evidence alone.
+TEST(TrackerSim, AWalkingPersonsSwingingLegsAreNotTakenForARigidPair) {
+  Params evidence_only;
+  evidence_only.leg_model = &leg_model::builtin_leg_model();
+  evidence_only.tracker.confirm_by_travel = false;
+  const double from = walker_tracked_from(evidence_only, line_walk({1.2, -0.8}, {2.4, 1.2}, 0.8), 4.0);
+  std::printf("walking person tracked by evidence from %.1f s\n", from);
+  EXPECT_GE(from, 0.0);
+  EXPECT_LE(from, 1.5);
+}
+
 TEST(TrackerSim, CompensatesRobotMotionFromOdometry) {
   auto tracker = std::make_unique<PersonTracker>();
   std::vector<Walker> walkers(1);
