@@ -91,9 +91,10 @@ class PersonTracker {
     RecentPath<kMaxConfirmWindow> recent;  // filtered positions of the latest scans with legs
     int hits = 0;
     int static_hits = 0;
-    int pair_hits = 0;           // scans in which both legs were assigned
-    double pair_spacing = -1.0;  // m between the legs in the latest scan if both were seen in it, else -1
-    double confidence = 0.0;     // log-odds that this is a person (TrackerParams, "Evidence")
+    // m between the legs in the latest scan if both were seen in it, else -1 (is_rigid_pair)
+    double pair_spacing = -1.0;
+    int pair_hits = 0;        // scans in which both legs were assigned
+    double confidence = 0.0;  // log-odds that this is a person (TrackerParams, "Evidence")
     int age = 0;
     int misses = 0;
     int legs_seen = 0;
