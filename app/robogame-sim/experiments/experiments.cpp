@@ -599,6 +599,11 @@ namespace {
 // kPopulationGames games, then at a skill kSkillChange higher (below 0.5) or lower (from 0.5) for
 // kPopulationChangeGames games.
 constexpr int kPopulationPlayers = 20;
+// challenge: games per point of the success curve, and its time limit (a player who rarely wins a period
+// would otherwise play for hours at PSI 1).
+constexpr int kChallengeGames = 8;
+constexpr int kChallengeSkills = 9;
+constexpr double kChallengeMaxS = 1500.0;
 constexpr int kPopulationGames = 20;
 constexpr int kPopulationChangeGames = 10;
 constexpr double kSkillChange = 0.4;
@@ -829,6 +834,87 @@ int run_population(const Options& o) {
               cpu_s > 0 ? sim_s / cpu_s : 0.0);
   figures(o, "plot_population.py");
   std::printf("data and figures in %s\n", o.out.c_str());
+  return 0;
+}
+
+int run_challenge(const Options& o) {
+  Scene scene;
+  if (!load_scene(o, scene)) {
+    return kExitBadInput;
+  }
+  if (!prepare_out(o)) {
+    return 1;
+  }
+  const int games = o.games.value_or(scaled(o, kChallengeGames));
+  const std::vector<double> psis{0.0, 0.25, 0.5, 0.75, 1.0};
+  // Skills 0.1 to 0.9 evenly spaced: nine at --scale 1, at least the two ends.
+  const int skill_count = std::max(2, static_cast<int>(std::lround(kChallengeSkills * o.scale)));
+  std::vector<double> skills;
+  for (int k = 0; k < skill_count; ++k)
+    skills.push_back(0.1 + 0.8 * k / (skill_count - 1));
+  std::printf(
+      "robogame-sim challenge: seed %llu, PSI held at 0, 0.25, 0.5, 0.75 and 1 (L = 0), players of skill "
+      "0.1 to 0.9, %d games or %.0f simulated s per point\n",
+      static_cast<unsigned long long>(o.seed), games, kChallengeMaxS);
+  std::ostringstream csv;
+  csv << "skill,psi,periods_won,periods_lost,success_rate,mean_distance_m,games\n";
+  std::ostringstream matrix;
+  matrix << "success per period  ";
+  for (const double psi : psis)
+    matrix << "  PSI " << fmt_num(psi);
+  matrix << '\n';
+  double sim_s = 0.0;
+  double cpu_s = 0.0;
+  for (std::size_t k = 0; k < skills.size(); ++k) {
+    matrix << "skill " << fmt_num(skills[k]) << "           ";
+    for (std::size_t i = 0; i < psis.size(); ++i) {
+      // The same person (seed) at every PSI, so that the curve is one player's.
+      const std::uint64_t seed = o.seed * 1000 + k;
+      auto cases = std::make_unique<CaseStore>(o.controller.cbr);
+      SimGameSettings g;
+      g.base = o.controller;
+      g.base.game.psi_rule = game::PsiRule::kPaper;
+      g.base.game.initial_psi = static_cast<float>(psis[i]);
+      g.learning_rate = 0;  // every case keeps the PSI it was made with: initial_psi
+      g.seed = seed;
+      auto ctrl = make_controller(g, *cases);
+      SessionPlan plan;
+      plan.games = games;
+      plan.seed = seed;
+      plan.max_sim_s = kChallengeMaxS;
+      plan.parts_of_game = [skill = skills[k]](int) { return parts_at(skill); };
+      Session session(scene, world_params(g), plan, *ctrl);
+      std::uint32_t won = 0;
+      std::uint32_t lost = 0;
+      double distance_sum = 0.0;
+      std::uint64_t distance_ticks = 0;
+      const SessionResult r = session.run([&](const TickView& v) {
+        won = v.game.periods_won;
+        lost = v.game.periods_lost;
+        if (v.game.state == std::string_view("evaluate")) {
+          distance_sum += v.world.person_distance();
+          ++distance_ticks;
+        }
+      });
+      sim_s += r.sim_s;
+      cpu_s += r.cpu_s;
+      const double success = won + lost > 0 ? static_cast<double>(won) / (won + lost) : 0.0;
+      const double distance = distance_ticks > 0 ? distance_sum / static_cast<double>(distance_ticks) : 0.0;
+      csv << fmt_num(skills[k]) << ',' << fmt_num(psis[i]) << ',' << won << ',' << lost << ','
+          << fmt_num(success) << ',' << fmt_num(distance) << ',' << r.games_done << '\n';
+      char cell[32];
+      std::snprintf(cell, sizeof cell, "  %4.2f (%3u)", success, won + lost);
+      matrix << cell;
+    }
+    matrix << '\n';
+  }
+  std::printf("%s(periods in brackets)\n", matrix.str().c_str());
+  if (!write(o.out + "/challenge.csv", csv.str())) {
+    return 1;
+  }
+  std::printf("speed: %.0f simulated s in %.2f s of CPU time: %.0fx real time on one core\n", sim_s, cpu_s,
+              cpu_s > 0 ? sim_s / cpu_s : 0.0);
+  std::printf("data in %s\n", o.out.c_str());
   return 0;
 }
 

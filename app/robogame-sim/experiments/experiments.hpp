@@ -49,6 +49,9 @@ int run_adapt(const Options& opts);
 int run_trajectories(const Options& opts);
 int run_learning_rate(const Options& opts);
 int run_field(const Options& opts);
+// The success curve: success per evaluation period with PSI held at 0, 0.25, 0.5, 0.75 and 1 for players of
+// skill 0.1 to 0.9 (challenge.csv; docs/simulator.md, "Player models").
+int run_challenge(const Options& opts);
 // Flow, beyond the paper: players of skill 0.1 to 0.9 under the three PSI rules (docs/experiments.md).
 int run_population(const Options& opts);
 // Of per-game PSI values with the skill changed before game `change_at` (0-based): the games after the

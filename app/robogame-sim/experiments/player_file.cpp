@@ -11,6 +11,8 @@ SkillParts read_player(config::ConfigSection s) {
   p.reaction_time = s.number("reaction_time", p.reaction_time, 0.0, 5.0);
   p.reach_m = s.number("reach_m", p.reach_m, 0.1, 1.5);
   p.persistence = s.number("persistence", p.persistence, 0.0, 1.0);
+  p.effort_m = s.number("effort_m", p.effort_m, 0.05, kUnlimitedEffortM);
+  p.effort_spread = s.number("effort_spread", p.effort_spread, 0.0, 3.0);
   p.periods_needed = s.number("periods_needed", p.periods_needed, 0.0, 100.0);
   p.handback_spread = s.number("handback_spread", p.handback_spread, 0.0, 3.0);
   p.pickup_s = s.number("pickup_s", p.pickup_s, 0.0, 30.0);

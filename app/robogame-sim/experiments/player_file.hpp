@@ -8,6 +8,8 @@
 //   reaction_time = 0.9      # s, 0 to 5
 //   reach_m = 0.4            # m, 0.1 to 1.5
 //   persistence = 0.5        # 0 to 1
+//   effort_m = 0.8           # median walking per evaluation period, m, 0.05 to 1000 (1000: no limit)
+//   effort_spread = 0.7      # standard deviation of its logarithm, 0 to 3
 //   periods_needed = 1.5     # median hand-back time in evaluation periods, 0 to 100
 //   handback_spread = 0.6    # standard deviation of its logarithm, 0 to 3
 //   pickup_s = 2.0           # s at the cup, 0 to 30

@@ -9,19 +9,28 @@ namespace {
 // A robot standing this near for this long draws a wandering player to it.
 constexpr double kCuriousRange = 3.0;
 constexpr double kCuriousAfterS = 6.0;
+// The player sets off after the robot only once it has stopped backing away (slower than this, m/s): one
+// does not run after a robot that is still retreating.
+constexpr double kSettledSpeed = 0.08;
 // A waiting player takes the robot's offer once it has lasted this long.
 constexpr double kWaitingAcceptAfterS = 1.0;
 
-// The hand-back time of the two ends of the scale: median in evaluation periods and the spread of its
-// logarithm. With the play parts below they are set so that training an empty base ends near the paper's
-// mean PSI (0.25 unskilled, 0.74 skilled: docs/experiments.md, "Calibrating the presets").
-constexpr double kUnskilledPeriods = 1.1;
-constexpr double kUnskilledSpread = 0.6;
-constexpr double kSkilledPeriods = 0.38;
-constexpr double kSkilledSpread = 0.8;
+// The effort of the two ends of the scale: the median walking the ball is worth in one period (m) and the
+// spread of its logarithm. With the play parts below they are set so that training an empty base ends near
+// the paper's mean PSI (0.25 unskilled, 0.74 skilled: docs/experiments.md, "Calibrating the presets").
+constexpr double kUnskilledEffortM = 0.5;
+constexpr double kUnskilledEffortSpread = 0.7;
+constexpr double kSkilledEffortM = 5.5;
+constexpr double kSkilledEffortSpread = 0.6;
 
 double lerp(double a, double b, double s) {
   return a + (b - a) * s;
+}
+
+// Between two positive values on the log scale (a skill of 0.5 gets the geometric mean); linearly when
+// either is 0.
+double log_lerp(double a, double b, double s) {
+  return a > 0.0 && b > 0.0 ? std::exp(lerp(std::log(a), std::log(b), s)) : lerp(a, b, s);
 }
 
 }  // namespace
@@ -30,11 +39,16 @@ SkillParts unskilled_parts() {
   SkillParts p;
   p.walking_speed = 0.45;
   p.reaction_time = 0.8;
-  p.reach_m = 0.40;
-  // Attention: pauses of 1 s in half of the chase's seconds (0.6 trained bases 0.03 above the paper's).
+  // Reach 0.5 m (was 0.4): with the effort model the unskilled bases trained 0.21 at 0.4 m, 0.26 at 0.5 m
+  // (docs/experiments.md, "Calibrating the presets").
+  p.reach_m = 0.50;
+  // Attention: pauses of 1 s in half of the chase's seconds.
   p.persistence = 0.5;
-  p.periods_needed = kUnskilledPeriods;
-  p.handback_spread = kUnskilledSpread;
+  p.effort_m = kUnskilledEffortM;
+  p.effort_spread = kUnskilledEffortSpread;
+  // Up to handing the ball back at once: the challenge decides, not a schedule.
+  p.periods_needed = 0.0;
+  p.handback_spread = 0.0;
   p.pickup_s = 2.0;
   return p;
 }
@@ -45,8 +59,10 @@ SkillParts skilled_parts() {
   p.reaction_time = 0.25;
   p.reach_m = 0.55;
   p.persistence = 0.95;
-  p.periods_needed = kSkilledPeriods;
-  p.handback_spread = kSkilledSpread;
+  p.effort_m = kSkilledEffortM;
+  p.effort_spread = kSkilledEffortSpread;
+  p.periods_needed = 0.0;
+  p.handback_spread = 0.0;
   p.pickup_s = 0.5;
   return p;
 }
@@ -81,8 +97,9 @@ SkillParts parts_at(double skill) {
   p.reaction_time = lerp(a.reaction_time, b.reaction_time, s);
   p.reach_m = lerp(a.reach_m, b.reach_m, s);
   p.persistence = lerp(a.persistence, b.persistence, s);
-  // The hand-back time interpolates on the log scale (a skill of 0.5 needs the geometric mean).
-  p.periods_needed = std::exp(lerp(std::log(a.periods_needed), std::log(b.periods_needed), s));
+  p.effort_m = log_lerp(a.effort_m, b.effort_m, s);
+  p.effort_spread = lerp(a.effort_spread, b.effort_spread, s);
+  p.periods_needed = log_lerp(a.periods_needed, b.periods_needed, s);
   p.handback_spread = lerp(a.handback_spread, b.handback_spread, s);
   p.pickup_s = lerp(a.pickup_s, b.pickup_s, s);
   return p;
@@ -148,6 +165,8 @@ SkillParts parts_for_game(PlayerPreset preset, int game, int games) {
       SkillParts p = skilled_parts();
       p.periods_needed = game < std::max(1, games / 5) ? 3.5 : 0.3;
       p.handback_spread = 0.0;
+      p.effort_m = kUnlimitedEffortM;
+      p.effort_spread = 0.0;
       p.pickup_s = 0.0;
       return p;
     }
@@ -184,6 +203,43 @@ void PlayerModel::on_ball_taken(double t) {
   taken_at_ = t;
   sideways_done_ = false;
   pause_until_ = 0.0;
+  effort_period_ = -1;
+  going_ = false;
+}
+
+double PlayerModel::judged_gap(double robot_distance, double hand_distance, double receding_speed,
+                               double reaction_time) {
+  return std::max(0.0, robot_distance - hand_distance) + reaction_time * std::max(0.0, receding_speed);
+}
+
+bool PlayerModel::start_effort_period(const PlayerView& view) {
+  const double since_escape = view.t - taken_at_ - view.avoid_s;
+  const int period = since_escape > 0.0 && view.evaluation_period_s > 0.0
+                         ? static_cast<int>(since_escape / view.evaluation_period_s)
+                         : 0;
+  if (period == effort_period_) {
+    return false;
+  }
+  effort_period_ = period;
+  going_ = false;
+  // Drawn only when there is a spread, so that a fixed effort leaves the random stream as it was.
+  effort_left_ = parts_.effort_spread > 0.0 ? parts_.effort_m * std::exp(rng_.normal(parts_.effort_spread))
+                                            : parts_.effort_m;
+  return true;
+}
+
+PlayerAction PlayerModel::hold_distance(const PlayerView& view, const Scene& scene, core::Vec2 robot_seen,
+                                        double distance) {
+  if (view.t >= next_standoff_change_) {
+    next_standoff_change_ = view.t + rng_.uniform(2.0, 5.0);
+    bearing_offset_ = rng_.uniform(-0.4, 0.4);
+  }
+  const core::Vec2 from_robot = view.self.position - robot_seen;
+  const core::Vec2 target =
+      clear_point(view, scene, robot_seen, from_robot.angle() + bearing_offset_, distance);
+  PlayerAction a = walk_to(view, target, 0.5 * parts_.walking_speed, 0.1);
+  a.facing = (robot_seen - view.self.position).angle();
+  return a;
 }
 
 void PlayerModel::on_game_given_up(double t) {
@@ -265,7 +321,19 @@ PlayerAction PlayerModel::walk_to(const PlayerView& view, core::Vec2 target, dou
 }
 
 PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, double dt) {
-  (void)dt;
+  // Walked since the last tick, and how fast the robot moves away from the player.
+  const double walked = have_last_ ? core::distance(view.self.position, last_self_) : 0.0;
+  double receding = 0.0;
+  if (have_last_ && dt > 0.0) {
+    const core::Vec2 from_self = view.robot.position - view.self.position;
+    const double n = from_self.norm();
+    if (n > 1e-6) {
+      receding = (view.robot.position - last_robot_).dot(from_self) / (n * dt);
+    }
+  }
+  last_self_ = view.self.position;
+  last_robot_ = view.robot.position;
+  have_last_ = true;
   const core::Vec2 robot_seen = delayed_robot(view);
   const double robot_distance = core::distance(view.self.position, view.robot.position);
   const double hand_distance = view.robot_radius + parts_.reach_m;
@@ -395,6 +463,14 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
         break;
       }
       const bool able = view.t >= able_at;
+      // The robot's first escape is watched, not chased: the first period's effort begins when it ends.
+      const bool escaping = view.t < taken_at_ + view.avoid_s;
+      if (!escaping) {
+        start_effort_period(view);
+      }
+      if (going_) {
+        effort_left_ -= walked;
+      }
       if (view.t >= next_pause_check_) {
         next_pause_check_ = view.t + 1.0;
         if (rng_.chance(1.0 - parts_.persistence)) {
@@ -419,6 +495,23 @@ PlayerAction PlayerModel::decide(const PlayerView& view, const Scene& scene, dou
             clear_point(view, scene, robot_seen, from_robot.angle() + bearing_offset_, standoff_);
         a = walk_to(view, target, parts_.walking_speed, 0.1);
         a.facing = (robot_seen - view.self.position).angle();
+        break;
+      }
+      // Sets off when the robot has stopped backing away and its gap fits the effort left; spent, they
+      // wait for the next period (a robot that comes within reach still gets the ball).
+      // A player without an effort limit (the schedule of section 4.4) goes at once, as scripted.
+      const bool limited = parts_.effort_m < kUnlimitedEffortM;
+      if (!going_ && (!limited || (!escaping && std::abs(receding) < kSettledSpeed && effort_left_ > 0.0 &&
+                                   judged_gap(robot_distance, hand_distance, receding,
+                                              parts_.reaction_time) <= effort_left_))) {
+        going_ = true;
+      }
+      if (going_ && effort_left_ <= 0.0) {
+        going_ = false;
+      }
+      if (!going_) {
+        a = hold_distance(view, scene, robot_seen, std::max(robot_distance, hand_distance));
+        a.offer_hand = robot_distance <= hand_distance;
         break;
       }
       if (parts_.sideways && !sideways_done_ && robot_distance < 1.6) {

@@ -1,15 +1,20 @@
 #pragma once
 // Simulated players. A player's skill is made of parts: how fast they walk, how late they react to the
-// robot's moves, how far they reach, how persistently they chase (attention), how long they take at the cup
-// to pick the ball up, and how long into a game they need before they are up to handing it back. That last
-// time is drawn anew for every game from a log-normal distribution (a median in evaluation periods and a
-// spread), so a skilled player sometimes fails a period and an unskilled one sometimes makes it in the
-// first; whether the ball comes back in a period then depends on the chase: catching a robot that keeps
-// its distance by PSI. A spread of 0 gives the fixed schedule the paper's own simulation used (section 4.4).
+// robot's moves, how far they reach, how persistently they chase (attention), how much walking the ball
+// is worth to them in one evaluation period (effort), how long they take at the cup to pick the ball up,
+// and, for scripted players, how long into a game they need before they are up to handing it back.
+// The challenge the robot sets is what decides a period: the player sets off after the robot only while
+// its gap (the distance beyond the player's reach, plus how far it recedes in one reaction time) fits the
+// effort left in this period, and every metre walked after it (a robot that backs away costs more, as do
+// the pauses in which it regains its distance) uses the effort up; a player whose effort runs out waits
+// for the next period. The effort is drawn anew for every period from a log-normal distribution (a median
+// and a spread), so a skilled player sometimes fails a period and an unskilled one sometimes wins it
+// against a far robot. The scripted hand-back time (a median in periods and a spread, drawn per game) is
+// what the paper's own simulation used (section 4.4, the schedule preset); the other presets need none.
 // Presets: unskilled, skilled, improving and declining (skill moving between the two over the session),
 // sideways (a skilled player who circles the robot before closing in, section 5.3), the learning-rate
-// schedule of section 4.4 (10 games needing 4 periods, then 40 needing 1, no spread) and waiting (a skilled
-// player who stands still where they are until the robot comes and offers the ball).
+// schedule of section 4.4 (10 games needing 4 periods, then 40 needing 1, no spread, no effort limit) and
+// waiting (a skilled player who stands still where they are until the robot comes and offers the ball).
 
 #include <cstdint>
 #include <deque>
@@ -23,11 +28,18 @@
 
 namespace robogame::sim {
 
+// An effort no chase in a room can use up (the scripted players of section 4.4 and the world's tests).
+inline constexpr double kUnlimitedEffortM = 1000.0;
+
 struct SkillParts {
   double walking_speed = 0.7;  // m/s while chasing
   double reaction_time = 0.5;  // s: the player steers towards where the robot was this long ago
   double reach_m = 0.45;       // from the body's centre to the cup beyond the robot's rim
   double persistence = 0.8;    // 0..1: share of time spent chasing (the rest in short pauses)
+  // The walking the ball is worth to the player in one evaluation period: the median in metres and the
+  // standard deviation of its logarithm (each period draws its own). kUnlimitedEffortM: no limit.
+  double effort_m = kUnlimitedEffortM;
+  double effort_spread = 0.0;
   // The median time, in evaluation periods after the robot's first escape, before the player is up to
   // handing the ball back, and the standard deviation of its logarithm (each game draws its own time).
   double periods_needed = 2.0;
@@ -39,7 +51,8 @@ struct SkillParts {
   bool waits = false;
 };
 
-// The two ends of the skill scale and a point between them (skill in [0, 1], each part linear).
+// The two ends of the skill scale and a point between them (skill in [0, 1], each part linear; the effort
+// and the hand-back time on the log scale).
 SkillParts unskilled_parts();
 SkillParts skilled_parts();
 SkillParts parts_at(double skill);
@@ -116,6 +129,14 @@ class PlayerModel {
   bool stepping_sideways() const { return stepping_sideways_; }
   // This game's drawn time before the player can hand the ball back, in evaluation periods.
   double periods_needed_this_game() const { return parts_.periods_needed * handback_factor_; }
+  // The walking left of this period's effort (m; the draw itself until the player sets off), and whether
+  // the player is after the robot now. Both refer to the current game's current period.
+  double effort_left() const { return effort_left_; }
+  bool going_for_robot() const { return going_; }
+  // The gap the player judges before setting off: the seen robot's distance beyond reach, plus how far it
+  // recedes in one reaction time. Returns metres, 0 when the robot is within reach.
+  static double judged_gap(double robot_distance, double hand_distance, double receding_speed,
+                           double reaction_time);
 
  private:
   core::Vec2 delayed_robot(const PlayerView& view);
@@ -127,6 +148,12 @@ class PlayerModel {
   core::Vec2 clear_point(const PlayerView& view, const Scene& scene, core::Vec2 centre, double bearing,
                          double distance) const;
   PlayerAction walk_to(const PlayerView& view, core::Vec2 target, double speed, double stop_distance) const;
+  // Keeping one's distance from the robot, facing it, with slow steps round it from side to side.
+  PlayerAction hold_distance(const PlayerView& view, const Scene& scene, core::Vec2 robot_seen,
+                             double distance);
+  // A new effort at the start of each evaluation period of the game (timed from the take, as the player
+  // sees the robot's escape and its periods). Returns true when a new period began on this tick.
+  bool start_effort_period(const PlayerView& view);
 
   SkillParts parts_;
   Rng rng_;
@@ -135,8 +162,14 @@ class PlayerModel {
   bool have_waypoint_ = false;
   double taken_at_ = 0.0;
   double handback_factor_ = 1.0;  // this game's draw: the time needed is periods_needed times this
-  double pickup_wait_ = 0.0;      // this take's time at the cup
-  double at_cup_since_ = -1.0;    // since when the player has stood within reach of the cup
+  int effort_period_ = -1;        // the game's period the effort was drawn for (-1: none yet)
+  double effort_left_ = kUnlimitedEffortM;
+  bool going_ = false;  // set off after the robot in this period
+  core::Vec2 last_self_;
+  core::Vec2 last_robot_;
+  bool have_last_ = false;
+  double pickup_wait_ = 0.0;    // this take's time at the cup
+  double at_cup_since_ = -1.0;  // since when the player has stood within reach of the cup
   double phase_since_ = 0.0;
   double offered_last_ = 0.0;        // when the robot last offered the ball while the player went to take it
   double robot_still_since_ = -1.0;  // since when the robot has stood within reach of curiosity

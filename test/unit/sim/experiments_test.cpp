@@ -273,31 +273,49 @@ TEST(SimExperiments, PopulationWritesOneRowPerPlayerAndRuleAndHarderGamesForTheS
   std::filesystem::remove_all(dir);
 }
 
-// The hand-back time is drawn per game: a skilled player sometimes needs more than one period and an
-// unskilled one sometimes less, while their medians stay apart; the schedule of section 4.4 draws nothing.
-TEST(SimPlayers, HandBackTimeIsDrawnPerGame) {
-  auto shares = [](const SkillParts& parts, std::uint64_t seed) {
-    PlayerModel player(parts, seed);
-    int over_one = 0;
-    constexpr int kGames = 400;
-    for (int g = 0; g < kGames; ++g) {
-      player.on_ball_taken(10.0 * g);
-      over_one += player.periods_needed_this_game() > 1.0 ? 1 : 0;
-    }
-    return static_cast<double>(over_one) / kGames;
-  };
-  const double skilled = shares(skilled_parts(), 7);
-  const double unskilled = shares(unskilled_parts(), 7);
-  // Log-normal: skilled P(> 1) = P(Z > ln(1 / 0.45) / 0.8) = 0.16, unskilled P(Z > ln(1 / 1.1) / 0.6) = 0.56.
-  EXPECT_GT(skilled, 0.08);
-  EXPECT_LT(skilled, 0.25);
-  EXPECT_GT(unskilled, 0.45);
-  EXPECT_LT(unskilled, 0.67);
+// The scripted hand-back time is the schedule's only (section 4.4: no spread, nothing drawn); the presets
+// need none, their periods are decided by the effort against the robot's distance (player_test.cpp).
+TEST(SimPlayers, OnlyTheScheduleScriptsTheHandBackTime) {
+  EXPECT_EQ(unskilled_parts().periods_needed, 0.0);
+  EXPECT_EQ(skilled_parts().periods_needed, 0.0);
   PlayerModel scripted(parts_for_game(PlayerPreset::kSchedule, 0, 50), 7);
   for (int g = 0; g < 10; ++g) {
     scripted.on_ball_taken(10.0 * g);
     EXPECT_DOUBLE_EQ(scripted.periods_needed_this_game(), 3.5);
   }
+  EXPECT_EQ(parts_for_game(PlayerPreset::kSchedule, 0, 50).effort_m, kUnlimitedEffortM);
+}
+
+// robogame-sim challenge: one row per skill and held PSI; every game ends with one period won, so the won
+// periods are the games played; and the far robot (PSI 1) is harder than the near one (PSI 0).
+TEST(SimExperiments, ChallengeHoldsPsiAndTheFarRobotIsHarder) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "sim_challenge";
+  std::filesystem::remove_all(dir);
+  Options o;
+  o.command = "challenge";
+  o.out = dir.string();
+  o.seed = 1;
+  o.scale = 0.1;  // skills 0.1 and 0.9
+  o.games = 1;
+  o.quiet = true;
+  ASSERT_EQ(run_challenge(o), 0);
+  const auto rows = read_csv(dir / "challenge.csv");
+  ASSERT_EQ(rows.size(), 1U + 2U * 5U);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"skill", "psi", "periods_won", "periods_lost", "success_rate",
+                                               "mean_distance_m", "games"}));
+  std::map<std::string, int> won;
+  std::map<std::string, int> played;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    ASSERT_EQ(row.size(), 7U);
+    EXPECT_EQ(std::stoi(row[2]), std::stoi(row[6])) << "row " << i;
+    won[row[1]] += std::stoi(row[2]);
+    played[row[1]] += std::stoi(row[2]) + std::stoi(row[3]);
+  }
+  ASSERT_GT(played["0"], 0);
+  ASSERT_GT(played["1"], 0);
+  EXPECT_GT(static_cast<double>(won["0"]) / played["0"], static_cast<double>(won["1"]) / played["1"]);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

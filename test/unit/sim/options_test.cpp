@@ -4,6 +4,7 @@
 
 #include "app/robogame-sim/experiments/options.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -116,12 +117,13 @@ TEST(SimOptions, PresetsRoundTripAndScheduleFollowsSection44) {
   EXPECT_GT(parts_for_game(PlayerPreset::kDeclining, 0, 10).walking_speed,
             parts_for_game(PlayerPreset::kDeclining, 9, 10).walking_speed);
   EXPECT_TRUE(parts_for_game(PlayerPreset::kSideways, 0, 1).sideways);
-  // The schedule is fixed (no spread); the two presets' medians lie on either side of one period.
+  // The schedule is fixed (no spread, no effort limit); the presets' efforts are drawn, the skilled one's
+  // median the larger.
   EXPECT_EQ(parts_for_game(PlayerPreset::kSchedule, 0, 50).handback_spread, 0.0);
-  EXPECT_GT(unskilled_parts().periods_needed, 1.0);
-  EXPECT_LT(skilled_parts().periods_needed, 1.0);
-  EXPECT_GT(unskilled_parts().handback_spread, 0.0);
-  EXPECT_GT(skilled_parts().handback_spread, 0.0);
+  EXPECT_GT(skilled_parts().effort_m, 2.0 * unskilled_parts().effort_m);
+  EXPECT_GT(unskilled_parts().effort_spread, 0.0);
+  EXPECT_GT(skilled_parts().effort_spread, 0.0);
+  EXPECT_NEAR(parts_at(0.5).effort_m, std::sqrt(unskilled_parts().effort_m * skilled_parts().effort_m), 1e-9);
 }
 
 // --player-file defines players as [player.NAME] tables: the named one is used, every table is checked, and
@@ -130,7 +132,7 @@ TEST(SimOptions, PlayerFileDefinesMorePlayers) {
   const std::string path = ::testing::TempDir() + "/sim_players.toml";
   {
     std::ofstream f(path);
-    f << "[player.slow]\nskill = 0.2\nwalking_speed = 0.3\nhandback_spread = 0.0\n"
+    f << "[player.slow]\nskill = 0.2\nwalking_speed = 0.3\nhandback_spread = 0.0\neffort_m = 0.7\n"
          "[player.quick]\nskill = 0.9\nsideways = true\n";
   }
   std::string error;
@@ -141,6 +143,7 @@ TEST(SimOptions, PlayerFileDefinesMorePlayers) {
   EXPECT_EQ(o->player_name, "slow");
   EXPECT_DOUBLE_EQ(o->player_parts->walking_speed, 0.3);
   EXPECT_DOUBLE_EQ(o->player_parts->handback_spread, 0.0);
+  EXPECT_DOUBLE_EQ(o->player_parts->effort_m, 0.7);
   EXPECT_DOUBLE_EQ(o->player_parts->reach_m, parts_at(0.2).reach_m);  // the rest from the skill
   const auto q = parse_options({"play", "--player", "quick", "--player-file", path}, error);
   ASSERT_TRUE(q) << error;
@@ -151,10 +154,11 @@ TEST(SimOptions, PlayerFileDefinesMorePlayers) {
   EXPECT_NE(error.find("--player NAME"), std::string::npos) << error;
   {
     std::ofstream f(path);
-    f << "[player.slow]\nwalking_speed = 9\n[player.other]\nspeed = 1\n";
+    f << "[player.slow]\nwalking_speed = 9\neffort_m = 0\n[player.other]\nspeed = 1\n";
   }
   EXPECT_FALSE(parse_options({"play", "--player-file", path, "--player", "slow"}, error));
   EXPECT_NE(error.find(":2: player.slow.walking_speed"), std::string::npos) << error;
+  EXPECT_NE(error.find(":3: player.slow.effort_m"), std::string::npos) << error;
   EXPECT_NE(error.find("player.other.speed"), std::string::npos) << error;
 }
 
@@ -173,6 +177,8 @@ TEST(SimOptions, CalibrationPlayersStateTheShippedPresets) {
     EXPECT_EQ(got.reaction_time, want.reaction_time) << name;
     EXPECT_EQ(got.reach_m, want.reach_m) << name;
     EXPECT_EQ(got.persistence, want.persistence) << name;
+    EXPECT_EQ(got.effort_m, want.effort_m) << name;
+    EXPECT_EQ(got.effort_spread, want.effort_spread) << name;
     EXPECT_EQ(got.periods_needed, want.periods_needed) << name;
     EXPECT_EQ(got.handback_spread, want.handback_spread) << name;
     EXPECT_EQ(got.pickup_s, want.pickup_s) << name;
