@@ -286,8 +286,9 @@ TEST(SimPlayers, OnlyTheScheduleScriptsTheHandBackTime) {
   EXPECT_EQ(parts_for_game(PlayerPreset::kSchedule, 0, 50).effort_m, kUnlimitedEffortM);
 }
 
-// robogame-sim challenge: one row per skill and held PSI; every game ends with one period won, so the won
-// periods are the games played; and the far robot (PSI 1) is harder than the near one (PSI 0).
+// robogame-sim challenge: one row per skill and held PSI; a game has at most one period won (its last; a
+// game given up after losing the player has none); and the far robot (PSI 1) is harder than the near one
+// (PSI 0).
 TEST(SimExperiments, ChallengeHoldsPsiAndTheFarRobotIsHarder) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "sim_challenge";
   std::filesystem::remove_all(dir);
@@ -308,7 +309,7 @@ TEST(SimExperiments, ChallengeHoldsPsiAndTheFarRobotIsHarder) {
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto& row = rows[i];
     ASSERT_EQ(row.size(), 7U);
-    EXPECT_EQ(std::stoi(row[2]), std::stoi(row[6])) << "row " << i;
+    EXPECT_LE(std::stoi(row[2]), std::stoi(row[6])) << "row " << i;
     won[row[1]] += std::stoi(row[2]);
     played[row[1]] += std::stoi(row[2]) + std::stoi(row[3]);
   }
