@@ -233,13 +233,13 @@ PlayerAction PlayerModel::hold_distance(const PlayerView& view, const Scene& sce
   // Side to side, never standing long: a person who stands still for seconds beside a standing robot is
   // easily lost by the tracker, and players waiting for their chance shift about.
   if (view.t >= next_standoff_change_) {
-    next_standoff_change_ = view.t + rng_.uniform(2.0, 4.0);
-    bearing_offset_ = (bearing_offset_ > 0.0 ? -1.0 : 1.0) * rng_.uniform(0.3, 0.6);
+    next_standoff_change_ = view.t + rng_.uniform(2.0, 5.0);
+    bearing_offset_ = (bearing_offset_ > 0.0 ? -1.0 : 1.0) * rng_.uniform(0.15, 0.4);
   }
   const core::Vec2 from_robot = view.self.position - robot_seen;
   const core::Vec2 target =
       clear_point(view, scene, robot_seen, from_robot.angle() + bearing_offset_, distance);
-  PlayerAction a = walk_to(view, target, std::max(0.3, 0.5 * parts_.walking_speed), 0.1);
+  PlayerAction a = walk_to(view, target, 0.5 * parts_.walking_speed, 0.1);
   a.facing = (robot_seen - view.self.position).angle();
   return a;
 }
