@@ -20,7 +20,7 @@ constexpr double kWaitingAcceptAfterS = 1.0;
 // the paper's mean PSI (0.25 unskilled, 0.74 skilled: docs/experiments.md, "Calibrating the presets").
 constexpr double kUnskilledEffortM = 0.5;
 constexpr double kUnskilledEffortSpread = 0.7;
-constexpr double kSkilledEffortM = 5.5;
+constexpr double kSkilledEffortM = 5.0;
 constexpr double kSkilledEffortSpread = 0.6;
 
 double lerp(double a, double b, double s) {
@@ -39,8 +39,8 @@ SkillParts unskilled_parts() {
   SkillParts p;
   p.walking_speed = 0.45;
   p.reaction_time = 0.8;
-  // Reach 0.5 m (was 0.4): with the effort model the unskilled bases trained 0.21 at 0.4 m, 0.26 at 0.5 m
-  // (docs/experiments.md, "Calibrating the presets").
+  // Reach 0.5 m (was 0.4): on the effort model's first version the unskilled bases trained 0.21 at 0.4 m and
+  // 0.26 at 0.5 m, today 0.27 (docs/experiments.md, "Calibrating the presets").
   p.reach_m = 0.50;
   // Attention: pauses of 1 s in half of the chase's seconds.
   p.persistence = 0.5;
