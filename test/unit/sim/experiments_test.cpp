@@ -265,8 +265,9 @@ TEST(SimExperiments, PopulationWritesOneRowPerPlayerAndRuleAndHarderGamesForTheS
     ASSERT_GT(played[key], 0) << key;
     EXPECT_NEAR(rate, static_cast<double>(won[key]) / played[key], 1e-5) << key;
   }
-  // Seed 1 gave 0.31 and 0.70 (paper), 0.39 and 0.53 (success_band), 0.30 and 0.66 (adaptive_rate): the
-  // band rule's small steps move PSI less in five games.
+  // Seed 1 gave 0.35 and 0.53 (paper), 0.30 and 0.51 (success_band), 0.26 and 0.56 (adaptive_rate) with
+  // the effort model (release build; before it 0.31 and 0.70, 0.39 and 0.53, 0.30 and 0.66): the band
+  // rule's small steps move PSI less in five games.
   EXPECT_GT(psi_at_own_skill["paper2"], psi_at_own_skill["paper1"] + 0.1);
   EXPECT_GT(psi_at_own_skill["success_band2"], psi_at_own_skill["success_band1"]);
   EXPECT_GT(psi_at_own_skill["adaptive_rate2"], psi_at_own_skill["adaptive_rate1"] + 0.1);
