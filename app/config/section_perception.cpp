@@ -174,6 +174,35 @@ void load_player(ConfigSection s, perception::PlayerParams& out) {
   out.player_miss_limit = count(s, "player_miss_limit", out.player_miss_limit, 0, 10000);
 }
 
+void load_ego_motion(ConfigSection s, perception::ScanMatcherParams& out) {
+  out.beam_stride = count(s, "beam_stride", out.beam_stride, 1, 16);
+  out.max_range = s.number("max_range", out.max_range, 0.5, 60.0);
+  out.iterations = count(s, "iterations", out.iterations, 1, 100);
+  out.search_beams = count(s, "search_beams", out.search_beams, 0, 20);
+  out.initial_gate = s.number("initial_gate", out.initial_gate, 0.01, 5.0);
+  out.final_gate = s.number("final_gate", out.final_gate, 0.01, 5.0);
+  out.huber_delta = s.number("huber_delta", out.huber_delta, 0.001, 1.0);
+  out.exclusion_radius = s.number("exclusion_radius", out.exclusion_radius, 0.0, 2.0);
+  out.normal_neighbours = count(s, "normal_neighbours", out.normal_neighbours, 1, 16);
+  out.normal_max_jump = s.number("normal_max_jump", out.normal_max_jump, 0.005, 1.0);
+  out.normal_radius = s.number("normal_radius", out.normal_radius, 0.01, 2.0);
+  out.normal_max_spread = s.number("normal_max_spread", out.normal_max_spread, 0.0, 1.0);
+  out.normal_max_flatness = s.number("normal_max_flatness", out.normal_max_flatness, 0.0, 1.0);
+  out.min_inliers = count(s, "min_inliers", out.min_inliers, 3, 1088);
+  out.min_inlier_share = s.number("min_inlier_share", out.min_inlier_share, 0.0, 1.0);
+  out.max_rms_residual = s.number("max_rms_residual", out.max_rms_residual, 0.001, 1.0);
+  out.min_constraint = s.number("min_constraint", out.min_constraint, 0.0, 1.0);
+  out.prior_sigma_translation = s.number("prior_sigma_translation", out.prior_sigma_translation, 0.001, 10.0);
+  out.prior_sigma_rotation = s.number("prior_sigma_rotation", out.prior_sigma_rotation, 0.001, 10.0);
+  out.prediction_decay = s.number("prediction_decay", out.prediction_decay, 0.0, 1.0);
+  out.max_speed = s.number("max_speed", out.max_speed, 0.01, 20.0);
+  out.max_turn_rate = s.number("max_turn_rate", out.max_turn_rate, 0.01, 20.0);
+  out.max_interval = s.number("max_interval", out.max_interval, 0.01, 60.0);
+  if (out.final_gate > out.initial_gate) {
+    s.error("final_gate", "must not be above initial_gate (the gate shrinks)");
+  }
+}
+
 }  // namespace
 
 void load_perception_section(ConfigReader& reader, perception::Params& out, std::string* leg_model) {
@@ -193,6 +222,7 @@ void load_perception_section(ConfigReader& reader, perception::Params& out, std:
   load_tracker(s.section("tracker"), out.tracker);
   load_static_map(s.section("static_map"), out.static_map);
   load_player(s.section("player"), out.player);
+  load_ego_motion(s.section("ego_motion"), out.ego_motion);
 }
 
 std::vector<ConfigError> apply_perception_overrides(std::span<const std::string> assignments,

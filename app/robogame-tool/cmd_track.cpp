@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -11,10 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/cli.hpp"
 #include "app/config/config.hpp"
 #include "app/leg_model/leg_model_file.hpp"
 #include "app/recordings/recordings.hpp"
 #include "app/robogame-tool/command.hpp"
+#include "firmware/perception/ego_motion.hpp"
 #include "firmware/perception/tracker.hpp"
 
 namespace robogame::tool {
@@ -23,9 +26,15 @@ namespace {
 constexpr const char* kDescription =
     "Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
     "odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
-    "per scan (t copied from the scan). Without odometry the laser is assumed static. ODOM.csv has lines\n"
+    "per scan (t copied from the scan). Without odometry (no --odometry, a laser CSV) the laser's motion\n"
+    "is matched scan to scan and integrated into the pose the tracker gets (--ego-motion auto, the\n"
+    "default; off: the laser is assumed static; on: also where odometry is given, which is then only\n"
+    "compared with it: drift per metre and per radian on the summary's third line). ODOM.csv has lines\n"
     "t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t). Input files\n"
     "whose names end in .gz are read gzip-compressed.\n"
+    "POSES.csv: t,x,y,heading,status,inliers,inlier_share,rms,constraint of the base pose handed to the\n"
+    "tracker per scan (status: odometry, static, or the match's: matched, degenerate, predicted,\n"
+    "no-reference; the match's numbers, 0 without one).\n"
     "LEGS.csv (for tuning): t,x,y,width,points,occluded,split,arc_mean,arc_std,log_odds of every leg\n"
     "candidate, laser frame.\n"
     "Parameters: the defaults, then the [perception] section of --config, then each --set, named as in\n"
@@ -38,9 +47,47 @@ struct TrackOptions {
   std::string out_path;
   std::string odometry_path;
   std::string legs_path;
+  std::string poses_path;
+  std::string ego_motion = "auto";
   std::string config_path;
   std::string leg_model_path = "builtin";
   std::vector<std::string> overrides;
+};
+
+// The matched motion against the given odometry, scan by scan: the error of each scan's relative motion
+// summed over the run, per metre travelled and per radian turned by the odometry, and the end pose's.
+struct DriftCheck {
+  bool have_previous = false;
+  core::Pose2 previous_odometry;
+  core::Pose2 previous_matched;
+  double travelled = 0.0;
+  double turned = 0.0;
+  double translation_error = 0.0;
+  double rotation_error = 0.0;
+  core::Pose2 first_odometry;
+  core::Pose2 last_odometry;
+  core::Pose2 last_matched;
+
+  void add(const core::Pose2& odometry, const core::Pose2& matched) {
+    if (have_previous) {
+      const core::Pose2 truth = previous_odometry.relative(odometry);
+      const core::Pose2 estimate = previous_matched.relative(matched);
+      travelled += truth.position.norm();
+      turned += std::fabs(truth.heading);
+      translation_error += core::distance(truth.position, estimate.position);
+      rotation_error += std::fabs(core::angle_difference(estimate.heading, truth.heading));
+    } else {
+      first_odometry = odometry;
+    }
+    have_previous = true;
+    previous_odometry = last_odometry = odometry;
+    previous_matched = last_matched = matched;
+  }
+  // The end pose's error with the matched path started at the odometry's first pose.
+  core::Pose2 end_error() const {
+    const core::Pose2 end = first_odometry.compose(last_matched);
+    return last_odometry.relative(end);
+  }
 };
 
 // Why the tracker refused a scan, in words for the error line.
@@ -92,6 +139,20 @@ int run_track(const TrackOptions& o) {
   }
   recordings::OdometryTable odometry;
   const bool use_table = !o.odometry_path.empty();
+  std::FILE* poses_out = o.poses_path.empty() ? nullptr : std::fopen(o.poses_path.c_str(), "w");
+  if (!o.poses_path.empty() && poses_out == nullptr) {
+    std::fprintf(stderr, "track: cannot write '%s': %s\n", o.poses_path.c_str(), std::strerror(errno));
+    return 1;
+  }
+  if (poses_out != nullptr) {
+    std::fprintf(
+        poses_out,
+        "# t,x,y,heading,status,inliers,inlier_share,rms,constraint (the base pose handed to the tracker)\n");
+  }
+  auto ego = std::make_unique<perception::EgoMotion>(params.ego_motion, params.laser_mount);
+  DriftCheck drift;
+  bool compared = false;
+  bool matched_any = false;
   if (use_table && !odometry.load(o.odometry_path, error)) {
     std::fprintf(stderr, "track: %s\n", error.c_str());
     return 1;
@@ -136,14 +197,32 @@ int run_track(const TrackOptions& o) {
       continue;
     }
     core::Pose2 pose;
+    const char* pose_source = "static";
+    std::optional<core::Pose2> given;
     if (use_table) {
-      pose = odometry.at(recorded->t).value_or(core::Pose2{});
+      given = odometry.at(recorded->t).value_or(core::Pose2{});
     } else if (recorded->has_odometry) {
-      pose = recorded->odometry;
+      given = recorded->odometry;
     }
+    const bool match = o.ego_motion == "on" || (o.ego_motion == "auto" && !given.has_value());
     const auto start = std::chrono::steady_clock::now();
+    if (match) {
+      pose = ego->advance(recorded->scan);
+      matched_any = true;
+      pose_source = perception::to_string(ego->latest().status);
+    } else if (given.has_value()) {
+      pose = *given;
+      pose_source = "odometry";
+    }
     const perception::ScanStatus status = tracker->process(recorded->scan, pose);
+    if (match) {
+      ego->exclude_tracked(*tracker);
+    }
     const auto stop = std::chrono::steady_clock::now();
+    if (match && given.has_value() && status == perception::ScanStatus::kOk) {
+      drift.add(*given, pose);
+      compared = true;
+    }
     if (status != perception::ScanStatus::kOk) {
       if (rejected++ == 0) {  // the first one says why; the summary counts them all
         std::fprintf(stderr, "track: %s: line %d: scan at t %s refused: %s\n", scans_path.c_str(),
@@ -152,6 +231,13 @@ int run_track(const TrackOptions& o) {
       continue;
     }
     ++scans;
+    if (poses_out != nullptr) {
+      const perception::MotionEstimate none;
+      const perception::MotionEstimate& m = match ? ego->latest() : none;
+      std::fprintf(poses_out, "%s,%.4f,%.4f,%.5f,%s,%d,%.3f,%.4f,%.4f\n", recorded->t_text.c_str(),
+                   pose.position.x, pose.position.y, pose.heading, pose_source, m.inliers, m.inlier_share,
+                   m.rms_residual, m.constraint);
+    }
     micros.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
     const core::Pose2& laser = tracker->laser_pose();
     if (legs_out != nullptr) {
@@ -174,7 +260,8 @@ int run_track(const TrackOptions& o) {
       ++rows;
     }
   }
-  const bool write_ok = std::fclose(out) == 0 && (legs_out == nullptr || std::fclose(legs_out) == 0);
+  const bool write_ok = std::fclose(out) == 0 && (legs_out == nullptr || std::fclose(legs_out) == 0) &&
+                        (poses_out == nullptr || std::fclose(poses_out) == 0);
   std::sort(micros.begin(), micros.end());
   const double median = micros.empty() ? 0.0 : micros[micros.size() / 2];
   const double worst = micros.empty() ? 0.0 : micros.back();
@@ -190,6 +277,26 @@ int run_track(const TrackOptions& o) {
       worst, static_cast<unsigned long long>(c.births), static_cast<unsigned long long>(c.confirmations),
       static_cast<unsigned long long>(c.static_legs), static_cast<unsigned long long>(c.segments_dropped),
       static_cast<unsigned long long>(c.legs_dropped), static_cast<unsigned long long>(c.births_dropped));
+  if (matched_any) {
+    using perception::MatchStatus;
+    std::fprintf(stderr,
+                 "track: ego-motion: %llu matched, %llu degenerate, %llu predicted, %llu without reference",
+                 static_cast<unsigned long long>(ego->count(MatchStatus::kMatched)),
+                 static_cast<unsigned long long>(ego->count(MatchStatus::kDegenerate)),
+                 static_cast<unsigned long long>(ego->count(MatchStatus::kPredicted)),
+                 static_cast<unsigned long long>(ego->count(MatchStatus::kNoReference)));
+    if (compared) {
+      const core::Pose2 end = drift.end_error();
+      std::fprintf(stderr,
+                   "; against the odometry over %.2f m and %.2f rad: %.4f m per m, %.4f rad per rad "
+                   "(scan to scan), end error %.3f m %.3f rad",
+                   drift.travelled, drift.turned,
+                   drift.travelled > 0.0 ? drift.translation_error / drift.travelled : 0.0,
+                   drift.turned > 0.0 ? drift.rotation_error / drift.turned : 0.0, end.position.norm(),
+                   std::fabs(end.heading));
+    }
+    std::fprintf(stderr, "\n");
+  }
   if (!write_ok) {
     std::fprintf(stderr, "track: writing '%s' failed: %s\n", out_path.c_str(), std::strerror(errno));
     return 1;
@@ -211,6 +318,14 @@ CommandRun setup_track(CLI::App& command) {
   command.add_option("--out", o->out_path, "the tracks CSV written")->option_text("TRACKS.csv")->required();
   command.add_option("--odometry", o->odometry_path, "the base's poses: t,x,y,heading")
       ->option_text("ODOM.csv");
+  command
+      .add_option("--ego-motion", o->ego_motion,
+                  "the laser's motion matched scan to scan as the pose: auto (default: where the recording "
+                  "has no odometry and none is given), on (always; compared with the odometry), off")
+      ->option_text("auto|on|off")
+      ->check(cli::one_of({"auto", "on", "off"}));
+  command.add_option("--poses", o->poses_path, "the pose handed to the tracker per scan")
+      ->option_text("POSES.csv");
   command.add_option("--legs", o->legs_path, "every leg candidate written (for tuning)")
       ->option_text("LEGS.csv");
   command.add_option("--config", o->config_path, "the [perception] section of a robogame.toml")

@@ -234,6 +234,66 @@ struct PlayerParams {
   bool operator==(const PlayerParams&) const = default;
 };
 
+// The laser's own motion from consecutive scans (ScanMatcher, scan_matcher.hpp; docs/perception.md
+// "Ego-motion from the scans"): where no odometry is given (robogame-tool track on a recording without
+// it), the matched motion integrated into a pose stands in for the odometry the tracker needs.
+struct ScanMatcherParams {
+  // Every beam_stride-th return of the new scan is matched (682 beams: 341 with 2). The reference scan
+  // keeps every return, so the matched points still find their line; 1 doubles the cost for about the same
+  // motion on the synthetic recordings.
+  int beam_stride = 2;
+  double max_range = 8.0;  // m: returns beyond are not matched (far returns carry the angular noise)
+  int iterations = 12;     // Gauss-Newton steps at most; the estimate usually settles within 4-6
+  // Projective correspondences: a point of the new scan, moved by the current guess into the reference
+  // scan's frame, is compared with the reference returns of the beams within search_beams of its bearing
+  // and paired with the nearest one (a wall seen at a grazing angle moves by several beams per scan).
+  int search_beams = 3;
+  // m: pairs farther apart are outliers. The gate shrinks from initial_gate to final_gate over the first
+  // half of the iterations: the first steps need to pull from far (a robot turning at 2 rad/s moves a
+  // return 4 m away by 0.8 m between scans), the last ones must ignore what moved.
+  double initial_gate = 0.5;
+  double final_gate = 0.15;
+  // m: residuals beyond it are down-weighted (Huber): a chair leg that changed sides does not pull.
+  double huber_delta = 0.03;
+  // m around the previous scan's leg candidates and confirmed people: those returns are not matched
+  // (people move; a person 0.5 m in front of a turning robot otherwise drags the estimate along).
+  double exclusion_radius = 0.4;
+  // The reference returns' lines: a return's neighbours up to normal_neighbours beams on each side, each
+  // within normal_max_jump (plus 3 % of the range) of the one before and within normal_radius of the
+  // return, give its line; fewer than two, a spread (RMS) across the line above normal_max_spread (plus 1 %
+  // of the range) or above normal_max_flatness of the spread along it (a corner) give no line. A wall
+  // beside the robot has returns 5 mm apart with 10 mm of noise: two beams each side gave lines 0.3 rad off,
+  // which made a corridor look constrained along its length; a bound on the ratio alone refused them all.
+  int normal_neighbours = 8;
+  double normal_max_jump = 0.10;
+  double normal_radius = 0.20;
+  double normal_max_spread = 0.02;
+  double normal_max_flatness = 0.5;
+  // A match is used only with at least min_inliers paired returns making up min_inlier_share of the matched
+  // ones and an RMS point-to-line residual of at most max_rms_residual; otherwise the prediction is.
+  int min_inliers = 40;
+  double min_inlier_share = 0.35;
+  double max_rms_residual = 0.05;
+  // The weakest direction's information per paired return (translation in metres, rotation in metres at
+  // the returns' mean range; 0-1, 0.5 for a room seen all round): below it, that direction (the length of a
+  // corridor, an open path between two hedges) is left to the prior and the estimate says so (kDegenerate).
+  double min_constraint = 0.03;
+  // The prior: the motion predicted from the latest velocity, with these sigmas per scan, weighs against
+  // the scan's evidence (it decides only the directions the scan leaves open).
+  double prior_sigma_translation = 0.05;  // m
+  double prior_sigma_rotation = 0.05;     // rad
+  // The velocity behind the prediction is multiplied by this after every scan that could not be matched,
+  // so that a run of poor matches comes to rest ("no motion known") instead of inventing travel.
+  double prediction_decay = 0.5;
+  // Faster than this between two scans is not a robot's motion: the match is refused (the prediction used).
+  double max_speed = 3.0;      // m/s
+  double max_turn_rate = 4.0;  // rad/s
+  // s: a longer gap between scans starts over without a reference (the motion in between is unknown).
+  double max_interval = 1.0;
+
+  bool operator==(const ScanMatcherParams&) const = default;
+};
+
 struct LegModel;
 
 struct Params {
@@ -245,6 +305,7 @@ struct Params {
   TrackerParams tracker;
   StaticMapParams static_map;
   PlayerParams player;
+  ScanMatcherParams ego_motion;  // used where no odometry is given (not by PersonTracker itself)
   // Pose of the laser in the robot base frame (the odometry pose is the base's).
   core::Pose2 laser_mount{};
 };

@@ -272,6 +272,7 @@ TEST(Config, ShippedPerceptionSectionHoldsTheCodeDefaults) {
   EXPECT_EQ(p.tracker, d.tracker);
   EXPECT_EQ(p.static_map, d.static_map);
   EXPECT_EQ(p.player, d.player);
+  EXPECT_EQ(p.ego_motion, d.ego_motion);
   EXPECT_DOUBLE_EQ(p.laser_mount.position.x, d.laser_mount.position.x);
   EXPECT_DOUBLE_EQ(p.laser_mount.position.y, d.laser_mount.position.y);
   EXPECT_DOUBLE_EQ(p.laser_mount.heading, d.laser_mount.heading);
