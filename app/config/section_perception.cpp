@@ -181,6 +181,7 @@ void load_ego_motion(ConfigSection s, perception::ScanMatcherParams& out) {
   out.search_beams = count(s, "search_beams", out.search_beams, 0, 20);
   out.initial_gate = s.number("initial_gate", out.initial_gate, 0.01, 5.0);
   out.final_gate = s.number("final_gate", out.final_gate, 0.01, 5.0);
+  out.shrink_iterations = count(s, "shrink_iterations", out.shrink_iterations, 1, 100);
   out.huber_delta = s.number("huber_delta", out.huber_delta, 0.001, 1.0);
   out.exclusion_radius = s.number("exclusion_radius", out.exclusion_radius, 0.0, 2.0);
   out.normal_neighbours = count(s, "normal_neighbours", out.normal_neighbours, 1, 16);
@@ -197,6 +198,8 @@ void load_ego_motion(ConfigSection s, perception::ScanMatcherParams& out) {
   out.prediction_decay = s.number("prediction_decay", out.prediction_decay, 0.0, 1.0);
   out.max_speed = s.number("max_speed", out.max_speed, 0.01, 20.0);
   out.max_turn_rate = s.number("max_turn_rate", out.max_turn_rate, 0.01, 20.0);
+  out.keyframe_distance = s.number("keyframe_distance", out.keyframe_distance, 0.0, 5.0);
+  out.keyframe_angle = s.number("keyframe_angle", out.keyframe_angle, 0.0, 3.15);
   out.max_interval = s.number("max_interval", out.max_interval, 0.01, 60.0);
   if (out.final_gate > out.initial_gate) {
     s.error("final_gate", "must not be above initial_gate (the gate shrinks)");

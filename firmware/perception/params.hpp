@@ -238,21 +238,23 @@ struct PlayerParams {
 // "Ego-motion from the scans"): where no odometry is given (robogame-tool track on a recording without
 // it), the matched motion integrated into a pose stands in for the odometry the tracker needs.
 struct ScanMatcherParams {
-  // Every beam_stride-th return of the new scan is matched (682 beams: 341 with 2). The reference scan
-  // keeps every return, so the matched points still find their line; 1 doubles the cost for about the same
-  // motion on the synthetic recordings.
-  int beam_stride = 2;
+  // Every beam_stride-th return of the new scan is matched (682 beams: 227 with 3). The reference scan
+  // keeps every return, so the matched points still find their line. The cost is mostly the pairing, in
+  // proportion to the points (bench_perception, docs/perception.md).
+  int beam_stride = 3;
   double max_range = 8.0;  // m: returns beyond are not matched (far returns carry the angular noise)
-  int iterations = 12;     // Gauss-Newton steps at most; the estimate usually settles within 4-6
+  int iterations = 10;     // Gauss-Newton steps at most; the estimate usually settles within 4-6
   // Projective correspondences: a point of the new scan, moved by the current guess into the reference
   // scan's frame, is compared with the reference returns of the beams within search_beams of its bearing
   // and paired with the nearest one (a wall seen at a grazing angle moves by several beams per scan).
-  int search_beams = 3;
+  int search_beams = 2;
   // m: pairs farther apart are outliers. The gate shrinks from initial_gate to final_gate over the first
-  // half of the iterations: the first steps need to pull from far (a robot turning at 2 rad/s moves a
-  // return 4 m away by 0.8 m between scans), the last ones must ignore what moved.
+  // shrink_iterations steps: the first steps need to pull from far (a robot turning at 2 rad/s moves a
+  // return 4 m away by 0.8 m between scans), the last ones must ignore what moved. The iterations stop
+  // once the gate is final and a step moves less than 0.01 mm.
   double initial_gate = 0.5;
   double final_gate = 0.15;
+  int shrink_iterations = 3;
   // m: residuals beyond it are down-weighted (Huber): a chair leg that changed sides does not pull.
   double huber_delta = 0.03;
   // m around the previous scan's leg candidates and confirmed people: those returns are not matched
@@ -264,7 +266,7 @@ struct ScanMatcherParams {
   // of the range) or above normal_max_flatness of the spread along it (a corner) give no line. A wall
   // beside the robot has returns 5 mm apart with 10 mm of noise: two beams each side gave lines 0.3 rad off,
   // which made a corridor look constrained along its length; a bound on the ratio alone refused them all.
-  int normal_neighbours = 8;
+  int normal_neighbours = 6;
   double normal_max_jump = 0.10;
   double normal_radius = 0.20;
   double normal_max_spread = 0.02;
@@ -288,6 +290,11 @@ struct ScanMatcherParams {
   // Faster than this between two scans is not a robot's motion: the match is refused (the prediction used).
   double max_speed = 3.0;      // m/s
   double max_turn_rate = 4.0;  // rad/s
+  // Each scan is matched against a keyframe, a scan kept until the laser is this far or has turned this
+  // much from it (0 = the previous scan every time): a laser standing still (the lab recordings) otherwise
+  // adds each scan's 1-5 mm of matching noise to a drifting pose.
+  double keyframe_distance = 0.10;  // m
+  double keyframe_angle = 0.10;     // rad
   // s: a longer gap between scans starts over without a reference (the motion in between is unknown).
   double max_interval = 1.0;
 

@@ -84,7 +84,7 @@ void ScanMatcher::set_reference(const core::LaserScan& scan) {
       continue;
     }
     const core::Vec2 p = scan_points_[static_cast<std::size_t>(i)];
-    const double range = p.norm();
+    const double range = scan.ranges[static_cast<std::size_t>(i)];
     // The neighbours on the same surface, walking out on each side: consecutive returns that join and
     // stay within normal_radius of this one (a wall beside the robot has returns 5 mm apart with 10 mm of
     // noise: a few beams alone give no direction).
@@ -93,6 +93,8 @@ void ScanMatcher::set_reference(const core::LaserScan& scan) {
     std::array<core::Vec2, 2 * kMaxNormalNeighbours + 1> near{};
     near[0] = p;
     const double jump = params_.normal_max_jump + 0.03 * range;
+    const double jump2 = jump * jump;  // squared distances: hypot was most of the matcher's time
+    const double radius2 = params_.normal_radius * params_.normal_radius;
     for (const int side : {-1, 1}) {
       core::Vec2 last = p;
       for (int step = 1; step <= k; ++step) {
@@ -101,7 +103,9 @@ void ScanMatcher::set_reference(const core::LaserScan& scan) {
           break;
         }
         const core::Vec2 q = scan_points_[static_cast<std::size_t>(j)];
-        if (core::distance(q, last) > jump || core::distance(q, p) > params_.normal_radius) {
+        const core::Vec2 from_last = q - last;
+        const core::Vec2 from_p = q - p;
+        if (from_last.dot(from_last) > jump2 || from_p.dot(from_p) > radius2) {
           break;
         }
         near[static_cast<std::size_t>(count++)] = q;
@@ -135,13 +139,20 @@ void ScanMatcher::set_reference(const core::LaserScan& scan) {
         across > params_.normal_max_flatness * along) {
       continue;
     }
-    const double line_angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+    // The normal is the smaller eigenvalue's eigenvector, from whichever row of (S - small I) is larger.
+    core::Vec2 normal = std::fabs(sxx - small) >= std::fabs(syy - small) ? core::Vec2{-sxy, sxx - small}
+                                                                         : core::Vec2{syy - small, -sxy};
+    const double length = std::sqrt(normal.dot(normal));
+    if (length <= 1e-12) {
+      continue;
+    }
     ref.point = p;
-    ref.normal = {-std::sin(line_angle), std::cos(line_angle)};
+    ref.normal = normal / length;
     ref.usable = true;
   }
   have_reference_ = true;
-  reference_stamp_ = scan.stamp;
+  latest_stamp_ = scan.stamp;
+  key_to_latest_ = {};
   reference_angle_min_ = scan.angle_min;
   reference_increment_ = scan.angle_increment;
   reference_count_ = scan.count;
@@ -153,7 +164,8 @@ void ScanMatcher::exclude(std::span<const core::Vec2> places) {
   }
   const double radius = params_.exclusion_radius;
   const int n = static_cast<int>(reference_count_);
-  for (const core::Vec2 c : places) {
+  for (const core::Vec2 place : places) {
+    const core::Vec2 c = key_to_latest_.transform(place);  // into the reference's (keyframe's) frame
     const double d = c.norm();
     // The beams that can see within `radius` of c.
     const double half = d <= radius ? core::kPi : std::asin(radius / d);
@@ -191,7 +203,7 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
     velocity_x_ = velocity_y_ = velocity_turn_ = 0.0;
     return e;
   }
-  const double dt = have_reference_ ? core::to_seconds(scan.stamp - reference_stamp_) : 0.0;
+  const double dt = have_reference_ ? core::to_seconds(scan.stamp - latest_stamp_) : 0.0;
   if (!have_reference_ || !(dt > 0.0) || dt > params_.max_interval) {
     velocity_x_ = velocity_y_ = velocity_turn_ = 0.0;
     if (have_reference_ && !(dt > 0.0)) {
@@ -208,12 +220,15 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
   for (std::size_t i = 0; i < scan.count; i += stride) {
     if (usable_range(scan, i, params_.max_range)) {
       const double r = scan.ranges[i];
+      scan_ranges_[static_cast<std::size_t>(points)] = r;
       scan_points_[static_cast<std::size_t>(points++)] = {r * trig_.cos_of(i), r * trig_.sin_of(i)};
     }
   }
   e.points = points;
 
-  const core::Pose2 prior = prediction(dt);
+  // Everything below is in the reference's frame: the previous scan's pose there, moved on by the
+  // prediction, is the prior.
+  const core::Pose2 prior = key_to_latest_.compose(prediction(dt));
   Eigen::Vector3d x(prior.position.x, prior.position.y, prior.heading);
   const Eigen::Vector3d x0 = x;
   const double huber = params_.huber_delta;
@@ -223,7 +238,7 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
                       1.0 / (params_.prior_sigma_rotation * params_.prior_sigma_rotation))
           .asDiagonal();
   const int iterations = std::max(1, params_.iterations);
-  const int shrink = std::max(1, iterations / 2);
+  const int shrink = std::max(1, params_.shrink_iterations);
   const int window = std::max(0, params_.search_beams);
   const int n_ref = static_cast<int>(reference_count_);
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -248,7 +263,10 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
       const core::Vec2 rotated{c * p.x - s * p.y, s * p.x + c * p.y};
       const core::Vec2 q{rotated.x + x(0), rotated.y + x(1)};
       const double index = (fast_atan2(q.y, q.x) - reference_angle_min_) / reference_increment_;
-      const int centre = static_cast<int>(std::lround(index));
+      if (index < -window - 1.0 || index > n_ref + window) {
+        continue;  // outside the reference's view
+      }
+      const int centre = static_cast<int>(index + 0.5);  // off by one below 0 only, inside the window
       const ReferenceBeam* best = nullptr;
       double best2 = gate2;
       for (int j = std::max(0, centre - window); j <= std::min(n_ref - 1, centre + window); ++j) {
@@ -275,7 +293,7 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
       g += w * residual * jac;
       weight_sum += w;
       squared_sum += residual * residual;
-      range_sum += p.norm();
+      range_sum += scan_ranges_[static_cast<std::size_t>(m)];
       ++inliers;
     }
     e.iterations = it + 1;
@@ -314,7 +332,8 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
       x = x0 + change.cwiseProduct(units);
     }
   }
-  e.motion = {x(0), x(1), core::wrap_angle(x(2))};
+  const core::Pose2 key_to_scan{x(0), x(1), core::wrap_angle(x(2))};
+  e.motion = key_to_latest_.relative(key_to_scan);
 
   const bool poor = inliers < params_.min_inliers || e.inlier_share < params_.min_inlier_share ||
                     e.rms_residual > params_.max_rms_residual || !x.allFinite();
@@ -322,13 +341,20 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
                            std::fabs(e.motion.heading) > params_.max_turn_rate * dt;
   if (poor || implausible) {
     e = predicted(e, dt);
-  } else {
-    e.status = e.constraint < params_.min_constraint ? MatchStatus::kDegenerate : MatchStatus::kMatched;
-    velocity_x_ = e.motion.position.x / dt;
-    velocity_y_ = e.motion.position.y / dt;
-    velocity_turn_ = e.motion.heading / dt;
+    set_reference(scan);  // the reference no longer matches: start over from this scan
+    return e;
   }
-  set_reference(scan);
+  e.status = e.constraint < params_.min_constraint ? MatchStatus::kDegenerate : MatchStatus::kMatched;
+  velocity_x_ = e.motion.position.x / dt;
+  velocity_y_ = e.motion.position.y / dt;
+  velocity_turn_ = e.motion.heading / dt;
+  if (key_to_scan.position.norm() > params_.keyframe_distance ||
+      std::fabs(key_to_scan.heading) > params_.keyframe_angle) {
+    set_reference(scan);
+  } else {
+    key_to_latest_ = key_to_scan;
+    latest_stamp_ = scan.stamp;
+  }
   return e;
 }
 

@@ -48,13 +48,15 @@ class ScanMatcher {
   void reset(const ScanMatcherParams& params);
   void reset() { reset(params_); }
 
-  // The motion of the laser from the reference (the previous scan given) to `scan`; `scan` then becomes
-  // the reference. A scan of bad geometry or a stamp not after the reference's gives kNoReference and
+  // The motion of the laser from the previous scan given to `scan`. The reference matched against is a
+  // keyframe: an earlier scan kept until the laser has moved keyframe_distance or turned keyframe_angle
+  // from it (or a match fails), so that a laser standing still or creeping does not add up the noise of
+  // every scan. A scan of bad geometry or a stamp not after the previous one gives kNoReference and
   // clears the reference.
   MotionEstimate match(const core::LaserScan& scan);
 
-  // Leaves the returns of the reference (the latest scan given to match()) within exclusion_radius of
-  // `places` (that scan's laser frame: legs, people) out of the next match. Call between match() calls.
+  // Leaves the reference's returns within exclusion_radius of `places` (the laser frame of the latest scan
+  // given to match(): its legs and people) out of the next matches. Call between match() calls.
   void exclude(std::span<const core::Vec2> places);
 
   const ScanMatcherParams& params() const { return params_; }
@@ -74,9 +76,11 @@ class ScanMatcher {
   core::BeamTrigTable trig_;
   std::array<ReferenceBeam, core::kMaxBeams> reference_{};
   std::array<core::Vec2, core::kMaxBeams> scan_points_{};  // this scan's returns (scratch)
+  std::array<double, core::kMaxBeams> scan_ranges_{};
   std::array<bool, core::kMaxBeams> scan_valid_{};
   bool have_reference_ = false;
-  core::TimePoint reference_stamp_{};
+  core::TimePoint latest_stamp_{};  // of the latest scan matched
+  core::Pose2 key_to_latest_;       // the latest scan's laser pose in the reference's frame
   double reference_angle_min_ = 0.0;
   double reference_increment_ = 0.0;
   std::size_t reference_count_ = 0;

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "app/leg_model/leg_model_file.hpp"
+#include "app/robogame-sim/world/gait.hpp"
 #include "app/robogame-sim/world/laser_model.hpp"
 #include "app/robogame-sim/world/scene.hpp"
 #include "firmware/perception/ego_motion.hpp"
@@ -103,8 +106,9 @@ TEST(ScanMatcher, ReportsACorridorsLengthAsLeftToThePrior) {
   (void)matcher.match(caster.cast(scene, {0.0, 0.0, 0.0}, 0.0));
   // Standing still: nothing tells the corridor's length, so the prior (no motion) decides it.
   const MotionEstimate still = matcher.match(caster.cast(scene, {0.0, 0.05, 0.02}, 0.1));
-  EXPECT_EQ(still.status, MatchStatus::kDegenerate) << still.inliers << " of " << still.points << " rms " << still.rms_residual;
-  EXPECT_LT(still.constraint, 0.01);
+  EXPECT_EQ(still.status, MatchStatus::kDegenerate)
+      << still.inliers << " of " << still.points << " rms " << still.rms_residual;
+  EXPECT_LT(still.constraint, ScanMatcherParams{}.min_constraint);
   // The constrained directions are still measured: across the corridor and the turn.
   EXPECT_NEAR(still.motion.position.y, 0.05, 0.01);
   EXPECT_NEAR(still.motion.heading, 0.02, 0.005);
@@ -201,6 +205,69 @@ TEST(ScanMatcher, ABadScanOrTimeGoingBackStartsOver) {
   (void)matcher.match(caster.cast(scene, {}, 3.0));
   EXPECT_EQ(matcher.match(caster.cast(scene, {}, 5.0)).status, MatchStatus::kNoReference);  // a 2 s gap
   EXPECT_EQ(matcher.match(caster.cast(scene, {}, 5.1)).status, MatchStatus::kMatched);
+}
+
+}  // namespace
+}  // namespace robogame::perception
+
+namespace robogame::perception {
+namespace {
+
+// The tracker with the robot's motion from the scans: a bystander stands 2.2 m from a robot that turns once
+// on the spot at 1 rad/s without odometry; they leave the 240 deg view for 2.1 s and come back. With the
+// matched motion they stand still in the tracker's frame and get their id back from the memory of dropped
+// tracks; with the laser taken as static they swept round the robot at 2.2 m/s, left at one edge of the view
+// and came back at the other: a new id.
+struct TurnRun {
+  std::uint32_t id_before = 0;  // the bystander's track before the turn (0: none)
+  std::uint32_t id_after = 0;   // ... after it
+};
+
+TurnRun turn_past_a_bystander(bool ego_motion) {
+  sim::Scene scene = room();
+  scene.circles.push_back({{-2.0, -1.0}, 0.15});  // a pillar behind the robot
+  sim::WalkingPerson bystander;
+  const core::Vec2 where{2.0, -0.9};
+  bystander.set_state(where, (-where).angle(), 0.0);  // facing the robot: both legs in view
+  bystander.add_to(scene);
+  Params params;
+  params.leg_model = &leg_model::builtin_leg_model();
+  auto tracker = std::make_unique<PersonTracker>(params);
+  auto ego = std::make_unique<EgoMotion>(params.ego_motion);
+  Caster caster;
+  const auto heading_at = [](double t) {
+    // Still for 2 s, one whole turn at 1 rad/s, still again.
+    return std::clamp(t - 2.0, 0.0, 2.0 * core::kPi);
+  };
+  TurnRun run;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.1 * k;
+    const core::LaserScan& scan = caster.cast(scene, {0.0, 0.0, heading_at(t)}, t);
+    const core::Pose2 pose = ego_motion ? ego->advance(scan) : core::Pose2{};
+    EXPECT_EQ(tracker->process(scan, pose), ScanStatus::kOk);
+    if (ego_motion) {
+      ego->exclude_tracked(*tracker);
+    }
+    // At t = 1.9 s and 8.5 s the robot faces its start heading: the tracker's frame is the world's either
+    // way.
+    if (k == 19 || k == 85) {
+      for (const PersonEstimate& p : tracker->people()) {
+        if (core::distance(p.position, where) < 0.4) {
+          (k == 19 ? run.id_before : run.id_after) = p.track_id;
+        }
+      }
+    }
+  }
+  return run;
+}
+
+TEST(EgoMotion, ABystanderWhoLeavesTheViewWhileTheRobotTurnsKeepsTheirId) {
+  const TurnRun with = turn_past_a_bystander(true);
+  EXPECT_NE(with.id_before, 0U);
+  EXPECT_EQ(with.id_after, with.id_before);
+  const TurnRun without = turn_past_a_bystander(false);
+  EXPECT_NE(without.id_before, 0U);
+  EXPECT_NE(without.id_after, without.id_before);
 }
 
 }  // namespace
