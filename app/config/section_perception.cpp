@@ -183,6 +183,7 @@ void load_ego_motion(ConfigSection s, perception::ScanMatcherParams& out) {
   out.final_gate = s.number("final_gate", out.final_gate, 0.01, 5.0);
   out.shrink_iterations = count(s, "shrink_iterations", out.shrink_iterations, 1, 100);
   out.huber_delta = s.number("huber_delta", out.huber_delta, 0.001, 1.0);
+  out.range_noise_from = s.number("range_noise_from", out.range_noise_from, 0.1, 1000.0);
   out.exclusion_radius = s.number("exclusion_radius", out.exclusion_radius, 0.0, 2.0);
   out.normal_neighbours = count(s, "normal_neighbours", out.normal_neighbours, 1, 16);
   out.normal_max_jump = s.number("normal_max_jump", out.normal_max_jump, 0.005, 1.0);

@@ -257,6 +257,11 @@ struct ScanMatcherParams {
   int shrink_iterations = 3;
   // m: residuals beyond it are down-weighted (Huber): a chair leg that changed sides does not pull.
   double huber_delta = 0.03;
+  // m: beyond this range a pair's residual is taken as that many times noisier (weight 1 / (r / this)^2),
+  // as the URG-04LX's noise grows from 10 mm to 1 % of the range beyond 1 m. 1000 = every pair the same,
+  // the default: 1 m halved the drift on the synthetic recordings but put more ghosts on the people-free
+  // real ones (held-out legs_negative_2_rear 17.2 -> 31.3 %; docs/perception.md).
+  double range_noise_from = 1000.0;
   // m around the previous scan's leg candidates and confirmed people: those returns are not matched
   // (people move; a person 0.5 m in front of a turning robot otherwise drags the estimate along).
   double exclusion_radius = 0.4;

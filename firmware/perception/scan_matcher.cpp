@@ -285,8 +285,12 @@ MotionEstimate ScanMatcher::match(const core::LaserScan& scan) {
         continue;
       }
       const double residual = best->normal.dot(q - best->point);
-      const double magnitude = std::fabs(residual);
-      const double w = magnitude <= huber ? 1.0 : huber / magnitude;
+      // The laser's noise grows with the range beyond range_noise_from (1 % of the range for the
+      // URG-04LX): a far pair weighs less, and its Huber threshold is that much wider.
+      const double noise =
+          std::max(1.0, scan_ranges_[static_cast<std::size_t>(m)] / params_.range_noise_from);
+      const double magnitude = std::fabs(residual) / noise;
+      const double w = (magnitude <= huber ? 1.0 : huber / magnitude) / (noise * noise);
       const Eigen::Vector3d jac(best->normal.x, best->normal.y,
                                 best->normal.x * -rotated.y + best->normal.y * rotated.x);
       h.noalias() += w * jac * jac.transpose();
