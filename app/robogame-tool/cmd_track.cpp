@@ -26,10 +26,11 @@ namespace {
 constexpr const char* kDescription =
     "Runs the person tracker on a recording (laser CSV layout, or BreezySLAM .dat with its own wheel\n"
     "odometry) and writes t,track_id,x,y,vx,vy,heading in the laser frame, one row per confirmed person\n"
-    "per scan (t copied from the scan). Without odometry (no --odometry, a laser CSV) the laser's motion\n"
-    "is matched scan to scan and integrated into the pose the tracker gets (--ego-motion auto, the\n"
-    "default; off: the laser is assumed static; on: also where odometry is given, which is then only\n"
-    "compared with it: drift per metre and per radian on the summary's third line). ODOM.csv has lines\n"
+    "per scan (t copied from the scan). Without odometry (no --odometry, a laser CSV) the laser is taken\n"
+    "as static (--ego-motion off, the default); --ego-motion auto matches the laser's motion scan to scan\n"
+    "where there is no odometry and integrates it into the pose the tracker gets; on: also where odometry\n"
+    "is given, which is then only compared with it (drift per metre and per radian on the summary's third\n"
+    "line). ODOM.csv has lines\n"
     "t,x,y,heading (the base pose in the odometry frame, interpolated at each scan's t). Input files\n"
     "whose names end in .gz are read gzip-compressed.\n"
     "POSES.csv: t,x,y,heading,status,inliers,inlier_share,rms,constraint of the base pose handed to the\n"
@@ -48,7 +49,9 @@ struct TrackOptions {
   std::string odometry_path;
   std::string legs_path;
   std::string poses_path;
-  std::string ego_motion = "auto";
+  // Off by default: on the one labelled real recording without odometry (general_tracking_moving_1) the
+  // matched motion made the people's positions worse (MOTP 0.099 -> 0.120 m; docs/perception.md).
+  std::string ego_motion = "off";
   std::string config_path;
   std::string leg_model_path = "builtin";
   std::vector<std::string> overrides;
@@ -320,8 +323,9 @@ CommandRun setup_track(CLI::App& command) {
       ->option_text("ODOM.csv");
   command
       .add_option("--ego-motion", o->ego_motion,
-                  "the laser's motion matched scan to scan as the pose: auto (default: where the recording "
-                  "has no odometry and none is given), on (always; compared with the odometry), off")
+                  "the laser's motion matched scan to scan as the pose: off (default: the laser is static "
+                  "where no odometry is given), auto (where the recording has no odometry and none is "
+                  "given), on (always; compared with the odometry)")
       ->option_text("auto|on|off")
       ->check(cli::one_of({"auto", "on", "off"}));
   command.add_option("--poses", o->poses_path, "the pose handed to the tracker per scan")
