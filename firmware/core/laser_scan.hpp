@@ -25,6 +25,9 @@ struct LaserScan {
 
   double angle_of(std::size_t i) const { return angle_min + static_cast<double>(i) * angle_increment; }
   bool valid(std::size_t i) const { return ranges[i] >= range_min && ranges[i] <= range_max; }
+  // A return the scanner measured: NaN fails both comparisons, +inf the second, and exactly range_max is
+  // how some drivers write "no echo" (outdoors a row of them would be an arc of points that is not there).
+  bool echo(std::size_t i) const { return ranges[i] >= range_min && ranges[i] < range_max; }
 };
 
 }  // namespace robogame::core

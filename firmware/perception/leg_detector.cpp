@@ -90,9 +90,7 @@ std::size_t extract_points(const core::LaserScan& scan, const BeamTrigTable& tri
   const double max_range = std::min(static_cast<double>(scan.range_max), params.max_range);
   for (std::size_t i = 0; i < scan.count; ++i) {
     const float r = scan.ranges[i];
-    // NaN fails every comparison; +inf fails the second. A range of exactly range_max is how some drivers
-    // write "no echo" (outdoors, open space): a row of them would be an arc of points that is not there.
-    if (!(r >= scan.range_min) || !(static_cast<double>(r) <= max_range) || !(r < scan.range_max)) {
+    if (!scan.echo(i) || static_cast<double>(r) > max_range) {
       continue;
     }
     const double rd = r;

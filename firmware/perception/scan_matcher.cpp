@@ -34,7 +34,7 @@ constexpr int kMaxNormalNeighbours = 16;  // on each side (the configuration's u
 
 bool usable_range(const core::LaserScan& scan, std::size_t i, double max_range) {
   const float r = scan.ranges[i];
-  return std::isfinite(r) && r >= scan.range_min && r < scan.range_max && r <= max_range && r > 0.0F;
+  return scan.echo(i) && static_cast<double>(r) <= max_range && r > 0.0F;
 }
 
 }  // namespace

@@ -154,14 +154,12 @@ double PersonTracker::leg_evidence(std::size_t leg) const {
   return shape - (leg_static_[leg] ? tp.static_leg_evidence : 0.0);
 }
 
-bool PersonTracker::is_rigid_pair(Track& t, int n_got, double spacing) const {
+bool PersonTracker::is_rigid_pair(const Track& t, double previous_spacing, double spacing) const {
   // Evidence across scans: a pair that moves but keeps its spacing is one rigid object moved by the
   // robot's own motion (TrackerParams::rigid_pair_evidence).
   const TrackerParams& tp = params_.tracker;
-  const double previous = t.pair_spacing;
-  t.pair_spacing = n_got == 2 ? spacing : -1.0;
-  return n_got == 2 && previous >= 0.0 && t.filter.velocity().norm() > tp.rigid_pair_min_speed &&
-         std::abs(spacing - previous) < tp.rigid_pair_max_change;
+  return previous_spacing >= 0.0 && spacing >= 0.0 && t.filter.velocity().norm() > tp.rigid_pair_min_speed &&
+         std::abs(spacing - previous_spacing) < tp.rigid_pair_max_change;
 }
 
 ScanStatus PersonTracker::process(const core::LaserScan& scan, const core::Pose2& odometry) {
@@ -345,8 +343,10 @@ void PersonTracker::associate_and_update(core::TimePoint stamp, double dt) {
     }
     const double spacing = n_got == 2 ? core::distance(legs_odom_[static_cast<std::size_t>(got[0])],
                                                        legs_odom_[static_cast<std::size_t>(got[1])])
-                                      : 0.0;
-    if (is_rigid_pair(t, n_got, spacing)) {
+                                      : -1.0;
+    const double previous_spacing = t.pair_spacing;
+    t.pair_spacing = spacing;
+    if (is_rigid_pair(t, previous_spacing, spacing)) {
       // The legs' shape says nothing of a rigid pair: it is furniture's, whatever it looks like.
       evidence = std::min(evidence, 0.0) - tp.rigid_pair_evidence;
     }

@@ -134,7 +134,8 @@ class PersonTracker {
   void update_turn_rate(Track& t, double dt) const;
   bool leg_is_static(std::size_t leg) const;
   double leg_evidence(std::size_t leg) const;
-  bool is_rigid_pair(Track& t, int n_got, double spacing) const;  // also keeps the spacing for the next scan
+  // Both legs seen now and in the previous scan (`previous_spacing` >= 0), their spacing hardly changed.
+  bool is_rigid_pair(const Track& t, double previous_spacing, double spacing) const;
   bool by_evidence() const;  // confirm_by_evidence, and there is a leg model to give the evidence
   bool travel_confirms(const Track& t) const;
   bool evidence_confirms(const Track& t) const;
